@@ -1,0 +1,77 @@
+// Anisotropic_remeshing_3 — the C++20 concepts the algorithms are written against.
+//
+// A wrong type fails at the call with the concept's name in the first error
+// line. doc/concepts.md documents every requirement one by one.
+#ifndef ANISOTROPIC_REMESHING_3_CONCEPTS_H
+#define ANISOTROPIC_REMESHING_3_CONCEPTS_H
+
+#include <Anisotropic_remeshing_3/Metric_3.h>
+#include <Anisotropic_remeshing_3/Tet_mesh_3.h>
+
+#include <array>
+#include <concepts>
+#include <cstddef>
+#include <span>
+#include <vector>
+
+namespace Anisotropic_remeshing_3 {
+
+/// A tetrahedral mesh the operators can change in place.
+///
+/// Vertices and tets are named by 32-bit indices below `vertex_capacity()` /
+/// `tet_capacity()`; removed ones are reported dead by `is_vertex_alive` /
+/// `is_tet_alive` and may be reused by later `add_*` calls. Tets are positive
+/// in the convention det[b−a, c−a, d−a] > 0; neighbour i and face patch i are
+/// those of the face opposite local vertex i; `no_patch` marks a face that is
+/// neither on the outer boundary nor on an interface.
+template <class M>
+concept Remeshable_mesh_3 = requires(M& m, const M& cm, Index v, Index t, int i, const Vector_3& p,
+                                     const std::array<Index, 4>& tv, std::vector<Index>& out) {
+  // vertices
+  { cm.vertex_capacity() } -> std::convertible_to<std::size_t>;
+  { cm.number_of_vertices() } -> std::convertible_to<std::size_t>;
+  { cm.is_vertex_alive(v) } -> std::convertible_to<bool>;
+  { cm.point(v) } -> std::convertible_to<Vector_3>;
+  { m.set_point(v, p) };
+  { cm.vertex_class(v) } -> std::convertible_to<Vertex_class>;
+  { cm.incident_tet(v) } -> std::convertible_to<Index>;
+  { m.set_incident_tet(v, t) };
+  { m.add_vertex(p, Vertex_class::interior) } -> std::convertible_to<Index>;
+  { m.remove_vertex(v) };
+  // tets
+  { cm.tet_capacity() } -> std::convertible_to<std::size_t>;
+  { cm.number_of_tets() } -> std::convertible_to<std::size_t>;
+  { cm.is_tet_alive(t) } -> std::convertible_to<bool>;
+  { cm.tet_vertices(t) } -> std::convertible_to<std::array<Index, 4>>;
+  { cm.neighbor(t, i) } -> std::convertible_to<Index>;
+  { m.set_neighbor(t, i, t) };
+  { cm.face_patch(t, i) } -> std::convertible_to<int>;
+  { m.set_face_patch(t, i, i) };
+  { cm.subdomain(t) } -> std::convertible_to<int>;
+  { m.add_tet(tv, i) } -> std::convertible_to<Index>;
+  { m.remove_tet(t) };
+  // features
+  { cm.is_feature_edge(v, v) } -> std::convertible_to<bool>;
+  { cm.feature_edge_ref(v, v) } -> std::convertible_to<int>;
+  { m.add_feature_edge(v, v, i) };
+  { m.remove_feature_edge(v, v) };
+  // neighbourhoods
+  { cm.ball(v, out) };
+};
+
+/// A metric field: the metric of each input vertex, and the metric at a new
+/// point given the simplex (edge or tet) that contains it, its corner metrics
+/// and barycentric weights. Analytic fields evaluate at the point; discrete
+/// fields interpolate in the Log-Euclidean sense.
+template <class F>
+concept Metric_field_3 = requires(const F& f, Index v, const Vector_3& p, std::span<const Metric_3> corners,
+                                  std::span<const double> weights) {
+  { f.vertex_metric(v, p) } -> std::convertible_to<Metric_3>;
+  { f.interpolate(p, corners, weights) } -> std::convertible_to<Metric_3>;
+};
+
+static_assert(Remeshable_mesh_3<Tet_mesh_3>);
+
+}  // namespace Anisotropic_remeshing_3
+
+#endif

@@ -1,0 +1,22 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Every test/<name>_test.cpp is one test program, named after the file it tests.
+file(GLOB AR3_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(src ${AR3_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE Anisotropic_remeshing_3::Anisotropic_remeshing_3 ar3_build_flags GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    AR3_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+    AR3_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    AR3_BINARY="$<$<TARGET_EXISTS:ar3>:$<TARGET_FILE:ar3>>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200)
+endforeach()
+
+# Scripted tests of the ar3 program and of the installed package.
+file(GLOB AR3_SCRIPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.sh)
+foreach(script ${AR3_SCRIPT_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:ar3> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${name}.work)
+endforeach()
