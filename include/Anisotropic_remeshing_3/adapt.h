@@ -1,0 +1,321 @@
+// Anisotropic_remeshing_3 — the driver: adapt a mesh to a metric field by
+// local operations only (Section 4.1 of Loseille & Löhner).
+//
+//   Tet_mesh_3 mesh(io::read_mesh("in.mesh"));
+//   auto report = adapt(mesh, Analytic_metric_field(ugawg::linear), {.max_passes = 20});
+//
+// Each pass: collapse edges shorter than 1/√2 (shortest first), split edges
+// longer than √2 (longest first) at their metric middle, remove edges and swap
+// faces to raise quality, smooth vertices; then a line of progress. Every
+// operation keeps a valid mesh (exact orientation, conformity, boundary).
+// After the size passes, optimisation passes raise q_a to the worst quality of
+// the mesh, so swaps and moves can only improve it.
+#ifndef ANISOTROPIC_REMESHING_3_ADAPT_H
+#define ANISOTROPIC_REMESHING_3_ADAPT_H
+
+#include <Anisotropic_remeshing_3/concepts.h>
+#include <Anisotropic_remeshing_3/metric_fields/gradation.h>
+#include <Anisotropic_remeshing_3/metric_fields/vertex_metric_field.h>
+#include <Anisotropic_remeshing_3/operators/cavity.h>
+#include <Anisotropic_remeshing_3/operators/collapse_edge.h>
+#include <Anisotropic_remeshing_3/operators/remeshing_context.h>
+#include <Anisotropic_remeshing_3/operators/smooth_vertex.h>
+#include <Anisotropic_remeshing_3/operators/split_edge.h>
+#include <Anisotropic_remeshing_3/operators/swap_edge.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace Anisotropic_remeshing_3 {
+
+/// Parameters of adapt(); every default is the documented one.
+struct Adapt_parameters {
+  int max_passes = 20;            ///< size passes (collapse, split, swap, smooth) at most
+  int optimization_passes = 4;    ///< swap + smooth passes at the end, q_a = worst quality
+  double hgrad = 0.0;             ///< gradation β (> 1 to grade the field; ≤ 1: off)
+  Gradation_law gradation_law = Gradation_law::anisotropic;
+  double hmin = 0.0;              ///< smallest size allowed (0: none)
+  double hmax = std::numeric_limits<double>::infinity();  ///< largest size allowed
+  double max_anisotropy = 0.0;    ///< largest size ratio in one metric (0: none)
+  double relative_tolerance = 10.0;  ///< q_r of the first pass (≥ 1), decreasing geometrically to 1 at the last size pass
+  double absolute_tolerance = 0.0;  ///< q_a during the size passes
+  int smoothing_sweeps = 2;       ///< smoothing sweeps per pass
+  double swap_quality = 0.6;      ///< tets below this quality are worked on by swaps
+  bool validate_each_pass = false;  ///< call `validator` after each pass
+};
+
+/// What one pass did and how the mesh stands after it.
+struct Pass_report {
+  int pass = 0;
+  bool optimization = false;
+  Operation_counts counts;
+  std::size_t vertices = 0, tets = 0;
+  double worst_quality = 0.0, mean_quality = 0.0;
+  double unit_share = 0.0;  ///< share of edges with length in [1/√2, √2]
+  double seconds = 0.0;     ///< elapsed since the start of adapt()
+};
+
+struct Adapt_report {
+  std::vector<Pass_report> passes;
+  Operation_counts total;
+  double seconds = 0.0;
+  bool converged = false;
+  std::size_t gradation_sweeps = 0;
+};
+
+/// Hooks: a line of progress per pass, and an optional validity check.
+struct Adapt_callbacks {
+  std::function<void(const Pass_report&)> on_pass;
+  std::function<void(int pass)> validator;  ///< throws on an invalid mesh
+};
+
+/// A field with sizes bounded to [hmin, hmax] and anisotropy to max_ratio.
+template <Metric_field_3 Field>
+class Bounded_metric_field {
+ public:
+  Bounded_metric_field(const Field& f, double hmin, double hmax, double ratio)
+      : f_(f), hmin_(hmin), hmax_(hmax), ratio_(ratio) {}
+  Metric_3 bound(const Metric_3& m) const {
+    if (hmin_ <= 0.0 && !std::isfinite(hmax_) && ratio_ <= 0.0) return m;
+    return m.bounded(hmin_ > 0.0 ? hmin_ : 1e-300, std::isfinite(hmax_) ? hmax_ : 1e300, ratio_);
+  }
+  Metric_3 vertex_metric(Index v, const Vector_3& p) const { return bound(f_.vertex_metric(v, p)); }
+  Metric_3 interpolate(const Vector_3& p, std::span<const Metric_3> c, std::span<const double> w) const {
+    return bound(f_.interpolate(p, c, w));
+  }
+
+ private:
+  const Field& f_;
+  double hmin_, hmax_, ratio_;
+};
+
+namespace internal {
+
+struct Edge_work {
+  double length;
+  Index a, b;
+};
+
+template <class Context>
+void collect_edges(Context& ctx, std::vector<Edge_work>& out, double& unit_share) {
+  auto& mesh = ctx.mesh();
+  static thread_local std::vector<std::uint64_t> keys;
+  keys.clear();
+  for (Index t = 0; t < mesh.tet_capacity(); ++t) {
+    if (!mesh.is_tet_alive(t)) continue;
+    const auto tv = mesh.tet_vertices(t);
+    for (const auto& ev : tet_edge_vertices) keys.push_back(edge_key(tv[ev[0]], tv[ev[1]]));
+  }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  out.clear();
+  std::size_t unit = 0;
+  for (std::uint64_t k : keys) {
+    const Index a = Index(k >> 32), b = Index(k & 0xffffffffu);
+    const double l = ctx.edge_length(a, b);
+    if (l >= unit_length_min && l <= unit_length_max) ++unit;
+    out.push_back({l, a, b});
+  }
+  unit_share = keys.empty() ? 0.0 : double(unit) / double(keys.size());
+}
+
+template <class Context>
+void quality_summary(Context& ctx, double& worst, double& mean) {
+  auto& mesh = ctx.mesh();
+  worst = 1e300;
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (Index t = 0; t < mesh.tet_capacity(); ++t) {
+    if (!mesh.is_tet_alive(t)) continue;
+    const double q = ctx.tet_quality(t);
+    worst = std::min(worst, q), sum += q, ++n;
+  }
+  mean = n ? sum / double(n) : 0.0;
+  if (!n) worst = 0.0;
+}
+
+template <class Context>
+std::size_t collapse_short_edges(Context& ctx, Cavity& cavity, std::vector<Edge_work>& edges) {
+  std::vector<Edge_work> work;
+  for (const Edge_work& e : edges)
+    if (e.length < unit_length_min) work.push_back(e);
+  std::sort(work.begin(), work.end(), [](const Edge_work& x, const Edge_work& y) { return x.length < y.length; });
+  auto& mesh = ctx.mesh();
+  std::size_t done = 0;
+  for (const Edge_work& e : work) {
+    if (!mesh.is_vertex_alive(e.a) || !mesh.is_vertex_alive(e.b)) continue;
+    // Re-check: the edge may have changed since it was listed.
+    if (ctx.edge_length(e.a, e.b) >= unit_length_min) continue;
+    // Remove the vertex of lower rank first; both directions are tried.
+    Index a = e.a, b = e.b;
+    if (int(mesh.vertex_class(a)) > int(mesh.vertex_class(b))) std::swap(a, b);
+    if (collapse_edge(ctx, cavity, a, b) || collapse_edge(ctx, cavity, b, a)) ++done;
+  }
+  return done;
+}
+
+template <class Context>
+std::size_t split_long_edges(Context& ctx, Cavity& cavity, std::vector<Edge_work>& edges) {
+  std::vector<Edge_work> work;
+  for (const Edge_work& e : edges)
+    if (e.length > unit_length_max) work.push_back(e);
+  std::sort(work.begin(), work.end(), [](const Edge_work& x, const Edge_work& y) { return x.length > y.length; });
+  std::size_t done = 0;
+  auto& mesh = ctx.mesh();
+  for (const Edge_work& e : work) {
+    if (!mesh.is_vertex_alive(e.a) || !mesh.is_vertex_alive(e.b)) continue;
+    if (split_edge(ctx, cavity, e.a, e.b) != invalid_index) ++done;
+  }
+  return done;
+}
+
+template <class Context>
+void swap_bad_tets(Context& ctx, Cavity& cavity, double threshold) {
+  auto& mesh = ctx.mesh();
+  std::vector<std::pair<double, Index>> bad;
+  for (Index t = 0; t < mesh.tet_capacity(); ++t)
+    if (mesh.is_tet_alive(t)) {
+      const double q = ctx.tet_quality(t);
+      if (q < threshold) bad.push_back({q, t});
+    }
+  std::sort(bad.begin(), bad.end());
+  for (const auto& [q0, t] : bad) {
+    if (!mesh.is_tet_alive(t)) continue;
+    const auto tv = mesh.tet_vertices(t);
+    if (ctx.tet_quality(t) >= threshold) continue;
+    bool done = false;
+    for (const auto& ev : tet_edge_vertices) {
+      if (remove_edge(ctx, cavity, tv[ev[0]], tv[ev[1]])) {
+        done = true;
+        break;
+      }
+    }
+    if (done || !mesh.is_tet_alive(t)) continue;
+    for (int i = 0; i < 4; ++i)
+      if (swap_face(ctx, cavity, t, i)) break;
+  }
+}
+
+template <class Context>
+void smooth_vertices(Context& ctx, int sweeps) {
+  auto& mesh = ctx.mesh();
+  for (int s = 0; s < sweeps; ++s)
+    for (Index v = 0; v < mesh.vertex_capacity(); ++v)
+      if (mesh.is_vertex_alive(v)) smooth_vertex(ctx, v);
+}
+
+template <class Mesh, class Field>
+Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& p, const Adapt_callbacks& cb,
+                        std::chrono::steady_clock::time_point start, Adapt_report report,
+                        std::vector<Metric_3>* final_metrics) {
+  Remeshing_context<Mesh, Field> ctx(mesh, field);
+  Cavity cavity;
+  std::vector<Edge_work> edges;
+  double unit_share = 0.0;
+  auto finish_pass = [&](int pass, bool optimization, const Operation_counts& before) {
+    Pass_report r;
+    r.pass = pass;
+    r.optimization = optimization;
+    r.counts = ctx.counts();
+    r.counts.splits -= before.splits, r.counts.collapses -= before.collapses;
+    r.counts.edge_swaps -= before.edge_swaps, r.counts.face_swaps -= before.face_swaps;
+    r.counts.moves -= before.moves, r.counts.rejected -= before.rejected;
+    r.vertices = mesh.number_of_vertices(), r.tets = mesh.number_of_tets();
+    collect_edges(ctx, edges, unit_share);
+    r.unit_share = unit_share;
+    quality_summary(ctx, r.worst_quality, r.mean_quality);
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    report.passes.push_back(r);
+    if (cb.on_pass) cb.on_pass(r);
+    if (p.validate_each_pass && cb.validator) cb.validator(pass);
+    return r;
+  };
+
+  collect_edges(ctx, edges, unit_share);
+  int pass = 0;
+  for (; pass < p.max_passes; ++pass) {
+    const Operation_counts before = ctx.counts();
+    ctx.acceptance().relative = Quality_acceptance::relaxation_schedule(p.relative_tolerance, pass, p.max_passes);
+    ctx.acceptance().absolute = p.absolute_tolerance;
+    collapse_short_edges(ctx, cavity, edges);
+    collect_edges(ctx, edges, unit_share);
+    split_long_edges(ctx, cavity, edges);
+    swap_bad_tets(ctx, cavity, p.swap_quality);
+    smooth_vertices(ctx, p.smoothing_sweeps);
+    swap_bad_tets(ctx, cavity, p.swap_quality);
+    // Renumber along the space-filling curve now and then: locality of memory.
+    if ((pass % 4) == 3) ctx.renumber(mesh.compact());
+    const Pass_report r = finish_pass(pass + 1, false, before);
+    if (r.counts.splits + r.counts.collapses == 0) {
+      report.converged = true;
+      ++pass;
+      break;
+    }
+  }
+  for (int k = 0; k < p.optimization_passes; ++k) {
+    const Operation_counts before = ctx.counts();
+    double worst, mean;
+    quality_summary(ctx, worst, mean);
+    ctx.acceptance().relative = 1.0;
+    ctx.acceptance().absolute = worst;
+    // A last chance for short and long edges without hurting the worst tet.
+    collect_edges(ctx, edges, unit_share);
+    collapse_short_edges(ctx, cavity, edges);
+    collect_edges(ctx, edges, unit_share);
+    split_long_edges(ctx, cavity, edges);
+    swap_bad_tets(ctx, cavity, 1.0);
+    smooth_vertices(ctx, p.smoothing_sweeps);
+    finish_pass(pass + k + 1, true, before);
+  }
+  ctx.renumber(mesh.compact());
+  report.total = ctx.counts();
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (final_metrics) {
+    final_metrics->assign(ctx.metrics().begin(), ctx.metrics().begin() + mesh.vertex_capacity());
+  }
+  return report;
+}
+
+}  // namespace internal
+
+/// Adapts `mesh` in place to `field`. `final_metrics`, when given, receives
+/// the metric at every vertex of the result (in the mesh's final numbering).
+template <Remeshable_mesh_3 Mesh, Metric_field_3 Field>
+Adapt_report adapt(Mesh& mesh, const Field& field, const Adapt_parameters& p = {}, const Adapt_callbacks& cb = {},
+                   std::vector<Metric_3>* final_metrics = nullptr) {
+  if (p.max_passes < 0 || p.optimization_passes < 0) throw Error("adapt: pass counts must be >= 0");
+  if (p.relative_tolerance < 1.0)
+    throw Error("adapt: relative quality tolerance must be >= 1, got " + std::to_string(p.relative_tolerance));
+  if (p.absolute_tolerance < 0.0 || p.absolute_tolerance >= 1.0)
+    throw Error("adapt: absolute quality tolerance must be in [0, 1), got " + std::to_string(p.absolute_tolerance));
+  if (p.hmin < 0.0 || !(p.hmax > 0.0) || p.hmin > p.hmax)
+    throw Error("adapt: sizes must satisfy 0 <= hmin <= hmax, got hmin = " + std::to_string(p.hmin) +
+                ", hmax = " + std::to_string(p.hmax));
+  const auto start = std::chrono::steady_clock::now();
+  Adapt_report report;
+  Bounded_metric_field<Field> bounded(field, p.hmin, p.hmax, p.max_anisotropy);
+  if (p.hgrad > 1.0) {
+    // Grade the vertex metrics, then carry them as a discrete field.
+    std::vector<Metric_3> metrics(mesh.vertex_capacity());
+    std::vector<Vector_3> points(mesh.vertex_capacity(), Vector_3::Zero());
+    for (Index v = 0; v < mesh.vertex_capacity(); ++v)
+      if (mesh.is_vertex_alive(v)) metrics[v] = bounded.vertex_metric(v, mesh.point(v)), points[v] = mesh.point(v);
+    std::vector<std::array<Index, 4>> tets;
+    for (Index t = 0; t < mesh.tet_capacity(); ++t)
+      if (mesh.is_tet_alive(t)) tets.push_back(mesh.tet_vertices(t));
+    report.gradation_sweeps =
+        gradate(metrics, points, unique_edges(tets), {.beta = p.hgrad, .law = p.gradation_law});
+    Vertex_metric_field graded(std::move(metrics));
+    return internal::run_passes(mesh, graded, p, cb, start, std::move(report), final_metrics);
+  }
+  return internal::run_passes(mesh, bounded, p, cb, start, std::move(report), final_metrics);
+}
+
+}  // namespace Anisotropic_remeshing_3
+
+#endif

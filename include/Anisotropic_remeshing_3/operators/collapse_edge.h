@@ -1,0 +1,178 @@
+// Anisotropic_remeshing_3 — edge collapse: vertex a is removed and its ball
+// re-attached to vertex b; the shell of (a, b) disappears.
+//
+// Checks, in order of cost: the rank rule (a may only move onto a vertex of
+// equal or higher rank, along a ridge or within a patch), the link condition
+// (vertices and edges adjacent to both a and b belong to the shell, so no
+// duplicate edge, face or tet appears), new edge lengths (no edge longer than
+// the split bound, or collapse and split would undo each other), exact
+// orientation of every re-attached tet, the 45° rule on boundary triangle
+// normals, the quality acceptance rule, and the conformity of the cavity.
+#ifndef ANISOTROPIC_REMESHING_3_OPERATORS_COLLAPSE_EDGE_H
+#define ANISOTROPIC_REMESHING_3_OPERATORS_COLLAPSE_EDGE_H
+
+#include <Anisotropic_remeshing_3/operators/cavity.h>
+#include <Anisotropic_remeshing_3/operators/remeshing_context.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace Anisotropic_remeshing_3 {
+
+struct Collapse_options {
+  double max_new_length = unit_length_max;  ///< refuse if an edge at b would get longer
+  double min_normal_cosine = 0.70710678118654752;  ///< cos 45°, boundary normals
+};
+
+/// May vertex a move onto b along edge (a, b) by the rank rule?
+template <class Mesh>
+bool collapse_keeps_topology(const Mesh& mesh, const std::vector<Index>& shell, Index a, Index b) {
+  const Vertex_class ca = mesh.vertex_class(a), cb = mesh.vertex_class(b);
+  if (ca == Vertex_class::corner || int(ca) > int(cb)) return false;
+  if (ca == Vertex_class::ridge) return mesh.is_feature_edge(a, b);
+  if (ca == Vertex_class::surface) {
+    if (mesh.is_feature_edge(a, b)) return false;
+    // (a, b) must lie on a's patch: one of the shell faces through it is a patch face.
+    for (Index t : shell) {
+      const auto tv = mesh.tet_vertices(t);
+      for (int i = 0; i < 4; ++i)
+        if (tv[i] != a && tv[i] != b && mesh.face_patch(t, i) != no_patch) return true;
+    }
+    return false;
+  }
+  // Interior a: the edge must not join a to the boundary through a boundary
+  // face of the shell (impossible for an interior vertex), nothing else to check.
+  return true;
+}
+
+/// Collapses a onto b if every check passes. Returns true on success.
+template <class Context>
+bool collapse_edge(Context& ctx, Cavity& cavity, Index a, Index b, const Collapse_options& opt = {}) {
+  auto& mesh = ctx.mesh();
+  mesh.ball(a, ctx.ball);
+  ctx.shell.clear();
+  for (Index t : ctx.ball)
+    if (mesh.local_index(t, b) >= 0) ctx.shell.push_back(t);
+  if (ctx.shell.empty()) return false;
+  if (!collapse_keeps_topology(mesh, ctx.shell, a, b)) return false;
+
+  // Link condition on vertices: common neighbours of a and b are shell vertices.
+  auto& link_a = ctx.link;
+  auto& link_b = ctx.link2;
+  link_a.clear();
+  for (Index t : ctx.ball)
+    for (Index w : mesh.tet_vertices(t))
+      if (w != a && w != b) link_a.push_back(w);
+  std::sort(link_a.begin(), link_a.end());
+  link_a.erase(std::unique(link_a.begin(), link_a.end()), link_a.end());
+  mesh.ball(b, ctx.ball2);
+  link_b.clear();
+  for (Index t : ctx.ball2)
+    for (Index w : mesh.tet_vertices(t))
+      if (w != a && w != b) link_b.push_back(w);
+  std::sort(link_b.begin(), link_b.end());
+  link_b.erase(std::unique(link_b.begin(), link_b.end()), link_b.end());
+  static thread_local std::vector<Index> ring;
+  ring.clear();
+  for (Index t : ctx.shell)
+    for (Index w : mesh.tet_vertices(t))
+      if (w != a && w != b) ring.push_back(w);
+  std::sort(ring.begin(), ring.end());
+  ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+  {
+    std::size_t i = 0, j = 0;
+    while (i < link_a.size() && j < link_b.size()) {
+      if (link_a[i] < link_b[j]) ++i;
+      else if (link_b[j] < link_a[i]) ++j;
+      else {
+        if (!std::binary_search(ring.begin(), ring.end(), link_a[i])) return false;
+        ++i, ++j;
+      }
+    }
+  }
+  // Link condition on edges: an edge (x, y) seen from both a and b (faces
+  // a-x-y and b-x-y) must be seen from the edge (tet a-b-x-y).
+  static thread_local std::vector<std::uint64_t> b_edges, shell_edges;
+  b_edges.clear(), shell_edges.clear();
+  for (Index t : ctx.ball2) {
+    const auto tv = mesh.tet_vertices(t);
+    for (const auto& ev : tet_edge_vertices)
+      if (tv[ev[0]] != b && tv[ev[1]] != b && tv[ev[0]] != a && tv[ev[1]] != a)
+        b_edges.push_back(edge_key(tv[ev[0]], tv[ev[1]]));
+  }
+  for (Index t : ctx.shell) {
+    const auto tv = mesh.tet_vertices(t);
+    for (const auto& ev : tet_edge_vertices)
+      if (tv[ev[0]] != b && tv[ev[1]] != b && tv[ev[0]] != a && tv[ev[1]] != a)
+        shell_edges.push_back(edge_key(tv[ev[0]], tv[ev[1]]));
+  }
+  std::sort(b_edges.begin(), b_edges.end());
+  std::sort(shell_edges.begin(), shell_edges.end());
+
+  // New tets: the ball of a outside the shell, with a renamed b.
+  auto& new_tets = ctx.new_tets;
+  new_tets.clear();
+  static thread_local std::vector<New_tet> created;
+  created.clear();
+  double q_old = 1e300, q_new = 1e300;
+  for (Index t : ctx.ball) q_old = std::min(q_old, ctx.quality(mesh.tet_vertices(t)));
+  for (Index t : ctx.ball) {
+    const auto tv = mesh.tet_vertices(t);
+    if (mesh.local_index(t, b) >= 0) continue;
+    const int ia = mesh.local_index(t, a);
+    // Edges of the link face opposite a, seen from both a and b.
+    for (const auto& ev : tet_edge_vertices) {
+      if (ev[0] == ia || ev[1] == ia) continue;
+      const std::uint64_t k = edge_key(tv[ev[0]], tv[ev[1]]);
+      // b_edges are the edges of link(b) (faces b-x-y), shell_edges those of link(a, b).
+      if (std::binary_search(b_edges.begin(), b_edges.end(), k) &&
+          !std::binary_search(shell_edges.begin(), shell_edges.end(), k))
+        return false;
+    }
+    New_tet nt;
+    nt.vertices = tv;
+    nt.vertices[ia] = b;
+    nt.subdomain = mesh.subdomain(t);
+    for (int i = 0; i < 4; ++i) nt.patch[i] = mesh.face_patch(t, i);
+    if (!ctx.is_positive(nt.vertices)) return ++ctx.counts().rejected, false;
+    // Boundary faces through a keep their normal within 45°.
+    for (int i = 0; i < 4; ++i) {
+      if (i == ia || nt.patch[i] == no_patch) continue;
+      const auto& f = tet_face_vertices[i];
+      auto normal = [&](const std::array<Index, 4>& v) {
+        const Vector_3 p0 = mesh.point(v[f[0]]);
+        return (mesh.point(v[f[1]]) - p0).cross(mesh.point(v[f[2]]) - p0);
+      };
+      const Vector_3 n_old = normal(tv), n_new = normal(nt.vertices);
+      if (n_old.dot(n_new) <= opt.min_normal_cosine * n_old.norm() * n_new.norm())
+        return ++ctx.counts().rejected, false;
+    }
+    q_new = std::min(q_new, ctx.quality(nt.vertices));
+    created.push_back(nt);
+  }
+  if (created.empty()) return false;
+  // New edges must not be long.
+  for (Index w : link_a)
+    if (!std::binary_search(link_b.begin(), link_b.end(), w) && ctx.edge_length(b, w) > opt.max_new_length)
+      return ++ctx.counts().rejected, false;
+  if (!ctx.acceptance().accepts(q_old, q_new)) return ++ctx.counts().rejected, false;
+  if (!cavity.plan(mesh, ctx.ball, created, {a, b})) return ++ctx.counts().rejected, false;
+  cavity.commit(mesh);
+  // Ridges through a now go through b.
+  if (mesh.vertex_class(a) == Vertex_class::ridge) {
+    mesh.remove_feature_edge(a, b);
+    for (Index w : link_a)
+      if (mesh.is_feature_edge(a, w)) {
+        const int ref = mesh.feature_edge_ref(a, w);
+        mesh.remove_feature_edge(a, w);
+        mesh.add_feature_edge(b, w, ref);
+      }
+  }
+  mesh.remove_vertex(a);
+  ++ctx.counts().collapses;
+  return true;
+}
+
+}  // namespace Anisotropic_remeshing_3
+
+#endif

@@ -1,0 +1,198 @@
+// Anisotropic_remeshing_3 — the state every local operator shares: the mesh,
+// the metric field, the metric at each vertex (with its logarithm and √det,
+// computed once per vertex per change), the acceptance tolerances, vertex
+// fields that ride along, and reusable scratch buffers (no heap allocation in
+// the inner loop once they have grown).
+#ifndef ANISOTROPIC_REMESHING_3_OPERATORS_REMESHING_CONTEXT_H
+#define ANISOTROPIC_REMESHING_3_OPERATORS_REMESHING_CONTEXT_H
+
+#include <Anisotropic_remeshing_3/Metric_3.h>
+#include <Anisotropic_remeshing_3/concepts.h>
+#include <Anisotropic_remeshing_3/operators/quality_acceptance.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <span>
+#include <vector>
+
+namespace Anisotropic_remeshing_3 {
+
+/// Counts of the operations applied, per pass and in total.
+struct Operation_counts {
+  std::size_t splits = 0, collapses = 0, edge_swaps = 0, face_swaps = 0, moves = 0;
+  std::size_t rejected = 0;  // operations tried and refused (validity or quality)
+  std::size_t swaps() const { return edge_swaps + face_swaps; }
+  Operation_counts& operator+=(const Operation_counts& o) {
+    splits += o.splits, collapses += o.collapses, edge_swaps += o.edge_swaps;
+    face_swaps += o.face_swaps, moves += o.moves, rejected += o.rejected;
+    return *this;
+  }
+};
+
+/// A field given at vertices (a solution) carried to new vertices by linear
+/// interpolation.
+struct Vertex_field {
+  int components = 1;
+  std::vector<double> values;  // vertex_capacity * components
+};
+
+template <Remeshable_mesh_3 Mesh, Metric_field_3 Field>
+class Remeshing_context {
+ public:
+  using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+  Remeshing_context(Mesh& mesh, const Field& field) : mesh_(mesh), field_(field) {
+    const std::size_t n = mesh.vertex_capacity();
+    metric_.resize(n), log_metric_.resize(n), sqrt_det_.resize(n);
+    for (Index v = 0; v < n; ++v)
+      if (mesh.is_vertex_alive(v)) set_metric(v, field.vertex_metric(v, mesh.point(v)));
+  }
+
+  Mesh& mesh() { return mesh_; }
+  const Mesh& mesh() const { return mesh_; }
+  const Field& field() const { return field_; }
+  Quality_acceptance& acceptance() { return acceptance_; }
+  const Quality_acceptance& acceptance() const { return acceptance_; }
+  Operation_counts& counts() { return counts_; }
+
+  const Metric_3& metric(Index v) const { return metric_[v]; }
+  const Symmetric_3& log_metric(Index v) const { return log_metric_[v]; }
+  std::span<const Metric_3> metrics() const { return metric_; }
+
+  void set_metric(Index v, const Metric_3& m) {
+    if (v >= metric_.size()) grow(v + 1);
+    metric_[v] = m;
+    log_metric_[v] = m.log();
+    sqrt_det_[v] = std::sqrt(std::max(0.0, m.determinant()));
+  }
+
+  /// Replaces every vertex metric (e.g. after gradation).
+  void set_metrics(std::span<const Metric_3> m) {
+    for (Index v = 0; v < m.size(); ++v)
+      if (mesh_.is_vertex_alive(v)) set_metric(v, m[v]);
+  }
+
+  // ---- vertex fields ------------------------------------------------------------
+  std::vector<Vertex_field>& vertex_fields() { return fields_; }
+  /// Field values at v := Σ w_i values(src_i).
+  void interpolate_fields(Index v, std::span<const Index> src, std::span<const double> w) {
+    for (Vertex_field& f : fields_) {
+      const std::size_t need = std::size_t(v + 1) * f.components;
+      if (f.values.size() < need) f.values.resize(std::max(need, f.values.size() * 3 / 2), 0.0);
+      for (int c = 0; c < f.components; ++c) {
+        double s = 0.0;
+        for (std::size_t i = 0; i < src.size(); ++i) s += w[i] * f.values[std::size_t(src[i]) * f.components + c];
+        f.values[std::size_t(v) * f.components + c] = s;
+      }
+    }
+  }
+
+  // ---- metric measures ----------------------------------------------------------
+
+  /// Eq. 1 length of edge (a, b).
+  double edge_length(Index a, Index b) const {
+    const Vector_3 e = mesh_.point(b) - mesh_.point(a);
+    const double la = std::sqrt(std::max(0.0, metric_[a].squared_length(e)));
+    const double lb = std::sqrt(std::max(0.0, metric_[b].squared_length(e)));
+    return edge_length_from_ends(la, lb);
+  }
+  /// Length of the edge from point p with metric mp to vertex b.
+  double edge_length(const Vector_3& p, const Metric_3& mp, Index b) const {
+    const Vector_3 e = mesh_.point(b) - p;
+    return edge_length_from_ends(mp.length(e), metric_[b].length(e));
+  }
+
+  /// UGAWG mean-ratio quality of the tet with these vertices, the metric being
+  /// the corner metric of largest determinant (the reported measure, so the
+  /// engine optimises what benchmarks measure).
+  double quality(const std::array<Index, 4>& v) const {
+    std::array<Vector_3, 4> p = {mesh_.point(v[0]), mesh_.point(v[1]), mesh_.point(v[2]), mesh_.point(v[3])};
+    return quality(p, v);
+  }
+  double quality(const std::array<Vector_3, 4>& p, const std::array<Index, 4>& v) const {
+    int best = 0;
+    for (int i = 1; i < 4; ++i)
+      if (sqrt_det_[v[i]] > sqrt_det_[v[best]]) best = i;
+    return mean_ratio_quality(p, metric_[v[best]].tensor(), sqrt_det_[v[best]]);
+  }
+  /// Quality with vertex `moved` of v placed at p with metric m (for trial moves).
+  double quality_with(const std::array<Index, 4>& v, Index moved, const Vector_3& p, const Metric_3& m,
+                      double sqrt_det_m) const {
+    std::array<Vector_3, 4> pts;
+    int best = -1;
+    double best_det = -1.0;
+    for (int i = 0; i < 4; ++i) {
+      const bool is_moved = v[i] == moved;
+      pts[i] = is_moved ? p : mesh_.point(v[i]);
+      const double d = is_moved ? sqrt_det_m : sqrt_det_[v[i]];
+      if (d > best_det) best_det = d, best = i;
+    }
+    const Symmetric_3& mb = v[best] == moved ? m.tensor() : metric_[v[best]].tensor();
+    return mean_ratio_quality(pts, mb, best_det);
+  }
+  double tet_quality(Index t) const { return quality(mesh_.tet_vertices(t)); }
+
+  /// Exact orientation test of a tet given by vertices (one may be at a trial point).
+  bool is_positive(const std::array<Index, 4>& v) const {
+    return orientation(mesh_.point(v[0]), mesh_.point(v[1]), mesh_.point(v[2]), mesh_.point(v[3])) ==
+           CGAL::POSITIVE;
+  }
+  bool is_positive_with(const std::array<Index, 4>& v, Index moved, const Vector_3& p) const {
+    auto pt = [&](int i) -> const Vector_3& { return v[i] == moved ? p : mesh_.point(v[i]); };
+    return orientation(pt(0), pt(1), pt(2), pt(3)) == CGAL::POSITIVE;
+  }
+  static CGAL::Orientation orientation(const Vector_3& a, const Vector_3& b, const Vector_3& c, const Vector_3& d) {
+    using P = Kernel::Point_3;
+    return CGAL::orientation(P(a[0], a[1], a[2]), P(b[0], b[1], b[2]), P(c[0], c[1], c[2]), P(d[0], d[1], d[2]));
+  }
+
+  /// Makes room for per-vertex data of a new vertex index.
+  void grow(std::size_t n) {
+    if (n <= metric_.size()) return;
+    const std::size_t cap = std::max(n, metric_.size() * 3 / 2 + 16);
+    metric_.resize(cap), log_metric_.resize(cap), sqrt_det_.resize(cap, 0.0);
+  }
+
+  /// After Mesh::compact(): permutes per-vertex data by the old-to-new map.
+  void renumber(const std::vector<Index>& old_to_new) {
+    std::size_t n = 0;
+    for (Index x : old_to_new)
+      if (x != invalid_index) n = std::max<std::size_t>(n, x + 1);
+    std::vector<Metric_3> m(n);
+    std::vector<Symmetric_3> l(n);
+    std::vector<double> s(n);
+    for (Index v = 0; v < old_to_new.size(); ++v)
+      if (old_to_new[v] != invalid_index)
+        m[old_to_new[v]] = metric_[v], l[old_to_new[v]] = log_metric_[v], s[old_to_new[v]] = sqrt_det_[v];
+    metric_ = std::move(m), log_metric_ = std::move(l), sqrt_det_ = std::move(s);
+    for (Vertex_field& f : fields_) {
+      std::vector<double> values(n * f.components);
+      for (Index v = 0; v < old_to_new.size(); ++v)
+        if (old_to_new[v] != invalid_index && std::size_t(v + 1) * f.components <= f.values.size())
+          std::copy_n(f.values.begin() + std::size_t(v) * f.components, f.components,
+                      values.begin() + std::size_t(old_to_new[v]) * f.components);
+      f.values = std::move(values);
+    }
+  }
+
+  // Scratch buffers shared by the operators (one operator runs at a time).
+  std::vector<Index> ball, ball2, shell, link, link2;
+  std::vector<std::array<Index, 4>> new_tets;
+
+ private:
+  Mesh& mesh_;
+  const Field& field_;
+  std::vector<Metric_3> metric_;
+  std::vector<Symmetric_3> log_metric_;
+  std::vector<double> sqrt_det_;
+  std::vector<Vertex_field> fields_;
+  Quality_acceptance acceptance_;
+  Operation_counts counts_;
+};
+
+}  // namespace Anisotropic_remeshing_3
+
+#endif

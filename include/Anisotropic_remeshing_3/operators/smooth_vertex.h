@@ -1,0 +1,196 @@
+// Anisotropic_remeshing_3 — metric-aware vertex smoothing.
+//
+// The target of vertex v is the mean over its neighbours w of the point at
+// unit metric distance from w on the segment w→v: where v would be if every
+// edge had length 1. The move is tried at full, half and quarter length and
+// kept when every tet of the ball stays positive and the worst quality of the
+// ball improves. Boundary vertices move only inside their plane (surface) or
+// along their line (ridge), so planar patches and straight ridges are kept;
+// curved ones wait for a geometry (the surface issue); corners never move.
+#ifndef ANISOTROPIC_REMESHING_3_OPERATORS_SMOOTH_VERTEX_H
+#define ANISOTROPIC_REMESHING_3_OPERATORS_SMOOTH_VERTEX_H
+
+#include <Anisotropic_remeshing_3/operators/remeshing_context.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace Anisotropic_remeshing_3 {
+
+/// Barycentric coordinates of p in tet (a, b, c, d).
+inline std::array<double, 4> barycentric(const Vector_3& p, const Vector_3& a, const Vector_3& b, const Vector_3& c,
+                                         const Vector_3& d) {
+  const double v = tet_volume(a, b, c, d);
+  const double l0 = tet_volume(p, b, c, d) / v, l1 = tet_volume(a, p, c, d) / v, l2 = tet_volume(a, b, p, d) / v;
+  return {l0, l1, l2, 1.0 - l0 - l1 - l2};
+}
+
+/// The subspace a boundary vertex may move in: the whole space (interior), a
+/// plane through it (planar surface), a line (straight ridge), or nothing.
+struct Move_constraint {
+  int dimension = 3;     // 3, 2, 1 or 0
+  Vector_3 direction{};  // plane normal (2) or line direction (1), unit length
+  Vector_3 project(const Vector_3& d) const {
+    if (dimension == 3) return d;
+    if (dimension == 2) {
+      Vector_3 r = d - d.dot(direction) * direction;
+      for (int k = 0; k < 3; ++k)  // axis-aligned planes keep that coordinate exactly
+        if (direction[k] == 1.0 || direction[k] == -1.0) r[k] = 0.0;
+      return r;
+    }
+    if (dimension == 1) {
+      Vector_3 r = d.dot(direction) * direction;
+      for (int k = 0; k < 3; ++k)
+        if (direction[k] == 0.0) r[k] = 0.0;
+      return r;
+    }
+    return Vector_3::Zero();
+  }
+};
+
+/// Tolerance on unit normals for "the same plane".
+inline constexpr double coplanar_tolerance = 1e-12;
+
+template <class Mesh>
+Move_constraint move_constraint(const Mesh& mesh, Index v, const std::vector<Index>& ball,
+                                const std::vector<Index>& link) {
+  Move_constraint c;
+  switch (mesh.vertex_class(v)) {
+    case Vertex_class::interior:
+      return c;
+    case Vertex_class::corner:
+      c.dimension = 0;
+      return c;
+    case Vertex_class::surface: {
+      bool first = true;
+      for (Index t : ball) {
+        const auto tv = mesh.tet_vertices(t);
+        for (int i = 0; i < 4; ++i) {
+          if (tv[i] == v || mesh.face_patch(t, i) == no_patch) continue;
+          const auto& f = tet_face_vertices[i];
+          const Vector_3 p0 = mesh.point(tv[f[0]]);
+          Vector_3 n = (mesh.point(tv[f[1]]) - p0).cross(mesh.point(tv[f[2]]) - p0);
+          const double len = n.norm();
+          if (!(len > 0.0)) return c.dimension = 0, c;
+          n /= len;
+          // Exactly axis-aligned normals are kept exact.
+          for (int k = 0; k < 3; ++k)
+            if (std::abs(n[k]) > 1.0 - 1e-15) {
+              const double sign = n[k] > 0 ? 1.0 : -1.0;
+              n = Vector_3::Zero();
+              n[k] = sign;
+            }
+          if (first) c.direction = n, first = false;
+          else if (std::abs(std::abs(n.dot(c.direction)) - 1.0) > coplanar_tolerance) return c.dimension = 0, c;
+        }
+      }
+      c.dimension = first ? 0 : 2;
+      return c;
+    }
+    case Vertex_class::ridge: {
+      Index ends[2];
+      int count = 0;
+      for (Index w : link)
+        if (mesh.is_feature_edge(v, w)) {
+          if (count == 2) return c.dimension = 0, c;
+          ends[count++] = w;
+        }
+      if (count != 2) return c.dimension = 0, c;
+      const Vector_3 d0 = (mesh.point(v) - mesh.point(ends[0])).normalized();
+      const Vector_3 d1 = (mesh.point(ends[1]) - mesh.point(v)).normalized();
+      if (d0.dot(d1) < 1.0 - coplanar_tolerance) return c.dimension = 0, c;
+      c.dimension = 1;
+      c.direction = d0;
+      for (int k = 0; k < 3; ++k)
+        if (std::abs(d0[k]) > 1.0 - 1e-15) c.direction = Vector_3::Zero(), c.direction[k] = d0[k] > 0 ? 1.0 : -1.0;
+      return c;
+    }
+  }
+  return c;
+}
+
+/// Smooths v; returns true when it moved.
+template <class Context>
+bool smooth_vertex(Context& ctx, Index v) {
+  auto& mesh = ctx.mesh();
+  if (mesh.vertex_class(v) == Vertex_class::corner) return false;
+  mesh.ball(v, ctx.ball);
+  if (ctx.ball.empty()) return false;
+  auto& link = ctx.link;
+  link.clear();
+  for (Index t : ctx.ball)
+    for (Index w : mesh.tet_vertices(t))
+      if (w != v) link.push_back(w);
+  std::sort(link.begin(), link.end());
+  link.erase(std::unique(link.begin(), link.end()), link.end());
+  const Move_constraint constraint = move_constraint(mesh, v, ctx.ball, link);
+  if (constraint.dimension == 0) return false;
+
+  const Vector_3 x = mesh.point(v);
+  Vector_3 target = Vector_3::Zero();
+  for (Index w : link) {
+    const double l = ctx.edge_length(v, w);
+    const Vector_3 xw = mesh.point(w);
+    target += l > 0.0 ? Vector_3(xw + (x - xw) / l) : x;
+  }
+  target /= double(link.size());
+  const Vector_3 d = constraint.project(target - x);
+  if (!(d.squaredNorm() > 0.0)) return false;
+
+  double q_old = 1e300;
+  for (Index t : ctx.ball) q_old = std::min(q_old, ctx.tet_quality(t));
+  for (double omega : {1.0, 0.5, 0.25}) {
+    Vector_3 p = x + omega * d;
+    for (int k = 0; k < 3; ++k)
+      if (d[k] == 0.0) p[k] = x[k];
+    // Metric at p: from the ball tet containing it (Log-Euclidean for discrete fields).
+    Index host = invalid_index;
+    std::array<double, 4> w{};
+    for (Index t : ctx.ball) {
+      const auto tv = mesh.tet_vertices(t);
+      w = barycentric(p, mesh.point(tv[0]), mesh.point(tv[1]), mesh.point(tv[2]), mesh.point(tv[3]));
+      if (std::min({w[0], w[1], w[2], w[3]}) >= -1e-12) {
+        host = t;
+        break;
+      }
+    }
+    if (host == invalid_index) continue;
+    const auto hv = mesh.tet_vertices(host);
+    const std::array<Metric_3, 4> corners = {ctx.metric(hv[0]), ctx.metric(hv[1]), ctx.metric(hv[2]),
+                                             ctx.metric(hv[3])};
+    const Metric_3 m = ctx.field().interpolate(p, corners, w);
+    const double sqrt_det = std::sqrt(std::max(0.0, m.determinant()));
+    double q_new = 1e300;
+    bool positive = true;
+    for (Index t : ctx.ball) {
+      const auto tv = mesh.tet_vertices(t);
+      const double q = ctx.quality_with(tv, v, p, m, sqrt_det);
+      if (!(q > 0.0)) {
+        positive = false;
+        break;
+      }
+      q_new = std::min(q_new, q);
+    }
+    if (!positive || !(q_new > q_old) || !ctx.acceptance().accepts(q_old, q_new)) continue;
+    for (Index t : ctx.ball)
+      if (!ctx.is_positive_with(mesh.tet_vertices(t), v, p)) {
+        positive = false;
+        break;
+      }
+    if (!positive) continue;
+    mesh.set_point(v, p);
+    ctx.set_metric(v, m);
+    const Index src[4] = {hv[0], hv[1], hv[2], hv[3]};
+    // Fields at v: interpolated at the new place from the host tet (v's own
+    // old value takes part when v is a corner of the host).
+    ctx.interpolate_fields(v, src, w);
+    ++ctx.counts().moves;
+    return true;
+  }
+  return false;
+}
+
+}  // namespace Anisotropic_remeshing_3
+
+#endif
