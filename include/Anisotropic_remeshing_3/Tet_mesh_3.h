@@ -21,8 +21,10 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <numeric>
 #include <sstream>
+#include <tuple>
 #include <unordered_map>
 #include <vector>
 
@@ -55,7 +57,8 @@ inline Face_key face_key(Index a, Index b, Index c) {
 /// Options of the boundary classification.
 struct Classification_options {
   /// Boundary edges whose adjacent faces make a dihedral angle sharper than
-  /// this (degrees between normals) are ridges.
+  /// this (degrees between normals) are ridges; patches rebuilt for faces
+  /// given without a triangle do not extend across such edges either.
   double ridge_angle_degrees = 45.0;
 };
 
@@ -187,11 +190,41 @@ class Tet_mesh_3 {
 
   /// The tets containing edge (a, b) (its shell), in no particular order.
   /// Empty when (a, b) is not an edge.
-  void shell(Vertex a, Vertex b, std::vector<Tet>& out) const {
+  /// `hint`, when it is a live tet holding both, saves the search for a first
+  /// tet: the shell is then a walk around the edge, O(shell size).
+  void shell(Vertex a, Vertex b, std::vector<Tet>& out, Tet hint = invalid_index) const {
     out.clear();
-    ball(a, scratch_ball_);
-    for (Tet t : scratch_ball_)
-      if (local_index(t, b) >= 0) out.push_back(t);
+    if (hint >= tets_.size() || !is_tet_alive(hint) || local_index(hint, a) < 0 || local_index(hint, b) < 0) {
+      hint = invalid_index;
+      ball(a, scratch_ball_);
+      for (Tet t : scratch_ball_)
+        if (local_index(t, b) >= 0) {
+          hint = t;
+          break;
+        }
+      if (hint == invalid_index) return;
+    }
+    // The two vertices of `hint` off the edge.
+    Index others[2], n = 0;
+    for (Index v : tets_[hint])
+      if (v != a && v != b) others[n++] = v;
+    out.push_back(hint);
+    // Walk across the face opposite `cross`, keeping `keep`; the next tet's new
+    // vertex becomes the next `keep`. Both ways when the shell is open.
+    for (int side = 0; side < 2; ++side) {
+      Index cross = others[side], keep = others[1 - side];
+      Tet prev = hint;
+      for (std::size_t guard = 0; guard < tets_.size(); ++guard) {
+        const Tet cur = neighbors_[prev][local_index(prev, cross)];
+        if (cur == invalid_index) break;
+        if (cur == hint) return;  // closed shell, complete
+        out.push_back(cur);
+        Index next = invalid_index;
+        for (Index v : tets_[cur])
+          if (v != a && v != b && v != keep) next = v;
+        cross = keep, keep = next, prev = cur;
+      }
+    }
   }
 
   /// The vertices adjacent to v, sorted.
@@ -234,7 +267,7 @@ class Tet_mesh_3 {
       add_tet(tv, t < data.tetrahedron_refs.size() ? data.tetrahedron_refs[t] : 0);
     }
     build_adjacency();
-    assign_boundary(data);
+    assign_boundary(data, options);
     classify(data, options);
   }
 
@@ -242,7 +275,7 @@ class Tet_mesh_3 {
   /// current order. Boundary triangles are the patch faces, each once,
   /// oriented outward from the tet of smaller index that holds it (outward
   /// from the domain on the outer boundary). Ridges are written as Edges +
-  /// Ridges, corners as Corners.
+  /// Ridges (except those left at a removed vertex), corners as Corners.
   Mesh_data to_mesh_data(std::vector<Index>* old_to_new = nullptr) const {
     Mesh_data d;
     std::vector<Index> map(points_.size(), invalid_index);
@@ -272,6 +305,7 @@ class Tet_mesh_3 {
     std::sort(ridges.begin(), ridges.end());
     for (const auto& [key, ref] : ridges) {
       const Index a = Index(key >> 32), b = Index(key & 0xffffffffu);
+      if (map[a] == invalid_index || map[b] == invalid_index) continue;  // at a removed vertex
       d.ridges.push_back(Index(d.edges.size()));
       d.edges.push_back({map[a], map[b]});
       d.edge_refs.push_back(ref);
@@ -283,7 +317,8 @@ class Tet_mesh_3 {
   /// Drops dead entities and renumbers vertices and tets along a Morton
   /// (Z-order) curve, so that neighbours in space are neighbours in memory.
   /// Returns the old-to-new vertex map (invalid_index for removed vertices),
-  /// which callers use to permute their per-vertex data.
+  /// which callers use to permute their per-vertex data. Feature edges left
+  /// at a removed vertex are dropped.
   std::vector<Index> compact() {
     // Sort live vertices by Morton code of their quantized position.
     Vector_3 lo = Vector_3::Constant(1e300), hi = Vector_3::Constant(-1e300);
@@ -329,8 +364,10 @@ class Tet_mesh_3 {
       r.face_patch_[i] = face_patch_[t];
       r.subdomain_[i] = subdomain_[t];
     }
-    for (const auto& [key, ref] : feature_edges_)
-      r.feature_edges_[edge_key(vmap[Index(key >> 32)], vmap[Index(key & 0xffffffffu)])] = ref;
+    for (const auto& [key, ref] : feature_edges_) {
+      const Index a = vmap[Index(key >> 32)], b = vmap[Index(key & 0xffffffffu)];
+      if (a != invalid_index && b != invalid_index) r.feature_edges_[edge_key(a, b)] = ref;  // else at a removed vertex
+    }
     *this = std::move(r);
     return vmap;
   }
@@ -367,7 +404,8 @@ class Tet_mesh_3 {
         const auto& f = tet_face_vertices[i];
         faces.push_back({face_key(tets_[t][f[0]], tets_[t][f[1]], tets_[t][f[2]]), t, i});
       }
-    std::sort(faces.begin(), faces.end(), [](const Entry& x, const Entry& y) { return x.key < y.key; });
+    std::sort(faces.begin(), faces.end(),
+              [](const Entry& x, const Entry& y) { return std::tie(x.key, x.tet) < std::tie(y.key, y.tet); });
     for (std::size_t i = 0; i < faces.size();) {
       std::size_t j = i + 1;
       while (j < faces.size() && faces[j].key == faces[i].key) ++j;
@@ -391,7 +429,7 @@ class Tet_mesh_3 {
   /// Patch ids on faces: from the given triangles, and for faces left without
   /// one (outer faces, interfaces between subdomains), from connected regions
   /// of such faces that do not cross a ridge, numbered after the largest given id.
-  void assign_boundary(const Mesh_data& data) {
+  void assign_boundary(const Mesh_data& data, const Classification_options& options) {
     // Hash given triangles.
     struct Tri {
       Face_key key;
@@ -432,7 +470,7 @@ class Tet_mesh_3 {
     for (Tet t = 0; t < tets_.size() && !missing; ++t)
       for (int i = 0; i < 4; ++i)
         if (needs_patch(t, i)) missing = true;
-    if (missing) fill_missing_patches(needs_patch, max_ref + 1);
+    if (missing) fill_missing_patches(needs_patch, max_ref + 1, options);
     // Make both sides of an interface agree.
     for (Tet t = 0; t < tets_.size(); ++t)
       for (int i = 0; i < 4; ++i) {
@@ -449,10 +487,23 @@ class Tet_mesh_3 {
     return (points_[tets_[t][f[1]]] - a).cross(points_[tets_[t][f[2]]] - a);
   }
 
+  /// Which of the two tets holding face i of t records it when each face must
+  /// be seen once: the tet itself on the outer boundary, the tet of lower
+  /// subdomain on an interface (so the normals of one interface all point the
+  /// same way, out of the lower subdomain), else the tet of lower index.
+  bool owns_face(Tet t, int i) const {
+    const Tet n = neighbors_[t][i];
+    if (n == invalid_index) return true;
+    if (subdomain_[n] != subdomain_[t]) return subdomain_[t] < subdomain_[n];
+    return t < n;
+  }
+
   template <class Needs>
-  void fill_missing_patches(Needs needs_patch, int first_id) {
+  void fill_missing_patches(Needs needs_patch, int first_id, const Classification_options& options) {
     // Boundary faces lacking a patch, grouped by edge-connected regions whose
-    // adjacent normals differ by less than 45°: a cube gets its six sides.
+    // adjacent normals differ by less than the ridge angle: a cube gets its six
+    // sides. Interface faces are taken once, from their owner: seen from both
+    // sides, each interface edge would have four faces and never be crossed.
     struct F {
       Tet t;
       int i;
@@ -461,7 +512,7 @@ class Tet_mesh_3 {
     std::vector<F> faces;
     for (Tet t = 0; t < tets_.size(); ++t)
       for (int i = 0; i < 4; ++i)
-        if (needs_patch(t, i)) {
+        if (needs_patch(t, i) && owns_face(t, i)) {
           const auto& f = tet_face_vertices[i];
           faces.push_back({t, i, face_key(tets_[t][f[0]], tets_[t][f[1]], tets_[t][f[2]])});
         }
@@ -480,7 +531,7 @@ class Tet_mesh_3 {
       while (parent[x] != x) x = parent[x] = parent[parent[x]];
       return x;
     };
-    const double cos_limit = std::cos(45.0 * M_PI / 180.0);
+    const double cos_limit = std::cos(options.ridge_angle_degrees * std::numbers::pi / 180.0);
     for (std::size_t i = 0; i < edges.size();) {
       std::size_t j = i + 1;
       while (j < edges.size() && edges[j].first == edges[i].first) ++j;
@@ -512,34 +563,47 @@ class Tet_mesh_3 {
       std::uint64_t edge;
       int patch;
       Vector_3 normal;
+      bool oriented;  // normal outward (outer face) or out of the lower subdomain (interface)
     };
     std::vector<Side> sides;
     for (Tet t = 0; t < tets_.size(); ++t)
       for (int i = 0; i < 4; ++i) {
         if (face_patch_[t][i] == no_patch) continue;
+        if (!owns_face(t, i)) continue;
         const Tet n = neighbors_[t][i];
-        if (n != invalid_index && n < t) continue;
+        const bool oriented = n == invalid_index || subdomain_[n] != subdomain_[t];
         const auto& f = tet_face_vertices[i];
         const Index a = tets_[t][f[0]], b = tets_[t][f[1]], c = tets_[t][f[2]];
         const Vector_3 normal = face_normal(t, i).normalized();
-        sides.push_back({edge_key(a, b), face_patch_[t][i], normal});
-        sides.push_back({edge_key(b, c), face_patch_[t][i], normal});
-        sides.push_back({edge_key(c, a), face_patch_[t][i], normal});
+        sides.push_back({edge_key(a, b), face_patch_[t][i], normal, oriented});
+        sides.push_back({edge_key(b, c), face_patch_[t][i], normal, oriented});
+        sides.push_back({edge_key(c, a), face_patch_[t][i], normal, oriented});
         for (Index v : {a, b, c}) vertex_class_[v] = Vertex_class::surface;
       }
     std::sort(sides.begin(), sides.end(), [](const Side& x, const Side& y) { return x.edge < y.edge; });
-    const double cos_ridge = std::cos(options.ridge_angle_degrees * M_PI / 180.0);
+    const double cos_ridge = std::cos(options.ridge_angle_degrees * std::numbers::pi / 180.0);
     for (std::size_t i = 0; i < sides.size();) {
       std::size_t j = i + 1;
       while (j < sides.size() && sides[j].edge == sides[i].edge) ++j;
       bool ridge = (j - i) != 2;
       if (!ridge) {
-        ridge = sides[i].patch != sides[i + 1].patch ||
-                std::abs(sides[i].normal.dot(sides[i + 1].normal)) < cos_ridge;
+        // With consistent normals a knife edge (normals nearly opposite) is a
+        // ridge; only faces inside one subdomain, whose normals may point
+        // either way, compare the angle up to sign.
+        const double cos_angle = sides[i].normal.dot(sides[i + 1].normal);
+        const bool consistent = sides[i].oriented && sides[i + 1].oriented;
+        ridge = sides[i].patch != sides[i + 1].patch || (consistent ? cos_angle : std::abs(cos_angle)) < cos_ridge;
       }
       if (ridge) feature_edges_[sides[i].edge] = 0;
       i = j;
     }
+    for (std::size_t e = 0; e < data.edges.size(); ++e)
+      for (Index v : data.edges[e])
+        if (v >= points_.size()) {
+          std::ostringstream o;
+          o << "edge " << e + 1 << ": vertex index " << v + 1 << " out of range [1, " << points_.size() << "]";
+          throw Error(o.str());
+        }
     for (std::size_t e = 0; e < data.ridges.size(); ++e) {
       const Index ei = data.ridges[e];
       if (ei >= data.edges.size()) {

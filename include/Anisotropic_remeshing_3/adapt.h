@@ -42,11 +42,12 @@ struct Adapt_parameters {
   double hmin = 0.0;              ///< smallest size allowed (0: none)
   double hmax = std::numeric_limits<double>::infinity();  ///< largest size allowed
   double max_anisotropy = 0.0;    ///< largest size ratio in one metric (0: none)
-  double relative_tolerance = 10.0;  ///< q_r of the first pass (≥ 1), decreasing geometrically to 1 at the last size pass
+  double relative_tolerance = 1e6;  ///< q_r of the first pass (≥ 1), decreasing geometrically to 1 at the last size pass: coarse anisotropic meshes must get worse in metric before they get better
   double absolute_tolerance = 0.0;  ///< q_a during the size passes
   int smoothing_sweeps = 2;       ///< smoothing sweeps per pass
   double swap_quality = 0.6;      ///< tets below this quality are worked on by swaps
   bool validate_each_pass = false;  ///< call `validator` after each pass
+  double convergence_ratio = 1e-3;  ///< stop size passes when splits + collapses ≤ this × vertices
 };
 
 /// What one pass did and how the mesh stands after it.
@@ -99,27 +100,31 @@ namespace internal {
 struct Edge_work {
   double length;
   Index a, b;
+  Index tet;  // a tet that held the edge when it was listed
 };
 
 template <class Context>
 void collect_edges(Context& ctx, std::vector<Edge_work>& out, double& unit_share) {
   auto& mesh = ctx.mesh();
-  static thread_local std::vector<std::uint64_t> keys;
+  // Each edge once, from the tet of smallest index holding it (kept as a hint
+  // for the shell walk).
+  static thread_local std::vector<std::pair<std::uint64_t, Index>> keys;
   keys.clear();
   for (Index t = 0; t < mesh.tet_capacity(); ++t) {
     if (!mesh.is_tet_alive(t)) continue;
     const auto tv = mesh.tet_vertices(t);
-    for (const auto& ev : tet_edge_vertices) keys.push_back(edge_key(tv[ev[0]], tv[ev[1]]));
+    for (const auto& ev : tet_edge_vertices) keys.push_back({edge_key(tv[ev[0]], tv[ev[1]]), t});
   }
   std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end(), [](const auto& x, const auto& y) { return x.first == y.first; }),
+             keys.end());
   out.clear();
   std::size_t unit = 0;
-  for (std::uint64_t k : keys) {
+  for (const auto& [k, t] : keys) {
     const Index a = Index(k >> 32), b = Index(k & 0xffffffffu);
     const double l = ctx.edge_length(a, b);
     if (l >= unit_length_min && l <= unit_length_max) ++unit;
-    out.push_back({l, a, b});
+    out.push_back({l, a, b, t});
   }
   unit_share = keys.empty() ? 0.0 : double(unit) / double(keys.size());
 }
@@ -169,7 +174,7 @@ std::size_t split_long_edges(Context& ctx, Cavity& cavity, std::vector<Edge_work
   auto& mesh = ctx.mesh();
   for (const Edge_work& e : work) {
     if (!mesh.is_vertex_alive(e.a) || !mesh.is_vertex_alive(e.b)) continue;
-    if (split_edge(ctx, cavity, e.a, e.b) != invalid_index) ++done;
+    if (split_edge(ctx, cavity, e.a, e.b, e.tet) != invalid_index) ++done;
   }
   return done;
 }
@@ -190,7 +195,7 @@ void swap_bad_tets(Context& ctx, Cavity& cavity, double threshold) {
     if (ctx.tet_quality(t) >= threshold) continue;
     bool done = false;
     for (const auto& ev : tet_edge_vertices) {
-      if (remove_edge(ctx, cavity, tv[ev[0]], tv[ev[1]])) {
+      if (remove_edge(ctx, cavity, tv[ev[0]], tv[ev[1]], t)) {
         done = true;
         break;
       }
@@ -251,7 +256,8 @@ Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
     // Renumber along the space-filling curve now and then: locality of memory.
     if ((pass % 4) == 3) ctx.renumber(mesh.compact());
     const Pass_report r = finish_pass(pass + 1, false, before);
-    if (r.counts.splits + r.counts.collapses == 0) {
+    // Converged when size operations touch fewer than 1 vertex in 1000.
+    if (double(r.counts.splits + r.counts.collapses) <= p.convergence_ratio * double(r.vertices)) {
       report.converged = true;
       ++pass;
       break;
@@ -268,7 +274,7 @@ Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
     collapse_short_edges(ctx, cavity, edges);
     collect_edges(ctx, edges, unit_share);
     split_long_edges(ctx, cavity, edges);
-    swap_bad_tets(ctx, cavity, 1.0);
+    swap_bad_tets(ctx, cavity, p.swap_quality);
     smooth_vertices(ctx, p.smoothing_sweeps);
     finish_pass(pass + k + 1, true, before);
   }

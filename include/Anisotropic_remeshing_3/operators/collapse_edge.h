@@ -20,7 +20,7 @@
 namespace Anisotropic_remeshing_3 {
 
 struct Collapse_options {
-  double max_new_length = unit_length_max;  ///< refuse if an edge at b would get longer
+  double max_new_length = 1.6;  ///< refuse if an edge at b would get longer
   double min_normal_cosine = 0.70710678118654752;  ///< cos 45°, boundary normals
 };
 

@@ -166,7 +166,7 @@ bool smooth_vertex(Context& ctx, Index v) {
     for (Index t : ctx.ball) {
       const auto tv = mesh.tet_vertices(t);
       const double q = ctx.quality_with(tv, v, p, m, sqrt_det);
-      if (!(q > 0.0)) {
+      if (!(q > q_old)) {  // the worst of the ball would not improve: stop early
         positive = false;
         break;
       }

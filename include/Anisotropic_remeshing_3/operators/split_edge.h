@@ -23,9 +23,9 @@ inline double metric_midpoint_parameter(double la, double lb) {
 /// Splits edge (a, b) if the result passes the orientation and quality checks.
 /// Returns the new vertex or invalid_index.
 template <class Context>
-Index split_edge(Context& ctx, Cavity& cavity, Index a, Index b) {
+Index split_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = invalid_index) {
   auto& mesh = ctx.mesh();
-  mesh.shell(a, b, ctx.shell);
+  mesh.shell(a, b, ctx.shell, hint);
   if (ctx.shell.empty()) return invalid_index;
   const Vector_3 pa = mesh.point(a), pb = mesh.point(b);
   const Vector_3 e = pb - pa;

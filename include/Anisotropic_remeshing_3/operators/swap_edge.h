@@ -69,9 +69,9 @@ bool ordered_ring(const Mesh& mesh, const std::vector<Index>& shell, Index a, In
 /// Removes interior edge (a, b) if the best re-triangulation beats the shell's
 /// worst quality by the acceptance rule (and strictly improves it).
 template <class Context>
-bool remove_edge(Context& ctx, Cavity& cavity, Index a, Index b) {
+bool remove_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = invalid_index) {
   auto& mesh = ctx.mesh();
-  mesh.shell(a, b, ctx.shell);
+  mesh.shell(a, b, ctx.shell, hint);
   static thread_local std::vector<Index> ring;
   if (!ordered_ring(mesh, ctx.shell, a, b, ring)) return false;
   const int n = int(ring.size());

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages that building, testing and running the demo
+# need. The list lives here only (.ci/run and scripts/demo.sh call this).
+# Idempotent and quick: when every package is already installed, apt is not
+# touched at all (no `apt-get update`, no network).
+set -euo pipefail
+
+packages=(
+  cmake g++ make clang          # build tools; clang for a second compiler's opinion
+  libcgal-dev                   # exact predicates, Triangulation_3 adapter, AABB trees
+  libeigen3-dev                 # 3x3 metric algebra
+  libboost-dev libgmp-dev libmpfr-dev  # CGAL's own dependencies (exact number types)
+  libtbb-dev                    # parallel passes
+  googletest libgtest-dev       # unit tests
+  libbenchmark-dev              # benchmark/
+  librsvg2-bin                  # rsvg-convert: SVG plots to PNG in the docs and benchmarks
+)
+
+missing=()
+for package in "${packages[@]}"; do
+  status=$(dpkg-query -W -f='${db:Status-Status}' "$package" 2>/dev/null || true)
+  [[ "$status" == installed ]] || missing+=("$package")
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "install-deps: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+as_root=()
+if [[ $(id -u) -ne 0 ]]; then
+  command -v sudo >/dev/null || { echo "install-deps: not root and no sudo: install ${missing[*]} by hand" >&2; exit 1; }
+  as_root=(sudo)
+fi
+"${as_root[@]}" apt-get update
+"${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${missing[@]}"
