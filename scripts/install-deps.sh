@@ -12,6 +12,7 @@ packages=(
   libboost-dev libgmp-dev libmpfr-dev  # CGAL's own dependencies (exact number types)
   libtbb-dev                    # parallel passes
   googletest libgtest-dev       # unit tests
+  time                          # /usr/bin/time -v: peak memory in benchmark/
   libbenchmark-dev              # benchmark/
   librsvg2-bin                  # rsvg-convert: SVG plots to PNG in the docs and benchmarks
 )

@@ -29,7 +29,8 @@ case "${1:-}" in
 esac
 jobs=${JOBS:-$(nproc)}
 
-command -v cmake >/dev/null || { echo "cmake not found: run scripts/install-deps.sh first" >&2; exit 1; }
+# Quick when everything is installed (apt is not touched then).
+bash scripts/install-deps.sh
 
 section "configure ${cmake_options[*]} in $build_dir/"
 cmake -S . -B "$build_dir" "${cmake_options[@]}"

@@ -1,0 +1,750 @@
+// Anisotropic_remeshing_3 — Gmsh MSH 4.1 files, ASCII and binary.
+//
+// What a .msh file carries here:
+//   - points: coordinates (bit-exact in binary; ASCII prints the shortest
+//     text that reads back to the same double);
+//   - tetrahedra, triangles and edges with their reference: an element's
+//     reference is the first physical tag of its entity, or the entity tag
+//     when the entity has no physical tag (or there is no $Entities section);
+//   - corners, as point elements (type 15); a corner's point entity carries
+//     the vertex reference as its physical tag, so corner vertices keep their
+//     reference; other vertex references are not carried (read as 0).
+// Not carried (lost when going through Gmsh): ridges, required vertices,
+// edges and triangles, and the references of non-corner vertices.
+//
+// Reading: $MeshFormat (4.1 only), $PhysicalNames (names are ignored),
+// $Entities, $Nodes (node tags may be sparse and unordered: they are mapped
+// to 0-based indices in file order), $Elements (types 4 tetrahedron,
+// 2 triangle, 1 line, 15 point; other types are skipped). Any other section
+// is skipped up to its $End line, as the format asks.
+// Writing: one entity per distinct reference in each dimension (each with
+// that reference as its single physical tag, so references round-trip) and
+// one point entity per corner; elements keep their order (one block per run
+// of equal references). All nodes go in one block.
+#ifndef ANISOTROPIC_REMESHING_3_IO_GMSH_H
+#define ANISOTROPIC_REMESHING_3_IO_GMSH_H
+
+#include <Anisotropic_remeshing_3/error.h>
+#include <Anisotropic_remeshing_3/io/atomic_file.h>
+#include <Anisotropic_remeshing_3/io/medit.h>  // shared scanners and checks
+#include <Anisotropic_remeshing_3/mesh_data.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+namespace Anisotropic_remeshing_3::io {
+namespace detail {
+
+/// Nodes per element of the MSH element types (needed to skip the types we
+/// do not read); -1 for a type the format does not define.
+inline int gmsh_nodes_per_element(int type) {
+  static const int table[] = {
+      -1, 2, 3, 4, 4, 8, 6, 5, 3, 6,          // 0-9
+      9, 10, 27, 18, 14, 1, 8, 20, 15, 13,    // 10-19
+      9, 10, 12, 15, 15, 21, 4, 5, 6, 20,     // 20-29
+      35, 56, -1, -1, -1, -1, 16, 25, 36, -1  // 30-39
+  };
+  if (type >= 0 && type < static_cast<int>(sizeof table / sizeof table[0])) return table[type];
+  switch (type) {
+    case 92: return 64;   // third-order hexahedron
+    case 93: return 125;  // fourth-order hexahedron
+    default: return -1;
+  }
+}
+
+/// Reads the values of a Gmsh section in ASCII or in binary; in binary mode
+/// positions are byte offsets, in ASCII lines.
+class Gmsh_input {
+ public:
+  Gmsh_input(const std::string& path, const std::vector<char>& bytes)
+      : text(path, bytes.data(), bytes.data() + bytes.size()) {}
+
+  Text_scanner text;
+  bool binary = false;
+  bool swap = false;
+
+  /// A size_t value (counts, node and element tags).
+  bool try_size(std::uint64_t& v) {
+    if (!binary) {
+      std::int64_t s;
+      if (!text.try_integer(s) || s < 0) return false;
+      v = static_cast<std::uint64_t>(s);
+      return true;
+    }
+    return read_raw(v);
+  }
+  bool try_int(int& v) {
+    if (!binary) {
+      std::int64_t s;
+      if (!text.try_integer(s) || s < std::numeric_limits<int>::min() || s > std::numeric_limits<int>::max())
+        return false;
+      v = static_cast<int>(s);
+      return true;
+    }
+    std::int32_t x;
+    if (!read_raw(x)) return false;
+    v = x;
+    return true;
+  }
+  bool try_real(double& v) { return binary ? read_raw(v) : text.try_real(v); }
+
+  /// "expected <what>, found <token or end of file>" at the current place.
+  [[noreturn]] void fail_expected(const std::string& what) { fail_expected("", what); }
+  /// "<context>: expected <what>, found ..." at the current place.
+  [[noreturn]] void fail_expected(const std::string& context, const std::string& what) {
+    std::string prefix = context.empty() ? std::string() : context + ": ";
+    if (!binary) {
+      std::string found = text.found();
+      text.fail(prefix + "expected " + what + ", found " + found);
+    }
+    // In binary data a value can only be missing when the file ends.
+    text.fail_here(prefix + "expected " + what + ", found end of file (truncated?)");
+  }
+
+  std::uint64_t size_value(const char* what) {
+    std::uint64_t v;
+    if (!try_size(v)) fail_expected(std::string(what) + " (a non-negative integer)");
+    return v;
+  }
+  int int_value(const char* what) {
+    int v;
+    if (!try_int(v)) fail_expected(std::string(what) + " (an integer)");
+    return v;
+  }
+  double real_value(const char* what) {
+    double v;
+    if (!try_real(v)) fail_expected(std::string(what) + " (a real number)");
+    return v;
+  }
+
+  /// In binary mode, data starts right after the new line that ends the
+  /// section header.
+  void begin_section_data(std::string_view header) {
+    if (!binary) return;
+    const char* p = text.position();
+    if (p != text.end() && *p == '\r') ++p;
+    if (p == text.end() || *p != '\n')
+      text.fail("expected a new line after " + std::string(header) + " (binary data follows it)");
+    text.jump_to(p + 1);
+  }
+
+  void expect_word(std::string_view word, const char* context) {
+    std::string_view w = text.peek_word();
+    if (w != word) text.fail_expected(std::string(word) + context);
+    text.read_word();
+  }
+
+ private:
+  template <class T>
+  bool read_raw(T& v) {
+    const char* p = text.position();
+    if (static_cast<std::size_t>(text.end() - p) < sizeof(T)) return false;
+    unsigned char bytes[sizeof(T)];
+    std::memcpy(bytes, p, sizeof(T));
+    if (swap) std::reverse(bytes, bytes + sizeof(T));
+    std::memcpy(&v, bytes, sizeof(T));
+    text.skip_binary_to(p + sizeof(T));
+    return true;
+  }
+};
+
+struct Gmsh_entities {
+  bool present = false;
+  // physical[dim][entity tag] = first physical tag of that entity
+  std::unordered_map<int, int> physical[4];
+
+  int reference(int dim, int entity_tag) const {
+    if (dim < 0 || dim > 3) return entity_tag;
+    auto it = physical[dim].find(entity_tag);
+    return it == physical[dim].end() ? entity_tag : it->second;
+  }
+};
+
+inline void read_gmsh_physical_names(Gmsh_input& in) {
+  // Always ASCII, even in binary files. Names are not kept (Mesh_data has no
+  // place for them), but the section is checked.
+  std::int64_t count;
+  if (!in.text.try_integer(count) || count < 0) in.text.fail_expected("the number of physical names");
+  for (std::int64_t i = 1; i <= count; ++i) {
+    std::int64_t dim, tag;
+    if (!in.text.try_integer(dim) || !in.text.try_integer(tag))
+      in.text.fail_expected("physical name " + number(i), "its dimension and tag (integers)");
+    in.text.skip_space();
+    const char* p = in.text.position();
+    if (p == in.text.end() || *p != '"') in.text.fail_expected("physical name " + number(i), "a quoted name");
+    const char* close = std::find(p + 1, in.text.end(), '"');
+    if (close == in.text.end()) in.text.fail("physical name " + number(i) + ": expected the closing quote of the name, found end of file");
+    for (const char* q = p; q != close; ++q)
+      if (*q == '\n') in.text.fail("physical name " + number(i) + ": expected the closing quote on the same line");
+    in.text.jump_to(close + 1);
+  }
+  in.expect_word("$EndPhysicalNames", " after the physical names");
+}
+
+inline Gmsh_entities read_gmsh_entities(Gmsh_input& in) {
+  Gmsh_entities e;
+  e.present = true;
+  in.begin_section_data("$Entities");
+  std::uint64_t counts[4];
+  static const char* count_names[4] = {"the number of point entities", "the number of curve entities",
+                                       "the number of surface entities", "the number of volume entities"};
+  static const char* dim_names[4] = {"point", "curve", "surface", "volume"};
+  for (int d = 0; d < 4; ++d) counts[d] = in.size_value(count_names[d]);
+  for (int d = 0; d < 4; ++d) {
+    for (std::uint64_t i = 0; i < counts[d]; ++i) {
+      std::string what = std::string(dim_names[d]) + " entity " + number(std::int64_t(i) + 1) + " of " +
+                         number(std::int64_t(counts[d]));
+      int tag;
+      if (!in.try_int(tag)) in.fail_expected(what, "its tag (an integer)");
+      int reals = d == 0 ? 3 : 6;
+      for (int k = 0; k < reals; ++k) {
+        double x;
+        if (!in.try_real(x)) in.fail_expected(what, d == 0 ? "its 3 coordinates" : "its bounding box (6 reals)");
+      }
+      std::uint64_t nphys;
+      if (!in.try_size(nphys)) in.fail_expected(what, "its number of physical tags");
+      for (std::uint64_t k = 0; k < nphys; ++k) {
+        int phys;
+        if (!in.try_int(phys)) in.fail_expected(what, "physical tag " + number(std::int64_t(k) + 1) + " of " + number(std::int64_t(nphys)));
+        if (k == 0) e.physical[d][tag] = phys;
+      }
+      if (d > 0) {
+        std::uint64_t nbound;
+        if (!in.try_size(nbound)) in.fail_expected(what, "its number of bounding entities");
+        for (std::uint64_t k = 0; k < nbound; ++k) {
+          int b;
+          if (!in.try_int(b)) in.fail_expected(what, "bounding entity " + number(std::int64_t(k) + 1) + " of " + number(std::int64_t(nbound)));
+        }
+      }
+    }
+  }
+  in.expect_word("$EndEntities", " after the entities");
+  return e;
+}
+
+/// Node tag -> 0-based index: a dense table when tags are compact, a hash
+/// map when they are sparse (tags may be any positive size_t).
+class Gmsh_node_map {
+ public:
+  /// `expected_nodes` must already be bounded by what the file can hold, so
+  /// a corrupt header cannot make the table huge.
+  void reset(std::uint64_t max_tag, std::uint64_t expected_nodes) {
+    dense_ = max_tag <= 4 * expected_nodes + 1024;
+    table_.clear();
+    sparse_.clear();
+    if (dense_) table_.assign(static_cast<std::size_t>(max_tag) + 1, invalid_index);
+  }
+  /// False when the tag was already there.
+  bool insert(std::uint64_t tag, Index index) {
+    if (dense_) {
+      Index& slot = table_[static_cast<std::size_t>(tag)];
+      if (slot != invalid_index) return false;
+      slot = index;
+      return true;
+    }
+    return sparse_.try_emplace(tag, index).second;
+  }
+  Index find(std::uint64_t tag) const {
+    if (dense_) return tag < table_.size() ? table_[static_cast<std::size_t>(tag)] : invalid_index;
+    auto it = sparse_.find(tag);
+    return it == sparse_.end() ? invalid_index : it->second;
+  }
+
+ private:
+  bool dense_ = true;
+  std::vector<Index> table_;
+  std::unordered_map<std::uint64_t, Index> sparse_;
+};
+
+inline void read_gmsh_nodes(Gmsh_input& in, Mesh_data& m, Gmsh_node_map& map) {
+  in.begin_section_data("$Nodes");
+  std::uint64_t blocks = in.size_value("the number of node blocks");
+  std::uint64_t total = in.size_value("the number of nodes");
+  in.size_value("the smallest node tag");
+  std::uint64_t max_tag = in.size_value("the largest node tag");
+  if (total >= invalid_index)
+    in.text.fail_at_last_token("expected fewer than 2^32 - 1 nodes (32-bit indices), found " +
+                               number(std::int64_t(total)));
+  std::size_t left = static_cast<std::size_t>(in.text.end() - in.text.position());
+  // Each node takes at least 8 bytes in ASCII (tag and 3 coordinates) and
+  // 32 in binary: that bounds what a corrupt header can make us allocate.
+  std::uint64_t plausible = std::min<std::uint64_t>(total, left / 8);
+  map.reset(max_tag, plausible);
+  reserve_bounded(m.points, static_cast<std::int64_t>(total), left, 8);
+  std::vector<std::uint64_t> block_tags;
+  std::uint64_t read = 0;
+  for (std::uint64_t b = 1; b <= blocks; ++b) {
+    // Built only when a message needs it: files may hold millions of blocks.
+    auto block = [&] { return "node block " + number(std::int64_t(b)) + " of " + number(std::int64_t(blocks)); };
+    int dim, entity, parametric;
+    if (!in.try_int(dim) || !in.try_int(entity) || !in.try_int(parametric))
+      in.fail_expected(block(), "its entity dimension, entity tag and parametric flag (integers)");
+    if (dim < 0 || dim > 3)
+      in.text.fail_at_last_token(block() + ": expected an entity dimension from 0 to 3, found " + number(dim));
+    if (parametric != 0 && parametric != 1)
+      in.text.fail_at_last_token(block() + ": expected a parametric flag 0 or 1, found " + number(parametric));
+    std::uint64_t n;
+    if (!in.try_size(n)) in.fail_expected(block(), "its number of nodes");
+    if (n > total - read)
+      in.text.fail_at_last_token(block() + ": its " + number(std::int64_t(n)) + " nodes exceed the " +
+                                 number(std::int64_t(total)) + " nodes declared in the $Nodes header: expected at most " +
+                                 number(std::int64_t(total - read)));
+    block_tags.clear();
+    for (std::uint64_t i = 0; i < n; ++i) {
+      std::uint64_t t;
+      if (!in.try_size(t))
+        in.fail_expected(block(), "the tag of node " + number(std::int64_t(i) + 1) + " of " + number(std::int64_t(n)));
+      if (t == 0 || t > max_tag)
+        in.text.fail_at_last_token(block() + ": node tag " + number(std::int64_t(t)) + " is out of range: expected 1 to " +
+                                   number(std::int64_t(max_tag)) + " (the largest tag of the $Nodes header)");
+      if (!map.insert(t, static_cast<Index>(read + i)))
+        in.text.fail_at_last_token(block() + ": node tag " + number(std::int64_t(t)) +
+                                   " is defined twice: expected unique node tags");
+      block_tags.push_back(t);
+    }
+    read += n;
+    int extra = parametric ? dim : 0;
+    static const char* axis[3] = {"x", "y", "z"};
+    for (std::uint64_t i = 0; i < n; ++i) {
+      std::array<double, 3> p;
+      std::uint64_t tag = block_tags[static_cast<std::size_t>(i)];
+      for (int k = 0; k < 3; ++k) {
+        if (!in.try_real(p[k]))
+          in.fail_expected(block(), std::string("the ") + axis[k] + " coordinate of node " + number(std::int64_t(tag)) +
+                           " (a real number)");
+        if (!std::isfinite(p[k]))
+          in.text.fail_at_last_token("node " + number(std::int64_t(tag)) + ": the " + axis[k] +
+                                     " coordinate is not a finite number (expected a finite real)");
+      }
+      for (int k = 0; k < extra; ++k) {
+        double u;
+        if (!in.try_real(u))
+          in.fail_expected(block(), "parametric coordinate " + number(k + 1) + " of node " + number(std::int64_t(tag)));
+      }
+      m.points.push_back(p);
+    }
+  }
+  if (read != total)
+    in.text.fail("the $Nodes header declares " + number(std::int64_t(total)) + " nodes but its blocks hold " +
+                 number(std::int64_t(read)) + ": expected the same number");
+  in.expect_word("$EndNodes", " after the nodes");
+  m.point_refs.assign(m.points.size(), 0);
+}
+
+inline void read_gmsh_elements(Gmsh_input& in, Mesh_data& m, const Gmsh_node_map& map,
+                               const Gmsh_entities& entities) {
+  in.begin_section_data("$Elements");
+  std::uint64_t blocks = in.size_value("the number of element blocks");
+  std::uint64_t total = in.size_value("the number of elements");
+  in.size_value("the smallest element tag");
+  in.size_value("the largest element tag");
+  std::uint64_t seen = 0;
+  std::uint64_t skipped_volume_elements = 0;
+  int skipped_volume_type = 0;
+  for (std::uint64_t b = 1; b <= blocks; ++b) {
+    auto block = [&] { return "element block " + number(std::int64_t(b)) + " of " + number(std::int64_t(blocks)); };
+    int dim, entity, type;
+    if (!in.try_int(dim) || !in.try_int(entity) || !in.try_int(type))
+      in.fail_expected(block(), "its entity dimension, entity tag and element type (integers)");
+    if (dim < 0 || dim > 3) in.text.fail_at_last_token(block() + ": expected an entity dimension from 0 to 3, found " + number(dim));
+    int nodes = gmsh_nodes_per_element(type);
+    if (nodes < 0)
+      in.text.fail_at_last_token(block() + ": unknown element type " + number(type) +
+                   ": expected a MSH 4.1 element type (1 line, 2 triangle, 4 tetrahedron, 15 point, ...)");
+    std::uint64_t n;
+    if (!in.try_size(n)) in.fail_expected(block(), "its number of elements");
+    if (n > total - seen)
+      in.text.fail_at_last_token(block() + ": its " + number(std::int64_t(n)) + " elements exceed the " + number(std::int64_t(total)) +
+                   " elements declared in the $Elements header");
+    seen += n;
+    int ref = entities.reference(dim, entity);
+    if (dim == 3 && type != 4 && n != 0) {
+      skipped_volume_elements += n;
+      skipped_volume_type = type;
+    }
+    for (std::uint64_t i = 0; i < n; ++i) {
+      std::uint64_t element_tag;
+      if (!in.try_size(element_tag))
+        in.fail_expected(block(), "the tag of element " + number(std::int64_t(i) + 1) + " of " + number(std::int64_t(n)));
+      std::array<Index, 4> v{};
+      for (int k = 0; k < nodes; ++k) {
+        std::uint64_t t;
+        if (!in.try_size(t))
+          in.fail_expected("element " + number(std::int64_t(element_tag)) + " (type " + number(type) + ")",
+                           number(nodes) + " node tags");
+        if (k >= 4) continue;  // only the first 4 nodes of linear types are used
+        Index idx = map.find(t);
+        if (idx == invalid_index && (type == 1 || type == 2 || type == 4 || type == 15))
+          in.text.fail_at_last_token("element " + number(std::int64_t(element_tag)) + ": node tag " +
+                                     number(std::int64_t(t)) + " is not defined in $Nodes: expected the tag of a node");
+        v[k] = idx;
+      }
+      switch (type) {
+        case 4:
+          m.tetrahedra.push_back(v);
+          m.tetrahedron_refs.push_back(ref);
+          break;
+        case 2:
+          m.triangles.push_back({v[0], v[1], v[2]});
+          m.triangle_refs.push_back(ref);
+          break;
+        case 1:
+          m.edges.push_back({v[0], v[1]});
+          m.edge_refs.push_back(ref);
+          break;
+        case 15:
+          m.corners.push_back(v[0]);
+          m.point_refs[v[0]] = ref;
+          break;
+        default:
+          break;  // other element types are not part of Mesh_data
+      }
+    }
+  }
+  if (seen != total)
+    in.text.fail("the $Elements header declares " + number(std::int64_t(total)) + " elements but its blocks hold " +
+                 number(std::int64_t(seen)) + ": expected the same number");
+  // A file of only second-order or hexahedral cells would otherwise read as
+  // a mesh without volume: say why instead.
+  if (m.tetrahedra.empty() && skipped_volume_elements != 0)
+    in.text.fail("the $Elements section holds " + number(std::int64_t(skipped_volume_elements)) +
+                 " volume elements (type " + number(skipped_volume_type) +
+                 ") but no linear tetrahedra: expected element type 4 (convert with: gmsh file.msh -order 1 -save)");
+  in.expect_word("$EndElements", " after the elements");
+}
+
+/// Skips a section the library does not read, up to its "$End<name>".
+inline void skip_gmsh_section(Gmsh_input& in, std::string_view header) {
+  std::string end_marker = "$End" + std::string(header.substr(1));
+  const char* from = in.text.position();
+  const char* hit = std::search(from, in.text.end(), end_marker.begin(), end_marker.end());
+  while (hit != in.text.end()) {
+    // The marker must be a whole token (not a prefix of a longer name).
+    const char* after = hit + end_marker.size();
+    bool whole = (after == in.text.end() || is_blank(*after)) && (hit == from || is_blank(hit[-1]));
+    if (whole) break;
+    hit = std::search(hit + 1, in.text.end(), end_marker.begin(), end_marker.end());
+  }
+  if (hit == in.text.end())
+    in.text.fail_at_last_token("expected " + end_marker + " to close " + std::string(header) + ", found end of file");
+  // Keep line numbers right in ASCII files: walk the scanner over the text.
+  if (!in.binary) {
+    for (;;) {
+      in.text.skip_space();
+      if (in.text.position() >= hit) break;
+      in.text.read_word();
+    }
+  } else {
+    in.text.jump_to(hit);
+  }
+  in.text.read_word();
+}
+
+inline Mesh_data read_gmsh_buffer(const std::string& path, const std::vector<char>& bytes) {
+  Gmsh_input in(path, bytes);
+  if (in.text.peek_word() != "$MeshFormat")
+    in.text.fail_expected("$MeshFormat at the start of a Gmsh .msh file");
+  in.text.read_word();
+  std::string_view version = in.text.read_word();
+  if (version != "4.1") {
+    std::string shown = version.empty() ? std::string("end of file") : quote_token(version.data(), version.data() + version.size());
+    in.text.fail_at_last_token("unsupported MSH format version " + shown +
+                               ": expected 4.1 (convert with: gmsh file.msh -save -format msh41)");
+  }
+  std::int64_t file_type, data_size;
+  if (!in.text.try_integer(file_type) || (file_type != 0 && file_type != 1))
+    in.text.fail_expected("the file type after the version (0 ASCII, 1 binary)");
+  if (!in.text.try_integer(data_size)) in.text.fail_expected("the data size after the file type");
+  if (file_type == 1) {
+    if (data_size != 8)
+      in.text.fail_at_last_token("binary MSH with data size " + number(data_size) + ": expected 8 (64-bit size_t)");
+    in.binary = true;
+    in.text.report_byte_offsets(true);
+    // The binary int 1 follows the new line of the format line.
+    in.begin_section_data("the MSH format line");
+    const char* p = in.text.position();
+    if (in.text.end() - p < 4) in.text.fail("expected the binary integer 1 (byte order mark), found end of file");
+    std::int32_t one;
+    std::memcpy(&one, p, 4);
+    if (one == 0x01000000) {
+      in.swap = true;
+    } else if (one != 1) {
+      in.text.fail("expected the binary integer 1 (byte order mark) after the format line, found " + number(one));
+    }
+    in.text.jump_to(p + 4);
+  }
+  in.expect_word("$EndMeshFormat", " after the format line");
+
+  Mesh_data m;
+  Gmsh_entities entities;
+  Gmsh_node_map map;
+  bool have_nodes = false, have_elements = false;
+  while (!in.text.at_end()) {
+    std::string_view header = in.text.peek_word();
+    if (header.empty() || header[0] != '$')
+      in.text.fail_expected("a section header such as $Nodes or $Elements");
+    in.text.read_word();
+    if (header == "$PhysicalNames") {
+      read_gmsh_physical_names(in);
+    } else if (header == "$Entities") {
+      entities = read_gmsh_entities(in);
+    } else if (header == "$Nodes") {
+      if (have_nodes) in.text.fail_at_last_token("a second $Nodes section: expected one");
+      read_gmsh_nodes(in, m, map);
+      have_nodes = true;
+    } else if (header == "$Elements") {
+      if (!have_nodes) in.text.fail_at_last_token("expected $Nodes before $Elements");
+      if (have_elements) in.text.fail_at_last_token("a second $Elements section: expected one");
+      read_gmsh_elements(in, m, map, entities);
+      have_elements = true;
+    } else if (header.size() > 4 && header.substr(0, 4) == "$End") {
+      in.text.fail_at_last_token("unexpected " + std::string(header) + ": expected a section header");
+    } else {
+      skip_gmsh_section(in, header);
+    }
+  }
+  if (!have_nodes) in.text.fail("expected a $Nodes section, found end of file");
+  if (!have_elements) in.text.fail("expected an $Elements section, found end of file");
+  return m;
+}
+
+// --------------------------------------------------------------- writing ----
+
+/// Writes either ASCII tokens separated by blanks or raw binary values.
+class Gmsh_output {
+ public:
+  Gmsh_output(Atomic_output_file& out, bool binary) : out_(out), binary_(binary) {}
+  void size(std::uint64_t v) {
+    if (binary_) out_.put_binary<std::uint64_t>(v);
+    else { out_.put_integer(v); out_.put(' '); }
+  }
+  void integer(int v) {
+    if (binary_) out_.put_binary<std::int32_t>(v);
+    else { out_.put_integer(v); out_.put(' '); }
+  }
+  void real(double v) {
+    if (binary_) out_.put_binary<double>(v);
+    else { out_.put_real(v); out_.put(' '); }
+  }
+  void end_line() { if (!binary_) out_.put('\n'); }
+  void begin_section(const char* name) { out_.put(name); out_.put('\n'); }
+  void end_section(const char* name) {
+    if (binary_) out_.put('\n');  // binary data is followed by a new line
+    out_.put(name);
+    out_.put('\n');
+  }
+
+ private:
+  Atomic_output_file& out_;
+  bool binary_;
+};
+
+struct Gmsh_entity_out {
+  int tag;
+  int physical;
+  std::array<double, 3> lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::infinity()};
+  std::array<double, 3> hi{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity()};
+  void add(const std::array<double, 3>& p) {
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], p[k]);
+      hi[k] = std::max(hi[k], p[k]);
+    }
+  }
+};
+
+/// Entities of one dimension: one per distinct reference, tags 1, 2, ...
+/// in increasing reference order.
+template <class Items>
+std::vector<Gmsh_entity_out> gmsh_entities_by_ref(const Items& items, const std::vector<int>& refs,
+                                                  const Mesh_data& m, std::map<int, std::size_t>& by_ref) {
+  for (std::size_t i = 0; i < items.size(); ++i) by_ref.emplace(ref_or_zero(refs, i), 0);
+  std::vector<Gmsh_entity_out> out;
+  for (auto& [ref, slot] : by_ref) {
+    slot = out.size();
+    out.push_back({static_cast<int>(out.size()) + 1, ref});
+  }
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    Gmsh_entity_out& e = out[by_ref[ref_or_zero(refs, i)]];
+    for (Index v : items[i]) e.add(m.points[v]);
+  }
+  return out;
+}
+
+inline void write_gmsh_file(Atomic_output_file& file, const Mesh_data& m, bool binary) {
+  Gmsh_output out(file, binary);
+  file.put("$MeshFormat\n4.1 ");
+  file.put(binary ? "1 8\n" : "0 8\n");
+  if (binary) {
+    file.put_binary<std::int32_t>(1);
+    file.put('\n');
+  }
+  file.put("$EndMeshFormat\n");
+
+  // ---- entities
+  std::vector<Gmsh_entity_out> points;
+  for (std::size_t i = 0; i < m.corners.size(); ++i) {
+    Gmsh_entity_out e{static_cast<int>(i) + 1, ref_or_zero(m.point_refs, m.corners[i])};
+    e.add(m.points[m.corners[i]]);
+    points.push_back(e);
+  }
+  std::map<int, std::size_t> curve_of, surface_of, volume_of;
+  std::vector<Gmsh_entity_out> curves = gmsh_entities_by_ref(m.edges, m.edge_refs, m, curve_of);
+  std::vector<Gmsh_entity_out> surfaces = gmsh_entities_by_ref(m.triangles, m.triangle_refs, m, surface_of);
+  std::vector<Gmsh_entity_out> volumes = gmsh_entities_by_ref(m.tetrahedra, m.tetrahedron_refs, m, volume_of);
+
+  // The nodes need an entity to live in: the first of the highest dimension,
+  // or a volume without physical tag when there are no elements at all.
+  bool host_is_extra = false;
+  int host_dim = 3, host_tag = 1;
+  if (!volumes.empty()) host_dim = 3;
+  else if (!surfaces.empty()) host_dim = 2;
+  else if (!curves.empty()) host_dim = 1;
+  else if (!points.empty()) host_dim = 0;
+  else host_is_extra = !m.points.empty();
+
+  out.begin_section("$Entities");
+  out.size(points.size());
+  out.size(curves.size());
+  out.size(surfaces.size());
+  out.size(volumes.size() + (host_is_extra ? 1 : 0));
+  out.end_line();
+  for (const Gmsh_entity_out& e : points) {
+    out.integer(e.tag);
+    for (int k = 0; k < 3; ++k) out.real(e.lo[k]);
+    out.size(1);
+    out.integer(e.physical);
+    out.end_line();
+  }
+  auto write_entities = [&](const std::vector<Gmsh_entity_out>& list) {
+    for (const Gmsh_entity_out& e : list) {
+      out.integer(e.tag);
+      for (int k = 0; k < 3; ++k) out.real(e.lo[k]);
+      for (int k = 0; k < 3; ++k) out.real(e.hi[k]);
+      out.size(1);
+      out.integer(e.physical);
+      out.size(0);  // bounding entities: not known, and not needed by readers
+      out.end_line();
+    }
+  };
+  write_entities(curves);
+  write_entities(surfaces);
+  write_entities(volumes);
+  if (host_is_extra) {
+    Gmsh_entity_out e{1, 0};
+    for (const auto& p : m.points) e.add(p);
+    out.integer(1);
+    for (int k = 0; k < 3; ++k) out.real(e.lo[k]);
+    for (int k = 0; k < 3; ++k) out.real(e.hi[k]);
+    out.size(0);
+    out.size(0);
+    out.end_line();
+  }
+  out.end_section("$EndEntities");
+
+  // ---- nodes: one block, tags 1..N
+  const std::size_t n = m.points.size();
+  out.begin_section("$Nodes");
+  out.size(n == 0 ? 0 : 1);
+  out.size(n);
+  out.size(n == 0 ? 0 : 1);
+  out.size(n);
+  out.end_line();
+  if (n != 0) {
+    out.integer(host_dim);
+    out.integer(host_tag);
+    out.integer(0);
+    out.size(n);
+    out.end_line();
+    for (std::size_t i = 0; i < n; ++i) {
+      out.size(i + 1);
+      out.end_line();
+    }
+    for (const auto& p : m.points) {
+      for (double x : p) out.real(x);
+      out.end_line();
+    }
+  }
+  out.end_section("$EndNodes");
+
+  // ---- elements: point, line, triangle, tetrahedron blocks, in input order
+  struct Block {
+    int dim, entity, type;
+    std::size_t first, count;
+  };
+  std::vector<Block> blocks;
+  for (std::size_t i = 0; i < m.corners.size(); ++i) blocks.push_back({0, points[i].tag, 15, i, 1});
+  auto runs = [&](int dim, int type, std::size_t size, const std::vector<int>& refs,
+                  const std::vector<Gmsh_entity_out>& ents, std::map<int, std::size_t>& of) {
+    std::size_t i = 0;
+    while (i < size) {
+      int ref = ref_or_zero(refs, i);
+      std::size_t j = i + 1;
+      while (j < size && ref_or_zero(refs, j) == ref) ++j;
+      blocks.push_back({dim, ents[of[ref]].tag, type, i, j - i});
+      i = j;
+    }
+  };
+  runs(1, 1, m.edges.size(), m.edge_refs, curves, curve_of);
+  runs(2, 2, m.triangles.size(), m.triangle_refs, surfaces, surface_of);
+  runs(3, 4, m.tetrahedra.size(), m.tetrahedron_refs, volumes, volume_of);
+  const std::size_t total = m.corners.size() + m.edges.size() + m.triangles.size() + m.tetrahedra.size();
+  out.begin_section("$Elements");
+  out.size(blocks.size());
+  out.size(total);
+  out.size(total == 0 ? 0 : 1);
+  out.size(total);
+  out.end_line();
+  std::uint64_t tag = 1;
+  for (const Block& b : blocks) {
+    out.integer(b.dim);
+    out.integer(b.entity);
+    out.integer(b.type);
+    out.size(b.count);
+    out.end_line();
+    for (std::size_t i = b.first; i < b.first + b.count; ++i) {
+      out.size(tag++);
+      switch (b.type) {
+        case 15: out.size(std::uint64_t(m.corners[i]) + 1); break;
+        case 1: for (Index v : m.edges[i]) out.size(std::uint64_t(v) + 1); break;
+        case 2: for (Index v : m.triangles[i]) out.size(std::uint64_t(v) + 1); break;
+        default: for (Index v : m.tetrahedra[i]) out.size(std::uint64_t(v) + 1); break;
+      }
+      out.end_line();
+    }
+  }
+  out.end_section("$EndElements");
+}
+
+}  // namespace detail
+
+/// Reads a Gmsh MSH 4.1 file (ASCII or binary). Throws Error on bad input,
+/// naming the file, the line (ASCII) or byte offset (binary) and what was
+/// expected.
+inline Mesh_data read_gmsh(const std::string& path) {
+  std::vector<char> bytes = detail::read_file_bytes(path);
+  return detail::read_gmsh_buffer(path, bytes);
+}
+
+/// Writes a Gmsh MSH 4.1 file (ASCII, or binary with `binary`) through a
+/// temporary file renamed on success.
+inline void write_gmsh(const std::string& path, const Mesh_data& mesh, bool binary = false) {
+  detail::check_writable(mesh, path);
+  Atomic_output_file out(path);
+  detail::write_gmsh_file(out, mesh, binary);
+  out.commit();
+}
+
+}  // namespace Anisotropic_remeshing_3::io
+
+#endif

@@ -1,0 +1,78 @@
+// Anisotropic_remeshing_3 — read and write meshes and solutions by file name.
+//
+//   mesh input : .mesh .meshb (Medit), .msh (Gmsh 4.1, ASCII or binary)
+//   mesh output: .mesh .meshb .msh .vtu (VTK, for viewing only)
+//   solutions  : .sol .solb (Medit)
+//
+// Extensions are matched without regard to case. Every writer goes through a
+// temporary file renamed on success (atomic_file.h); a tool should also call
+// check_not_same_file(input, output) before writing.
+#ifndef ANISOTROPIC_REMESHING_3_IO_READ_WRITE_H
+#define ANISOTROPIC_REMESHING_3_IO_READ_WRITE_H
+
+#include <Anisotropic_remeshing_3/error.h>
+#include <Anisotropic_remeshing_3/io/atomic_file.h>
+#include <Anisotropic_remeshing_3/io/gmsh.h>
+#include <Anisotropic_remeshing_3/io/medit.h>
+#include <Anisotropic_remeshing_3/io/vtu.h>
+#include <Anisotropic_remeshing_3/mesh_data.h>
+
+#include <string>
+
+namespace Anisotropic_remeshing_3::io {
+
+/// Choices of the writers that the file name does not settle.
+struct Write_options {
+  int medit_binary_version = 0;  // .meshb/.solb: 0 automatic (2, or 3/4 when needed), or 1-4
+  bool gmsh_binary = false;      // .msh: binary instead of ASCII
+  bool vtu_binary = true;        // .vtu: appended raw binary instead of ASCII
+  bool vtu_boundary_triangles = false;  // .vtu: also write the triangles as cells
+};
+
+namespace detail {
+[[noreturn]] inline void unknown_extension(const std::string& path, const char* what, const char* accepted) {
+  std::string ext = lower_extension(path);
+  throw Error(path + ": cannot " + what + ": unknown file extension " +
+              (ext.empty() ? std::string("(none)") : "'" + ext + "'") + ": expected " + accepted);
+}
+}  // namespace detail
+
+/// Reads a mesh, choosing the format from the extension (.mesh .meshb .msh).
+inline Mesh_data read_mesh(const std::string& path) {
+  std::string ext = detail::lower_extension(path);
+  if (ext == ".mesh" || ext == ".meshb") return read_medit_mesh(path);
+  if (ext == ".msh") return read_gmsh(path);
+  detail::unknown_extension(path, "read a mesh", ".mesh, .meshb or .msh");
+}
+
+/// Writes a mesh, choosing the format from the extension (.mesh .meshb .msh .vtu).
+inline void write_mesh(const std::string& path, const Mesh_data& mesh, const Write_options& options = {}) {
+  std::string ext = detail::lower_extension(path);
+  if (ext == ".mesh") return write_medit_mesh(path, mesh);
+  if (ext == ".meshb") return write_medit_mesh(path, mesh, options.medit_binary_version);
+  if (ext == ".msh") return write_gmsh(path, mesh, options.gmsh_binary);
+  if (ext == ".vtu")
+    return write_vtu(path, mesh, {}, {.binary = options.vtu_binary,
+                                      .boundary_triangles = options.vtu_boundary_triangles});
+  detail::unknown_extension(path, "write a mesh", ".mesh, .meshb, .msh or .vtu");
+}
+
+/// Reads a solution (.sol .solb).
+inline Solution_data read_solution(const std::string& path) {
+  std::string ext = detail::lower_extension(path);
+  if (ext == ".sol" || ext == ".solb") return read_medit_solution(path);
+  detail::unknown_extension(path, "read a solution", ".sol or .solb");
+}
+
+/// Writes a solution (.sol .solb).
+inline void write_solution(const std::string& path, const Solution_data& solution,
+                           const Write_options& options = {}) {
+  std::string ext = detail::lower_extension(path);
+  if (ext == ".sol") return write_medit_solution(path, solution);
+  if (ext == ".solb") return write_medit_solution(path, solution, options.medit_binary_version);
+  detail::unknown_extension(path, "write a solution", ".sol or .solb");
+}
+
+}  // namespace Anisotropic_remeshing_3::io
+
+#endif

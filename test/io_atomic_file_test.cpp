@@ -1,0 +1,184 @@
+// Tests of io/atomic_file.h: outputs appear only when complete, never
+// replace a file half written, and never overwrite the input.
+#include <Anisotropic_remeshing_3/io/atomic_file.h>
+#include <Anisotropic_remeshing_3/io/medit.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+
+#ifndef _WIN32
+#include <unistd.h>
+#endif
+
+namespace fs = std::filesystem;
+using namespace Anisotropic_remeshing_3;
+
+namespace {
+
+class Atomic_file : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("ar3_io_atomic_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string write_file(const std::string& name, const std::string& content) const {
+    std::string p = path(name);
+    std::ofstream(p, std::ios::binary) << content;
+    return p;
+  }
+  std::set<std::string> files() const {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir_)) names.insert(e.path().filename().string());
+    return names;
+  }
+
+  fs::path dir_;
+};
+
+std::string slurp(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected an Error, none was thrown";
+  return "";
+}
+
+#define EXPECT_HAS(message, part) EXPECT_NE((message).find(part), std::string::npos) << "message: " << (message)
+
+}  // namespace
+
+TEST_F(Atomic_file, CommitRenamesOntoTheTarget) {
+  std::string target = path("out.txt");
+  {
+    io::Atomic_output_file out(target);
+    EXPECT_NE(out.temporary_path(), target);
+    EXPECT_EQ(fs::path(out.temporary_path()).parent_path(), fs::path(target).parent_path());
+    EXPECT_EQ(out.temporary_path().rfind(target + ".tmp.", 0), 0u);
+    out.put("hello ");
+    out.put_integer(42);
+    out.put(' ');
+    out.put_real(0.1);
+    EXPECT_FALSE(fs::exists(target));  // nothing under the final name before commit
+    out.commit();
+  }
+  EXPECT_EQ(slurp(target), "hello 42 0.1");
+  EXPECT_EQ(files(), (std::set<std::string>{"out.txt"}));
+}
+
+TEST_F(Atomic_file, WithoutCommitTheTargetIsUntouched) {
+  std::string target = write_file("out.txt", "the old content");
+  {
+    io::Atomic_output_file out(target);
+    out.put("half written");
+  }
+  EXPECT_EQ(slurp(target), "the old content");
+  EXPECT_EQ(files(), (std::set<std::string>{"out.txt"}));  // temporary removed
+}
+
+TEST_F(Atomic_file, FailedWriterLeavesTheOldFile) {
+  std::string target = write_file("mesh.mesh", "old mesh");
+  Mesh_data bad;
+  bad.points = {{0, 0, 0}};
+  bad.tetrahedra = {{0, 0, 0, 7}};
+  EXPECT_THROW(io::write_medit_mesh(target, bad), Error);
+  EXPECT_EQ(slurp(target), "old mesh");
+  EXPECT_EQ(files(), (std::set<std::string>{"mesh.mesh"}));
+}
+
+TEST_F(Atomic_file, ReplacesAnExistingFileOnCommit) {
+  std::string target = write_file("out.txt", "old");
+  io::Atomic_output_file out(target);
+  out.put("new");
+  out.commit();
+  out.commit();  // a second commit does nothing
+  EXPECT_EQ(slurp(target), "new");
+}
+
+TEST_F(Atomic_file, TemporaryNamesAreUnique) {
+  std::string target = path("out.txt");
+  io::Atomic_output_file a(target), b(target);
+  EXPECT_NE(a.temporary_path(), b.temporary_path());
+  a.put("a");
+  b.put("b");
+  a.commit();
+  b.commit();
+  EXPECT_EQ(slurp(target), "b");
+  EXPECT_EQ(files(), (std::set<std::string>{"out.txt"}));
+}
+
+TEST_F(Atomic_file, LargeOutputAndSize) {
+  std::string target = path("big.bin");
+  std::string chunk(3000, 'x');
+  io::Atomic_output_file out(target);
+  std::uint64_t expected = 0;
+  for (int i = 0; i < 1000; ++i) {  // 3 MB: several buffer flushes
+    out.put(chunk);
+    out.put_binary<std::int32_t>(i);
+    expected += chunk.size() + 4;
+    ASSERT_EQ(out.size(), expected);
+  }
+  std::string huge(3 << 20, 'y');  // one write larger than the buffer
+  out.write(huge.data(), huge.size());
+  expected += huge.size();
+  EXPECT_EQ(out.size(), expected);
+  out.commit();
+  EXPECT_EQ(fs::file_size(target), expected);
+  std::string back = slurp(target);
+  std::int32_t last;
+  std::memcpy(&last, back.data() + 999 * 3004 + 3000, 4);
+  EXPECT_EQ(last, 999);
+}
+
+TEST_F(Atomic_file, MissingFolderIsAnError) {
+  std::string target = path("no/such/folder/out.mesh");
+  std::string e = error_of([&] { io::Atomic_output_file out(target); });
+  EXPECT_HAS(e, target);
+  EXPECT_HAS(e, "cannot create a temporary file beside the output");
+}
+
+TEST_F(Atomic_file, SameFileIsRefused) {
+  std::string input = write_file("in.mesh", "x");
+  std::string e = error_of([&] { io::check_not_same_file(input, input); });
+  EXPECT_HAS(e, "in.mesh: the output file is the same file as the input");
+  EXPECT_HAS(e, "refusing to overwrite the input");
+  // Another spelling of the same path.
+  std::string other = (dir_ / "." / "in.mesh").string();
+  EXPECT_THROW(io::check_not_same_file(input, other), Error);
+}
+
+TEST_F(Atomic_file, LinksToTheInputAreRefused) {
+  std::string input = write_file("in.mesh", "x");
+  fs::create_symlink(input, path("link.mesh"));
+  EXPECT_THROW(io::check_not_same_file(input, path("link.mesh")), Error);
+  fs::create_hard_link(input, path("hard.mesh"));
+  EXPECT_THROW(io::check_not_same_file(path("hard.mesh"), input), Error);
+}
+
+TEST_F(Atomic_file, DistinctFilesAreAccepted) {
+  std::string input = write_file("in.mesh", "x");
+  std::string output = write_file("out.mesh", "y");
+  EXPECT_NO_THROW(io::check_not_same_file(input, output));
+  EXPECT_NO_THROW(io::check_not_same_file(input, path("new.mesh")));  // output does not exist yet
+  EXPECT_NO_THROW(io::check_not_same_file(path("missing.mesh"), output));
+  EXPECT_THROW(io::check_not_same_file(path("missing.mesh"), path("./missing.mesh")), Error);
+}

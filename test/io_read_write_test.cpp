@@ -1,0 +1,220 @@
+// Tests of io/read_write.h: dispatch by file extension, and the round trip
+// .mesh -> .meshb (versions 2, 3, 4) -> .msh (ASCII, binary) -> .mesh.
+#include <Anisotropic_remeshing_3/io/read_write.h>
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#ifndef _WIN32
+#include <unistd.h>
+#endif
+
+namespace fs = std::filesystem;
+using namespace Anisotropic_remeshing_3;
+
+namespace {
+
+class Read_write : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("ar3_io_read_write_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected an Error, none was thrown";
+  return "";
+}
+
+#define EXPECT_HAS(message, part) EXPECT_NE((message).find(part), std::string::npos) << "message: " << (message)
+
+const std::string data_dir = AR3_DATA_DIR;
+
+/// What every format of the chain carries (Gmsh is the narrowest): points
+/// bit-exact, elements, their references, corners and corner references.
+void expect_same_geometry(const Mesh_data& a, const Mesh_data& b) {
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (std::size_t i = 0; i < a.points.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(a.points[i][k]), std::bit_cast<std::uint64_t>(b.points[i][k]))
+          << "point " << i;
+  EXPECT_EQ(a.tetrahedra, b.tetrahedra);
+  EXPECT_EQ(a.tetrahedron_refs, b.tetrahedron_refs);
+  EXPECT_EQ(a.triangles, b.triangles);
+  EXPECT_EQ(a.triangle_refs, b.triangle_refs);
+  EXPECT_EQ(a.edges, b.edges);
+  EXPECT_EQ(a.edge_refs, b.edge_refs);
+  EXPECT_EQ(a.corners, b.corners);
+  for (Index c : a.corners) EXPECT_EQ(a.point_refs[c], b.point_refs[c]);
+}
+
+}  // namespace
+
+TEST_F(Read_write, ReadsEveryMeshFormatByExtension) {
+  Mesh_data m = io::read_mesh(data_dir + "/cube-linear-00.mesh");
+  EXPECT_EQ(m.points.size(), 64u);
+  EXPECT_EQ(m.tetrahedra.size(), 162u);
+  EXPECT_EQ(io::read_mesh(data_dir + "/cone-cone.meshb").points.size(), 17u);
+  io::write_mesh(path("c.msh"), m);
+  EXPECT_EQ(io::read_mesh(path("c.msh")).tetrahedra.size(), 162u);
+  io::write_mesh(path("UPPER.MESH"), m);
+  EXPECT_EQ(io::read_mesh(path("UPPER.MESH")).tetrahedra.size(), 162u);
+}
+
+TEST_F(Read_write, UnknownExtensionNamesFileAndAcceptedOnes) {
+  std::string e = error_of([&] { io::read_mesh(path("mesh.stl")); });
+  EXPECT_HAS(e, "mesh.stl: cannot read a mesh: unknown file extension '.stl': expected .mesh, .meshb or .msh");
+  e = error_of([&] { io::write_mesh(path("noext"), Mesh_data{}); });
+  EXPECT_HAS(e, "noext: cannot write a mesh: unknown file extension (none): expected .mesh, .meshb, .msh or .vtu");
+  e = error_of([&] { io::read_solution(path("m.txt")); });
+  EXPECT_HAS(e, "expected .sol or .solb");
+  e = error_of([&] { io::write_solution(path("m.mesh"), Solution_data{}); });
+  EXPECT_HAS(e, "m.mesh: cannot write a solution");
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+TEST_F(Read_write, RoundTripThroughEveryFormat) {
+  // Start from the real cube-cylinder mesh plus the entities its file does
+  // not hold, so that every section is exercised.
+  Mesh_data original = io::read_mesh(data_dir + "/cube-cylinder.mesh");
+  original.edges = {{0, 1}, {1, 2}, {2, 3}};
+  original.edge_refs = {4, 4, 9};
+  original.corners = {0, 3};
+  original.point_refs[0] = 17;
+  original.ridges = {0, 2};
+  original.required_vertices = {5};
+  original.required_edges = {1};
+  original.required_triangles = {0, 9};
+
+  io::write_mesh(path("a.mesh"), original);
+  Mesh_data current = io::read_mesh(path("a.mesh"));
+  expect_same_geometry(original, current);
+  EXPECT_EQ(current.ridges, original.ridges);  // Medit carries everything
+  EXPECT_EQ(current.point_refs, original.point_refs);
+  EXPECT_EQ(current.required_triangles, original.required_triangles);
+
+  for (int version : {2, 3, 4}) {
+    SCOPED_TRACE("meshb version " + std::to_string(version));
+    std::string name = path("b" + std::to_string(version) + ".meshb");
+    io::write_mesh(name, current, {.medit_binary_version = version});
+    Mesh_data next = io::read_mesh(name);
+    expect_same_geometry(current, next);
+    EXPECT_EQ(next.ridges, original.ridges);
+    EXPECT_EQ(next.required_vertices, original.required_vertices);
+    EXPECT_EQ(next.required_edges, original.required_edges);
+    EXPECT_EQ(next.required_triangles, original.required_triangles);
+    EXPECT_EQ(next.point_refs, original.point_refs);
+    current = next;
+  }
+  for (bool binary : {false, true}) {
+    SCOPED_TRACE(binary ? "msh binary" : "msh ascii");
+    std::string name = path(binary ? "c_bin.msh" : "c_ascii.msh");
+    io::write_mesh(name, current, {.gmsh_binary = binary});
+    Mesh_data next = io::read_mesh(name);
+    expect_same_geometry(current, next);
+    current = next;
+  }
+  io::write_mesh(path("d.mesh"), current);
+  Mesh_data last = io::read_mesh(path("d.mesh"));
+  expect_same_geometry(original, last);
+  EXPECT_EQ(last.point_refs[0], 17);  // a corner: Gmsh carried its reference
+  EXPECT_TRUE(last.ridges.empty());   // Gmsh does not carry ridges nor required entities
+  EXPECT_TRUE(last.required_vertices.empty());
+}
+
+TEST_F(Read_write, WritesVtu) {
+  Mesh_data m = io::read_mesh(data_dir + "/cube-linear-00.mesh");
+  io::write_mesh(path("m.vtu"), m);
+  io::write_mesh(path("a.vtu"), m, {.vtu_binary = false, .vtu_boundary_triangles = true});
+  std::ifstream in(path("a.vtu"));
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(text.find("NumberOfPoints=\"64\" NumberOfCells=\"270\""), std::string::npos);
+  EXPECT_GT(fs::file_size(path("m.vtu")), 0u);
+  EXPECT_THROW(io::read_mesh(path("m.vtu")), Error);  // VTU is an output format only
+}
+
+TEST_F(Read_write, SolutionsByExtension) {
+  Solution_data s;
+  s.vertex_count = 2;
+  s.fields = {{"", Field_kind::scalar, {1.5, -2.5}}};
+  for (const char* name : {"s.sol", "s.solb"}) {
+    io::write_solution(path(name), s);
+    Solution_data back = io::read_solution(path(name));
+    EXPECT_EQ(back.vertex_count, 2u);
+    ASSERT_EQ(back.fields.size(), 1u);
+    EXPECT_EQ(back.fields[0].values, s.fields[0].values);
+    EXPECT_NO_THROW(io::check_solution_size(back, 2, path(name)));
+  }
+  io::write_solution(path("v4.solb"), s, {.medit_binary_version = 4});
+  EXPECT_EQ(io::read_solution(path("v4.solb")).fields[0].values, s.fields[0].values);
+}
+
+TEST_F(Read_write, CorruptFilesOnlyEverThrowError) {
+  // Truncations and random byte changes of valid files of every format must
+  // either read or throw Error: never crash, never another exception (such
+  // as bad_alloc from a corrupt count).
+  Mesh_data m = io::read_mesh(data_dir + "/cone-cone.meshb");
+  m.corners = {0, 4};
+  m.ridges = {1};
+  m.required_triangles = {2};
+  Solution_data s;
+  s.vertex_count = m.points.size();
+  s.fields = {{"", Field_kind::symmetric_tensor, std::vector<double>(6 * m.points.size(), 1.0)},
+              {"", Field_kind::scalar, std::vector<double>(m.points.size(), 2.0)}};
+  io::write_mesh(path("f.mesh"), m);
+  io::write_mesh(path("f.meshb"), m);
+  io::write_mesh(path("f4.meshb"), m, {.medit_binary_version = 4});
+  io::write_mesh(path("f.msh"), m);
+  io::write_mesh(path("fb.msh"), m, {.gmsh_binary = true});
+  io::write_solution(path("f.sol"), s);
+  io::write_solution(path("f.solb"), s);
+  std::mt19937 rng(2024);
+  int errors = 0;
+  for (std::string name : {"f.mesh", "f.meshb", "f4.meshb", "f.msh", "fb.msh", "f.sol", "f.solb"}) {
+    std::vector<char> original = io::detail::read_file_bytes(path(name));
+    bool solution = name.find(".sol") != std::string::npos;
+    for (int i = 0; i < 300; ++i) {
+      std::vector<char> bytes = original;
+      if (i % 3 == 0) {
+        bytes.resize(rng() % bytes.size());
+      } else {
+        for (int k = 0; k < 1 + int(rng() % 4); ++k)
+          bytes[rng() % bytes.size()] = (rng() % 2) ? char(rng()) : "0123456789 -.e\n$"[rng() % 16];
+      }
+      std::string corrupt = path("x_" + name);
+      std::ofstream(corrupt, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
+      try {
+        if (solution)
+          io::read_solution(corrupt);
+        else
+          io::read_mesh(corrupt);
+      } catch (const Error& e) {
+        ++errors;
+        ASSERT_NE(std::string(e.what()).find(corrupt), std::string::npos) << e.what();
+      } catch (const std::exception& e) {
+        FAIL() << name << " corruption " << i << ": not an Error: " << e.what();
+      }
+    }
+  }
+  EXPECT_GT(errors, 1000);
+}
