@@ -35,7 +35,7 @@ namespace Anisotropic_remeshing_3 {
 
 /// Parameters of adapt(); every default is the documented one.
 struct Adapt_parameters {
-  int max_passes = 20;            ///< size passes (collapse, split, swap, smooth) at most
+  int max_passes = 10;            ///< size passes (collapse, split, swap, smooth) at most
   int optimization_passes = 4;    ///< swap + smooth passes at the end, q_a = worst quality
   double hgrad = 0.0;             ///< gradation β (> 1 to grade the field; ≤ 1: off)
   Gradation_law gradation_law = Gradation_law::anisotropic;
