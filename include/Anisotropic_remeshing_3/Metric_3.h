@@ -15,6 +15,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <span>
 #include <sstream>
 #include <string>
@@ -115,7 +117,30 @@ class Metric_3 {
   const Symmetric_3& tensor() const { return s_; }
   const std::array<double, 6>& components() const { return s_.c; }
   Matrix_3 matrix() const { return s_.matrix(); }
-  double determinant() const { return s_.determinant(); }
+  /// det M, as the product of the pivots of a Cholesky factorization with
+  /// diagonal pivoting. That is backward stable (relative error ~eps·λmax/λmin,
+  /// what the stored components allow), where the cofactor expansion of
+  /// Symmetric_3::determinant cancels down to eps·(λmax/λmin)²·λmax/λmid:
+  /// 4 % off at size ratio 1e4 and meaningless (even negative) beyond.
+  /// Not positive definite: the cofactor expansion.
+  double determinant() const {
+    Matrix_3 a = s_.matrix();
+    int order[3] = {0, 1, 2};
+    double det = 1.0;
+    for (int k = 0; k < 3; ++k) {
+      int p = k;
+      for (int i = k + 1; i < 3; ++i)
+        if (a(order[i], order[i]) > a(order[p], order[p])) p = i;
+      std::swap(order[k], order[p]);
+      const int r = order[k];
+      const double pivot = a(r, r);
+      if (!(pivot > 0.0)) return s_.determinant();
+      det *= pivot;
+      for (int i = k + 1; i < 3; ++i)
+        for (int j = k + 1; j < 3; ++j) a(order[i], order[j]) -= a(order[i], r) * a(r, order[j]) / pivot;
+    }
+    return det;
+  }
 
   /// Squared length eᵀ M e of e in this metric.
   double squared_length(const Vector_3& e) const { return s_.quadratic_form(e); }
@@ -146,7 +171,8 @@ class Metric_3 {
   }
 
   /// M with its sizes clamped to [hmin, hmax] and its anisotropy ratio
-  /// hmax_local/hmin_local to at most max_ratio (the smallest sizes are raised).
+  /// hmax_local/hmin_local to at most max_ratio (the finest size is kept and
+  /// the coarser ones are lowered to max_ratio times it).
   Metric_3 bounded(double hmin, double hmax, double max_ratio = 0.0) const {
     const Symmetric_eigen_3 e = eigen();
     const double lmax = 1.0 / (hmin * hmin), lmin = 1.0 / (hmax * hmax);
@@ -212,16 +238,20 @@ inline Metric_3 log_euclidean_interpolation(const Metric_3& a, const Metric_3& b
 /// With P the M1-orthonormal eigenvectors of M1⁻¹M2 (Pᵀ M1 P = I, Pᵀ M2 P = diag(ν)),
 /// M = P⁻ᵀ diag(max(1, ν)) P⁻¹ = M1 P diag(max(1, ν)) Pᵀ M1.
 inline Metric_3 intersection(const Metric_3& m1, const Metric_3& m2) {
-  // Work in the frame where M1 is the identity, through M1^(-1/2) from its
-  // eigen-decomposition: better conditioned than a Cholesky for anisotropy 1e6.
+  // Work in the frame where M1 is the identity: rotate M2 into M1's
+  // eigenframe (M1 = R diag(λ) Rᵀ) and scale entry (i, j) by (λi λj)^(-1/2).
+  // Scaling in the eigenframe keeps each entry's error relative to its own
+  // scale; multiplying by M1^(-1/2) in the world frame instead spreads
+  // errors of eps·λmax/λmin over every entry, which made the result ~100×
+  // less accurate at size ratio 1e6 (1e-5 relative, the weak direction 1 % off).
   const Symmetric_eigen_3 e1 = m1.eigen();
   const Vector_3 root(std::sqrt(e1.values[0]), std::sqrt(e1.values[1]), std::sqrt(e1.values[2]));
-  const Matrix_3 inv_sqrt = e1.vectors * root.cwiseInverse().asDiagonal() * e1.vectors.transpose();
-  const Matrix_3 sqrt_m1 = e1.vectors * root.asDiagonal() * e1.vectors.transpose();
-  const Symmetric_3 n = Symmetric_3::from_matrix(inv_sqrt * m2.matrix() * inv_sqrt);
-  const Symmetric_eigen_3 en = eigen_decomposition(n);
+  Matrix_3 n = e1.vectors.transpose() * m2.matrix() * e1.vectors;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) n(i, j) /= root[i] * root[j];
+  const Symmetric_eigen_3 en = eigen_decomposition(Symmetric_3::from_matrix(n));
   const Vector_3 mu = en.values.cwiseMax(1.0);
-  const Matrix_3 q = sqrt_m1 * en.vectors;
+  const Matrix_3 q = e1.vectors * root.asDiagonal() * en.vectors;
   return Metric_3::from_matrix(q * mu.asDiagonal() * q.transpose());
 }
 
@@ -229,9 +259,13 @@ inline Metric_3 intersection(const Metric_3& m1, const Metric_3& m2) {
 
 /// Eq. 1 from the two end lengths l_a = √(eᵀM_a e), l_b = √(eᵀM_b e):
 /// the length under geometric interpolation of the size, (l_a − l_b)/ln(l_a/l_b),
-/// and (l_a + l_b)/2 when |l_a − l_b| < tolerance·l_a (UGAWG uses 1e-3).
+/// and (l_a + l_b)/2 when |l_a − l_b| ≤ tolerance·max(l_a, l_b) (relative;
+/// the UGAWG reports use an absolute 1e-3, see ugawg_edge_length in
+/// statistics.h). The max keeps the length independent of the edge's
+/// orientation: with l_a alone, a→b and b→a took different branches near the
+/// switch and differed by up to ~1e-7 relative.
 inline double edge_length_from_ends(double la, double lb, double tolerance = 1e-3) {
-  if (std::abs(la - lb) <= tolerance * la || la <= 0.0 || lb <= 0.0) return 0.5 * (la + lb);
+  if (std::abs(la - lb) <= tolerance * std::max(la, lb) || la <= 0.0 || lb <= 0.0) return 0.5 * (la + lb);
   return (la - lb) / std::log(la / lb);
 }
 
@@ -250,7 +284,7 @@ inline double tet_volume(const Vector_3& a, const Vector_3& b, const Vector_3& c
 
 /// |K|_M = √det((M1+M2+M3+M4)/4)·|K|.
 inline double metric_volume(const std::array<Vector_3, 4>& p, const std::array<Metric_3, 4>& m) {
-  Symmetric_3 avg = 0.25 * (m[0].tensor() + m[1].tensor() + m[2].tensor() + m[3].tensor());
+  const Metric_3 avg(0.25 * (m[0].tensor() + m[1].tensor() + m[2].tensor() + m[3].tensor()));
   return std::sqrt(std::max(0.0, avg.determinant())) * tet_volume(p[0], p[1], p[2], p[3]);
 }
 
@@ -270,6 +304,22 @@ inline double quality_eq3(const std::array<Vector_3, 4>& p, const std::array<Met
   return std::copysign(c * std::cbrt(v * v), v) / sum;
 }
 
+/// x^(2/3) for x ≥ 0, to full double precision, without libm's cbrt (which
+/// was a sixth of the engine's time): a bit-level first guess, then Newton.
+inline double pow_two_thirds(double x) {
+  if (!(x > 0.0)) return 0.0;
+  if (!std::isfinite(x)) return x;
+  const double y2 = x * x;  // cbrt(x²)
+  if (!(y2 > 1e-300) || !std::isfinite(y2)) return std::cbrt(y2);
+  std::uint64_t bits;
+  std::memcpy(&bits, &y2, sizeof bits);
+  bits = bits / 3 + 0x2a9f7893782da1ceull;  // ≈ cbrt by halving the exponent's thirds
+  double r;
+  std::memcpy(&r, &bits, sizeof r);
+  for (int i = 0; i < 4; ++i) r -= (r - y2 / (r * r)) / 3.0;
+  return r;
+}
+
 /// Mean-ratio quality of a tet in one metric M (UGAWG form):
 /// Q = (V_M / V_eq)^(2/3) / (Σ eᵀ M e / 6), V_M = V √det M, V_eq = 1/(6√2).
 /// `sqrt_det` is √det M (cached per vertex by callers in hot loops).
@@ -280,7 +330,7 @@ inline double mean_ratio_quality(const std::array<Vector_3, 4>& p, const Symmetr
   if (!(sum > 0.0)) return 0.0;
   constexpr double v_eq = 0.11785113019775792;  // 1/(6√2)
   const double r = v / v_eq;
-  return std::copysign(std::cbrt(r * r), r) / (sum / 6.0);
+  return std::copysign(pow_two_thirds(std::abs(r)), r) / (sum / 6.0);
 }
 
 /// UGAWG mean ratio: the metric is the corner metric of largest determinant.
