@@ -1,0 +1,154 @@
+// Anisotropic_remeshing_3 — reporting an adaptation as it runs, and the
+// UGAWG adapt cycle that tools and benchmarks repeat.
+//
+//   std::cout << pass_line_header() << '\n';
+//   Adapt_callbacks cb{.on_pass = [](const Pass_report& r) { std::cout << pass_line(r) << '\n'; }};
+//   auto reports = adapt_cycles(mesh, Analytic_metric_field(ugawg::linear), {.max_passes = 10}, 2, cb);
+//   std::ofstream("report.json") << adapt_reports_json(reports);
+//
+// A progress line holds what DESIGN.md asks every long run to report: per
+// pass the splits, collapses, swaps and moves, the worst and mean quality,
+// the share of edges of unit length and the elapsed time, plus the size of
+// the mesh. Columns are fixed-width so a log reads as a table.
+//
+// The UGAWG protocol (adapt-benchmarks) alternates "evaluate the analytic
+// metric at the current vertices" and "adapt to it"; adapt() evaluates an
+// analytic field at the vertices itself, so a cycle is one call of adapt() on
+// the mesh the previous cycle produced.
+#ifndef ANISOTROPIC_REMESHING_3_PROGRESS_H
+#define ANISOTROPIC_REMESHING_3_PROGRESS_H
+
+#include <Anisotropic_remeshing_3/Metric_3.h>
+#include <Anisotropic_remeshing_3/adapt.h>
+#include <Anisotropic_remeshing_3/concepts.h>
+#include <Anisotropic_remeshing_3/error.h>
+#include <Anisotropic_remeshing_3/mesh_data.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace Anisotropic_remeshing_3 {
+
+/// The metric of `field` at every point of `mesh` (vertex i gets
+/// field.vertex_metric(i, point i)), e.g. to write an analytic field as a
+/// .sol or to measure a mesh against it.
+template <Metric_field_3 Field>
+std::vector<Metric_3> metrics_at_vertices(const Field& field, const Mesh_data& mesh) {
+  std::vector<Metric_3> m;
+  m.reserve(mesh.points.size());
+  for (std::size_t i = 0; i < mesh.points.size(); ++i) {
+    const auto& p = mesh.points[i];
+    m.push_back(field.vertex_metric(Index(i), Vector_3(p[0], p[1], p[2])));
+  }
+  return m;
+}
+
+namespace internal::progress {
+
+inline std::string format(const char* fmt, auto... args) {
+  char buffer[256];
+  const int n = std::snprintf(buffer, sizeof buffer, fmt, args...);
+  return std::string(buffer, n < 0 ? 0 : std::size_t(std::min(n, int(sizeof buffer) - 1)));
+}
+
+/// A JSON number: non-finite values (a worst quality of an empty mesh, an
+/// infinite hmax) are not numbers in JSON, so they become null.
+inline std::string json_number(double x) {
+  if (!std::isfinite(x)) return "null";
+  return format("%.17g", x);
+}
+
+inline std::string json_counts(const Operation_counts& c) {
+  return "{\"splits\": " + std::to_string(c.splits) + ", \"collapses\": " + std::to_string(c.collapses) +
+         ", \"edge_swaps\": " + std::to_string(c.edge_swaps) + ", \"face_swaps\": " + std::to_string(c.face_swaps) +
+         ", \"moves\": " + std::to_string(c.moves) + ", \"rejected\": " + std::to_string(c.rejected) + "}";
+}
+
+}  // namespace internal::progress
+
+/// Column titles matching pass_line() (with the cycle column when `cycles`).
+inline std::string pass_line_header(bool cycles = false) {
+  using internal::progress::format;
+  return (cycles ? format("%5s ", "cycle") : std::string()) +
+         format("%5s %4s %9s %9s %9s %9s %8s %8s %6s %10s %10s %9s", "pass", "kind", "splits", "collapses", "swaps",
+                "moves", "worst_q", "mean_q", "unit%", "vertices", "tets", "seconds");
+}
+
+/// One line of progress for a pass ("size" passes split and collapse,
+/// "opt" passes only improve quality). `cycle` > 0 adds the cycle column.
+inline std::string pass_line(const Pass_report& r, int cycle = 0) {
+  using internal::progress::format;
+  return (cycle > 0 ? format("%5d ", cycle) : std::string()) +
+         format("%5d %4s %9zu %9zu %9zu %9zu %8.4f %8.4f %6.2f %10zu %10zu %9.2f", r.pass,
+                r.optimization ? "opt" : "size", r.counts.splits, r.counts.collapses, r.counts.swaps(), r.counts.moves,
+                r.worst_quality, r.mean_quality, 100.0 * r.unit_share, r.vertices, r.tets, r.seconds);
+}
+
+/// The report of one adapt() call as a JSON object: totals, convergence and
+/// one object per pass.
+inline std::string adapt_report_json(const Adapt_report& r, const std::string& indent = "") {
+  using internal::progress::json_counts;
+  using internal::progress::json_number;
+  std::string s = "{\n";
+  const std::string in = indent + "  ";
+  s += in + "\"seconds\": " + json_number(r.seconds) + ",\n";
+  s += in + "\"converged\": " + (r.converged ? "true" : "false") + ",\n";
+  s += in + "\"gradation_sweeps\": " + std::to_string(r.gradation_sweeps) + ",\n";
+  s += in + "\"total\": " + json_counts(r.total) + ",\n";
+  s += in + "\"passes\": [";
+  for (std::size_t i = 0; i < r.passes.size(); ++i) {
+    const Pass_report& p = r.passes[i];
+    s += (i ? ",\n" : "\n") + in + "  {\"pass\": " + std::to_string(p.pass) +
+         ", \"optimization\": " + (p.optimization ? "true" : "false") + ", \"counts\": " + json_counts(p.counts) +
+         ", \"vertices\": " + std::to_string(p.vertices) + ", \"tets\": " + std::to_string(p.tets) +
+         ", \"worst_quality\": " + json_number(p.worst_quality) + ", \"mean_quality\": " + json_number(p.mean_quality) +
+         ", \"unit_share\": " + json_number(p.unit_share) + ", \"seconds\": " + json_number(p.seconds) + "}";
+  }
+  s += (r.passes.empty() ? "]\n" : "\n" + in + "]\n");
+  s += indent + "}";
+  return s;
+}
+
+/// Several reports (one per cycle) as a JSON array.
+inline std::string adapt_reports_json(std::span<const Adapt_report> reports, const std::string& indent = "") {
+  std::string s = "[";
+  for (std::size_t i = 0; i < reports.size(); ++i) s += (i ? ", " : "") + adapt_report_json(reports[i], indent);
+  return s + "]";
+}
+
+/// Callbacks of adapt_cycles(): those of adapt(), told which cycle runs.
+struct Cycle_callbacks {
+  std::function<void(int cycle, const Pass_report&)> on_pass;
+  std::function<void(int cycle, int pass)> validator;  ///< throws on an invalid mesh
+  std::function<void(int cycle, const Adapt_report&)> on_cycle_end;
+};
+
+/// Runs `cycles` adapt() calls in a row on `mesh` (the UGAWG protocol): each
+/// cycle evaluates `field` at the vertices the previous one produced. Only
+/// fields that can be evaluated anywhere (analytic ones) gain from more than
+/// one cycle; a discrete field is defined on the input mesh only, so callers
+/// should run one cycle with it. `final_metrics`, when given, receives the
+/// vertex metrics of the last cycle.
+template <Remeshable_mesh_3 Mesh, Metric_field_3 Field>
+std::vector<Adapt_report> adapt_cycles(Mesh& mesh, const Field& field, const Adapt_parameters& p, int cycles,
+                                       const Cycle_callbacks& cb = {}, std::vector<Metric_3>* final_metrics = nullptr) {
+  if (cycles < 1) throw Error("adapt_cycles: the number of cycles must be >= 1, got " + std::to_string(cycles));
+  std::vector<Adapt_report> reports;
+  for (int c = 1; c <= cycles; ++c) {
+    Adapt_callbacks acb;
+    if (cb.on_pass) acb.on_pass = [&](const Pass_report& r) { cb.on_pass(c, r); };
+    if (cb.validator) acb.validator = [&](int pass) { cb.validator(c, pass); };
+    reports.push_back(adapt(mesh, field, p, acb, c == cycles ? final_metrics : nullptr));
+    if (cb.on_cycle_end) cb.on_cycle_end(c, reports.back());
+  }
+  return reports;
+}
+
+}  // namespace Anisotropic_remeshing_3
+
+#endif

@@ -1,0 +1,235 @@
+#!/usr/bin/env bash
+# End-to-end test of the ar3 program on data/cube-linear-00.mesh: every
+# command, its --help, and the refusals users rely on (output over input,
+# .sol of the wrong size, a metric that is not positive definite, an
+# inverted tetrahedron). Stops at the first failure with a clear message.
+#
+# Usage: bash ar3_test.sh <path-to-ar3> <source-dir> <work-dir>
+set -uo pipefail
+
+if [[ $# -ne 3 ]]; then
+  echo "usage: $0 <path-to-ar3> <source-dir> <work-dir>" >&2
+  exit 2
+fi
+ar3=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+source_dir=$(cd "$2" && pwd)
+work_dir=$3
+[[ -x "$ar3" ]] || { echo "ar3_test: FAILED: $1 is not an executable" >&2; exit 1; }
+[[ -n "$work_dir" && "$work_dir" != / ]] || { echo "ar3_test: refusing work dir '$work_dir'" >&2; exit 2; }
+rm -rf "$work_dir"
+mkdir -p "$work_dir"
+work_dir=$(cd "$work_dir" && pwd)
+cd "$work_dir" || exit 1
+cp "$source_dir/data/cube-linear-00.mesh" cube.mesh
+
+fail() {
+  echo "ar3_test: FAILED: $*" >&2
+  exit 1
+}
+section() { printf '\n---- %s ----\n' "$*"; }
+
+# run NAME EXPECTED_STATUS COMMAND...: runs, keeps stdout+stderr in NAME.log,
+# and fails unless the exit status is the expected one ("nonzero" for any but 0).
+run() {
+  local name=$1 expected=$2
+  shift 2
+  "$@" >"$name.log" 2>&1
+  local status=$?
+  if [[ $expected == nonzero ]]; then
+    [[ $status -ne 0 ]] || { cat "$name.log"; fail "$name: expected a non-zero exit status, got 0: $*"; }
+  elif [[ $status -ne $expected ]]; then
+    cat "$name.log"
+    fail "$name: expected exit status $expected, got $status: $*"
+  fi
+}
+
+# expect_in NAME TEXT: the log of NAME contains TEXT.
+expect_in() {
+  grep -qF -- "$2" "$1.log" || { cat "$1.log"; fail "$1: the output does not contain '$2'"; }
+}
+
+# json_value FILE KEY: the number after "KEY": in FILE; KEY may be SECTION.KEY
+# (e.g. quality.mean: the first "mean" after "quality":). The JSON files of
+# ar3 hold one such key per line.
+json_value() {
+  local section="" key=$2
+  if [[ $key == *.* ]]; then section=${key%%.*}; key=${key#*.}; fi
+  awk -v section="\"$section\":" -v key="\"$key\":" '
+    BEGIN { on = (section == "\"\":") }
+    !on && index($0, section) { on = 1; next }
+    on && index($0, key) {
+      s = substr($0, index($0, key) + length(key))
+      if (match(s, /^ *[-+0-9.eE]+/)) { s = substr(s, RSTART, RLENGTH); gsub(/ /, "", s); print s; exit }
+    }' "$1"
+}
+
+# expect_json FILE KEY VALUE: the value of KEY in FILE, rounded as VALUE is written, is VALUE.
+expect_json() {
+  local got decimals=0
+  got=$(json_value "$1" "$2")
+  [[ -n "$got" ]] || fail "$1: no \"$2\" in the JSON"
+  [[ $3 == *.* ]] && decimals=${3#*.} && decimals=${#decimals}
+  got=$(printf "%.${decimals}f" "$got")
+  [[ "$got" == "$3" ]] || fail "$1: \"$2\" is $got, expected $3"
+}
+
+# write_sol FILE COUNT [BAD_VERTEX]: an ASCII Medit metric file of COUNT
+# isotropic metrics (size 0.25), vertex BAD_VERTEX (1-based) given a negative eigenvalue.
+write_sol() {
+  awk -v n="$2" -v bad="${3:-0}" 'BEGIN {
+    print "MeshVersionFormatted 2\n\nDimension 3\n\nSolAtVertices\n" n "\n1 3"
+    for (i = 1; i <= n; ++i) print (i == bad ? "16 0 -16 0 0 16" : "16 0 16 0 0 16")
+    print "\nEnd"
+  }' >"$1"
+}
+
+start=$SECONDS
+
+section "help"
+run help 0 "$ar3" --help
+for cmd in stats check convert plot adapt; do
+  expect_in help "$cmd"
+  run "help-$cmd" 0 "$ar3" "$cmd" --help
+  expect_in "help-$cmd" "usage: ar3 $cmd"
+done
+run no-command 2 "$ar3"
+run unknown-command 2 "$ar3" frobnicate
+expect_in unknown-command "unknown command 'frobnicate'"
+run unknown-option 2 "$ar3" stats cube.mesh --frobnicate
+expect_in unknown-option "unknown option '--frobnicate'"
+expect_in unknown-option "ar3 stats --help"
+run missing-argument 2 "$ar3" convert cube.mesh
+expect_in missing-argument "missing OUT"
+run bad-number 2 "$ar3" adapt cube.mesh --ugawg linear -o x.mesh --hmin abc
+expect_in bad-number "'abc' is not a number"
+run bad-case 2 "$ar3" stats cube.mesh --ugawg nonlinear
+expect_in bad-case "nonlinear"
+run missing-file 1 "$ar3" stats no-such-file.mesh
+expect_in missing-file "ar3: error: "
+expect_in missing-file "no-such-file.mesh"
+
+section "stats"
+run stats 0 "$ar3" stats cube.mesh --ugawg linear
+cat stats.log
+run stats-json 0 "$ar3" stats cube.mesh --ugawg linear --json
+cp stats-json.log stats.json
+expect_json stats.json vertices 64
+expect_json stats.json tetrahedra 162
+expect_json stats.json edges 279
+expect_json stats.json edge_length.unit 0
+expect_json stats.json quality.mean 0.443
+run stats-json-file 0 "$ar3" stats cube.mesh --ugawg linear --json stats-file.json
+expect_json stats-file.json edges 279
+run stats-identity 0 "$ar3" stats cube.mesh --json identity.json
+expect_json identity.json volume 1.000000
+
+section "check"
+run check-valid 0 "$ar3" check cube.mesh
+expect_in check-valid "valid"
+# Tetrahedron 1 with its first two vertices swapped: inverted.
+awk 'state == 2 { t = $1; $1 = $2; $2 = t; state = 3 }
+     state == 1 { state = 2 }
+     /^[ \t]*Tetrahedra[ \t]*$/ && state == 0 { state = 1 }
+     { print }' cube.mesh >inverted.mesh
+cmp -s cube.mesh inverted.mesh && fail "could not make inverted.mesh"
+run check-inverted 1 "$ar3" check inverted.mesh
+expect_in check-inverted "invalid"
+expect_in check-inverted "tetrahedron 1 "
+cat check-inverted.log | head -n 5
+
+section "convert"
+run convert-vtu 0 "$ar3" convert cube.mesh cube.vtu --ugawg linear
+for array in quality subdomain metric; do
+  grep -aq "Name=\"$array\"" cube.vtu || fail "cube.vtu has no $array array"
+done
+run convert-vtu-plain 0 "$ar3" convert cube.mesh plain.vtu
+grep -aq 'Name="quality"' plain.vtu || fail "plain.vtu has no quality array"
+run convert-metric-not-vtu 2 "$ar3" convert cube.mesh x.msh --ugawg linear
+run convert-0 0 "$ar3" convert cube.mesh a.mesh
+run convert-1 0 "$ar3" convert a.mesh b.meshb
+run convert-2 0 "$ar3" convert b.meshb c.msh
+run convert-3 0 "$ar3" convert c.msh d.mesh
+# Points and tetrahedra come back exactly, in the same order.
+sections() { awk '/^[ \t]*(Vertices|Tetrahedra)[ \t]*$/ { on = 1; print; next }
+                  /^[ \t]*[A-Za-z]/ { on = 0 } on' "$1"; }
+sections a.mesh >a.dump
+sections d.mesh >d.dump
+[[ -s a.dump ]] || fail "no Vertices/Tetrahedra in a.mesh"
+cmp -s a.dump d.dump || fail "a.mesh and d.mesh (after .meshb and .msh) differ in vertices or tetrahedra"
+run stats-a 0 "$ar3" stats a.mesh --json a.json
+run stats-d 0 "$ar3" stats d.mesh --json d.json
+for key in vertices tetrahedra edges volume; do
+  [[ "$(json_value a.json $key)" == "$(json_value d.json $key)" ]] ||
+    fail "$key changed through .mesh -> .meshb -> .msh -> .mesh: $(json_value a.json $key) vs $(json_value d.json $key)"
+done
+run check-d 0 "$ar3" check d.mesh
+run convert-same 1 "$ar3" convert cube.mesh ./cube.mesh
+expect_in convert-same "same file"
+
+section "plot"
+run plot 0 "$ar3" plot cube.mesh --ugawg linear --cut x=0.5 -o cube
+for f in cube-quality.svg cube-length.svg cube-cut.svg; do
+  grep -q "<svg" "$f" || fail "$f is not an SVG file"
+done
+run plot-bad-cut 2 "$ar3" plot cube.mesh --cut w=1 -o cube
+
+section "adapt"
+sum_before=$(cksum <cube.mesh)
+run adapt 0 "$ar3" adapt cube.mesh --ugawg linear --cycles 1 --max-passes 3 -o adapted.mesh --json report.json
+cat adapt.log
+expect_in adapt "worst_q"
+expect_in adapt "wrote adapted.mesh"
+[[ -s adapted.mesh ]] || fail "adapt wrote no adapted.mesh"
+ls adapted.mesh.tmp.* >/dev/null 2>&1 && fail "adapt left a temporary file"
+run check-adapted 0 "$ar3" check adapted.mesh
+grep -q '"passes"' report.json || fail "report.json has no passes"
+grep -q '"statistics"' report.json || fail "report.json has no statistics"
+run adapt-quiet 0 "$ar3" adapt cube.mesh --ugawg linear --max-passes 1 --quiet -o quiet.meshb
+grep -q "worst_q" adapt-quiet.log && fail "--quiet printed progress lines"
+run adapt-cycles 0 "$ar3" adapt cube.mesh --ugawg linear --cycles 2 --max-passes 2 --validate-each-pass -o cycles.msh
+expect_in adapt-cycles "cycle"
+run check-cycles 0 "$ar3" check cycles.msh
+
+# mmg3d spellings, a metric from a .sol, and the metric written beside the output.
+write_sol good.sol 64
+run adapt-mmg 0 "$ar3" adapt -in cube.mesh -sol good.sol -out mmg.mesh -hmin 0.01 -hmax 2 -hgrad 1.5 --max-passes 2
+[[ -s mmg.sol ]] || fail "adapt -sol good.sol -out mmg.mesh wrote no mmg.sol"
+run stats-mmg 0 "$ar3" stats mmg.mesh --metric mmg.sol
+run adapt-sol-cycles 2 "$ar3" adapt cube.mesh --metric good.sol --cycles 2 -o x.mesh
+expect_in adapt-sol-cycles "single cycle"
+
+# Without a metric: the identity, bounded by --hmax: a uniform mesh.
+run adapt-uniform 0 "$ar3" adapt cube.mesh --hmax 0.5 --max-passes 2 -q -o uniform.mesh
+run check-uniform 0 "$ar3" check uniform.mesh
+
+# Refusals.
+run adapt-same 1 "$ar3" adapt cube.mesh --ugawg linear -o cube.mesh
+expect_in adapt-same "same file"
+run adapt-same-link 1 "$ar3" adapt cube.mesh --ugawg linear -o "$work_dir/./cube.mesh"
+[[ "$(cksum <cube.mesh)" == "$sum_before" ]] || fail "the input mesh was modified"
+cp good.sol cube.sol
+run adapt-sol-over-input 1 "$ar3" adapt cube.mesh --metric cube.sol -o cube.meshb
+expect_in adapt-sol-over-input "same file"
+[[ -e cube.meshb ]] && fail "adapt wrote cube.meshb although it refused to write cube.sol over the input metric"
+write_sol wrong.sol 63
+run adapt-wrong-count 1 "$ar3" adapt cube.mesh --metric wrong.sol -o w.mesh
+expect_in adapt-wrong-count "63"
+expect_in adapt-wrong-count "64"
+write_sol negative.sol 64 5
+run adapt-negative 1 "$ar3" adapt cube.mesh --metric negative.sol -o n.mesh
+expect_in adapt-negative "vertex 5"
+run stats-negative 1 "$ar3" stats cube.mesh --metric negative.sol
+expect_in stats-negative "vertex 5"
+run stats-json-over-input 1 "$ar3" stats cube.mesh --json=cube.mesh
+run adapt-json-over-output 2 "$ar3" adapt cube.mesh --ugawg linear -o r.mesh --json r.mesh
+[[ "$(cksum <cube.mesh)" == "$sum_before" ]] || fail "the input mesh was modified"
+run adapt-inverted 1 "$ar3" adapt inverted.mesh --ugawg linear -o i.mesh
+expect_in adapt-inverted "inverted"
+run adapt-bad-extension 2 "$ar3" adapt cube.mesh --ugawg linear -o out.stl
+run adapt-no-folder 1 "$ar3" adapt cube.mesh --ugawg linear -o no-such-folder/out.mesh
+for f in w.mesh n.mesh i.mesh x.mesh r.mesh out.stl; do
+  [[ -e $f ]] && fail "$f was written by a refused run"
+done
+
+echo
+echo "ar3_test: all passed in $((SECONDS - start)) s"

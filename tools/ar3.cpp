@@ -1,0 +1,664 @@
+// ar3 — the command line of Anisotropic_remeshing_3.
+//
+//   ar3 stats   MESH [--metric SOL | --ugawg CASE] [--json [FILE]]
+//   ar3 check   MESH
+//   ar3 convert IN OUT [--metric SOL | --ugawg CASE]
+//   ar3 plot    MESH [--metric SOL | --ugawg CASE] [--cut x|y|z=VALUE] -o PREFIX
+//   ar3 adapt   IN [--metric SOL | --ugawg CASE] -o OUT [options]   (also mmg3d's -in -sol -out -hmin -hmax -hgrad)
+//
+// Thin on purpose: this file parses options and calls the public API users
+// call (io/, validity.h, statistics.h, plot.h, adapt.h, progress.h). The
+// command-line reference is doc/ar3.md.
+#include <Anisotropic_remeshing_3/Tet_mesh_3.h>
+#include <Anisotropic_remeshing_3/adapt.h>
+#include <Anisotropic_remeshing_3/error.h>
+#include <Anisotropic_remeshing_3/io/atomic_file.h>
+#include <Anisotropic_remeshing_3/io/read_write.h>
+#include <Anisotropic_remeshing_3/io/vtu.h>
+#include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
+#include <Anisotropic_remeshing_3/metric_fields/vertex_metric_field.h>
+#include <Anisotropic_remeshing_3/plot.h>
+#include <Anisotropic_remeshing_3/progress.h>
+#include <Anisotropic_remeshing_3/statistics.h>
+#include <Anisotropic_remeshing_3/validity.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace ar3 = Anisotropic_remeshing_3;
+namespace io = Anisotropic_remeshing_3::io;
+namespace fs = std::filesystem;
+
+namespace {
+
+// ============================================================================
+// Option parsing: hand-written, small. An option has one or more spellings
+// (the first is its canonical name), takes no value, a value, or an optional
+// value. A spelling may stand for a positional argument (mmg3d's -in).
+// ============================================================================
+
+/// Bad usage: reported with a hint to --help, exit status 2.
+struct Usage_error {
+  std::string message;
+};
+
+enum class Arity { flag, value, optional_value };
+
+struct Option {
+  std::vector<std::string> names;
+  Arity arity = Arity::flag;
+  std::string metavar;
+  std::string help;
+};
+
+struct Command {
+  std::string name;
+  std::string brief;  // one line, for `ar3 --help`
+  std::string synopsis;
+  std::string summary;
+  std::vector<std::string> positionals;  // metavars, all required
+  std::vector<Option> options;
+  std::string epilog = {};
+  std::function<int(const struct Arguments&)> run;
+};
+
+struct Arguments {
+  const Command* command = nullptr;
+  std::map<std::string, std::string> values;  // canonical name -> value ("" for flags)
+  std::vector<std::string> positionals;
+
+  bool has(const std::string& name) const { return values.count(name) != 0; }
+  std::string get(const std::string& name, const std::string& fallback = "") const {
+    auto it = values.find(name);
+    return it == values.end() ? fallback : it->second;
+  }
+  double real(const std::string& name, double fallback) const {
+    if (!has(name)) return fallback;
+    const std::string& s = values.at(name);
+    double x = 0.0;
+    auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
+    if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(x))
+      throw Usage_error{"option " + name + ": '" + s + "' is not a number"};
+    return x;
+  }
+  int integer(const std::string& name, int fallback, int minimum) const {
+    if (!has(name)) return fallback;
+    const std::string& s = values.at(name);
+    int x = 0;
+    auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
+    if (ec != std::errc() || end != s.data() + s.size())
+      throw Usage_error{"option " + name + ": '" + s + "' is not an integer"};
+    if (x < minimum) throw Usage_error{"option " + name + ": must be >= " + std::to_string(minimum) + ", got " + s};
+    return x;
+  }
+};
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+
+bool looks_like_mesh_or_solution(const std::string& s) {
+  const std::string ext = lower_extension(s);
+  return ext == ".mesh" || ext == ".meshb" || ext == ".msh" || ext == ".vtu" || ext == ".sol" || ext == ".solb";
+}
+
+/// Parses argv[first..] for `cmd`. Names map to the first spelling of their option.
+Arguments parse(const Command& cmd, int argc, char** argv, int first) {
+  Arguments a;
+  a.command = &cmd;
+  auto find = [&](std::string_view spelling) -> const Option* {
+    for (const Option& o : cmd.options)
+      for (const std::string& n : o.names)
+        if (n == spelling) return &o;
+    return nullptr;
+  };
+  bool only_positionals = false;
+  for (int i = first; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (only_positionals || arg.size() < 2 || arg[0] != '-') {
+      a.positionals.push_back(arg);
+      continue;
+    }
+    if (arg == "--") {
+      only_positionals = true;
+      continue;
+    }
+    std::optional<std::string> inline_value;
+    std::string spelling = arg;
+    if (arg.rfind("--", 0) == 0) {
+      if (auto eq = arg.find('='); eq != std::string::npos) {
+        spelling = arg.substr(0, eq);
+        inline_value = arg.substr(eq + 1);
+      }
+    }
+    const Option* o = find(spelling);
+    if (!o) throw Usage_error{"unknown option '" + spelling + "'"};
+    const std::string& name = o->names.front();
+    if (a.has(name)) throw Usage_error{"option " + spelling + " given twice (or under two spellings)"};
+    std::string value;
+    if (o->arity == Arity::flag) {
+      if (inline_value) throw Usage_error{"option " + spelling + " takes no value"};
+    } else if (inline_value) {
+      value = *inline_value;
+    } else if (o->arity == Arity::value) {
+      // Always the next argument, even when it begins with '-' (mmg3d's -hgrad -1).
+      if (i + 1 >= argc) throw Usage_error{"option " + spelling + " needs a value (" + o->metavar + ")"};
+      value = argv[++i];
+    } else if (i + 1 < argc && argv[i + 1][0] != '-' && !looks_like_mesh_or_solution(argv[i + 1])) {
+      // Optional value: the next argument, unless it is an option or a mesh/solution file.
+      value = argv[++i];
+    }
+    a.values[name] = value;
+  }
+  // A spelling that stands for the positional (mmg3d's -in) fills it.
+  if (a.has("-in")) {
+    if (!a.positionals.empty()) throw Usage_error{"the input is given twice (as -in and as " + a.positionals[0] + ")"};
+    a.positionals.insert(a.positionals.begin(), a.get("-in"));
+  }
+  if (a.positionals.size() < cmd.positionals.size())
+    throw Usage_error{"missing " + cmd.positionals[a.positionals.size()]};
+  if (a.positionals.size() > cmd.positionals.size())
+    throw Usage_error{"unexpected argument '" + a.positionals[cmd.positionals.size()] + "'"};
+  return a;
+}
+
+std::string help_text(const Command& cmd) {
+  std::string s = "usage: " + cmd.synopsis + "\n\n" + cmd.summary + "\n";
+  if (!cmd.options.empty()) s += "\noptions:\n";
+  for (const Option& o : cmd.options) {
+    std::string names;
+    for (const std::string& n : o.names) names += (names.empty() ? "" : ", ") + n;
+    if (o.arity == Arity::value) names += " " + o.metavar;
+    if (o.arity == Arity::optional_value) names += " [" + o.metavar + "]";
+    s += "  " + names;
+    s += names.size() < 26 ? std::string(28 - names.size() - 2, ' ') : "\n" + std::string(28, ' ');
+    // Indent continuation lines of the help under the first.
+    for (char c : o.help) s += c == '\n' ? "\n" + std::string(28, ' ') : std::string(1, c);
+    s += "\n";
+  }
+  if (!cmd.epilog.empty()) s += "\n" + cmd.epilog + "\n";
+  return s;
+}
+
+// ============================================================================
+// Shared pieces of the commands
+// ============================================================================
+
+const Option metric_option{{"--metric", "-sol"},
+                           Arity::value,
+                           "SOL",
+                           "metric at the vertices (.sol/.solb: symmetric tensors, or scalar sizes)"};
+const Option ugawg_option{{"--ugawg"}, Arity::value, "CASE", "analytic UGAWG metric: linear, polar-1 or polar-2"};
+const Option help_option{{"--help", "-h"}, Arity::flag, "", "show this help and exit"};
+const Option vtu_ascii_option{{"--vtu-ascii"}, Arity::flag, "", ".vtu output: ASCII instead of appended binary"};
+const Option vtu_triangles_option{
+    {"--vtu-triangles"}, Arity::flag, "", ".vtu output: also write the boundary triangles as cells"};
+const Option gmsh_binary_option{{"--gmsh-binary"}, Arity::flag, "", ".msh output: binary instead of ASCII"};
+
+/// Where the metric comes from: a file, an analytic case, or none (identity).
+struct Metric_source {
+  std::string solution_path;  // --metric
+  std::string ugawg_case;     // --ugawg
+  bool given() const { return !solution_path.empty() || !ugawg_case.empty(); }
+  std::string description() const {
+    if (!solution_path.empty()) return solution_path;
+    if (!ugawg_case.empty()) return "UGAWG " + ugawg_case;
+    return "identity (Euclidean lengths)";
+  }
+};
+
+Metric_source metric_source(const Arguments& a) {
+  Metric_source m;
+  if (a.has("--metric") && a.has("--ugawg")) throw Usage_error{"give --metric or --ugawg, not both"};
+  m.solution_path = a.get("--metric");
+  m.ugawg_case = a.get("--ugawg");
+  if (a.has("--metric") && m.solution_path.empty()) throw Usage_error{"--metric needs a file name"};
+  if (a.has("--ugawg")) {
+    try {
+      ar3::ugawg::by_name(m.ugawg_case);
+    } catch (const ar3::Error& e) {
+      throw Usage_error{std::string("--ugawg: ") + e.what()};
+    }
+  }
+  return m;
+}
+
+/// The metric given by a .sol file for `mesh`, its size and positivity checked.
+ar3::Vertex_metric_field read_metric_field(const std::string& path, const ar3::Mesh_data& mesh) {
+  const ar3::Solution_data sol = io::read_solution(path);
+  io::check_solution_size(sol, mesh.points.size(), path);
+  return ar3::Vertex_metric_field::from_solution(sol, path);
+}
+
+/// The metric at every vertex of `mesh`: from the file, the analytic case, or the identity.
+std::vector<ar3::Metric_3> vertex_metrics(const Metric_source& source, const ar3::Mesh_data& mesh) {
+  if (!source.solution_path.empty()) return read_metric_field(source.solution_path, mesh).metrics();
+  if (!source.ugawg_case.empty())
+    return ar3::metrics_at_vertices(ar3::Analytic_metric_field(ar3::ugawg::by_name(source.ugawg_case)), mesh);
+  return std::vector<ar3::Metric_3>(mesh.points.size());  // default-constructed: identity
+}
+
+io::Write_options write_options(const Arguments& a) {
+  io::Write_options w;
+  w.gmsh_binary = a.has("--gmsh-binary");
+  w.vtu_binary = !a.has("--vtu-ascii");
+  w.vtu_boundary_triangles = a.has("--vtu-triangles");
+  return w;
+}
+
+/// Writes a mesh by extension; a .vtu also gets the cell data "quality" and
+/// "subdomain", and the point data "metric" when a metric was given.
+void write_mesh_for_users(const std::string& path, const ar3::Mesh_data& mesh,
+                          const std::vector<ar3::Metric_3>& metrics, bool metric_given, const io::Write_options& w) {
+  if (lower_extension(path) != ".vtu") return io::write_mesh(path, mesh, w);
+  io::Vtu_fields fields;
+  fields.cell_fields.push_back({"quality", ar3::ugawg_tet_qualities(mesh, metrics)});
+  fields.int_cell_fields.push_back({"subdomain", mesh.tetrahedron_refs});
+  fields.int_cell_fields.back().second.resize(mesh.tetrahedra.size(), 0);
+  if (metric_given) {
+    ar3::Field_data f = std::move(ar3::to_solution(metrics).fields.front());
+    f.name = "metric";
+    fields.point_fields.push_back(std::move(f));
+  }
+  io::write_vtu(path, mesh, fields, {.binary = w.vtu_binary, .boundary_triangles = w.vtu_boundary_triangles});
+}
+
+/// Refuses, before any long work, an output the writers could not produce.
+void check_mesh_output(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  if (ext != ".mesh" && ext != ".meshb" && ext != ".msh" && ext != ".vtu")
+    throw Usage_error{"cannot write a mesh to " + path + ": unknown extension " + (ext.empty() ? "(none)" : ext) +
+                      " (expected .mesh, .meshb, .msh or .vtu)"};
+}
+
+/// Whether two spellings name the same (maybe not yet existing) file.
+bool same_path(const std::string& a, const std::string& b) {
+  if (a.empty() || b.empty()) return false;
+  std::error_code ea, eb;
+  const fs::path pa = fs::weakly_canonical(a, ea), pb = fs::weakly_canonical(b, eb);
+  return !ea && !eb && pa == pb;
+}
+
+void check_output_folder(const std::string& path) {
+  const fs::path parent = fs::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !fs::is_directory(parent, ec))
+    throw ar3::Error(path + ": cannot write: the folder " + parent.string() + " does not exist");
+}
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", c);
+      out += b;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+// ============================================================================
+// The commands
+// ============================================================================
+
+int run_stats(const Arguments& a) {
+  const std::string path = a.positionals[0];
+  const Metric_source source = metric_source(a);
+  const ar3::Mesh_data mesh = io::read_mesh(path);
+  const std::vector<ar3::Metric_3> metrics = vertex_metrics(source, mesh);
+  const ar3::Mesh_statistics stats = ar3::compute_statistics(mesh, metrics);
+  if (a.has("--json")) {
+    const std::string json = ar3::statistics_json(stats) + "\n";
+    const std::string file = a.get("--json");
+    if (file.empty() || file == "-") {
+      std::cout << json;
+      return 0;
+    }
+    io::check_not_same_file(path, file);
+    if (!source.solution_path.empty()) io::check_not_same_file(source.solution_path, file);
+    ar3::write_text_file(file, json);
+  }
+  std::cout << path << " (metric: " << source.description() << ")\n" << ar3::format_statistics(stats);
+  return 0;
+}
+
+int run_check(const Arguments& a) {
+  const std::string path = a.positionals[0];
+  ar3::Validity_options options;
+  options.max_reported_per_kind = std::size_t(a.integer("--max-per-kind", 0, 0));
+  if (options.max_reported_per_kind == 0) options.max_reported_per_kind = std::numeric_limits<std::size_t>::max();
+  const ar3::Mesh_data mesh = io::read_mesh(path);
+  const ar3::Validity_report report = ar3::check_validity(mesh, options);
+  std::cout << path << ": " << report.summary();
+  return report.valid() ? 0 : 1;
+}
+
+int run_convert(const Arguments& a) {
+  const std::string in = a.positionals[0], out = a.positionals[1];
+  const Metric_source source = metric_source(a);
+  check_mesh_output(out);
+  if (source.given() && lower_extension(out) != ".vtu")
+    throw Usage_error{"--metric and --ugawg are only used when writing .vtu (the quality and metric data)"};
+  io::check_not_same_file(in, out);
+  if (!source.solution_path.empty()) io::check_not_same_file(source.solution_path, out);
+  const ar3::Mesh_data mesh = io::read_mesh(in);
+  const std::vector<ar3::Metric_3> metrics =
+      lower_extension(out) == ".vtu" ? vertex_metrics(source, mesh) : std::vector<ar3::Metric_3>();
+  write_mesh_for_users(out, mesh, metrics, source.given(), write_options(a));
+  std::cout << in << " -> " << out << ": " << mesh.points.size() << " vertices, " << mesh.tetrahedra.size()
+            << " tetrahedra, " << mesh.triangles.size() << " triangles\n";
+  return 0;
+}
+
+int run_plot(const Arguments& a) {
+  const std::string path = a.positionals[0];
+  const Metric_source source = metric_source(a);
+  if (!a.has("-o")) throw Usage_error{"missing -o PREFIX"};
+  const std::string prefix = a.get("-o");
+  // --cut AXIS=VALUE
+  const std::string cut = a.get("--cut", "z=0.5");
+  if (cut.size() < 3 || cut[1] != '=' || (cut[0] != 'x' && cut[0] != 'y' && cut[0] != 'z'))
+    throw Usage_error{"--cut: expected x=VALUE, y=VALUE or z=VALUE, got '" + cut + "'"};
+  double value = 0.0;
+  {
+    auto [end, ec] = std::from_chars(cut.data() + 2, cut.data() + cut.size(), value);
+    if (ec != std::errc() || end != cut.data() + cut.size())
+      throw Usage_error{"--cut: '" + cut.substr(2) + "' is not a number"};
+  }
+  const std::string outputs[3] = {prefix + "-quality.svg", prefix + "-length.svg", prefix + "-cut.svg"};
+  for (const std::string& o : outputs) {
+    io::check_not_same_file(path, o);
+    check_output_folder(o);
+  }
+  const ar3::Mesh_data mesh = io::read_mesh(path);
+  const std::vector<ar3::Metric_3> metrics = vertex_metrics(source, mesh);
+  const ar3::Mesh_statistics stats = ar3::compute_statistics(mesh, metrics);
+  const std::string title = fs::path(path).filename().string() + " (metric: " + source.description() + ")";
+  ar3::write_text_file(outputs[0], ar3::quality_histogram_svg(stats, title));
+  ar3::write_text_file(outputs[1], ar3::length_histogram_svg(stats, title));
+  ar3::write_text_file(outputs[2], ar3::cut_svg(mesh, metrics, cut[0] - 'x', value, title));
+  for (const std::string& o : outputs) std::cout << "wrote " << o << "\n";
+  return 0;
+}
+
+int run_adapt(const Arguments& a) {
+  const std::string in = a.positionals[0];
+  if (!a.has("-o")) throw Usage_error{"missing -o OUT (or -out OUT)"};
+  const std::string out = a.get("-o");
+  const Metric_source source = metric_source(a);
+  const bool quiet = a.has("--quiet"), overwrite = a.has("--overwrite");
+  const int cycles = a.integer("--cycles", 1, 1);
+  if (cycles > 1 && !source.solution_path.empty())
+    throw Usage_error{"--cycles " + std::to_string(cycles) +
+                      " needs a metric that can be evaluated at new vertices (--ugawg); a .sol metric is known at the "
+                      "input vertices only, so it allows a single cycle"};
+
+  ar3::Adapt_parameters p;
+  p.max_passes = a.integer("--max-passes", p.max_passes, 0);
+  p.hgrad = a.real("--hgrad", p.hgrad);
+  p.hmin = a.real("--hmin", p.hmin);
+  p.hmax = a.real("--hmax", p.hmax);
+  p.validate_each_pass = a.has("--validate-each-pass");
+
+  // Outputs: checked before any work, so a long run is not lost at the end.
+  check_mesh_output(out);
+  check_output_folder(out);
+  std::string solution_out;
+  if (!source.solution_path.empty()) {
+    const std::string sol_ext = lower_extension(source.solution_path) == ".solb" ? ".solb" : ".sol";
+    solution_out = fs::path(out).replace_extension(sol_ext).string();
+  }
+  const std::string json_out = a.get("--json");
+  if (a.has("--json") && json_out.empty()) throw Usage_error{"--json needs a file name (REPORT)"};
+  if (!overwrite) {
+    std::vector<std::string> inputs = {in};
+    if (!source.solution_path.empty()) inputs.push_back(source.solution_path);
+    for (const std::string& o : {out, solution_out, json_out})
+      if (!o.empty())
+        for (const std::string& i : inputs) io::check_not_same_file(i, o);
+  }
+  if (!json_out.empty()) check_output_folder(json_out);
+  if (!json_out.empty() && (same_path(json_out, out) || same_path(json_out, solution_out)))
+    throw Usage_error{"--json " + json_out + ": the report would overwrite another output of this run"};
+
+  // Input: read and validated before anything else.
+  const ar3::Mesh_data input = io::read_mesh(in);
+  ar3::throw_if_invalid(input, in);
+  std::optional<ar3::Vertex_metric_field> solution_field;
+  if (!source.solution_path.empty()) solution_field = read_metric_field(source.solution_path, input);
+  ar3::Tet_mesh_3 mesh(input);
+
+  if (!quiet) {
+    std::cout << "adapting " << in << " (" << input.points.size() << " vertices, " << input.tetrahedra.size()
+              << " tetrahedra) to " << source.description() << "\n"
+              << ar3::pass_line_header(cycles > 1) << "\n";
+  }
+  ar3::Cycle_callbacks cb;
+  if (!quiet)
+    cb.on_pass = [&](int cycle, const ar3::Pass_report& r) {
+      std::cout << ar3::pass_line(r, cycles > 1 ? cycle : 0) << std::endl;
+    };
+  if (p.validate_each_pass)
+    cb.validator = [&](int cycle, int pass) {
+      ar3::throw_if_invalid(mesh.to_mesh_data(), "mesh after cycle " + std::to_string(cycle) + ", pass " +
+                                                     std::to_string(pass) + " (an internal error: please report it)");
+    };
+
+  std::vector<ar3::Metric_3> final_metrics;
+  std::vector<ar3::Adapt_report> reports;
+  if (solution_field) {
+    reports = ar3::adapt_cycles(mesh, *solution_field, p, 1, cb, &final_metrics);
+  } else if (!source.ugawg_case.empty()) {
+    reports = ar3::adapt_cycles(mesh, ar3::Analytic_metric_field(ar3::ugawg::by_name(source.ugawg_case)), p, cycles, cb,
+                                &final_metrics);
+  } else {
+    reports = ar3::adapt_cycles(mesh, ar3::Analytic_metric_field([](const ar3::Vector_3&) { return ar3::Metric_3(); }),
+                                p, cycles, cb, &final_metrics);
+  }
+
+  std::vector<ar3::Index> old_to_new;
+  const ar3::Mesh_data result = mesh.to_mesh_data(&old_to_new);
+  std::vector<ar3::Metric_3> metrics(result.points.size());
+  for (std::size_t v = 0; v < old_to_new.size() && v < final_metrics.size(); ++v)
+    if (old_to_new[v] != ar3::invalid_index) metrics[old_to_new[v]] = final_metrics[v];
+  // The library keeps the mesh valid after every operation; a last check
+  // makes sure an invalid mesh is never written.
+  ar3::throw_if_invalid(result, "adapted mesh (an internal error: please report it; nothing was written)");
+
+  const ar3::Mesh_statistics stats = ar3::compute_statistics(result, metrics);
+  if (!solution_out.empty()) io::write_solution(solution_out, ar3::to_solution(metrics));
+  write_mesh_for_users(out, result, metrics, source.given(), write_options(a));
+  if (!json_out.empty()) {
+    std::string json = "{\n  \"input\": " + json_string(in) + ",\n  \"metric\": " + json_string(source.description()) +
+                       ",\n  \"output\": " + json_string(out) + ",\n";
+    if (!solution_out.empty()) json += "  \"output_metric\": " + json_string(solution_out) + ",\n";
+    json += "  \"cycles\": " + ar3::adapt_reports_json(reports, "  ") +
+            ",\n  \"statistics\": " + ar3::statistics_json(stats) + "\n}\n";
+    ar3::write_text_file(json_out, json);
+  }
+
+  double seconds = 0.0;
+  for (const auto& r : reports) seconds += r.seconds;
+  std::cout << "wrote " << out << (solution_out.empty() ? "" : " and " + solution_out)
+            << (json_out.empty() ? "" : " and " + json_out) << " (" << seconds << " s)\n"
+            << out << " (metric: " << source.description() << ")\n"
+            << ar3::format_statistics(stats);
+  return 0;
+}
+
+// ============================================================================
+// The command table
+// ============================================================================
+
+std::vector<Command> commands() {
+  std::vector<Command> c;
+  c.push_back({
+      .name = "stats",
+      .brief = "UGAWG statistics of a mesh in a metric (text or JSON)",
+      .synopsis = "ar3 stats MESH [--metric SOL | --ugawg CASE] [--json [FILE]]",
+      .summary = "Prints the UGAWG statistics of MESH in a metric: counts, volume, edge lengths (share in\n"
+                 "[1/sqrt2, sqrt2]) and mean-ratio qualities with their histograms. Without a metric the\n"
+                 "identity is used (Euclidean lengths).",
+      .positionals = {"MESH"},
+      .options = {metric_option,
+                  ugawg_option,
+                  {{"--json"},
+                   Arity::optional_value,
+                   "FILE",
+                   "print the statistics as JSON instead of text (to FILE if given,\n"
+                   "then the text goes to the terminal); FILE is the next argument\n"
+                   "unless it begins with '-' or names a mesh or solution file"},
+                  help_option},
+      .run = run_stats,
+  });
+  c.push_back({
+      .name = "check",
+      .brief = "full validity check; exit status 1 if the mesh is invalid",
+      .synopsis = "ar3 check MESH [--max-per-kind N]",
+      .summary = "Full validity check of MESH: indices, exact orientation of every tetrahedron, duplicates,\n"
+                 "conformity, boundary triangles, manifold boundary, volumes. Prints every problem entity by\n"
+                 "entity (numbered from 1, as in mesh files) and a summary. Exit status 0 if the mesh is\n"
+                 "valid, 1 if not.",
+      .positionals = {"MESH"},
+      .options = {{{"--max-per-kind"}, Arity::value, "N", "list at most N problems of each kind (default: all)"},
+                  help_option},
+      .run = run_check,
+  });
+  c.push_back({
+      .name = "convert",
+      .brief = "convert between .mesh .meshb .msh (and write .vtu for viewing)",
+      .synopsis = "ar3 convert IN OUT [--metric SOL | --ugawg CASE]",
+      .summary = "Converts a mesh by extension: reads .mesh .meshb .msh, writes .mesh .meshb .msh .vtu.\n"
+                 "A .vtu also gets the cell data \"quality\" (UGAWG mean ratio in the metric, identity by\n"
+                 "default) and \"subdomain\", and the point data \"metric\" when a metric is given.",
+      .positionals = {"IN", "OUT"},
+      .options = {metric_option, ugawg_option, gmsh_binary_option, vtu_ascii_option, vtu_triangles_option, help_option},
+      .run = run_convert,
+  });
+  c.push_back({
+      .name = "plot",
+      .brief = "SVG histograms of quality and edge length, and a cut of the mesh",
+      .synopsis = "ar3 plot MESH [--metric SOL | --ugawg CASE] [--cut x|y|z=VALUE] -o PREFIX",
+      .summary = "Writes PREFIX-quality.svg (quality histogram), PREFIX-length.svg (edge length histogram)\n"
+                 "and PREFIX-cut.svg (the tetrahedra cut by a plane, colored by quality).",
+      .positionals = {"MESH"},
+      .options = {metric_option,
+                  ugawg_option,
+                  {{"--cut"}, Arity::value, "AXIS=VALUE", "cutting plane of PREFIX-cut.svg (default z=0.5)"},
+                  {{"-o", "--output"}, Arity::value, "PREFIX", "prefix of the three .svg files (required)"},
+                  help_option},
+      .run = run_plot,
+  });
+  c.push_back({
+      .name = "adapt",
+      .brief = "adapt a mesh to a metric field (mmg3d-like options)",
+      .synopsis = "ar3 adapt IN [--metric SOL | --ugawg CASE] -o OUT [options]\n"
+                  "       ar3 adapt -in IN -sol SOL -out OUT [-hmin H] [-hmax H] [-hgrad B]   (mmg3d spellings)",
+      .summary = "Adapts the tetrahedral mesh IN to a metric by local operations (split, collapse, swap, smooth)\n"
+                 "and writes OUT (.mesh .meshb .msh .vtu). Prints a progress line per pass and the statistics\n"
+                 "of the result. The input is validated first. With --metric SOL the metric of the result is\n"
+                 "written beside OUT with SOL's extension (out.mesh -> out.sol). Without a metric, the identity\n"
+                 "bounded by --hmin/--hmax: --hmax 0.1 asks for a uniform mesh of size 0.1.",
+      .positionals = {"IN"},
+      .options =
+          {{{"-in"}, Arity::value, "IN", "the input mesh (mmg3d spelling of the positional IN)"},
+           metric_option,
+           ugawg_option,
+           {{"-o", "-out", "--output"}, Arity::value, "OUT", "the adapted mesh (required)"},
+           {{"--hgrad", "-hgrad"}, Arity::value, "B", "gradation of the metric, B > 1 (default: none; B <= 1: none)"},
+           {{"--hmin", "-hmin"}, Arity::value, "H", "smallest size allowed (default: none)"},
+           {{"--hmax", "-hmax"}, Arity::value, "H", "largest size allowed (default: none)"},
+           {{"--max-passes"}, Arity::value, "N", "size passes per cycle at most (default 20)"},
+           {{"--cycles"},
+            Arity::value,
+            "N",
+            "adapt cycles (default 1); each evaluates the analytic metric at\n"
+            "the current vertices, then adapts: the UGAWG protocol (--ugawg only)"},
+           {{"--json"}, Arity::value, "REPORT", "write the report of every pass and the final statistics as JSON"},
+           {{"--quiet", "-q"}, Arity::flag, "", "no progress lines (the final statistics are still printed)"},
+           {{"--overwrite"}, Arity::flag, "", "allow an output to be the same file as an input"},
+           {{"--validate-each-pass"}, Arity::flag, "", "run the full validity check after every pass (slow)"},
+           gmsh_binary_option,
+           vtu_ascii_option,
+           vtu_triangles_option,
+           help_option},
+      .epilog = "Outputs are written to a temporary file and renamed, so an interrupted run leaves no partial\n"
+                "output under the requested name.",
+      .run = run_adapt,
+  });
+  return c;
+}
+
+std::string main_help(const std::vector<Command>& cmds) {
+  std::string s =
+      "usage: ar3 COMMAND [ARGS] [OPTIONS]\n\n"
+      "Anisotropic remeshing of tetrahedral meshes (Anisotropic_remeshing_3).\n\ncommands:\n";
+  for (const Command& c : cmds) {
+    s += "  " + c.name + std::string(10 - c.name.size(), ' ') + c.brief + "\n";
+  }
+  s += "\nRun 'ar3 COMMAND --help' for the options of a command. Reference: doc/ar3.md\n";
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::ios::sync_with_stdio(false);
+  const std::vector<Command> cmds = commands();
+  if (argc < 2) {
+    std::cerr << main_help(cmds);
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    std::cout << main_help(cmds);
+    return 0;
+  }
+  const Command* cmd = nullptr;
+  for (const Command& c : cmds)
+    if (c.name == name) cmd = &c;
+  if (!cmd) {
+    std::cerr << "ar3: unknown command '" << name << "'\nTry 'ar3 --help' for the list of commands.\n";
+    return 2;
+  }
+  for (int i = 2; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--") break;
+    if (arg == "--help" || arg == "-h") {
+      std::cout << help_text(*cmd);
+      return 0;
+    }
+  }
+  try {
+    return cmd->run(parse(*cmd, argc, argv, 2));
+  } catch (const Usage_error& e) {
+    std::cerr << "ar3 " << cmd->name << ": " << e.message << "\nTry 'ar3 " << cmd->name << " --help'.\n";
+    return 2;
+  } catch (const std::exception& e) {  // ar3::Error and anything else (bad_alloc...)
+    std::cout.flush();
+    std::string message = e.what();
+    while (!message.empty() && message.back() == '\n') message.pop_back();
+    std::cerr << "ar3: error: " << message << "\n";
+    return 1;
+  }
+}
