@@ -203,6 +203,8 @@ const Option metric_option{{"--metric", "-sol"},
                            "SOL",
                            "metric at the vertices (.sol/.solb: symmetric tensors, or scalar sizes)"};
 const Option ugawg_option{{"--ugawg"}, Arity::value, "CASE", "analytic UGAWG metric: linear, polar-1 or polar-2"};
+const Option metric_scale_option{
+    {"--metric-scale"}, Arity::value, "S", "multiply the metric by S > 0 (sizes / sqrt(S), complexity x S^1.5; default 1)"};
 const Option help_option{{"--help", "-h"}, Arity::flag, "", "show this help and exit"};
 const Option vtu_ascii_option{{"--vtu-ascii"}, Arity::flag, "", ".vtu output: ASCII instead of appended binary"};
 const Option vtu_triangles_option{
@@ -213,6 +215,7 @@ const Option gmsh_binary_option{{"--gmsh-binary"}, Arity::flag, "", ".msh output
 struct Metric_source {
   std::string solution_path;  // --metric
   std::string ugawg_case;     // --ugawg
+  double scale = 1.0;         // --metric-scale
   bool given() const { return !solution_path.empty() || !ugawg_case.empty(); }
   std::string description() const {
     if (!solution_path.empty()) return solution_path;
@@ -226,6 +229,8 @@ Metric_source metric_source(const Arguments& a) {
   if (a.has("--metric") && a.has("--ugawg")) throw Usage_error{"give --metric or --ugawg, not both"};
   m.solution_path = a.get("--metric");
   m.ugawg_case = a.get("--ugawg");
+  m.scale = a.real("--metric-scale", 1.0);
+  if (!(m.scale > 0.0) || !std::isfinite(m.scale)) throw Usage_error{"--metric-scale must be a positive number"};
   if (a.has("--metric") && m.solution_path.empty()) throw Usage_error{"--metric needs a file name"};
   if (a.has("--ugawg")) {
     try {
@@ -238,17 +243,27 @@ Metric_source metric_source(const Arguments& a) {
 }
 
 /// The metric given by a .sol file for `mesh`, its size and positivity checked.
-ar3::Vertex_metric_field read_metric_field(const std::string& path, const ar3::Mesh_data& mesh) {
+ar3::Vertex_metric_field read_metric_field(const std::string& path, const ar3::Mesh_data& mesh, double scale = 1.0) {
   const ar3::Solution_data sol = io::read_solution(path);
   io::check_solution_size(sol, mesh.points.size(), path);
-  return ar3::Vertex_metric_field::from_solution(sol, path);
+  ar3::Vertex_metric_field field = ar3::Vertex_metric_field::from_solution(sol, path);
+  if (scale == 1.0) return field;
+  std::vector<ar3::Metric_3> scaled = field.metrics();
+  for (ar3::Metric_3& m : scaled) m = m.scaled(scale);
+  return ar3::Vertex_metric_field(std::move(scaled));
+}
+
+/// The analytic UGAWG metric of the source, multiplied by its scale.
+auto analytic_metric(const Metric_source& source) {
+  const ar3::ugawg::Function f = ar3::ugawg::by_name(source.ugawg_case);
+  const double s = source.scale;
+  return ar3::Analytic_metric_field([f, s](const ar3::Vector_3& p) { return s == 1.0 ? f(p) : f(p).scaled(s); });
 }
 
 /// The metric at every vertex of `mesh`: from the file, the analytic case, or the identity.
 std::vector<ar3::Metric_3> vertex_metrics(const Metric_source& source, const ar3::Mesh_data& mesh) {
-  if (!source.solution_path.empty()) return read_metric_field(source.solution_path, mesh).metrics();
-  if (!source.ugawg_case.empty())
-    return ar3::metrics_at_vertices(ar3::Analytic_metric_field(ar3::ugawg::by_name(source.ugawg_case)), mesh);
+  if (!source.solution_path.empty()) return read_metric_field(source.solution_path, mesh, source.scale).metrics();
+  if (!source.ugawg_case.empty()) return ar3::metrics_at_vertices(analytic_metric(source), mesh);
   return std::vector<ar3::Metric_3>(mesh.points.size());  // default-constructed: identity
 }
 
@@ -445,7 +460,7 @@ int run_adapt(const Arguments& a) {
   const ar3::Mesh_data input = io::read_mesh(in);
   ar3::throw_if_invalid(input, in);
   std::optional<ar3::Vertex_metric_field> solution_field;
-  if (!source.solution_path.empty()) solution_field = read_metric_field(source.solution_path, input);
+  if (!source.solution_path.empty()) solution_field = read_metric_field(source.solution_path, input, source.scale);
   ar3::Tet_mesh_3 mesh(input);
 
   if (!quiet) {
@@ -469,7 +484,7 @@ int run_adapt(const Arguments& a) {
   if (solution_field) {
     reports = ar3::adapt_cycles(mesh, *solution_field, p, 1, cb, &final_metrics);
   } else if (!source.ugawg_case.empty()) {
-    reports = ar3::adapt_cycles(mesh, ar3::Analytic_metric_field(ar3::ugawg::by_name(source.ugawg_case)), p, cycles, cb,
+    reports = ar3::adapt_cycles(mesh, analytic_metric(source), p, cycles, cb,
                                 &final_metrics);
   } else {
     reports = ar3::adapt_cycles(mesh, ar3::Analytic_metric_field([](const ar3::Vector_3&) { return ar3::Metric_3(); }),
@@ -522,6 +537,7 @@ std::vector<Command> commands() {
       .positionals = {"MESH"},
       .options = {metric_option,
                   ugawg_option,
+           metric_scale_option,
                   {{"--json"},
                    Arity::optional_value,
                    "FILE",
@@ -552,7 +568,7 @@ std::vector<Command> commands() {
                  "A .vtu also gets the cell data \"quality\" (UGAWG mean ratio in the metric, identity by\n"
                  "default) and \"subdomain\", and the point data \"metric\" when a metric is given.",
       .positionals = {"IN", "OUT"},
-      .options = {metric_option, ugawg_option, gmsh_binary_option, vtu_ascii_option, vtu_triangles_option, help_option},
+      .options = {metric_option, ugawg_option, metric_scale_option, gmsh_binary_option, vtu_ascii_option, vtu_triangles_option, help_option},
       .run = run_convert,
   });
   c.push_back({
@@ -564,6 +580,7 @@ std::vector<Command> commands() {
       .positionals = {"MESH"},
       .options = {metric_option,
                   ugawg_option,
+           metric_scale_option,
                   {{"--cut"}, Arity::value, "AXIS=VALUE", "cutting plane of PREFIX-cut.svg (default z=0.5)"},
                   {{"-o", "--output"}, Arity::value, "PREFIX", "prefix of the three .svg files (required)"},
                   help_option},
@@ -584,11 +601,12 @@ std::vector<Command> commands() {
           {{{"-in"}, Arity::value, "IN", "the input mesh (mmg3d spelling of the positional IN)"},
            metric_option,
            ugawg_option,
+           metric_scale_option,
            {{"-o", "-out", "--output"}, Arity::value, "OUT", "the adapted mesh (required)"},
            {{"--hgrad", "-hgrad"}, Arity::value, "B", "gradation of the metric, B > 1 (default: none; B <= 1: none)"},
            {{"--hmin", "-hmin"}, Arity::value, "H", "smallest size allowed (default: none)"},
            {{"--hmax", "-hmax"}, Arity::value, "H", "largest size allowed (default: none)"},
-           {{"--max-passes"}, Arity::value, "N", "size passes per cycle at most (default 20)"},
+           {{"--max-passes"}, Arity::value, "N", "size passes per cycle at most (default 10)"},
            {{"--cycles"},
             Arity::value,
             "N",
