@@ -231,5 +231,18 @@ for f in w.mesh n.mesh i.mesh x.mesh r.mesh out.stl; do
   [[ -e $f ]] && fail "$f was written by a refused run"
 done
 
+section "adapt carries solution fields (--field)"
+# u = x + 2y + 3z at the input vertices: linear, so carried exactly.
+awk '/^[ \t]*Vertices[ \t]*$/ { getline n; for (i = 0; i < n; ++i) { getline; printf "%.17g\n", $1 + 2 * $2 + 3 * $3 } exit }' \
+  cube.mesh >u.values
+{ printf 'MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n%s\n1 1\n' "$(wc -l <u.values)"; cat u.values; printf 'End\n'; } >u.sol
+run adapt-field 0 "$ar3" adapt cube.mesh --ugawg linear --max-passes 3 -o carried.mesh --field u.sol --field-output carried-u.sol
+awk 'FNR == 1 { file++ }
+  file == 1 && /^[ \t]*Vertices[ \t]*$/ { getline n; for (i = 1; i <= n; ++i) { getline; x[i] = $1 + 2 * $2 + 3 * $3 } }
+  file == 2 && /^[ \t]*SolAtVertices[ \t]*$/ { getline m; getline; for (i = 1; i <= m; ++i) { getline; d = $1 - x[i]; if (d < 0) d = -d; if (d > worst) worst = d } count = m }
+  END { if (count != n || worst > 1e-12) { print "count " count " of " n ", worst error " worst; exit 1 } }' \
+  carried.mesh carried-u.sol || fail "adapt --field: the carried linear field is not exact"
+run adapt-field-alone 2 "$ar3" adapt cube.mesh --ugawg linear -o carried2.mesh --field u.sol
+
 echo
 echo "ar3_test: all passed in $((SECONDS - start)) s"

@@ -445,10 +445,20 @@ int run_adapt(const Arguments& a) {
   }
   const std::string json_out = a.get("--json");
   if (a.has("--json") && json_out.empty()) throw Usage_error{"--json needs a file name (REPORT)"};
+  const std::string field_in = a.get("--field"), field_out = a.get("--field-output");
+  if (field_in.empty() != field_out.empty())
+    throw Usage_error{"--field SOL and --field-output FILE go together (the fields carried and where they go)"};
+  if (!field_out.empty()) {
+    check_output_folder(field_out);
+    for (const std::string& o : {out, solution_out, json_out})
+      if (!o.empty() && same_path(field_out, o))
+        throw Usage_error{"--field-output " + field_out + ": would overwrite another output of this run"};
+  }
   if (!overwrite) {
     std::vector<std::string> inputs = {in};
     if (!source.solution_path.empty()) inputs.push_back(source.solution_path);
-    for (const std::string& o : {out, solution_out, json_out})
+    if (!field_in.empty()) inputs.push_back(field_in);
+    for (const std::string& o : {out, solution_out, json_out, field_out})
       if (!o.empty())
         for (const std::string& i : inputs) io::check_not_same_file(i, o);
   }
@@ -479,16 +489,31 @@ int run_adapt(const Arguments& a) {
                                                      std::to_string(pass) + " (an internal error: please report it)");
     };
 
+  // Solution fields that ride along (--field): linear interpolation at new vertices.
+  std::optional<ar3::Solution_data> carried;
+  std::vector<ar3::Vertex_field> vertex_fields;
+  if (!field_in.empty()) {
+    carried = io::read_solution(field_in);
+    io::check_solution_size(*carried, input.points.size(), field_in);
+    for (const ar3::Field_data& f : carried->fields) {
+      for (std::size_t i = 0; i < f.values.size(); ++i)
+        if (!std::isfinite(f.values[i]))
+          throw ar3::Error(field_in + ": vertex " + std::to_string(i / ar3::field_size(f.kind) + 1) +
+                           ": value is not a finite number");
+      vertex_fields.push_back({ar3::field_size(f.kind), f.values});
+    }
+  }
+  std::vector<ar3::Vertex_field>* fields = carried ? &vertex_fields : nullptr;
+
   std::vector<ar3::Metric_3> final_metrics;
   std::vector<ar3::Adapt_report> reports;
   if (solution_field) {
-    reports = ar3::adapt_cycles(mesh, *solution_field, p, 1, cb, &final_metrics);
+    reports = ar3::adapt_cycles(mesh, *solution_field, p, 1, cb, &final_metrics, fields);
   } else if (!source.ugawg_case.empty()) {
-    reports = ar3::adapt_cycles(mesh, analytic_metric(source), p, cycles, cb,
-                                &final_metrics);
+    reports = ar3::adapt_cycles(mesh, analytic_metric(source), p, cycles, cb, &final_metrics, fields);
   } else {
     reports = ar3::adapt_cycles(mesh, ar3::Analytic_metric_field([](const ar3::Vector_3&) { return ar3::Metric_3(); }),
-                                p, cycles, cb, &final_metrics);
+                                p, cycles, cb, &final_metrics, fields);
   }
 
   std::vector<ar3::Index> old_to_new;
@@ -502,6 +527,20 @@ int run_adapt(const Arguments& a) {
 
   const ar3::Mesh_statistics stats = ar3::compute_statistics(result, metrics);
   if (!solution_out.empty()) io::write_solution(solution_out, ar3::to_solution(metrics));
+  if (carried) {
+    ar3::Solution_data out_fields;
+    out_fields.vertex_count = result.points.size();
+    for (std::size_t k = 0; k < carried->fields.size(); ++k) {
+      ar3::Field_data f = carried->fields[k];
+      const int n = vertex_fields[k].components;
+      f.values.assign(result.points.size() * n, 0.0);
+      for (std::size_t v = 0; v < old_to_new.size(); ++v)
+        if (old_to_new[v] != ar3::invalid_index)
+          for (int c = 0; c < n; ++c) f.values[old_to_new[v] * n + c] = vertex_fields[k].values[v * n + c];
+      out_fields.fields.push_back(std::move(f));
+    }
+    io::write_solution(field_out, out_fields);
+  }
   write_mesh_for_users(out, result, metrics, source.given(), write_options(a));
   if (!json_out.empty()) {
     std::string json = "{\n  \"input\": " + json_string(in) + ",\n  \"metric\": " + json_string(source.description()) +
@@ -613,6 +652,8 @@ std::vector<Command> commands() {
             "adapt cycles (default 1); each evaluates the analytic metric at\n"
             "the current vertices, then adapts: the UGAWG protocol (--ugawg only)"},
            {{"--json"}, Arity::value, "REPORT", "write the report of every pass and the final statistics as JSON"},
+           {{"--field"}, Arity::value, "SOL", "solution fields at the input vertices to carry along (linear interpolation)"},
+           {{"--field-output"}, Arity::value, "FILE", "where the carried fields go (.sol/.solb), at the output vertices"},
            {{"--quiet", "-q"}, Arity::flag, "", "no progress lines (the final statistics are still printed)"},
            {{"--overwrite"}, Arity::flag, "", "allow an output to be the same file as an input"},
            {{"--validate-each-pass"}, Arity::flag, "", "run the full validity check after every pass (slow)"},

@@ -217,8 +217,15 @@ void smooth_vertices(Context& ctx, int sweeps) {
 template <class Mesh, class Field>
 Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& p, const Adapt_callbacks& cb,
                         std::chrono::steady_clock::time_point start, Adapt_report report,
-                        std::vector<Metric_3>* final_metrics) {
+                        std::vector<Metric_3>* final_metrics, std::vector<Vertex_field>* vertex_fields) {
   Remeshing_context<Mesh, Field> ctx(mesh, field);
+  if (vertex_fields) {
+    for (const Vertex_field& f : *vertex_fields)
+      if (f.components < 1 || f.values.size() < mesh.vertex_capacity() * std::size_t(f.components))
+        throw Error("adapt: a vertex field needs " + std::to_string(f.components) + " value(s) per vertex for " +
+                    std::to_string(mesh.vertex_capacity()) + " vertices, got " + std::to_string(f.values.size()));
+    ctx.vertex_fields() = std::move(*vertex_fields);
+  }
   Cavity cavity;
   std::vector<Edge_work> edges;
   double unit_share = 0.0;
@@ -284,6 +291,10 @@ Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
   if (final_metrics) {
     final_metrics->assign(ctx.metrics().begin(), ctx.metrics().begin() + mesh.vertex_capacity());
   }
+  if (vertex_fields) {
+    *vertex_fields = std::move(ctx.vertex_fields());
+    for (Vertex_field& f : *vertex_fields) f.values.resize(mesh.vertex_capacity() * std::size_t(f.components), 0.0);
+  }
   return report;
 }
 
@@ -291,9 +302,12 @@ Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
 
 /// Adapts `mesh` in place to `field`. `final_metrics`, when given, receives
 /// the metric at every vertex of the result (in the mesh's final numbering).
+/// `vertex_fields`, when given, holds fields at the vertices of the input
+/// (solutions): they ride along, linearly interpolated at new and moved
+/// vertices, and hold the values at the vertices of the result on return.
 template <Remeshable_mesh_3 Mesh, Metric_field_3 Field>
 Adapt_report adapt(Mesh& mesh, const Field& field, const Adapt_parameters& p = {}, const Adapt_callbacks& cb = {},
-                   std::vector<Metric_3>* final_metrics = nullptr) {
+                   std::vector<Metric_3>* final_metrics = nullptr, std::vector<Vertex_field>* vertex_fields = nullptr) {
   if (p.max_passes < 0 || p.optimization_passes < 0) throw Error("adapt: pass counts must be >= 0");
   if (p.relative_tolerance < 1.0)
     throw Error("adapt: relative quality tolerance must be >= 1, got " + std::to_string(p.relative_tolerance));
@@ -317,9 +331,9 @@ Adapt_report adapt(Mesh& mesh, const Field& field, const Adapt_parameters& p = {
     report.gradation_sweeps =
         gradate(metrics, points, unique_edges(tets), {.beta = p.hgrad, .law = p.gradation_law});
     Vertex_metric_field graded(std::move(metrics));
-    return internal::run_passes(mesh, graded, p, cb, start, std::move(report), final_metrics);
+    return internal::run_passes(mesh, graded, p, cb, start, std::move(report), final_metrics, vertex_fields);
   }
-  return internal::run_passes(mesh, bounded, p, cb, start, std::move(report), final_metrics);
+  return internal::run_passes(mesh, bounded, p, cb, start, std::move(report), final_metrics, vertex_fields);
 }
 
 }  // namespace Anisotropic_remeshing_3

@@ -133,17 +133,18 @@ struct Cycle_callbacks {
 /// fields that can be evaluated anywhere (analytic ones) gain from more than
 /// one cycle; a discrete field is defined on the input mesh only, so callers
 /// should run one cycle with it. `final_metrics`, when given, receives the
-/// vertex metrics of the last cycle.
+/// vertex metrics of the last cycle; `vertex_fields` ride along every cycle.
 template <Remeshable_mesh_3 Mesh, Metric_field_3 Field>
 std::vector<Adapt_report> adapt_cycles(Mesh& mesh, const Field& field, const Adapt_parameters& p, int cycles,
-                                       const Cycle_callbacks& cb = {}, std::vector<Metric_3>* final_metrics = nullptr) {
+                                       const Cycle_callbacks& cb = {}, std::vector<Metric_3>* final_metrics = nullptr,
+                                       std::vector<Vertex_field>* vertex_fields = nullptr) {
   if (cycles < 1) throw Error("adapt_cycles: the number of cycles must be >= 1, got " + std::to_string(cycles));
   std::vector<Adapt_report> reports;
   for (int c = 1; c <= cycles; ++c) {
     Adapt_callbacks acb;
     if (cb.on_pass) acb.on_pass = [&](const Pass_report& r) { cb.on_pass(c, r); };
     if (cb.validator) acb.validator = [&](int pass) { cb.validator(c, pass); };
-    reports.push_back(adapt(mesh, field, p, acb, c == cycles ? final_metrics : nullptr));
+    reports.push_back(adapt(mesh, field, p, acb, c == cycles ? final_metrics : nullptr, vertex_fields));
     if (cb.on_cycle_end) cb.on_cycle_end(c, reports.back());
   }
   return reports;

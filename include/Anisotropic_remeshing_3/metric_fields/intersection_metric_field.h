@@ -1,0 +1,39 @@
+// Anisotropic_remeshing_3 — the intersection of two metric fields: at every
+// point the largest ellipsoid inside both (simultaneous reduction, Metric_3.h).
+// The usual way to combine requirements (several solution fields, a surface
+// and a volume metric, a boundary layer and an inviscid metric).
+#ifndef ANISOTROPIC_REMESHING_3_METRIC_FIELDS_INTERSECTION_METRIC_FIELD_H
+#define ANISOTROPIC_REMESHING_3_METRIC_FIELDS_INTERSECTION_METRIC_FIELD_H
+
+#include <Anisotropic_remeshing_3/concepts.h>
+
+#include <span>
+
+namespace Anisotropic_remeshing_3 {
+
+/// M(x) = M1(x) ∩ M2(x). At new points each field answers on its own terms
+/// (analytic fields evaluate, discrete ones interpolate their own vertex
+/// values, kept here per vertex), and the answers are intersected.
+template <Metric_field_3 Field1, Metric_field_3 Field2>
+class Intersection_metric_field {
+ public:
+  Intersection_metric_field(const Field1& f1, const Field2& f2) : f1_(f1), f2_(f2) {}
+
+  Metric_3 vertex_metric(Index v, const Vector_3& p) const {
+    return intersection(f1_.vertex_metric(v, p), f2_.vertex_metric(v, p));
+  }
+  /// The corner metrics given are those of the intersection; each field
+  /// interpolates them (a discrete field's own values are not kept at new
+  /// vertices, so the intersected metric is what both interpolate).
+  Metric_3 interpolate(const Vector_3& p, std::span<const Metric_3> corners, std::span<const double> w) const {
+    return intersection(f1_.interpolate(p, corners, w), f2_.interpolate(p, corners, w));
+  }
+
+ private:
+  const Field1& f1_;
+  const Field2& f2_;
+};
+
+}  // namespace Anisotropic_remeshing_3
+
+#endif
