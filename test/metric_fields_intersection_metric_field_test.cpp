@@ -1,0 +1,56 @@
+// Tests of metric_fields/intersection_metric_field.h.
+#include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
+#include <Anisotropic_remeshing_3/metric_fields/intersection_metric_field.h>
+#include <Anisotropic_remeshing_3/metric_fields/vertex_metric_field.h>
+
+#include <gtest/gtest.h>
+
+namespace ar3 = Anisotropic_remeshing_3;
+
+namespace {
+
+// Smallest eigenvalue of a − b: ≥ 0 when a's ellipsoid is inside b's.
+double loewner_margin(const ar3::Metric_3& a, const ar3::Metric_3& b) {
+  Eigen::SelfAdjointEigenSolver<ar3::Matrix_3> s(a.matrix() - b.matrix());
+  return s.eigenvalues()[0];
+}
+
+}  // namespace
+
+TEST(Intersection_metric_field, IsInsideBothFields) {
+  auto f1 = ar3::Analytic_metric_field(ar3::ugawg::linear);
+  auto f2 = ar3::Analytic_metric_field(ar3::ugawg::polar_1);
+  ar3::Intersection_metric_field both(f1, f2);
+  static_assert(ar3::Metric_field_3<decltype(both)>);
+  for (double z : {0.0, 0.3, 0.5, 0.9}) {
+    const ar3::Vector_3 p(0.4, 0.3, z);
+    const ar3::Metric_3 m = both.vertex_metric(0, p);
+    const double scale = m.matrix().norm();
+    EXPECT_GE(loewner_margin(m, f1(p)), -1e-10 * scale);
+    EXPECT_GE(loewner_margin(m, f2(p)), -1e-10 * scale);
+    // At new points too (analytic fields evaluate there).
+    const ar3::Metric_3 n = both.interpolate(p, {}, {});
+    EXPECT_NEAR((n.matrix() - m.matrix()).norm(), 0.0, 1e-12 * scale);
+  }
+}
+
+TEST(Intersection_metric_field, DiagonalFieldsGiveTheLargestEigenvalues) {
+  ar3::Vertex_metric_field a({ar3::Metric_3::diagonal(1.0, 0.1, 0.5)});
+  ar3::Vertex_metric_field b({ar3::Metric_3::diagonal(0.2, 1.0, 0.5)});
+  ar3::Intersection_metric_field both(a, b);
+  const ar3::Metric_3 m = both.vertex_metric(0, ar3::Vector_3::Zero());
+  const ar3::Vector_3 expected(1.0 / (0.2 * 0.2), 1.0 / (0.1 * 0.1), 1.0 / (0.5 * 0.5));
+  EXPECT_NEAR(m.tensor().xx(), expected[0], 1e-10 * expected[0]);
+  EXPECT_NEAR(m.tensor().yy(), expected[1], 1e-10 * expected[1]);
+  EXPECT_NEAR(m.tensor().zz(), expected[2], 1e-10 * expected[2]);
+  EXPECT_NEAR(m.tensor().xy(), 0.0, 1e-9);
+}
+
+TEST(Intersection_metric_field, WithItselfIsItself) {
+  const ar3::Metric_3 m = ar3::Metric_3::from_sizes(
+      Eigen::AngleAxisd(0.7, ar3::Vector_3(1, 2, 3).normalized()).toRotationMatrix(), ar3::Vector_3(1.0, 0.01, 0.1));
+  ar3::Vertex_metric_field a({m});
+  ar3::Intersection_metric_field both(a, a);
+  const ar3::Metric_3 r = both.vertex_metric(0, ar3::Vector_3::Zero());
+  EXPECT_NEAR((r.matrix() - m.matrix()).norm(), 0.0, 1e-9 * m.matrix().norm());
+}
