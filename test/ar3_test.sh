@@ -87,7 +87,7 @@ start=$SECONDS
 
 section "help"
 run help 0 "$ar3" --help
-for cmd in stats check convert plot adapt; do
+for cmd in stats check convert plot adapt metric interpolate; do
   expect_in help "$cmd"
   run "help-$cmd" 0 "$ar3" "$cmd" --help
   expect_in "help-$cmd" "usage: ar3 $cmd"
@@ -243,6 +243,23 @@ awk 'FNR == 1 { file++ }
   END { if (count != n || worst > 1e-12) { print "count " count " of " n ", worst error " worst; exit 1 } }' \
   carried.mesh carried-u.sol || fail "adapt --field: the carried linear field is not exact"
 run adapt-field-alone 2 "$ar3" adapt cube.mesh --ugawg linear -o carried2.mesh --field u.sol
+
+section "metric and interpolate"
+run metric-lp 0 "$ar3" metric cube.mesh u.sol --lp 2 --complexity 500 --hmax 0.5 -o u-metric.sol
+expect_in metric-lp "complexity"
+run metric-neither 2 "$ar3" metric cube.mesh u.sol --lp 2 -o u-metric2.sol
+run metric-both 2 "$ar3" metric cube.mesh u.sol --lp 2 --complexity 500 --error 0.1 -o u-metric2.sol
+run metric-over-input 1 "$ar3" metric cube.mesh u.sol --lp 2 --complexity 500 -o u.sol
+[[ -e u-metric2.sol ]] && fail "u-metric2.sol was written by a refused run"
+run adapt-lp 0 "$ar3" adapt cube.mesh --metric u-metric.sol -o lp.mesh --max-passes 3
+run interpolate 0 "$ar3" interpolate cube.mesh u.sol carried.mesh -o interpolated-u.sol
+expect_in interpolate "0 outside the old mesh"
+# u is linear: interpolation on the adapted mesh is exact.
+awk 'FNR == 1 { file++ }
+  file == 1 && /^[ \t]*Vertices[ \t]*$/ { getline n; for (i = 1; i <= n; ++i) { getline; x[i] = $1 + 2 * $2 + 3 * $3 } }
+  file == 2 && /^[ \t]*SolAtVertices[ \t]*$/ { getline m; getline; for (i = 1; i <= m; ++i) { getline; d = $1 - x[i]; if (d < 0) d = -d; if (d > worst) worst = d } count = m }
+  END { if (count != n || worst > 1e-12) { print "count " count " of " n ", worst error " worst; exit 1 } }' \
+  carried.mesh interpolated-u.sol || fail "interpolate: the linear field is not reproduced"
 
 echo
 echo "ar3_test: all passed in $((SECONDS - start)) s"

@@ -16,9 +16,11 @@
 #include <Anisotropic_remeshing_3/io/read_write.h>
 #include <Anisotropic_remeshing_3/io/vtu.h>
 #include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
+#include <Anisotropic_remeshing_3/metric_fields/lp_metric.h>
 #include <Anisotropic_remeshing_3/metric_fields/vertex_metric_field.h>
 #include <Anisotropic_remeshing_3/plot.h>
 #include <Anisotropic_remeshing_3/progress.h>
+#include <Anisotropic_remeshing_3/solution_interpolation.h>
 #include <Anisotropic_remeshing_3/statistics.h>
 #include <Anisotropic_remeshing_3/validity.h>
 
@@ -416,6 +418,52 @@ int run_plot(const Arguments& a) {
   return 0;
 }
 
+int run_metric(const Arguments& a) {
+  const std::string mesh_path = a.positionals[0], field_path = a.positionals[1];
+  if (!a.has("-o")) throw Usage_error{"missing -o METRIC.sol"};
+  const std::string out = a.get("-o");
+  if (a.has("--complexity") == a.has("--error")) throw Usage_error{"give exactly one of --complexity N or --error E"};
+  if (!a.has("--overwrite"))
+    for (const std::string& in : {mesh_path, field_path}) io::check_not_same_file(in, out);
+  check_output_folder(out);
+  ar3::Lp_parameters q;
+  const std::string p = a.has("--lp") ? a.get("--lp") : "2";
+  q.p = (p == "inf" || p == "infinity") ? std::numeric_limits<double>::infinity() : a.real("--lp", 2.0);
+  q.complexity = a.real("--complexity", 0.0);
+  q.error = a.real("--error", 0.0);
+  q.hmin = a.real("--hmin", 0.0);
+  q.hmax = a.real("--hmax", 0.0);
+  q.hgrad = a.real("--hgrad", 0.0);
+  const ar3::Mesh_data mesh = io::read_mesh(mesh_path);
+  const ar3::Solution_data field = io::read_solution(field_path);
+  io::check_solution_size(field, mesh.points.size(), field_path);
+  const std::vector<ar3::Metric_3> metric = ar3::lp_metric(mesh, field, q);
+  io::write_solution(out, ar3::to_solution(metric), write_options(a));
+  std::cout << field_path << " -> " << out << ": L" << p << " metric at " << metric.size()
+            << " vertices, complexity " << ar3::metric_complexity(mesh, metric) << "\n";
+  return 0;
+}
+
+int run_interpolate(const Arguments& a) {
+  const std::string old_mesh_path = a.positionals[0], old_sol_path = a.positionals[1],
+                    new_mesh_path = a.positionals[2];
+  if (!a.has("-o")) throw Usage_error{"missing -o NEW.sol"};
+  const std::string out = a.get("-o");
+  if (!a.has("--overwrite"))
+    for (const std::string& in : {old_mesh_path, old_sol_path, new_mesh_path}) io::check_not_same_file(in, out);
+  check_output_folder(out);
+  const ar3::Mesh_data old_mesh = io::read_mesh(old_mesh_path), new_mesh = io::read_mesh(new_mesh_path);
+  const ar3::Solution_data old_sol = io::read_solution(old_sol_path);
+  io::check_solution_size(old_sol, old_mesh.points.size(), old_sol_path);
+  ar3::Interpolation_stats stats;
+  const ar3::Solution_data new_sol = ar3::interpolate_solution(old_mesh, old_sol, new_mesh, stats);
+  io::write_solution(out, new_sol, write_options(a));
+  std::cout << old_sol_path << " -> " << out << ": " << new_sol.fields.size() << " field(s) at " << stats.points
+            << " points (" << stats.fallback_calls << " located by the AABB fallback, " << stats.outside
+            << " outside the old mesh)\n";
+  return 0;
+}
+
 int run_adapt(const Arguments& a) {
   const std::string in = a.positionals[0];
   if (!a.has("-o")) throw Usage_error{"missing -o OUT (or -out OUT)"};
@@ -665,6 +713,37 @@ std::vector<Command> commands() {
                 "output under the requested name.",
       .run = run_adapt,
   });
+  c.push_back({
+      .name = "metric",
+      .brief = "the Lp interpolation-error metric of solution fields (eq. 6)",
+      .synopsis = "ar3 metric MESH FIELD.sol --lp P (--complexity N | --error E) [--hmin H] [--hmax H] [--hgrad B] -o METRIC.sol",
+      .summary = "Recovers the Hessian of every scalar field of FIELD.sol (least squares on the vertex balls),\n"
+                 "makes the Lp metric of each (eq. 6), normalized to the complexity N or to the error E (eq. 7),\n"
+                 "intersects them, bounds sizes to [hmin, hmax], grades with B > 1, and writes METRIC.sol.",
+      .positionals = {"MESH", "FIELD"},
+      .options = {{{"--lp"}, Arity::value, "P", "the norm, P >= 1 or inf (default 2)"},
+                  {{"--complexity"}, Arity::value, "N", "target complexity (about half the vertex count)"},
+                  {{"--error"}, Arity::value, "E", "target interpolation error"},
+                  {{"--hmin", "-hmin"}, Arity::value, "H", "smallest size (default: none)"},
+                  {{"--hmax", "-hmax"}, Arity::value, "H", "largest size (default: the bounding-box diagonal)"},
+                  {{"--hgrad", "-hgrad"}, Arity::value, "B", "gradation B > 1 (default: none)"},
+                  {{"-o", "--output"}, Arity::value, "METRIC", "the metric file (.sol/.solb, required)"},
+                  {{"--overwrite"}, Arity::flag, "", "allow the output to be an input"},
+                  help_option},
+      .run = run_metric,
+  });
+  c.push_back({
+      .name = "interpolate",
+      .brief = "carry solution fields from an old mesh to a new one",
+      .synopsis = "ar3 interpolate OLD.mesh OLD.sol NEW.mesh -o NEW.sol",
+      .summary = "Locates every vertex of NEW.mesh in OLD.mesh (walk along the adjacency, AABB tree for points\n"
+                 "outside) and interpolates every field of OLD.sol there (linear; tensors Log-Euclidean).",
+      .positionals = {"OLD", "SOL", "NEW"},
+      .options = {{{"-o", "--output"}, Arity::value, "NEW.sol", "the interpolated fields (.sol/.solb, required)"},
+                  {{"--overwrite"}, Arity::flag, "", "allow the output to be an input"},
+                  help_option},
+      .run = run_interpolate,
+  });
   return c;
 }
 
@@ -673,7 +752,7 @@ std::string main_help(const std::vector<Command>& cmds) {
       "usage: ar3 COMMAND [ARGS] [OPTIONS]\n\n"
       "Anisotropic remeshing of tetrahedral meshes (Anisotropic_remeshing_3).\n\ncommands:\n";
   for (const Command& c : cmds) {
-    s += "  " + c.name + std::string(10 - c.name.size(), ' ') + c.brief + "\n";
+    s += "  " + c.name + std::string(c.name.size() < 13 ? 13 - c.name.size() : 1, ' ') + c.brief + "\n";
   }
   s += "\nRun 'ar3 COMMAND --help' for the options of a command. Reference: doc/ar3.md\n";
   return s;
