@@ -76,8 +76,9 @@ for c in 1 2 3 4 5 6; do
   run "cycle-$c" "$work/cycle-$((c - 1)).mesh" "$work/cycle-$c.mesh" 1
 done
 cp "$work/cycle-6.mesh" "$out/cube-linear-06.mesh"
+python3 benchmark/check_cube_boundary.py "$out/cube-linear-06.mesh" | tee "$out/cycle-6-boundary.txt"
 run "scale-4" "$work/cycle-6.mesh" "$work/scale-4.mesh" 4
-run "scale-16" "$work/cycle-6.mesh" "$work/scale-16.mesh" 16
+[[ ${SKIP_SCALE_16:-0} == 1 ]] || run "scale-16" "$work/cycle-6.mesh" "$work/scale-16.meshb" 16
 python3 - "$out" <<'PY'
 import glob, json, os, sys
 out = sys.argv[1]
