@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The demo: adapts the UGAWG cube to the "linear" analytic metric, prints the
+# The demo: adapts the UGAWG cube to the "linear" analytic metric (6 cycles, the
+# UGAWG protocol), prints the
 # adapted mesh's statistics in that metric and writes a ParaView file.
 # Installs the dependencies first (scripts/install-deps.sh), builds only ar3.
 set -euo pipefail
@@ -21,8 +22,8 @@ cmake --build build --target ar3 -j "${JOBS:-$(nproc)}"
 
 mkdir -p out
 
-section "adapt $input to the UGAWG linear metric"
-"$ar3" adapt "$input" --ugawg linear -o "$adapted"
+section "adapt $input to the UGAWG linear metric: 6 cycles, the UGAWG protocol"
+"$ar3" adapt "$input" --ugawg linear --cycles 6 -o "$adapted"
 
 section "statistics of $adapted in the UGAWG linear metric"
 "$ar3" stats "$adapted" --ugawg linear
