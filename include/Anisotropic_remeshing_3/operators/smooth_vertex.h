@@ -29,8 +29,8 @@ inline std::array<double, 4> barycentric(const Vector_3& p, const Vector_3& a, c
 /// The subspace a boundary vertex may move in: the whole space (interior), a
 /// plane through it (planar surface), a line (straight ridge), or nothing.
 struct Move_constraint {
-  int dimension = 3;     // 3, 2, 1 or 0
-  Vector_3 direction{};  // plane normal (2) or line direction (1), unit length
+  int dimension = 3;                      // 3, 2, 1 or 0
+  Vector_3 direction = Vector_3::Zero();  // plane normal (2) or line direction (1), unit length
   Vector_3 project(const Vector_3& d) const {
     if (dimension == 3) return d;
     if (dimension == 2) {
