@@ -66,7 +66,8 @@ inline std::vector<std::array<Index, 2>> unique_edges(const std::vector<std::arr
   return edges;
 }
 
-/// Grades `metrics` (one per point) over `edges`. Returns the number of sweeps done.
+/// Grades `metrics` (one per point) over `edges`. Returns the number of sweeps
+/// that changed some metric (0 for a field already graded, although one sweep ran).
 inline int gradate(std::vector<Metric_3>& metrics, const std::vector<Vector_3>& points,
                    const std::vector<std::array<Index, 2>>& edges, const Gradation_parameters& p) {
   if (!(p.beta > 1.0)) throw Error("gradation: beta must be > 1, got " + std::to_string(p.beta));
