@@ -5,13 +5,19 @@
 //   ar3 convert IN OUT [--metric SOL | --ugawg CASE]
 //   ar3 plot    MESH [--metric SOL | --ugawg CASE] [--cut x|y|z=VALUE] -o PREFIX
 //   ar3 adapt   IN [--metric SOL | --ugawg CASE] -o OUT [options]   (also mmg3d's -in -sol -out -hmin -hmax -hgrad)
+//   ar3 metric  MESH FIELD.sol --lp P (--complexity N | --error E) -o METRIC.sol
+//   ar3 interpolate OLD.mesh OLD.sol NEW.mesh -o NEW.sol
+//   ar3 loop    MESH --field NAME (--complexity N | --error E) [--cycles K] -o OUT
+//   ar3 error   MESH --field NAME [--solution SOL]
 //
 // Thin on purpose: this file parses options and calls the public API users
 // call (io/, validity.h, statistics.h, plot.h, adapt.h, progress.h). The
 // command-line reference is doc/ar3.md.
 #include <Anisotropic_remeshing_3/Tet_mesh_3.h>
 #include <Anisotropic_remeshing_3/adapt.h>
+#include <Anisotropic_remeshing_3/adaptive_loop.h>
 #include <Anisotropic_remeshing_3/error.h>
+#include <Anisotropic_remeshing_3/interpolation_error.h>
 #include <Anisotropic_remeshing_3/io/atomic_file.h>
 #include <Anisotropic_remeshing_3/io/read_write.h>
 #include <Anisotropic_remeshing_3/io/vtu.h>
@@ -280,9 +286,11 @@ io::Write_options write_options(const Arguments& a) {
 /// Writes a mesh by extension; a .vtu also gets the cell data "quality" and
 /// "subdomain", and the point data "metric" when a metric was given.
 void write_mesh_for_users(const std::string& path, const ar3::Mesh_data& mesh,
-                          const std::vector<ar3::Metric_3>& metrics, bool metric_given, const io::Write_options& w) {
+                          const std::vector<ar3::Metric_3>& metrics, bool metric_given, const io::Write_options& w,
+                          std::vector<ar3::Field_data> extra_point_fields = {}) {
   if (lower_extension(path) != ".vtu") return io::write_mesh(path, mesh, w);
   io::Vtu_fields fields;
+  for (ar3::Field_data& f : extra_point_fields) fields.point_fields.push_back(std::move(f));
   fields.cell_fields.push_back({"quality", ar3::ugawg_tet_qualities(mesh, metrics)});
   fields.int_cell_fields.push_back({"subdomain", mesh.tetrahedron_refs});
   fields.int_cell_fields.back().second.resize(mesh.tetrahedra.size(), 0);
@@ -418,14 +426,8 @@ int run_plot(const Arguments& a) {
   return 0;
 }
 
-int run_metric(const Arguments& a) {
-  const std::string mesh_path = a.positionals[0], field_path = a.positionals[1];
-  if (!a.has("-o")) throw Usage_error{"missing -o METRIC.sol"};
-  const std::string out = a.get("-o");
-  if (a.has("--complexity") == a.has("--error")) throw Usage_error{"give exactly one of --complexity N or --error E"};
-  if (!a.has("--overwrite"))
-    for (const std::string& in : {mesh_path, field_path}) io::check_not_same_file(in, out);
-  check_output_folder(out);
+/// --lp, --complexity, --error, --hmin, --hmax, --hgrad (of `ar3 metric` and `ar3 loop`).
+ar3::Lp_parameters lp_parameters(const Arguments& a) {
   ar3::Lp_parameters q;
   const std::string p = a.has("--lp") ? a.get("--lp") : "2";
   q.p = (p == "inf" || p == "infinity") ? std::numeric_limits<double>::infinity() : a.real("--lp", 2.0);
@@ -434,6 +436,29 @@ int run_metric(const Arguments& a) {
   q.hmin = a.real("--hmin", 0.0);
   q.hmax = a.real("--hmax", 0.0);
   q.hgrad = a.real("--hgrad", 0.0);
+  return q;
+}
+
+/// --field NAME: an analytic field, or a usage error listing the names.
+ar3::Scalar_field_3 analytic_field(const Arguments& a) {
+  if (!a.has("--field")) throw Usage_error{"missing --field NAME"};
+  try {
+    return ar3::analytic_fields::by_name(a.get("--field"));
+  } catch (const ar3::Error& e) {
+    throw Usage_error{std::string("--field: ") + e.what()};
+  }
+}
+
+int run_metric(const Arguments& a) {
+  const std::string mesh_path = a.positionals[0], field_path = a.positionals[1];
+  if (!a.has("-o")) throw Usage_error{"missing -o METRIC.sol"};
+  const std::string out = a.get("-o");
+  if (a.has("--complexity") == a.has("--error")) throw Usage_error{"give exactly one of --complexity N or --error E"};
+  if (!a.has("--overwrite"))
+    for (const std::string& in : {mesh_path, field_path}) io::check_not_same_file(in, out);
+  check_output_folder(out);
+  const ar3::Lp_parameters q = lp_parameters(a);
+  const std::string p = a.has("--lp") ? a.get("--lp") : "2";
   const ar3::Mesh_data mesh = io::read_mesh(mesh_path);
   const ar3::Solution_data field = io::read_solution(field_path);
   io::check_solution_size(field, mesh.points.size(), field_path);
@@ -608,9 +633,147 @@ int run_adapt(const Arguments& a) {
   return 0;
 }
 
+int run_loop(const Arguments& a) {
+  const std::string in = a.positionals[0];
+  if (!a.has("-o")) throw Usage_error{"missing -o OUT"};
+  const std::string out = a.get("-o");
+  if (a.has("--complexity") == a.has("--error")) throw Usage_error{"give exactly one of --complexity N or --error E"};
+  const ar3::Scalar_field_3 u = analytic_field(a);
+  ar3::Adaptive_loop_parameters q;
+  q.lp = lp_parameters(a);
+  q.cycles = a.integer("--cycles", 5, 1);
+  q.uniform = a.has("--uniform");
+  q.adapt.max_passes = a.integer("--max-passes", q.adapt.max_passes, 0);
+  q.adapt.validate_each_pass = a.has("--validate-each-pass");
+  const bool quiet = a.has("--quiet");
+  const std::string json_out = a.get("--json");
+  if (a.has("--json") && json_out.empty()) throw Usage_error{"--json needs a file name (REPORT)"};
+
+  check_mesh_output(out);
+  check_output_folder(out);
+  const std::string field_out = fs::path(out).replace_extension(".sol").string();
+  const std::string metric_out = a.get("--metric-output");
+  if (a.has("--metric-output")) check_output_folder(metric_out);
+  if (!json_out.empty()) check_output_folder(json_out);
+  const std::vector<std::string> outputs = {out, field_out, metric_out, json_out};
+  for (std::size_t i = 0; i < outputs.size(); ++i)
+    for (std::size_t j = i + 1; j < outputs.size(); ++j)
+      if (same_path(outputs[i], outputs[j]))
+        throw Usage_error{outputs[j] + ": would overwrite another output of this run"};
+  if (!a.has("--overwrite"))
+    for (const std::string& o : outputs)
+      if (!o.empty()) io::check_not_same_file(in, o);
+
+  const ar3::Mesh_data input = io::read_mesh(in);
+  ar3::throw_if_invalid(input, in);
+  // Checked before the first cycle: bad parameters fail at once.
+  ar3::detail::check_lp_parameters(q.lp);
+
+  if (!quiet)
+    std::cout << "adaptive loop on " << in << " (" << input.points.size() << " vertices, " << input.tetrahedra.size()
+              << " tetrahedra): field " << u.name << " = " << u.formula << ", "
+              << (q.uniform ? std::string("uniform isotropic metric") : "L" + (a.has("--lp") ? a.get("--lp") : std::string("2")) + " metric")
+              << ", " << (q.lp.complexity > 0 ? "complexity " + std::to_string(long(q.lp.complexity))
+                                             : "error " + a.get("--error"))
+              << ", " << q.cycles << " cycles\n"
+              << ar3::pass_line_header(true) << "\n";
+  ar3::Loop_callbacks cb;
+  if (!quiet) {
+    cb.on_pass = [](int cycle, const ar3::Pass_report& r) { std::cout << ar3::pass_line(r, cycle) << std::endl; };
+    cb.on_cycle_end = [](const ar3::Loop_cycle_report& r) {
+      std::cout << ar3::loop_cycle_header() << "\n" << ar3::loop_cycle_line(r) << std::endl;
+    };
+  }
+  if (q.adapt.validate_each_pass)
+    cb.validator = [](int cycle, int pass, const ar3::Tet_mesh_3& mesh) {
+      ar3::throw_if_invalid(mesh.to_mesh_data(), "mesh after cycle " + std::to_string(cycle) + ", pass " +
+                                                     std::to_string(pass) + " (an internal error: please report it)");
+    };
+  const ar3::Loop_result result = ar3::adaptive_loop(input, u, q, cb);
+  ar3::throw_if_invalid(result.mesh, "adapted mesh (an internal error: please report it; nothing was written)");
+
+  ar3::Solution_data field;
+  field.vertex_count = result.mesh.points.size();
+  field.fields.push_back({u.name, ar3::Field_kind::scalar, result.field});
+  io::write_solution(field_out, field);
+  if (!metric_out.empty()) io::write_solution(metric_out, ar3::to_solution(result.metric), write_options(a));
+  write_mesh_for_users(out, result.mesh, result.metric, true, write_options(a), field.fields);
+  if (!json_out.empty()) {
+    std::string json = "{\n  \"input\": " + json_string(in) + ",\n  \"field\": " + json_string(u.name) +
+                       ",\n  \"formula\": " + json_string(u.formula) + ",\n  \"metric\": " +
+                       json_string(q.uniform ? "uniform" : "Lp") + ",\n  \"p\": " +
+                       ar3::internal::progress::json_number(q.lp.p) + ",\n  \"output\": " + json_string(out) +
+                       ",\n  \"cycles\": [";
+    for (std::size_t i = 0; i < result.cycles.size(); ++i)
+      json += std::string(i ? ", " : "") + ar3::loop_cycle_json(result.cycles[i], "  ");
+    json += "]\n}\n";
+    ar3::write_text_file(json_out, json);
+  }
+  double seconds = 0.0;
+  for (const auto& r : result.cycles)
+    seconds += r.seconds_metric + r.seconds_adapt + r.seconds_interpolate + r.seconds_error;
+  std::cout << ar3::loop_cycle_header() << "\n";
+  for (const auto& r : result.cycles) std::cout << ar3::loop_cycle_line(r) << "\n";
+  std::cout << "wrote " << out << " and " << field_out << " (field " << u.name << ")"
+            << (metric_out.empty() ? "" : " and " + metric_out) << (json_out.empty() ? "" : " and " + json_out)
+            << " (" << seconds << " s)\n"
+            << out << " (metric of the last cycle)\n"
+            << ar3::format_statistics(result.cycles.back().statistics);
+  return 0;
+}
+
+int run_error(const Arguments& a) {
+  const std::string path = a.positionals[0];
+  const ar3::Scalar_field_3 u = analytic_field(a);
+  const ar3::Mesh_data mesh = io::read_mesh(path);
+  const std::vector<double> exact = ar3::evaluate_at_vertices(mesh, u);
+  const ar3::Interpolation_error e = ar3::interpolation_error(mesh, exact, u);
+  std::string json = "{\"mesh\": " + json_string(path) + ", \"field\": " + json_string(u.name) +
+                     ", \"vertices\": " + std::to_string(mesh.points.size()) +
+                     ", \"tets\": " + std::to_string(mesh.tetrahedra.size()) +
+                     ", \"volume\": " + ar3::internal::progress::json_number(e.volume) +
+                     ", \"l2_error\": " + ar3::internal::progress::json_number(e.l2) +
+                     ", \"linf_error\": " + ar3::internal::progress::json_number(e.linf);
+  std::cout << path << ": field " << u.name << " = " << u.formula << "\n  " << mesh.points.size() << " vertices, "
+            << mesh.tetrahedra.size() << " tetrahedra, volume " << e.volume
+            << "\n  interpolation error of the mesh: L2 " << e.l2 << ", max " << e.linf << "\n";
+  if (a.has("--solution")) {
+    const std::string sol_path = a.get("--solution");
+    const ar3::Solution_data sol = io::read_solution(sol_path);
+    io::check_solution_size(sol, mesh.points.size(), sol_path);
+    if (sol.fields.empty() || sol.fields[0].kind != ar3::Field_kind::scalar)
+      throw ar3::Error(sol_path + ": the first field must be a scalar field");
+    const std::vector<double>& values = sol.fields[0].values;
+    double worst = 0.0;
+    std::size_t worst_vertex = 0;
+    for (std::size_t v = 0; v < values.size(); ++v)
+      if (const double d = std::abs(values[v] - exact[v]); !(d <= worst)) worst = d, worst_vertex = v;
+    const ar3::Interpolation_error es = ar3::interpolation_error(mesh, values, u);
+    std::cout << "  " << sol_path << " against the field: largest vertex difference " << worst << " (vertex "
+              << worst_vertex + 1 << "), L2 error " << es.l2 << "\n";
+    json += ", \"solution\": " + json_string(sol_path) +
+            ", \"solution_vertex_difference\": " + ar3::internal::progress::json_number(worst) +
+            ", \"solution_l2_error\": " + ar3::internal::progress::json_number(es.l2);
+  }
+  if (a.has("--json")) {
+    const std::string file = a.get("--json");
+    io::check_not_same_file(path, file);
+    ar3::write_text_file(file, json + "}\n");
+  }
+  return 0;
+}
+
 // ============================================================================
 // The command table
 // ============================================================================
+
+/// The analytic fields and their formulas, for --help.
+std::string field_list() {
+  std::string s = "fields:";
+  for (const std::string& name : ar3::analytic_fields::names())
+    s += "\n  " + name + std::string(18 - name.size(), ' ') + ar3::analytic_fields::by_name(name).formula;
+  return s;
+}
 
 std::vector<Command> commands() {
   std::vector<Command> c;
@@ -743,6 +906,54 @@ std::vector<Command> commands() {
                   {{"--overwrite"}, Arity::flag, "", "allow the output to be an input"},
                   help_option},
       .run = run_interpolate,
+  });
+  c.push_back({
+      .name = "loop",
+      .brief = "the adaptive loop (field, Lp metric, adapt, interpolate) for an analytic field",
+      .synopsis = "ar3 loop MESH --field NAME (--complexity N | --error E) [--lp P] [--cycles K] -o OUT [options]",
+      .summary = "Runs the paper's Section 2.2 cycle K times from MESH with an analytic field NAME in place of\n"
+                 "a solver: evaluate the field at the vertices, recover its Hessian, make the Lp metric\n"
+                 "(normalized to N or E, bounded, graded), adapt, carry the field to the new mesh (reported:\n"
+                 "the largest difference to the exact field), and measure the L2 interpolation error. Prints a\n"
+                 "line per pass and per cycle. Writes OUT, the field at its vertices beside it (OUT.sol), and\n"
+                 "with a .vtu the point data \"u\" and \"metric\".",
+      .positionals = {"MESH"},
+      .options = {{{"--field"}, Arity::value, "NAME", "tanh-plane, spherical-shock, shear-layer or quadratic (required)"},
+                  {{"--lp"}, Arity::value, "P", "the norm, P >= 1 or inf (default 2)"},
+                  {{"--complexity"}, Arity::value, "N", "target complexity (the vertex count is about 2 N)"},
+                  {{"--error"}, Arity::value, "E", "target interpolation error"},
+                  {{"--cycles"}, Arity::value, "K", "cycles (default 5)"},
+                  {{"--uniform"}, Arity::flag, "", "isotropic metric of complexity N instead of the Lp metric\n(the uniform mesh of the same size)"},
+                  {{"--hmin", "-hmin"}, Arity::value, "H", "smallest size (default: none)"},
+                  {{"--hmax", "-hmax"}, Arity::value, "H", "largest size (default: the bounding-box diagonal)"},
+                  {{"--hgrad", "-hgrad"}, Arity::value, "B", "gradation of the metric, B > 1 (default: none)"},
+                  {{"--max-passes"}, Arity::value, "N", "size passes per cycle at most (default 10)"},
+                  {{"-o", "--output"}, Arity::value, "OUT", "the last mesh (.mesh .meshb .msh .vtu, required)"},
+                  {{"--metric-output"}, Arity::value, "FILE", "also write the last metric (.sol/.solb)"},
+                  {{"--json"}, Arity::value, "REPORT", "write every cycle's report (passes, errors, statistics) as JSON"},
+                  {{"--quiet", "-q"}, Arity::flag, "", "no progress lines (the cycle table is still printed)"},
+                  {{"--overwrite"}, Arity::flag, "", "allow an output to be the input"},
+                  {{"--validate-each-pass"}, Arity::flag, "", "run the full validity check after every pass (slow)"},
+                  gmsh_binary_option,
+                  vtu_ascii_option,
+                  help_option},
+      .epilog = field_list(),
+      .run = run_loop,
+  });
+  c.push_back({
+      .name = "error",
+      .brief = "the L2 interpolation error of a mesh (or of a solution) for an analytic field",
+      .synopsis = "ar3 error MESH --field NAME [--solution SOL] [--json FILE]",
+      .summary = "Prints the L2 and largest error of the linear interpolant of the analytic field NAME on MESH\n"
+                 "(exact integration of degree 7 per tetrahedron). With --solution, also compares the first\n"
+                 "field of SOL with the exact field at the vertices, and gives the L2 error of its interpolant.",
+      .positionals = {"MESH"},
+      .options = {{{"--field"}, Arity::value, "NAME", "tanh-plane, spherical-shock, shear-layer or quadratic (required)"},
+                  {{"--solution"}, Arity::value, "SOL", "vertex values to compare (.sol/.solb, first field scalar)"},
+                  {{"--json"}, Arity::value, "FILE", "also write the figures as JSON"},
+                  help_option},
+      .epilog = field_list(),
+      .run = run_error,
   });
   return c;
 }

@@ -34,8 +34,9 @@
 // bounding-box diagonal: a constant or linear u) has no Lp metric; it gets
 // M = hmax⁻² I, the coarsest mesh allowed, rather than a division by zero.
 //
-// Then the sizes are bounded (Metric_3::bounded: hmin, hmax, max anisotropy)
-// and optionally graded (gradation.h). Several fields: one metric each,
+// Then the sizes are bounded (Metric_3::bounded: hmin, hmax, max anisotropy),
+// with a target complexity rescaled so that the bounded metric still has
+// complexity N (bound_and_grade), and optionally graded (gradation.h). Several fields: one metric each,
 // intersected (Metric_3.h `intersection`); with a target complexity the
 // intersection is rescaled to complexity N again before the bounds.
 #ifndef ANISOTROPIC_REMESHING_3_METRIC_FIELDS_LP_METRIC_H
@@ -130,10 +131,12 @@ inline double effective_hmax(const Mesh_data& mesh, const Lp_parameters& q) {
 
 }  // namespace detail
 
-/// Eq. 6, normalized (complexity or error), before bounds and gradation.
-/// `u` only serves the zero-Hessian test (its magnitude); `hessians` are H_R(u).
+namespace detail {
+/// normalized_lp_metric; `*degenerate` tells whether the Hessian vanished (M = hmax⁻² I).
 inline std::vector<Metric_3> normalized_lp_metric(const Mesh_data& mesh, std::span<const double> u,
-                                                  std::span<const Symmetric_3> hessians, const Lp_parameters& q) {
+                                                  std::span<const Symmetric_3> hessians, const Lp_parameters& q,
+                                                  bool* degenerate) {
+  *degenerate = false;
   detail::check_lp_parameters(q);
   detail::require_field(mesh, u, "Lp metric");
   const std::size_t n = mesh.points.size();
@@ -149,8 +152,10 @@ inline std::vector<Metric_3> normalized_lp_metric(const Mesh_data& mesh, std::sp
   }
   const double hmax = detail::effective_hmax(mesh, q);
   const double diagonal = detail::bounding_box_diagonal(mesh);
-  if (!(lambda_max > 1e-10 * u_max / (diagonal * diagonal)) || lambda_max == 0.0)
+  if (!(lambda_max > 1e-10 * u_max / (diagonal * diagonal)) || lambda_max == 0.0) {
+    *degenerate = true;
     return std::vector<Metric_3>(n, Metric_3::isotropic(hmax));  // zero Hessian: coarsest allowed
+  }
 
   const bool infinite = std::isinf(q.p);
   const double det_exponent = infinite ? 0.0 : -1.0 / (2 * q.p + 3);
@@ -173,11 +178,38 @@ inline std::vector<Metric_3> normalized_lp_metric(const Mesh_data& mesh, std::sp
   for (Metric_3& mv : m) mv = mv.scaled(scale);
   return m;
 }
+}  // namespace detail
+
+/// Eq. 6, normalized (complexity or error), before bounds and gradation.
+/// `u` only serves the zero-Hessian test (its magnitude); `hessians` are H_R(u).
+inline std::vector<Metric_3> normalized_lp_metric(const Mesh_data& mesh, std::span<const double> u,
+                                                  std::span<const Symmetric_3> hessians, const Lp_parameters& q) {
+  bool degenerate = false;
+  return detail::normalized_lp_metric(mesh, u, hessians, q, &degenerate);
+}
 
 /// Bounds (hmin, hmax, anisotropy) then, when hgrad > 1, gradation, in place.
-inline void bound_and_grade(const Mesh_data& mesh, std::vector<Metric_3>& metrics, const Lp_parameters& q) {
+///
+/// With a target complexity N and `keep_complexity`, the bounds are applied to
+/// s·M with s found so that the bounded metric has complexity N again (to
+/// 1e-3, at most 30 steps s ← s·(N/C)^(2/3); C grows monotonically with s):
+/// without this, hmax raises the complexity of fields with flat regions and hmin
+/// lowers that of sharp ones, so the vertex count would drift from N. A
+/// bound that makes N unreachable (hmax everywhere still above N, say) ends at
+/// the nearest reachable complexity. Gradation, applied last, only refines.
+inline void bound_and_grade(const Mesh_data& mesh, std::vector<Metric_3>& metrics, const Lp_parameters& q,
+                            bool keep_complexity = false) {
   const double hmax = detail::effective_hmax(mesh, q);
-  for (Metric_3& m : metrics) m = m.bounded(q.hmin, hmax, q.max_anisotropy);
+  const std::vector<Metric_3> unbounded = metrics;
+  double s = 1.0;
+  for (int step = 0; step < 30; ++step) {
+    for (std::size_t v = 0; v < metrics.size(); ++v)
+      metrics[v] = (s == 1.0 ? unbounded[v] : unbounded[v].scaled(s)).bounded(q.hmin, hmax, q.max_anisotropy);
+    if (!keep_complexity || !(q.complexity > 0.0)) break;
+    const double c = metric_complexity(mesh, metrics);
+    if (!(c > 0.0) || std::abs(c / q.complexity - 1.0) < 1e-3) break;
+    s *= std::pow(q.complexity / c, 2.0 / 3.0);
+  }
   if (q.hgrad > 1.0) {
     std::vector<Vector_3> points(mesh.points.size());
     for (Index v = 0; v < points.size(); ++v) points[v] = detail::point_of(mesh, v);
@@ -194,8 +226,9 @@ inline void bound_and_grade(const Mesh_data& mesh, std::vector<Metric_3>& metric
 inline std::vector<Metric_3> lp_metric(const Mesh_data& mesh, std::span<const double> u, const Lp_parameters& q) {
   detail::check_lp_parameters(q);
   const std::vector<Symmetric_3> h = recover_hessian(mesh, u, q.method);
-  std::vector<Metric_3> m = normalized_lp_metric(mesh, u, h, q);
-  bound_and_grade(mesh, m, q);
+  bool degenerate = false;
+  std::vector<Metric_3> m = detail::normalized_lp_metric(mesh, u, h, q, &degenerate);
+  bound_and_grade(mesh, m, q, !degenerate);
   return m;
 }
 
@@ -206,10 +239,13 @@ inline std::vector<Metric_3> lp_metric(const Mesh_data& mesh, std::span<const st
   detail::check_lp_parameters(q);
   if (fields.empty()) throw Error("Lp metric: no field given");
   std::vector<Metric_3> m;
+  bool all_degenerate = true;
   for (std::size_t f = 0; f < fields.size(); ++f) {
     std::vector<Metric_3> mf;
     try {
-      mf = normalized_lp_metric(mesh, fields[f], recover_hessian(mesh, fields[f], q.method), q);
+      bool degenerate = false;
+      mf = detail::normalized_lp_metric(mesh, fields[f], recover_hessian(mesh, fields[f], q.method), q, &degenerate);
+      all_degenerate = all_degenerate && degenerate;
     } catch (const Error& e) {
       throw Error("field " + std::to_string(f + 1) + ": " + e.what());
     }
@@ -219,12 +255,12 @@ inline std::vector<Metric_3> lp_metric(const Mesh_data& mesh, std::span<const st
       for (std::size_t v = 0; v < m.size(); ++v) m[v] = intersection(m[v], mf[v]);
     }
   }
-  if (q.complexity > 0.0 && fields.size() > 1) {
+  if (q.complexity > 0.0 && fields.size() > 1 && !all_degenerate) {
     // Scaling M by s scales its complexity by s^(3/2).
     const double s = std::pow(q.complexity / metric_complexity(mesh, m), 2.0 / 3.0);
     for (Metric_3& mv : m) mv = mv.scaled(s);
   }
-  bound_and_grade(mesh, m, q);
+  bound_and_grade(mesh, m, q, !all_degenerate);
   return m;
 }
 
