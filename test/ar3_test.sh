@@ -87,7 +87,7 @@ start=$SECONDS
 
 section "help"
 run help 0 "$ar3" --help
-for cmd in stats check convert plot adapt metric interpolate; do
+for cmd in stats check convert plot adapt metric interpolate loop error; do
   expect_in help "$cmd"
   run "help-$cmd" 0 "$ar3" "$cmd" --help
   expect_in "help-$cmd" "usage: ar3 $cmd"
@@ -260,6 +260,46 @@ awk 'FNR == 1 { file++ }
   file == 2 && /^[ \t]*SolAtVertices[ \t]*$/ { getline m; getline; for (i = 1; i <= m; ++i) { getline; d = $1 - x[i]; if (d < 0) d = -d; if (d > worst) worst = d } count = m }
   END { if (count != n || worst > 1e-12) { print "count " count " of " n ", worst error " worst; exit 1 } }' \
   carried.mesh interpolated-u.sol || fail "interpolate: the linear field is not reproduced"
+
+section "loop and error"
+run loop 0 "$ar3" loop cube.mesh --field tanh-plane --lp 2 --complexity 300 --cycles 2 -o loop.mesh --json loop.json \
+  --metric-output loop-metric.sol
+expect_in loop "L2_error"
+expect_in loop "wrote loop.mesh and loop.sol (field tanh-plane)"
+[[ -s loop.mesh && -s loop.sol && -s loop-metric.sol && -s loop.json ]] || fail "loop: an output is missing"
+grep -q '"l2_error"' loop.json || fail "loop: no l2_error in loop.json"
+[[ $(grep -c '"cycle":' loop.json) -eq 2 ]] || fail "loop: loop.json does not hold 2 cycles"
+run check-loop 0 "$ar3" check loop.mesh
+# The field written beside the mesh is the field at its vertices (to the
+# 17 digits of the file).
+run error-solution 0 "$ar3" error loop.mesh --field tanh-plane --solution loop.sol --json error.json
+expect_in error-solution "interpolation error of the mesh: L2"
+difference=$(sed -n 's/.*"solution_vertex_difference": \([^,}]*\).*/\1/p' error.json)
+awk -v d="$difference" 'BEGIN { exit !(d != "" && d + 0 <= 1e-12) }' ||
+  fail "loop: the field in loop.sol differs from the exact field by $difference"
+# The L2 error ar3 error measures is the one the loop reported for its last cycle.
+l2_loop=$(grep -o '"l2_error": [^,]*' loop.json | tail -n 1 | cut -d' ' -f2)
+l2_error=$(sed -n 's/.*"l2_error": \([^,}]*\).*/\1/p' error.json)
+awk -v a="$l2_loop" -v b="$l2_error" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(a > 0 && d <= 1e-9 * a) }' ||
+  fail "loop reported L2 error $l2_loop, ar3 error measures $l2_error"
+run loop-vtu 0 "$ar3" loop cube.mesh --field spherical-shock --complexity 200 --cycles 1 --uniform -o loop.vtu --quiet
+grep -aq 'Name="spherical-shock"' loop.vtu || fail "loop: loop.vtu has no point data spherical-shock (the field)"
+run loop-p-below-1 1 "$ar3" loop cube.mesh --field quadratic --lp 0.5 --complexity 100 -o bad.mesh
+expect_in loop-p-below-1 "p must be >= 1"
+run loop-negative-complexity 1 "$ar3" loop cube.mesh --field quadratic --complexity -3 -o bad.mesh
+expect_in loop-negative-complexity "complexity must be a positive number"
+run loop-uniform-error 1 "$ar3" loop cube.mesh --field quadratic --error 0.01 --uniform -o bad.mesh
+expect_in loop-uniform-error "uniform mesh needs a target complexity"
+run loop-unknown-field 2 "$ar3" loop cube.mesh --field vortex --complexity 100 -o bad.mesh
+expect_in loop-unknown-field "unknown analytic field 'vortex'"
+run loop-no-field 2 "$ar3" loop cube.mesh --complexity 100 -o bad.mesh
+expect_in loop-no-field "missing --field NAME"
+run loop-both 2 "$ar3" loop cube.mesh --field quadratic --complexity 100 --error 0.1 -o bad.mesh
+run loop-over-input 1 "$ar3" loop cube.mesh --field quadratic --complexity 100 -o cube.mesh
+[[ -e bad.mesh || -e bad.sol ]] && fail "a refused loop run wrote bad.mesh or bad.sol"
+cmp -s cube.mesh "$source_dir/data/cube-linear-00.mesh" || fail "loop changed its input"
+run error-wrong-size 1 "$ar3" error loop.mesh --field tanh-plane --solution u.sol
+expect_in error-wrong-size "u.sol"
 
 echo
 echo "ar3_test: all passed in $((SECONDS - start)) s"

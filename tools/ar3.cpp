@@ -916,7 +916,7 @@ std::vector<Command> commands() {
                  "(normalized to N or E, bounded, graded), adapt, carry the field to the new mesh (reported:\n"
                  "the largest difference to the exact field), and measure the L2 interpolation error. Prints a\n"
                  "line per pass and per cycle. Writes OUT, the field at its vertices beside it (OUT.sol), and\n"
-                 "with a .vtu the point data \"u\" and \"metric\".",
+                 "with a .vtu the field (point data named after it) and \"metric\".",
       .positionals = {"MESH"},
       .options = {{{"--field"}, Arity::value, "NAME", "tanh-plane, spherical-shock, shear-layer or quadratic (required)"},
                   {{"--lp"}, Arity::value, "P", "the norm, P >= 1 or inf (default 2)"},
