@@ -55,6 +55,8 @@ struct Cut_options {
   double quality_min = 0.0;  // quality at the bottom of the colour scale
   double quality_max = 1.0;  // quality at its top
   std::string title;
+  std::string scale_name = "quality";  // what the per-tet values are (legend, subtitle): "quality", a field's name
+  bool negative_is_inverted = true;    // a negative value is an inverted tet (magenta); false for a field
 };
 
 /// The polygon in which the plane {p[axis] = value} cuts the tet p[0..3],
@@ -417,11 +419,11 @@ inline std::string cut_svg(const Mesh_data& mesh, std::span<const double> tet_qu
       if (!std::isfinite(q)) {
         fill = undefined_colour;
         ++undefined;
-      } else if (q < 0.0) {
+      } else if (q < 0.0 && options.negative_is_inverted) {
         fill = inverted_colour;
         ++inverted;
       } else {
-        fill = hex(colour_map((q - options.quality_min) / q_range));
+        fill = hex(colour_map(std::clamp((q - options.quality_min) / q_range, 0.0, 1.0)));
       }
     }
     polygons += "<polygon points=\"";
@@ -440,7 +442,7 @@ inline std::string cut_svg(const Mesh_data& mesh, std::span<const double> tet_qu
   svg += text(left + drawn_width / 2, 24, title, "middle", 15, " font-weight=\"bold\"");
   std::string subtitle = std::to_string(cut_count) + " of " + std::to_string(mesh.tetrahedra.size()) + " tetrahedra cut";
   if (!options.colour_by_subdomain && q_seen_min <= q_seen_max)
-    subtitle += " · quality of those " + num(q_seen_min, 3) + " to " + num(q_seen_max, 3);
+    subtitle += " · " + options.scale_name + " of those " + num(q_seen_min, 3) + " to " + num(q_seen_max, 3);
   svg += text(left + drawn_width / 2, 43, subtitle, "middle", 12, " fill=\"#444444\"");
   // The domain's box, then the cut tets over it.
   svg += rect(sx(u0), sy(v1), drawn_width, drawn_height, "#f4f4f4", " stroke=\"#999999\" stroke-width=\"1\"");
@@ -480,7 +482,7 @@ inline std::string cut_svg(const Mesh_data& mesh, std::span<const double> tet_qu
     for (int i = 0; i <= 20; ++i)
       svg += "<stop offset=\"" + num(i / 20.0, 2) + "\" stop-color=\"" + hex(colour_map(i / 20.0)) + "\"/>";
     svg += "</linearGradient></defs>\n";
-    svg += text(lx, top + 6, "quality", "start", 13);
+    svg += text(lx, top + 6, escape(options.scale_name), "start", 13);
     svg += rect(lx, bar_top, 20, bar_height, "url(#quality_scale)", " stroke=\"#1a1a1a\" stroke-width=\"0.5\"");
     for (int i = 0; i <= 5; ++i) {
       const double q = options.quality_min + i / 5.0 * q_range;
@@ -488,8 +490,10 @@ inline std::string cut_svg(const Mesh_data& mesh, std::span<const double> tet_qu
       svg += line(lx + 20, y, lx + 25, y);
       svg += text(lx + 29, y + 4, label(q), "start", 11);
     }
-    svg += rect(lx, bar_top + bar_height + 16, 20, 12, inverted_colour, " stroke=\"#1a1a1a\" stroke-width=\"0.5\"");
-    svg += text(lx + 29, bar_top + bar_height + 26, "< 0 (inverted): " + std::to_string(inverted), "start", 11);
+    if (options.negative_is_inverted) {
+      svg += rect(lx, bar_top + bar_height + 16, 20, 12, inverted_colour, " stroke=\"#1a1a1a\" stroke-width=\"0.5\"");
+      svg += text(lx + 29, bar_top + bar_height + 26, "< 0 (inverted): " + std::to_string(inverted), "start", 11);
+    }
     if (undefined > 0)
       svg += text(lx + 29, bar_top + bar_height + 42, "undefined: " + std::to_string(undefined), "start", 11);
   }
