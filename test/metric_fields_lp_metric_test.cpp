@@ -2,6 +2,8 @@
 // complexity or an error, isotropy, p = ∞, bounds, several fields, bad input.
 #include <Anisotropic_remeshing_3/metric_fields/lp_metric.h>
 
+#include "jittered_cube_mesh.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,48 +16,8 @@ using namespace Anisotropic_remeshing_3;
 
 namespace {
 
+using ar3_test::cube_mesh;
 
-// [0,1]^3 cut into n^3 cubes, each into 6 Kuhn tets (all around the main
-// diagonal); interior points moved by up to `jitter`·h per coordinate.
-inline Mesh_data cube_mesh(int n, double jitter, unsigned seed = 1) {
-  Mesh_data m;
-  const double h = 1.0 / n;
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  auto id = [n](int i, int j, int k) { return Index((k * (n + 1) + j) * (n + 1) + i); };
-  for (int k = 0; k <= n; ++k)
-    for (int j = 0; j <= n; ++j)
-      for (int i = 0; i <= n; ++i) {
-        std::array<double, 3> p{i * h, j * h, k * h};
-        const bool interior = i > 0 && i < n && j > 0 && j < n && k > 0 && k < n;
-        if (interior)
-          for (double& c : p) c += jitter * h * unit(rng);
-        m.points.push_back(p);
-        m.point_refs.push_back(0);
-      }
-  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i)
-        for (const auto& perm : perms) {
-          int c[3] = {i, j, k};
-          std::array<Index, 4> t;
-          t[0] = id(c[0], c[1], c[2]);
-          for (int s = 0; s < 3; ++s) {
-            ++c[perm[s]];
-            t[s + 1] = id(c[0], c[1], c[2]);
-          }
-          // Orientation from the unjittered grid (odd permutations are negative);
-          // a jitter too large to keep every tet positive is a bug of the test.
-          const int inversions = (perm[0] > perm[1]) + (perm[0] > perm[2]) + (perm[1] > perm[2]);
-          if (inversions % 2) std::swap(t[2], t[3]);
-          auto P = [&](Index v) { return Vector_3(m.points[v][0], m.points[v][1], m.points[v][2]); };
-          if (!(tet_volume(P(t[0]), P(t[1]), P(t[2]), P(t[3])) > 0)) throw std::logic_error("cube_mesh: inverted tet");
-          m.tetrahedra.push_back(t);
-          m.tetrahedron_refs.push_back(1);
-        }
-  return m;
-}
 
 Vector_3 point(const Mesh_data& m, Index v) { return {m.points[v][0], m.points[v][1], m.points[v][2]}; }
 
@@ -175,6 +137,30 @@ TEST(LpMetric, BoundsAreRespected) {
     EXPECT_GE(h.minCoeff(), 0.02 * (1 - 1e-9));
     EXPECT_LE(h.maxCoeff(), 0.3 * (1 + 1e-9));
     EXPECT_LE(h.maxCoeff() / h.minCoeff(), 10 * (1 + 1e-9));
+  }
+}
+
+TEST(LpMetric, BoundsKeepTheTargetComplexity) {
+  // hmax raises the metric of the flat regions: without compensation the
+  // complexity would exceed N; lp_metric rescales before bounding.
+  const Mesh_data m = cube_mesh(6, 0.2);
+  const std::vector<double> u = sample(m, [](const Vector_3& x) {
+    return std::tanh(20 * (x[0] + x[1] + x[2] - 1.5)) + 0.01 * x.squaredNorm();
+  });
+  Lp_parameters q = by_complexity(3000);
+  q.hmax = 0.1;
+  const std::vector<Metric_3> metric = lp_metric(m, u, q);
+  EXPECT_NEAR(metric_complexity(m, metric) / 3000.0, 1.0, 1e-3);
+  for (const Metric_3& mv : metric) EXPECT_LE(mv.sizes().maxCoeff(), 0.1 * (1 + 1e-9));
+  // The same bounds without the compensation: visibly above N.
+  std::vector<Metric_3> plain = normalized_lp_metric(m, u, recover_hessian(m, u), q);
+  bound_and_grade(m, plain, q, /*keep_complexity=*/false);
+  EXPECT_GT(metric_complexity(m, plain), 1.05 * 3000.0);
+  // A target the bounds make unreachable (hmin = hmax): the bounds win.
+  q.hmin = q.hmax = 0.2;
+  for (const Metric_3& mv : lp_metric(m, u, q)) {
+    EXPECT_NEAR(mv.sizes().maxCoeff(), 0.2, 1e-9);
+    EXPECT_NEAR(mv.sizes().minCoeff(), 0.2, 1e-9);
   }
 }
 
