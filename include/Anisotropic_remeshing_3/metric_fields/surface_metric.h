@@ -1,0 +1,241 @@
+// Anisotropic_remeshing_3 — the discrete surface geometry of the boundary
+// (vertex normals per patch, the mesh's own deviation) and the surface metric
+// of eqs. 8–10 (DESIGN.md "Metric fields — Surface").
+//
+// At a boundary vertex x_i of patch P with unit normal n_i (the area-weighted
+// mean of the normals of P's triangles at x_i), every neighbour x_j across a
+// triangle of P gives two points of the local height field: x_j itself and the
+// mid-edge point of the cubic Hermite curve of eq. 9 at t = ½,
+//   m = ½ (x_i + x_j) + (r_i − r_j) / 8,
+//   r_k = ‖e‖ · t_k,  t_k the edge e = x_j − x_i projected into the tangent plane
+//                     at x_k and normalized,
+// both in the frame (u_i, v_i, n_i) at x_i: (u, v, σ). The least-squares fit
+// σ = a u² + b v² + c uv (normal equations, Eigen's LDLT) gives
+// S = [[a, c/2], [c/2, b]], σ ≈ ½ κ (direction)² so S's eigenvalues are half the
+// principal curvatures. With a deviation ε, the tangential eigenvalues are
+// |s_k| / ε (then a chord of length h has sagitta s h²/4 = ε/4 and a triangle
+// centroid deviates by about s h²/3 = ε/3: inside ε even for edges of length √2
+// in the metric), at least hmax⁻² (flat directions end at hmax); the normal
+// eigenvalue is hmax⁻². A vertex on several patches (a ridge or a corner)
+// gets the intersection of its patches' metrics; interior vertices hmax⁻² I.
+//
+// ε is the user's tolerance (`hausd`) or, when 0, the input mesh's own
+// deviation: the largest distance between a Hermite mid-edge point and its
+// chord's midpoint over the boundary edges inside patches (so adapting to it
+// keeps the surface no worse than it is).
+#ifndef ANISOTROPIC_REMESHING_3_METRIC_FIELDS_SURFACE_METRIC_H
+#define ANISOTROPIC_REMESHING_3_METRIC_FIELDS_SURFACE_METRIC_H
+
+#include <Anisotropic_remeshing_3/Metric_3.h>
+#include <Anisotropic_remeshing_3/error.h>
+#include <Anisotropic_remeshing_3/mesh_data.h>
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace Anisotropic_remeshing_3 {
+
+struct Surface_metric_parameters {
+  double hausdorff = 0.0;  ///< ε > 0; 0: the input mesh's own deviation
+  double hmin = 0.0;       ///< smallest size (0: none)
+  double hmax = 0.0;       ///< largest size, and the normal size (> 0 required)
+};
+
+/// The boundary as the surface metric sees it: per vertex and patch, a
+/// normal and the neighbours across that patch's triangles.
+struct Boundary_geometry {
+  struct Patch_star {
+    int patch = 0;
+    Vector_3 normal = Vector_3::Zero();  ///< unit, area-weighted mean of the patch's triangle normals
+    std::vector<Index> neighbours;       ///< sorted, distinct
+  };
+  std::vector<std::vector<Patch_star>> stars;  ///< per vertex; empty for interior vertices
+
+  const Patch_star* star(Index v, int patch) const {
+    for (const Patch_star& s : stars[v])
+      if (s.patch == patch) return &s;
+    return nullptr;
+  }
+};
+
+namespace surface_detail {
+
+inline Vector_3 point(const Mesh_data& m, Index v) { return {m.points[v][0], m.points[v][1], m.points[v][2]}; }
+
+/// The tangent direction of e at a point of normal n, scaled to ‖e‖ (eq. 9's r).
+inline Vector_3 hermite_tangent(const Vector_3& e, const Vector_3& n) {
+  const Vector_3 t = e - e.dot(n) * n;
+  const double l = t.norm();
+  return l > 0.0 ? Vector_3(t * (e.norm() / l)) : e;
+}
+
+/// The Hermite mid-edge point of eq. 9 at t = ½ between (x1, n1) and (x2, n2).
+inline Vector_3 hermite_midpoint(const Vector_3& x1, const Vector_3& n1, const Vector_3& x2, const Vector_3& n2) {
+  const Vector_3 e = x2 - x1;
+  return 0.5 * (x1 + x2) + (hermite_tangent(e, n1) - hermite_tangent(e, n2)) / 8.0;
+}
+
+}  // namespace surface_detail
+
+/// Vertex normals per patch and patch neighbours, from the boundary triangles.
+/// Throws on a triangle index out of range or a degenerate (zero-area) triangle.
+inline Boundary_geometry boundary_geometry(const Mesh_data& mesh) {
+  using surface_detail::point;
+  Boundary_geometry g;
+  g.stars.resize(mesh.points.size());
+  auto star_of = [&](Index v, int patch) -> Boundary_geometry::Patch_star& {
+    for (auto& s : g.stars[v])
+      if (s.patch == patch) return s;
+    g.stars[v].push_back({patch, Vector_3::Zero(), {}});
+    return g.stars[v].back();
+  };
+  for (std::size_t k = 0; k < mesh.triangles.size(); ++k) {
+    const auto& t = mesh.triangles[k];
+    for (Index v : t)
+      if (v >= mesh.points.size())
+        throw Error("boundary triangle " + std::to_string(k + 1) + " has vertex " + std::to_string(v + 1) + " of " +
+                    std::to_string(mesh.points.size()));
+    const int patch = k < mesh.triangle_refs.size() ? mesh.triangle_refs[k] : 0;
+    const Vector_3 area_normal = 0.5 * (point(mesh, t[1]) - point(mesh, t[0])).cross(point(mesh, t[2]) - point(mesh, t[0]));
+    if (!(area_normal.norm() > 0.0)) throw Error("boundary triangle " + std::to_string(k + 1) + " has no area");
+    for (int c = 0; c < 3; ++c) {
+      auto& s = star_of(t[c], patch);
+      s.normal += area_normal;
+      s.neighbours.push_back(t[(c + 1) % 3]);
+      s.neighbours.push_back(t[(c + 2) % 3]);
+    }
+  }
+  for (auto& stars : g.stars)
+    for (auto& s : stars) {
+      const double n = s.normal.norm();
+      // Opposite triangles of one patch at a vertex (a fold): no normal; keep 0.
+      s.normal = n > 0.0 ? Vector_3(s.normal / n) : Vector_3::Zero();
+      std::sort(s.neighbours.begin(), s.neighbours.end());
+      s.neighbours.erase(std::unique(s.neighbours.begin(), s.neighbours.end()), s.neighbours.end());
+    }
+  return g;
+}
+
+/// The input surface's own deviation: the largest distance between a Hermite
+/// mid-edge point and its chord's midpoint, over the edges inside patches.
+inline double surface_deviation(const Mesh_data& mesh, const Boundary_geometry& g) {
+  double worst = 0.0;
+  for (Index v = 0; v < g.stars.size(); ++v)
+    for (const auto& s : g.stars[v])
+      for (Index w : s.neighbours) {
+        if (w < v) continue;
+        const auto* sw = g.star(w, s.patch);
+        if (!sw || s.normal.isZero() || sw->normal.isZero()) continue;
+        const Vector_3 a = surface_detail::point(mesh, v), b = surface_detail::point(mesh, w);
+        worst = std::max(worst, (surface_detail::hermite_midpoint(a, s.normal, b, sw->normal) - 0.5 * (a + b)).norm());
+      }
+  return worst;
+}
+
+/// The fitted height field at a vertex: S = [[a, c/2], [c/2, b]] in the frame (u, v, n).
+struct Local_quadric {
+  Vector_3 u, v, n;
+  double a = 0, b = 0, c = 0;
+  bool fitted = false;  ///< fewer than 3 independent points: no fit (flat assumed)
+};
+
+/// The least-squares quadric of eqs. 8–10 at vertex `vertex` of the star `s`.
+inline Local_quadric fit_local_quadric(const Mesh_data& mesh, const Boundary_geometry& g, Index vertex,
+                                       const Boundary_geometry::Patch_star& s) {
+  using surface_detail::point;
+  Local_quadric q;
+  q.n = s.normal;
+  if (q.n.isZero()) return q;
+  const Vector_3 a = std::abs(q.n[0]) < 0.9 ? Vector_3(1, 0, 0) : Vector_3(0, 1, 0);
+  q.u = q.n.cross(a).normalized();
+  q.v = q.n.cross(q.u);
+  const Vector_3 x0 = point(mesh, vertex);
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+  auto add = [&](const Vector_3& x) {
+    const Vector_3 d = x - x0;
+    const double u = d.dot(q.u), v = d.dot(q.v), sigma = d.dot(q.n);
+    const Eigen::Vector3d row(u * u, v * v, u * v);
+    ata += row * row.transpose();
+    atb += row * sigma;
+  };
+  for (Index w : s.neighbours) {
+    const Vector_3 xw = point(mesh, w);
+    add(xw);
+    const auto* sw = g.star(w, s.patch);
+    if (sw && !sw->normal.isZero()) add(surface_detail::hermite_midpoint(x0, q.n, xw, sw->normal));
+  }
+  // Well posed when the rows span all three unknowns (relative to their size).
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(ata);
+  const double scale = ata.diagonal().maxCoeff();
+  if (!(scale > 0.0) || ldlt.info() != Eigen::Success || !(ldlt.vectorD().cwiseAbs().minCoeff() > 1e-12 * scale))
+    return q;
+  const Eigen::Vector3d x = ldlt.solve(atb);
+  q.a = x[0], q.b = x[1], q.c = x[2];
+  q.fitted = true;
+  return q;
+}
+
+/// What surface_metric() found.
+struct Surface_metric_report {
+  double hausdorff = 0.0;           ///< the ε used
+  double input_deviation = 0.0;     ///< the input surface's own deviation
+  std::size_t surface_vertices = 0;
+  std::size_t unfitted = 0;         ///< stars with too few points for a fit (taken flat)
+};
+
+/// The surface metric at every vertex of `mesh` (interior vertices: hmax⁻² I).
+inline std::vector<Metric_3> surface_metric(const Mesh_data& mesh, const Surface_metric_parameters& p,
+                                            Surface_metric_report* report = nullptr) {
+  if (!(p.hmax > 0.0) || !std::isfinite(p.hmax)) throw Error("surface metric: hmax must be a positive number");
+  if (!(p.hmin >= 0.0 && p.hmin <= p.hmax)) throw Error("surface metric: need 0 <= hmin <= hmax");
+  if (!(p.hausdorff >= 0.0) || !std::isfinite(p.hausdorff))
+    throw Error("surface metric: the Hausdorff tolerance must be a positive number (or 0: the mesh's own deviation)");
+  const Boundary_geometry g = boundary_geometry(mesh);
+  Surface_metric_report r;
+  r.input_deviation = surface_deviation(mesh, g);
+  r.hausdorff = p.hausdorff > 0.0 ? p.hausdorff : r.input_deviation;
+  const double floor = 1.0 / (p.hmax * p.hmax);
+  std::vector<Metric_3> metrics(mesh.points.size(), Metric_3::isotropic(p.hmax));
+  for (Index v = 0; v < mesh.points.size(); ++v) {
+    if (g.stars[v].empty()) continue;
+    ++r.surface_vertices;
+    bool first = true;
+    for (const auto& s : g.stars[v]) {
+      const Local_quadric q = fit_local_quadric(mesh, g, v, s);
+      Metric_3 m = Metric_3::isotropic(p.hmax);
+      if (!q.fitted) {
+        ++r.unfitted;
+      } else if (r.hausdorff > 0.0) {
+        Eigen::Matrix2d shape;
+        shape << q.a, 0.5 * q.c, 0.5 * q.c, q.b;
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(shape);
+        Matrix_3 frame;
+        Vector_3 lambda;
+        for (int k = 0; k < 2; ++k) {
+          frame.col(k) = eig.eigenvectors()(0, k) * q.u + eig.eigenvectors()(1, k) * q.v;
+          lambda[k] = std::max(std::abs(eig.eigenvalues()[k]) / r.hausdorff, floor);
+        }
+        frame.col(2) = q.n;
+        lambda[2] = floor;
+        m = Metric_3::from_matrix(frame * lambda.asDiagonal() * frame.transpose());
+        if (p.hmin > 0.0) m = m.bounded(p.hmin, p.hmax);
+      }
+      metrics[v] = first ? m : intersection(metrics[v], m);
+      first = false;
+    }
+  }
+  if (report) *report = r;
+  return metrics;
+}
+
+}  // namespace Anisotropic_remeshing_3
+
+#endif

@@ -1,0 +1,226 @@
+// Tests of metric_fields/surface_metric.h on surfaces whose curvatures are
+// known: a sphere (icosphere), a cylinder, a plane, the edges of a cube; the
+// Hermite mid-edge point of eq. 9 by hand; the mesh's own deviation; bad input.
+#include <Anisotropic_remeshing_3/metric_fields/surface_metric.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <numbers>
+
+using namespace Anisotropic_remeshing_3;
+
+namespace {
+
+// An icosahedron subdivided `levels` times, projected on the sphere of radius r (patch 1).
+Mesh_data icosphere(int levels, double r) {
+  Mesh_data m;
+  const double t = (1 + std::sqrt(5.0)) / 2;
+  std::vector<Vector_3> p = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                             {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<std::array<Index, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                         {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                         {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                         {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<Index, Index>, Index> mid;
+    auto midpoint = [&](Index a, Index b) {
+      const auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      p.push_back(0.5 * (p[a] + p[b]));
+      return mid[key] = Index(p.size() - 1);
+    };
+    std::vector<std::array<Index, 3>> g;
+    for (const auto& tr : f) {
+      const Index a = midpoint(tr[0], tr[1]), b = midpoint(tr[1], tr[2]), c = midpoint(tr[2], tr[0]);
+      g.push_back({tr[0], a, c}), g.push_back({tr[1], b, a}), g.push_back({tr[2], c, b}), g.push_back({a, b, c});
+    }
+    f = g;
+  }
+  for (const Vector_3& x : p) {
+    const Vector_3 y = r * x.normalized();
+    m.points.push_back({y[0], y[1], y[2]});
+    m.point_refs.push_back(0);
+  }
+  m.triangles = f;
+  m.triangle_refs.assign(f.size(), 1);
+  return m;
+}
+
+// The tube of radius r around the z axis, z in [0, height], n around, k along (patch 2).
+Mesh_data tube(double r, double height, int n, int k) {
+  Mesh_data m;
+  for (int j = 0; j <= k; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * std::numbers::pi * (i + 0.5 * (j % 2)) / n;
+      m.points.push_back({r * std::cos(a), r * std::sin(a), height * j / k});
+      m.point_refs.push_back(0);
+    }
+  auto id = [n](int i, int j) { return Index(j * n + (i % n)); };
+  for (int j = 0; j < k; ++j)
+    for (int i = 0; i < n; ++i) {
+      if (j % 2 == 0) {
+        m.triangles.push_back({id(i, j), id(i + 1, j), id(i, j + 1)});
+        m.triangles.push_back({id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+      } else {
+        m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+        m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      }
+    }
+  m.triangle_refs.assign(m.triangles.size(), 2);
+  return m;
+}
+
+Vector_3 at(const Mesh_data& m, Index v) { return {m.points[v][0], m.points[v][1], m.points[v][2]}; }
+
+}  // namespace
+
+TEST(SurfaceMetric, HermiteMidpointByHand) {
+  // A quarter circle of radius 1 from (1, 0, 0) to (0, 1, 0) with the circle's normals:
+  // r1 = √2 (0, 1, 0), r2 = √2 (−1, 0, 0), m = (½, ½, 0) + √2 (1, 1, 0)/8.
+  const Vector_3 m = surface_detail::hermite_midpoint(Vector_3(1, 0, 0), Vector_3(1, 0, 0), Vector_3(0, 1, 0),
+                                                      Vector_3(0, 1, 0));
+  EXPECT_NEAR(m[0], 0.5 + std::sqrt(2.0) / 8, 1e-15);
+  EXPECT_NEAR(m[1], 0.5 + std::sqrt(2.0) / 8, 1e-15);
+  EXPECT_NEAR(m[2], 0.0, 1e-15);
+  // |m| = √2/2 + 1/4: 85 % of the way from the chord (√2/2) to the arc (1) at this
+  // 90° arc; for small angles the Hermite sagitta is h²/(8R), the arc's (OwnDeviationIsTheSagitta).
+  EXPECT_NEAR(m.norm(), std::sqrt(2.0) / 2 + 0.25, 1e-15);
+  // Equal normals across a flat edge: the chord's midpoint.
+  const Vector_3 flat = surface_detail::hermite_midpoint(Vector_3(0, 0, 0), Vector_3(0, 0, 1), Vector_3(2, 1, 0),
+                                                         Vector_3(0, 0, 1));
+  EXPECT_LT((flat - Vector_3(1, 0.5, 0)).norm(), 1e-15);
+}
+
+TEST(SurfaceMetric, SphereNormalsAndCurvatures) {
+  const double radius = 2.0;
+  const Mesh_data m = icosphere(3, radius);  // 642 vertices
+  const Boundary_geometry g = boundary_geometry(m);
+  double worst_normal = 0.0, worst_curvature = 0.0;
+  for (Index v = 0; v < m.points.size(); ++v) {
+    ASSERT_EQ(g.stars[v].size(), 1u);
+    const auto& s = g.stars[v][0];
+    EXPECT_TRUE(s.neighbours.size() == 5 || s.neighbours.size() == 6);
+    worst_normal = std::max(worst_normal, (s.normal - at(m, v).normalized()).norm());
+    const Local_quadric q = fit_local_quadric(m, g, v, s);
+    ASSERT_TRUE(q.fitted);
+    // σ = −(u² + v²)/(2R) below the tangent plane: a = b = −1/(2R), c = 0.
+    worst_curvature = std::max({worst_curvature, std::abs(q.a + 0.5 / radius), std::abs(q.b + 0.5 / radius),
+                                std::abs(q.c)});
+  }
+  EXPECT_LT(worst_normal, 1e-2);
+  EXPECT_LT(worst_curvature, 0.03 * 0.5 / radius);
+}
+
+TEST(SurfaceMetric, SphereMetricSizesFollowTheTolerance) {
+  const double radius = 2.0, eps = 1e-3, hmax = 1.0;
+  const Mesh_data m = icosphere(3, radius);
+  Surface_metric_report report;
+  const std::vector<Metric_3> metric = surface_metric(m, {.hausdorff = eps, .hmax = hmax}, &report);
+  EXPECT_EQ(report.surface_vertices, m.points.size());
+  EXPECT_EQ(report.unfitted, 0u);
+  EXPECT_DOUBLE_EQ(report.hausdorff, eps);
+  // Tangential eigenvalues |s|/ε = 1/(2Rε) = 250; normal hmax⁻² = 1.
+  for (Index v = 0; v < m.points.size(); ++v) {
+    const Vector_3 n = at(m, v).normalized();
+    EXPECT_NEAR(n.dot(metric[v].matrix() * n), 1.0, 0.5) << v;
+    const Vector_3 t = n.cross(Vector_3(0.3, 0.4, 0.5)).normalized();
+    EXPECT_NEAR(t.dot(metric[v].matrix() * t), 250.0, 250.0 * 0.04) << v;
+  }
+  // Halving ε doubles the tangential eigenvalues.
+  const std::vector<Metric_3> finer = surface_metric(m, {.hausdorff = eps / 2, .hmax = hmax});
+  EXPECT_NEAR(finer[0].eigen().values.maxCoeff() / metric[0].eigen().values.maxCoeff(), 2.0, 1e-9);
+}
+
+TEST(SurfaceMetric, CylinderIsCurvedAroundAndFlatAlong) {
+  const double r = 0.5, eps = 1e-3, hmax = 0.4;
+  const Mesh_data m = tube(r, 2.0, 48, 20);
+  const std::vector<Metric_3> metric = surface_metric(m, {.hausdorff = eps, .hmax = hmax});
+  const Boundary_geometry g = boundary_geometry(m);
+  int checked = 0;
+  for (Index v = 0; v < m.points.size(); ++v) {
+    if (m.points[v][2] < 0.3 || m.points[v][2] > 1.7) continue;  // away from the open ends
+    const Vector_3 n(m.points[v][0] / r, m.points[v][1] / r, 0);
+    const Vector_3 around = Vector_3(0, 0, 1).cross(n);
+    // Around: |s| = 1/(2r) = 1, eigenvalue 1/ε = 1000; along the axis and normal: hmax⁻².
+    EXPECT_NEAR(around.dot(metric[v].matrix() * around), 1000.0, 1000.0 * 0.05) << v;
+    EXPECT_NEAR(metric[v].matrix()(2, 2), 1 / (hmax * hmax), 0.05 / (hmax * hmax)) << v;
+    EXPECT_LT((g.stars[v][0].normal - n).norm(), 1e-3);
+    ++checked;
+  }
+  EXPECT_GT(checked, 500);
+}
+
+TEST(SurfaceMetric, FlatPatchesAndRidgesGetHmax) {
+  // Two faces of a unit cube meeting along an edge, 5×5 squares each: patches 1 and 2.
+  Mesh_data m;
+  const int n = 5;
+  auto add = [&](const Vector_3& x) {
+    m.points.push_back({x[0], x[1], x[2]});
+    m.point_refs.push_back(0);
+    return Index(m.points.size() - 1);
+  };
+  std::map<std::array<int, 3>, Index> ids;
+  auto vertex = [&](int i, int j, int k) {
+    const std::array<int, 3> key{i, j, k};
+    auto it = ids.find(key);
+    return it != ids.end() ? it->second : ids[key] = add(Vector_3(i, j, k) / n);
+  };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      // z = 0 face (patch 1) and x = 0 face (patch 2), sharing the edge x = z = 0.
+      m.triangles.push_back({vertex(i, j, 0), vertex(i, j + 1, 0), vertex(i + 1, j, 0)});
+      m.triangles.push_back({vertex(i + 1, j, 0), vertex(i, j + 1, 0), vertex(i + 1, j + 1, 0)});
+      m.triangle_refs.insert(m.triangle_refs.end(), {1, 1});
+      m.triangles.push_back({vertex(0, j, i), vertex(0, j, i + 1), vertex(0, j + 1, i)});
+      m.triangles.push_back({vertex(0, j + 1, i), vertex(0, j, i + 1), vertex(0, j + 1, i + 1)});
+      m.triangle_refs.insert(m.triangle_refs.end(), {2, 2});
+    }
+  Surface_metric_report report;
+  const std::vector<Metric_3> metric = surface_metric(m, {.hausdorff = 1e-3, .hmax = 0.3}, &report);
+  EXPECT_NEAR(report.input_deviation, 0.0, 1e-15);
+  const Boundary_geometry g = boundary_geometry(m);
+  int ridge = 0;
+  for (Index v = 0; v < m.points.size(); ++v) {
+    EXPECT_LT((metric[v].matrix() - Metric_3::isotropic(0.3).matrix()).norm(), 1e-9) << v;
+    ridge += g.stars[v].size() == 2;
+  }
+  EXPECT_EQ(ridge, n + 1);  // the shared edge's vertices are on both patches
+}
+
+TEST(SurfaceMetric, OwnDeviationIsTheSagitta) {
+  // Sagitta of a chord of length h on a circle of radius R: h²/(8R) (to O(h⁴)).
+  const double radius = 1.0;
+  const Mesh_data m = icosphere(3, radius);
+  double longest = 0.0;
+  for (const auto& t : m.triangles)
+    for (int c = 0; c < 3; ++c) longest = std::max(longest, (at(m, t[c]) - at(m, t[(c + 1) % 3])).norm());
+  Surface_metric_report report;
+  const std::vector<Metric_3> own = surface_metric(m, {.hmax = 1.0}, &report);
+  EXPECT_NEAR(report.input_deviation, longest * longest / (8 * radius), 0.1 * longest * longest / (8 * radius));
+  EXPECT_DOUBLE_EQ(report.hausdorff, report.input_deviation);
+  // With ε the mesh's own deviation, sizes are about the mesh's (h² = ε/|s| = h_max²/4 · 2R/R...):
+  // the tangential size √(ε/|s|) = √(2R · h²/(8R)) = h/2.
+  const double size = 1.0 / std::sqrt(own[0].eigen().values.maxCoeff());
+  EXPECT_NEAR(size, longest / 2, 0.15 * longest);
+}
+
+TEST(SurfaceMetric, BadInputIsAnError) {
+  Mesh_data m = icosphere(0, 1.0);
+  EXPECT_THROW(surface_metric(m, {.hausdorff = 1e-3, .hmax = 0.0}), Error);
+  EXPECT_THROW(surface_metric(m, {.hausdorff = -1.0, .hmax = 1.0}), Error);
+  EXPECT_THROW(surface_metric(m, {.hausdorff = 1e-3, .hmin = 2.0, .hmax = 1.0}), Error);
+  Mesh_data bad = m;
+  bad.triangles[3][1] = Index(bad.points.size());
+  try {
+    surface_metric(bad, {.hausdorff = 1e-3, .hmax = 1.0});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("boundary triangle 4 has vertex"), std::string::npos) << e.what();
+  }
+  bad = m;
+  bad.triangles[0] = {0, 0, 1};
+  EXPECT_THROW(surface_metric(bad, {.hausdorff = 1e-3, .hmax = 1.0}), Error);
+}
