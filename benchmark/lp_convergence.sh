@@ -3,6 +3,7 @@
 # quasi-uniform meshes of the same complexity.
 #
 #   benchmark/lp_convergence.sh [--sizes "1000 2000 ..."] [--cycles K] [--out DIR] [--field NAME]
+#                               [--loop-options "..."]   (more options of ar3 loop, for every run)
 #
 # For every N (default 1k, 2k, ..., 64k): `ar3 loop data/cube-linear-00.mesh
 # --field tanh-plane --lp 2 --complexity N --cycles 5`, and the same with
@@ -19,13 +20,15 @@ sizes="1000 2000 4000 8000 16000 32000 64000"
 cycles=5
 field=tanh-plane
 out=benchmark/results/lp-convergence
+loop_options=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --sizes) sizes=$2; shift 2 ;;
     --cycles) cycles=$2; shift 2 ;;
     --field) field=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
-    *) echo "usage: $0 [--sizes \"N1 N2 ...\"] [--cycles K] [--field NAME] [--out DIR]" >&2; exit 2 ;;
+    --loop-options) loop_options=$2; shift 2 ;;
+    *) echo "usage: $0 [--sizes \"N1 N2 ...\"] [--cycles K] [--field NAME] [--out DIR] [--loop-options \"...\"]" >&2; exit 2 ;;
   esac
 done
 
@@ -45,7 +48,7 @@ for n in $sizes; do
     name=$kind-$n
     /usr/bin/time -v -o "$work/$name.time" \
       "$ar3" loop data/cube-linear-00.mesh --field "$field" --lp 2 --complexity "$n" --cycles "$cycles" \
-      "${extra[@]}" -o "$work/$name.mesh" --json "$work/$name.report.json" --quiet >/dev/null
+      "${extra[@]}" $loop_options -o "$work/$name.mesh" --json "$work/$name.report.json" --quiet >/dev/null
     python3 - "$name" "$work" "$out/$name.json" <<'PY'
 import json, re, sys
 name, work, dest = sys.argv[1:]

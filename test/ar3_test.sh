@@ -295,6 +295,8 @@ expect_in loop-unknown-field "unknown analytic field 'vortex'"
 run loop-no-field 2 "$ar3" loop cube.mesh --complexity 100 -o bad.mesh
 expect_in loop-no-field "missing --field NAME"
 run loop-both 2 "$ar3" loop cube.mesh --field quadratic --complexity 100 --error 0.1 -o bad.mesh
+run loop-bad-interpolation 2 "$ar3" loop cube.mesh --field quadratic --complexity 100 --metric-interpolation nearest -o bad.mesh
+expect_in loop-bad-interpolation "expected background or neighbours"
 run loop-over-input 1 "$ar3" loop cube.mesh --field quadratic --complexity 100 -o cube.mesh
 [[ -e bad.mesh || -e bad.sol ]] && fail "a refused loop run wrote bad.mesh or bad.sol"
 cmp -s cube.mesh "$source_dir/data/cube-linear-00.mesh" || fail "loop changed its input"

@@ -164,6 +164,25 @@ TEST(LpMetric, BoundsKeepTheTargetComplexity) {
   }
 }
 
+TEST(LpMetric, LogEuclideanQuadratureNormalizesTheInterpolatedField) {
+  // With the Log-Euclidean quadrature the target is the complexity of the
+  // field the engine adapts to; for a sharp field it is below the lumped
+  // figure of the same metric (the geometric mean is below the arithmetic one).
+  const Mesh_data m = cube_mesh(6, 0.2);
+  const std::vector<double> u = sample(m, [](const Vector_3& x) {
+    return std::tanh(20 * (x[0] + x[1] + x[2] - 1.5)) + 0.01 * x.squaredNorm();
+  });
+  Lp_parameters q = by_complexity(3000);
+  q.quadrature = Complexity_quadrature::log_euclidean;
+  const std::vector<Metric_3> metric = lp_metric(m, u, q);
+  EXPECT_NEAR(metric_complexity(m, metric, Complexity_quadrature::log_euclidean) / 3000.0, 1.0, 1e-3);
+  EXPECT_GT(metric_complexity(m, metric), 1.01 * 3000.0);
+  // A constant metric: both quadratures give |Ω| √det M.
+  const std::vector<Metric_3> constant(m.points.size(), Metric_3::isotropic(0.1));
+  EXPECT_NEAR(metric_complexity(m, constant, Complexity_quadrature::log_euclidean), 1000.0, 1e-9);
+  EXPECT_NEAR(metric_complexity(m, constant), 1000.0, 1e-9);
+}
+
 TEST(LpMetric, GradationOnlyRefines) {
   const Mesh_data m = cube_mesh(6, 0.2);
   const std::vector<double> u =

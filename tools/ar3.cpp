@@ -22,6 +22,7 @@
 #include <Anisotropic_remeshing_3/io/read_write.h>
 #include <Anisotropic_remeshing_3/io/vtu.h>
 #include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
+#include <Anisotropic_remeshing_3/metric_fields/background_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/lp_metric.h>
 #include <Anisotropic_remeshing_3/metric_fields/vertex_metric_field.h>
 #include <Anisotropic_remeshing_3/plot.h>
@@ -542,8 +543,11 @@ int run_adapt(const Arguments& a) {
   // Input: read and validated before anything else.
   const ar3::Mesh_data input = io::read_mesh(in);
   ar3::throw_if_invalid(input, in);
-  std::optional<ar3::Vertex_metric_field> solution_field;
-  if (!source.solution_path.empty()) solution_field = read_metric_field(source.solution_path, input, source.scale);
+  // A .sol metric is known at the input vertices: new and moved points take it
+  // located in the input mesh (not from their changing neighbours).
+  std::optional<ar3::Background_metric_field> solution_field;
+  if (!source.solution_path.empty())
+    solution_field.emplace(input, read_metric_field(source.solution_path, input, source.scale).metrics());
   ar3::Tet_mesh_3 mesh(input);
 
   if (!quiet) {
@@ -643,6 +647,10 @@ int run_loop(const Arguments& a) {
   q.lp = lp_parameters(a);
   q.cycles = a.integer("--cycles", 5, 1);
   q.uniform = a.has("--uniform");
+  const std::string interpolation = a.get("--metric-interpolation", "background");
+  if (interpolation != "background" && interpolation != "neighbours")
+    throw Usage_error{"--metric-interpolation: expected background or neighbours, got '" + interpolation + "'"};
+  q.background_metric = interpolation == "background";
   q.adapt.max_passes = a.integer("--max-passes", q.adapt.max_passes, 0);
   q.adapt.validate_each_pass = a.has("--validate-each-pass");
   const bool quiet = a.has("--quiet");
@@ -924,6 +932,12 @@ std::vector<Command> commands() {
                   {{"--error"}, Arity::value, "E", "target interpolation error"},
                   {{"--cycles"}, Arity::value, "K", "cycles (default 5)"},
                   {{"--uniform"}, Arity::flag, "", "isotropic metric of complexity N instead of the Lp metric\n(the uniform mesh of the same size)"},
+                  {{"--metric-interpolation"},
+                   Arity::value,
+                   "MODE",
+                   "metric at new and moved points: background (located in the\n"
+                   "mesh it was computed on, default) or neighbours (Log-Euclidean\n"
+                   "between the point's current neighbours)"},
                   {{"--hmin", "-hmin"}, Arity::value, "H", "smallest size (default: none)"},
                   {{"--hmax", "-hmax"}, Arity::value, "H", "largest size (default: the bounding-box diagonal)"},
                   {{"--hgrad", "-hgrad"}, Arity::value, "B", "gradation of the metric, B > 1 (default: none)"},

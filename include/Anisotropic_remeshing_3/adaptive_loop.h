@@ -26,6 +26,7 @@
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/interpolation_error.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
+#include <Anisotropic_remeshing_3/metric_fields/background_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/lp_metric.h>
 #include <Anisotropic_remeshing_3/metric_fields/vertex_metric_field.h>
 #include <Anisotropic_remeshing_3/progress.h>
@@ -46,6 +47,9 @@ struct Adaptive_loop_parameters {
   int cycles = 5;
   bool uniform = false;    ///< isotropic metric of the same complexity instead of the Lp metric
   int quadrature_index = 3;  ///< Grundmann–Möller index of the error integral (degree 2s + 1)
+  /// New and moved points take M_k located in mesh_k (Background_metric_field)
+  /// rather than interpolated between their current neighbours (Vertex_metric_field).
+  bool background_metric = true;
 };
 
 /// What one cycle did.
@@ -115,7 +119,7 @@ inline Loop_result adaptive_loop(const Mesh_data& input, const Scalar_field_3& u
     auto t0 = std::chrono::steady_clock::now();
     std::vector<Metric_3> metrics =
         q.uniform ? internal::uniform_metric(mesh, q.lp.complexity) : lp_metric(mesh, values, q.lp);
-    r.metric_complexity = metric_complexity(mesh, metrics);
+    r.metric_complexity = metric_complexity(mesh, metrics, q.lp.quadrature);
     r.seconds_metric = internal::seconds_since(t0);
 
     t0 = std::chrono::steady_clock::now();
@@ -124,7 +128,10 @@ inline Loop_result adaptive_loop(const Mesh_data& input, const Scalar_field_3& u
     if (cb.on_pass) acb.on_pass = [&](const Pass_report& pr) { cb.on_pass(c, pr); };
     if (cb.validator) acb.validator = [&](int pass) { cb.validator(c, pass, working); };
     std::vector<Metric_3> final_metrics;
-    r.adapt = adapt(working, Vertex_metric_field(std::move(metrics)), q.adapt, acb, &final_metrics);
+    if (q.background_metric)
+      r.adapt = adapt(working, Background_metric_field(mesh, std::move(metrics)), q.adapt, acb, &final_metrics);
+    else
+      r.adapt = adapt(working, Vertex_metric_field(std::move(metrics)), q.adapt, acb, &final_metrics);
     std::vector<Index> old_to_new;
     Mesh_data adapted = working.to_mesh_data(&old_to_new);
     std::vector<Metric_3> adapted_metrics(adapted.points.size());
@@ -147,7 +154,7 @@ inline Loop_result adaptive_loop(const Mesh_data& input, const Scalar_field_3& u
     const Interpolation_error e = interpolation_error(adapted, values, u, q.quadrature_index);
     r.l2_error = e.l2;
     r.linf_error = e.linf;
-    r.adapted_complexity = metric_complexity(adapted, adapted_metrics);
+    r.adapted_complexity = metric_complexity(adapted, adapted_metrics, q.lp.quadrature);
     r.statistics = compute_statistics(adapted, adapted_metrics);
     r.seconds_error = internal::seconds_since(t0);
     r.vertices = adapted.points.size();

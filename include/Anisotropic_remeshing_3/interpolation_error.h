@@ -5,21 +5,14 @@
 // The error of a mesh for u is that of the piecewise-linear interpolant Πu
 // (Πu = u at the vertices, linear in each tet):
 //   ‖u − Πu‖_L2 = ( Σ_K ∫_K (u − Πu)² )^(1/2),
-// each tet's integral by a Grundmann–Möller rule (A. Grundmann, H. M. Möller,
-// "Invariant integration formulas for the n-simplex by combinatorial methods",
-// SIAM J. Numer. Anal. 15, 1978). For index s the rule has degree 2s + 1:
-//   ∫_K f ≈ |K| · n! · Σ_{i=0..s} (−1)^i 2^(−2s) (d+n−2i)^d / (i! (d+n−i)!)
-//                       · Σ_{|β| = s−i} f(x_β),
-// d = 2s + 1, n = 3, β ∈ ℕ⁴, x_β the point of barycentric coordinates
-// (2β_j + 1)/(d + n − 2i). Written here (20 lines) rather than taken from a
-// library: no Debian package ships simplex cubature; the test checks it is
-// exact on every monomial up to its degree.
+// each tet's integral by a Grundmann–Möller rule (quadrature.h).
 #ifndef ANISOTROPIC_REMESHING_3_INTERPOLATION_ERROR_H
 #define ANISOTROPIC_REMESHING_3_INTERPOLATION_ERROR_H
 
 #include <Anisotropic_remeshing_3/Metric_3.h>
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
+#include <Anisotropic_remeshing_3/quadrature.h>
 
 #include <algorithm>
 #include <array>
@@ -86,41 +79,6 @@ inline Scalar_field_3 by_name(const std::string& name) {
 }
 
 }  // namespace analytic_fields
-
-/// One point of a tet quadrature rule: barycentric coordinates and a weight
-/// (the weights sum to 1: multiply by the tet's volume).
-struct Tet_quadrature_point {
-  std::array<double, 4> barycentric;
-  double weight;
-};
-
-/// The Grundmann–Möller rule of index s ≥ 0 (degree 2s + 1) on a tetrahedron.
-inline std::vector<Tet_quadrature_point> grundmann_moller_rule(int s) {
-  if (s < 0 || s > 8) throw Error("grundmann_moller_rule: index must be in [0, 8], got " + std::to_string(s));
-  constexpr int n = 3;
-  const int d = 2 * s + 1;
-  auto factorial = [](int k) {
-    double f = 1;
-    for (int j = 2; j <= k; ++j) f *= j;
-    return f;
-  };
-  std::vector<Tet_quadrature_point> rule;
-  for (int i = 0; i <= s; ++i) {
-    const double denominator = d + n - 2 * i;
-    const double w = (i % 2 ? -1.0 : 1.0) * std::pow(2.0, -2 * s) * std::pow(denominator, d) /
-                     (factorial(i) * factorial(d + n - i)) * factorial(n);
-    const int m = s - i;  // all β ∈ ℕ⁴ with |β| = m
-    for (int b0 = 0; b0 <= m; ++b0)
-      for (int b1 = 0; b0 + b1 <= m; ++b1)
-        for (int b2 = 0; b0 + b1 + b2 <= m; ++b2) {
-          const int b3 = m - b0 - b1 - b2;
-          rule.push_back({{(2 * b0 + 1) / denominator, (2 * b1 + 1) / denominator, (2 * b2 + 1) / denominator,
-                           (2 * b3 + 1) / denominator},
-                          w});
-        }
-  }
-  return rule;
-}
 
 /// The interpolation error of a mesh for a field.
 struct Interpolation_error {

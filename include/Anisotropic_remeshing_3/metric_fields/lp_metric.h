@@ -47,6 +47,7 @@
 #include <Anisotropic_remeshing_3/mesh_data.h>
 #include <Anisotropic_remeshing_3/metric_fields/gradation.h>
 #include <Anisotropic_remeshing_3/metric_fields/hessian_recovery.h>
+#include <Anisotropic_remeshing_3/quadrature.h>
 
 #include <algorithm>
 #include <cmath>
@@ -56,6 +57,14 @@
 #include <vector>
 
 namespace Anisotropic_remeshing_3 {
+
+/// How ∫ √det M (and the normalization integral) is computed on a mesh:
+/// `lumped`, each tet's volume shared among its corners (Σ_v |ω_v| √det M_v);
+/// `log_euclidean`, exactly for the field the engine adapts to, the
+/// Log-Euclidean interpolation of the vertex metrics (√det M(x) is then the
+/// geometric interpolation of the corners' √det: quadrature.h). They agree
+/// on smooth fields and differ where the metric varies much across a tet.
+enum class Complexity_quadrature { lumped, log_euclidean };
 
 struct Lp_parameters {
   double p = 2;           ///< the norm, ≥ 1, or std::numeric_limits<double>::infinity()
@@ -68,6 +77,7 @@ struct Lp_parameters {
   Gradation_law gradation_law = Gradation_law::anisotropic;
   Hessian_method method = Hessian_method::least_squares;
   double eigenvalue_floor_ratio = 1e-6;  ///< λ_floor / λ_max, see the file comment
+  Complexity_quadrature quadrature = Complexity_quadrature::lumped;  ///< of the normalization and the bounds
 };
 
 /// Each tet's volume shared equally among its 4 corners (the lumped mass).
@@ -81,12 +91,35 @@ inline std::vector<double> lumped_volumes(const Mesh_data& mesh) {
   return w;
 }
 
-/// ∫ √det M, vertex-lumped (the same quadrature the normalization uses).
-inline double metric_complexity(const Mesh_data& mesh, std::span<const Metric_3> metrics) {
-  const std::vector<double> w = lumped_volumes(mesh);
+/// ∫ w over the mesh, w > 0 given at the vertices: lumped, or of the geometric
+/// interpolation of w inside each tet (see Complexity_quadrature).
+inline double vertex_integral(const Mesh_data& mesh, std::span<const double> w, Complexity_quadrature quadrature) {
   double c = 0.0;
-  for (std::size_t v = 0; v < w.size(); ++v) c += w[v] * std::sqrt(std::max(0.0, metrics[v].determinant()));
+  if (quadrature == Complexity_quadrature::lumped) {
+    const std::vector<double> lumped = lumped_volumes(mesh);
+    for (std::size_t v = 0; v < lumped.size(); ++v) c += lumped[v] * w[v];
+    return c;
+  }
+  for (const auto& t : mesh.tetrahedra) {
+    const double volume = std::abs(tet_volume(detail::point_of(mesh, t[0]), detail::point_of(mesh, t[1]),
+                                              detail::point_of(mesh, t[2]), detail::point_of(mesh, t[3])));
+    std::array<double, 4> a;
+    bool zero = false;
+    for (int i = 0; i < 4; ++i) {
+      zero = zero || !(w[t[i]] > 0.0);
+      a[i] = zero ? 0.0 : std::log(w[t[i]]);
+    }
+    if (!zero) c += integrate_exp_linear(volume, a);
+  }
   return c;
+}
+
+/// ∫ √det M, vertex-lumped by default (the quadrature the normalization uses by default).
+inline double metric_complexity(const Mesh_data& mesh, std::span<const Metric_3> metrics,
+                                Complexity_quadrature quadrature = Complexity_quadrature::lumped) {
+  std::vector<double> w(metrics.size());
+  for (std::size_t v = 0; v < w.size(); ++v) w[v] = std::sqrt(std::max(0.0, metrics[v].determinant()));
+  return vertex_integral(mesh, w, quadrature);
 }
 
 /// The model error ε(N) of eq. 7 for a unit mesh of the Lp metric of complexity N.
@@ -169,9 +202,9 @@ inline std::vector<Metric_3> normalized_lp_metric(const Mesh_data& mesh, std::sp
     const Vector_3 scaled = std::pow(det[v], det_exponent) * l;
     m[v] = Metric_3::from_matrix(eig[v].vectors * scaled.asDiagonal() * eig[v].vectors.transpose());
   }
-  const std::vector<double> w = lumped_volumes(mesh);
-  double integral = 0.0;
-  for (std::size_t v = 0; v < n; ++v) integral += w[v] * std::pow(det[v], integrand_exponent);
+  std::vector<double> integrand(n);
+  for (std::size_t v = 0; v < n; ++v) integrand[v] = std::pow(det[v], integrand_exponent);
+  const double integral = vertex_integral(mesh, integrand, q.quadrature);
   if (!(integral > 0.0)) throw Error("Lp metric: the mesh has no volume");
   const double scale = q.complexity > 0.0 ? std::pow(q.complexity / integral, 2.0 / 3.0)
                                           : 0.15 / q.error * (infinite ? 1.0 : std::pow(integral, 1.0 / q.p));
@@ -206,7 +239,7 @@ inline void bound_and_grade(const Mesh_data& mesh, std::vector<Metric_3>& metric
     for (std::size_t v = 0; v < metrics.size(); ++v)
       metrics[v] = (s == 1.0 ? unbounded[v] : unbounded[v].scaled(s)).bounded(q.hmin, hmax, q.max_anisotropy);
     if (!keep_complexity || !(q.complexity > 0.0)) break;
-    const double c = metric_complexity(mesh, metrics);
+    const double c = metric_complexity(mesh, metrics, q.quadrature);
     if (!(c > 0.0) || std::abs(c / q.complexity - 1.0) < 1e-3) break;
     s *= std::pow(q.complexity / c, 2.0 / 3.0);
   }
@@ -257,7 +290,7 @@ inline std::vector<Metric_3> lp_metric(const Mesh_data& mesh, std::span<const st
   }
   if (q.complexity > 0.0 && fields.size() > 1 && !all_degenerate) {
     // Scaling M by s scales its complexity by s^(3/2).
-    const double s = std::pow(q.complexity / metric_complexity(mesh, m), 2.0 / 3.0);
+    const double s = std::pow(q.complexity / metric_complexity(mesh, m, q.quadrature), 2.0 / 3.0);
     for (Metric_3& mv : m) mv = mv.scaled(s);
   }
   bound_and_grade(mesh, m, q, !all_degenerate);
