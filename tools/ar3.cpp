@@ -709,7 +709,8 @@ int run_loop(const Arguments& a) {
   if (!json_out.empty()) {
     std::string json = "{\n  \"input\": " + json_string(in) + ",\n  \"field\": " + json_string(u.name) +
                        ",\n  \"formula\": " + json_string(u.formula) + ",\n  \"metric\": " +
-                       json_string(q.uniform ? "uniform" : "Lp") + ",\n  \"p\": " +
+                       json_string(q.uniform ? "uniform" : "Lp") + ",\n  \"metric_interpolation\": " +
+                       json_string(interpolation) + ",\n  \"p\": " +
                        ar3::internal::progress::json_number(q.lp.p) + ",\n  \"output\": " + json_string(out) +
                        ",\n  \"cycles\": [";
     for (std::size_t i = 0; i < result.cycles.size(); ++i)
