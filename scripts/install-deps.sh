@@ -7,6 +7,8 @@ set -euo pipefail
 
 packages=(
   cmake g++ make clang          # build tools; clang for a second compiler's opinion
+  libclang-rt-14-dev            # clang's libFuzzer and sanitizer runtimes (scripts/fuzz.sh; only recommended by clang)
+  llvm-14                       # llvm-symbolizer: file:line in the fuzzers' sanitizer reports
   libcgal-dev                   # exact predicates, Triangulation_3 adapter, AABB trees
   libeigen3-dev                 # 3x3 metric algebra
   libboost-dev libgmp-dev libmpfr-dev  # CGAL's own dependencies (exact number types)

@@ -13,6 +13,8 @@
 #include <string>
 
 #ifndef _WIN32
+#include <csignal>
+#include <sys/wait.h>
 #include <unistd.h>
 #endif
 
@@ -182,3 +184,117 @@ TEST_F(Atomic_file, DistinctFilesAreAccepted) {
   EXPECT_NO_THROW(io::check_not_same_file(path("missing.mesh"), output));
   EXPECT_THROW(io::check_not_same_file(path("missing.mesh"), path("./missing.mesh")), Error);
 }
+
+#ifndef _WIN32
+// ---- signals: install_signal_cleanup() ------------------------------------------
+
+TEST_F(Atomic_file, TemporaryIsRegisteredOnlyWhileBeingWritten) {
+  std::string target = path("out.txt");
+  auto registered = [](const std::string& p) {
+    for (const std::string& r : io::registered_temporary_files())
+      if (r == fs::absolute(p).string()) return true;
+    return false;
+  };
+  std::string temporary;
+  {
+    io::Atomic_output_file out(target);
+    temporary = out.temporary_path();
+    EXPECT_TRUE(registered(temporary));
+    out.put("x");
+    out.commit();
+    EXPECT_FALSE(registered(temporary));  // renamed: nothing left to clean up
+  }
+  {
+    io::Atomic_output_file out(target);
+    temporary = out.temporary_path();
+    EXPECT_TRUE(registered(temporary));
+  }
+  EXPECT_FALSE(registered(temporary));  // removed by the destructor
+  EXPECT_TRUE(io::registered_temporary_files().empty());
+}
+
+/// Runs `child` in a forked process and returns its wait status.
+template <class F>
+int status_of_child(F&& child) {
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    child();
+    ::_exit(0);
+  }
+  int status = 0;
+  EXPECT_EQ(::waitpid(pid, &status, 0), pid);
+  return status;
+}
+
+TEST_F(Atomic_file, SignalWhileWritingRemovesTheTemporaryAndKeepsTheOldTarget) {
+  for (int signal_number : {SIGTERM, SIGINT, SIGHUP}) {
+    SCOPED_TRACE("signal " + std::to_string(signal_number));
+    const std::string target = write_file("out.mesh", "the old content");
+    const std::string earlier = path("earlier.mesh");
+    const std::string input = write_file("in.mesh", "the input");
+    const int status = status_of_child([&] {
+      io::install_signal_cleanup("ar3_test");
+      {
+        io::Atomic_output_file done(earlier);  // an output finished before the signal
+        done.put("complete");
+        done.commit();
+      }
+      io::Atomic_output_file a(target), b(path("second.mesh"));
+      std::string chunk(1 << 21, 'x');  // past the buffer: data really in the temporary files
+      a.put(chunk);
+      b.put(chunk);
+      std::raise(signal_number);
+      ::_exit(3);  // not reached: the handler ends the process by the signal
+    });
+    ASSERT_TRUE(WIFSIGNALED(status)) << "status " << status;
+    EXPECT_EQ(WTERMSIG(status), signal_number);
+    EXPECT_EQ(slurp(target), "the old content");
+    EXPECT_EQ(slurp(earlier), "complete");
+    EXPECT_EQ(slurp(input), "the input");
+    EXPECT_EQ(files(), (std::set<std::string>{"earlier.mesh", "in.mesh", "out.mesh"}));  // no .tmp. file
+    fs::remove(earlier);
+  }
+}
+
+TEST_F(Atomic_file, SignalDuringAMeshWriterLeavesNoTemporary) {
+  // A real writer stopped half way by a signal from outside (SIGTERM sent by
+  // the parent while the child writes a mesh again and again).
+  Mesh_data m;
+  for (int i = 0; i < 20000; ++i) m.points.push_back({double(i), 0.5 * i, 0.25 * i});
+  for (Index i = 0; i + 3 < 20000; i += 4) m.tetrahedra.push_back({i, i + 1, i + 2, i + 3});
+  const std::string target = write_file("out.mesh", "old");
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    io::install_signal_cleanup();
+    for (;;) io::write_medit_mesh(path("other.mesh"), m);  // each write commits, then starts again
+  }
+  // Wait until the child has committed once and is writing again.
+  for (int i = 0; i < 2000 && !fs::exists(path("other.mesh")); ++i) ::usleep(1000);
+  ::usleep(20000);
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_EQ(WTERMSIG(status), SIGTERM);
+  EXPECT_EQ(slurp(target), "old");
+  EXPECT_EQ(files(), (std::set<std::string>{"other.mesh", "out.mesh"}));
+  EXPECT_EQ(io::read_medit_mesh(path("other.mesh")).points.size(), m.points.size());  // a complete file
+}
+
+TEST_F(Atomic_file, IgnoredSignalsStayIgnored) {
+  const int status = status_of_child([&] {
+    std::signal(SIGHUP, SIG_IGN);
+    io::install_signal_cleanup();
+    io::Atomic_output_file out(path("out.txt"));
+    out.put("x");
+    std::raise(SIGHUP);  // ignored: the writer goes on
+    out.commit();
+    ::_exit(7);
+  });
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 7);
+  EXPECT_EQ(slurp(path("out.txt")), "x");
+}
+#endif

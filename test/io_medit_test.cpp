@@ -718,3 +718,28 @@ TEST_F(Medit_io, BinarySolutionTruncated) {
   EXPECT_HAS(e, "cut.solb: byte 56: ");
   EXPECT_HAS(e, "SolAtVertices: expected 3 entries of 8 bytes from byte 40, found end of file");
 }
+
+// ------------------------------------ not Medit at all (issue 8, bad inputs) ----
+
+TEST_F(Medit_io, EmptyFileSaysItIsEmpty) {
+  std::string e = error_of([&] { io::read_medit_mesh(write_file("empty.mesh", "")); });
+  EXPECT_HAS(e, "empty.mesh:1: the file is empty: expected a Medit mesh");
+  e = error_of([&] { io::read_medit_solution(write_file("empty.sol", "")); });
+  EXPECT_HAS(e, "empty.sol:1: the file is empty: expected a Medit solution");
+}
+
+TEST_F(Medit_io, TextWithoutAnyMeditKeywordIsNotMedit) {
+  // Words only (read as unknown keywords and skipped): say what the file is
+  // not, not that it "misses End".
+  std::string e = error_of([&] { io::read_medit_mesh(write_file("notes.mesh", "hello world\nsecond line\n")); });
+  EXPECT_HAS(e, "notes.mesh:1: not a Medit mesh: the file holds no Medit keyword");
+  EXPECT_HAS(e, "it starts with 'hello'");
+  e = error_of([&] { io::read_medit_solution(write_file("notes.sol", "# a comment\nsolid cube\n")); });
+  EXPECT_HAS(e, "notes.sol:2: not a Medit solution");  // the first word is on line 2
+  EXPECT_HAS(e, "'solid'");
+  // A file with a keyword that only misses End keeps the old message.
+  e = error_of([&] { io::read_medit_mesh(write_file("cut.mesh", "MeshVersionFormatted 2\nDimension 3\n")); });
+  EXPECT_HAS(e, "cut.mesh:3: expected a keyword or End, found end of file");
+  e = error_of([&] { io::read_medit_solution(write_file("cut.sol", "Dimension 3\n")); });
+  EXPECT_HAS(e, "cut.sol:2: expected a keyword or End");
+}

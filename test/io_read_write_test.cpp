@@ -218,3 +218,56 @@ TEST_F(Read_write, CorruptFilesOnlyEverThrowError) {
   }
   EXPECT_GT(errors, 1000);
 }
+
+// ---- reading from memory (the entry points of the fuzzers) ---------------------
+
+namespace {
+std::vector<char> file_bytes(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::vector<char>(std::istreambuf_iterator<char>(in), {});
+}
+}  // namespace
+
+TEST_F(Read_write, FromMemoryReadsWhatTheFileReadersRead) {
+  const Mesh_data m = io::read_mesh(data_dir + "/cube-cylinder.mesh");
+  for (const char* name : {"m.mesh", "m.meshb", "m.msh"}) {
+    SCOPED_TRACE(name);
+    io::write_mesh(path(name), m);
+    const std::vector<char> bytes = file_bytes(path(name));
+    expect_same_geometry(io::read_mesh(path(name)), io::read_mesh_from_memory(bytes, name));
+  }
+  io::write_mesh(path("b.msh"), m, {.gmsh_binary = true});
+  expect_same_geometry(m, io::read_gmsh_from_memory(file_bytes(path("b.msh")), "b.msh"));
+  // The binary Medit reader is chosen by the name, or by the first bytes when the name says nothing.
+  expect_same_geometry(m, io::read_medit_mesh_from_memory(file_bytes(path("m.meshb")), "buffer"));
+
+  Solution_data sol;
+  sol.vertex_count = 3;
+  sol.fields.push_back({"", Field_kind::scalar, {0.5, 0.25, 2.0}});
+  for (const char* name : {"s.sol", "s.solb"}) {
+    SCOPED_TRACE(name);
+    io::write_solution(path(name), sol);
+    const Solution_data back = io::read_solution_from_memory(file_bytes(path(name)), name);
+    ASSERT_EQ(back.fields.size(), 1u);
+    EXPECT_EQ(back.fields[0].values, sol.fields[0].values);
+    EXPECT_EQ(io::read_medit_solution_from_memory(file_bytes(path(name)), name).vertex_count, 3u);
+  }
+}
+
+TEST_F(Read_write, FromMemoryErrorsNameTheGivenName) {
+  const std::string text = "MeshVersionFormatted 2\nDimension 3\nVertices\n1\n0 0 nan 0\nEnd\n";
+  std::string e = error_of([&] { io::read_mesh_from_memory(text, "request-17.mesh"); });
+  EXPECT_HAS(e, "request-17.mesh:5: vertex 1: the z coordinate is not a finite number");
+  e = error_of([&] { io::read_mesh_from_memory(text, "buffer.stl"); });
+  EXPECT_HAS(e, "buffer.stl: cannot read a mesh: unknown file extension '.stl'");
+  e = error_of([&] { io::read_solution_from_memory(std::span<const char>(), "empty.solb"); });
+  EXPECT_HAS(e, "empty.solb: byte 0: expected the endianness code 1");
+  // A buffer cut anywhere gives an Error, never a read past its end (the
+  // fuzzers check the same under AddressSanitizer).
+  io::write_mesh(path("c.meshb"), io::read_mesh(data_dir + "/cube-linear-00.mesh"));
+  const std::vector<char> bytes = file_bytes(path("c.meshb"));
+  for (std::size_t n = 0; n < bytes.size(); n += 97) {
+    const std::vector<char> cut(bytes.begin(), bytes.begin() + std::ptrdiff_t(n));
+    EXPECT_THROW(io::read_mesh_from_memory(cut, "cut.meshb"), Error) << n << " bytes";
+  }
+}

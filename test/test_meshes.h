@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <numbers>
 #include <random>
@@ -385,5 +386,33 @@ inline Metric_3 varying_metric(const Vector_3& p) {
 
 }  // namespace ar3_test
 
+
+// ---- appended for the soak and degenerate-input tests (issue 8) -----------------
+namespace ar3_test {
+
+/// A validator for Adapt_callbacks::validator that checks the mesh after
+/// every pass (with Adapt_parameters::validate_each_pass): the validity
+/// oracle (every tet positive by the exact predicate, conformity, manifold
+/// boundary...) and the invariants (patch ids, every patch's area, every
+/// subdomain's volume to `tolerance` relative). Problems are not thrown but
+/// collected in `problems` ("pass N: what"), so a run reports all of them.
+inline std::function<void(int)> checking_validator(const Tet_mesh_3& mesh, const Invariants& invariants,
+                                                   std::vector<std::string>& problems, double tolerance = 1e-12) {
+  return [&mesh, &invariants, &problems, tolerance](int pass) {
+    const Mesh_data d = mesh.to_mesh_data();
+    if (auto r = valid_by_oracle(d); !r) problems.push_back("pass " + std::to_string(pass) + ": " + r.message());
+    if (auto r = kept(invariants, d, tolerance); !r)
+      problems.push_back("pass " + std::to_string(pass) + ": " + r.message());
+  };
+}
+
+/// Mesh_data with every coordinate multiplied by `s`.
+inline Mesh_data scaled_mesh(Mesh_data d, double s) {
+  for (auto& p : d.points)
+    for (double& x : p) x *= s;
+  return d;
+}
+
+}  // namespace ar3_test
 
 #endif

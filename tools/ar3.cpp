@@ -323,7 +323,8 @@ void check_output_folder(const std::string& path) {
   const fs::path parent = fs::path(path).parent_path();
   std::error_code ec;
   if (!parent.empty() && !fs::is_directory(parent, ec))
-    throw ar3::Error(path + ": cannot write: the folder " + parent.string() + " does not exist");
+    throw ar3::Error(path + ": cannot write: " + parent.string() +
+                     (fs::exists(parent, ec) ? " is not a folder" : ": the folder does not exist"));
 }
 
 std::string json_string(const std::string& s) {
@@ -376,6 +377,10 @@ int run_check(const Arguments& a) {
   const ar3::Mesh_data mesh = io::read_mesh(path);
   const ar3::Validity_report report = ar3::check_validity(mesh, options);
   std::cout << path << ": " << report.summary();
+  if (!report.valid()) {
+    std::cout.flush();
+    std::cerr << "ar3: error: " << path << ": invalid tetrahedral mesh (the problems are listed above)\n";
+  }
   return report.valid() ? 0 : 1;
 }
 
@@ -507,6 +512,9 @@ int run_adapt(const Arguments& a) {
   p.hgrad = a.real("--hgrad", p.hgrad);
   p.hmin = a.real("--hmin", p.hmin);
   p.hmax = a.real("--hmax", p.hmax);
+  if (p.hmin < 0.0 || !(p.hmax > 0.0) || p.hmin > p.hmax)
+    throw Usage_error{"--hmin and --hmax: need 0 <= hmin <= hmax and hmax > 0, got hmin = " + a.get("--hmin", "0") +
+                      ", hmax = " + a.get("--hmax", "inf")};
   p.validate_each_pass = a.has("--validate-each-pass");
 
   // Outputs: checked before any work, so a long run is not lost at the end.
@@ -988,6 +996,8 @@ std::string main_help(const std::vector<Command>& cmds) {
 
 int main(int argc, char** argv) {
   std::ios::sync_with_stdio(false);
+  // SIGINT/SIGTERM/SIGHUP: remove the temporary outputs being written, then die by the signal.
+  io::install_signal_cleanup("ar3");
   const std::vector<Command> cmds = commands();
   if (argc < 2) {
     std::cerr << main_help(cmds);

@@ -37,6 +37,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <span>
 #include <string_view>
 #include <unordered_map>
 #include <vector>
@@ -65,7 +66,7 @@ inline int gmsh_nodes_per_element(int type) {
 /// positions are byte offsets, in ASCII lines.
 class Gmsh_input {
  public:
-  Gmsh_input(const std::string& path, const std::vector<char>& bytes)
+  Gmsh_input(const std::string& path, std::span<const char> bytes)
       : text(path, bytes.data(), bytes.data() + bytes.size()) {}
 
   Text_scanner text;
@@ -74,12 +75,7 @@ class Gmsh_input {
 
   /// A size_t value (counts, node and element tags).
   bool try_size(std::uint64_t& v) {
-    if (!binary) {
-      std::int64_t s;
-      if (!text.try_integer(s) || s < 0) return false;
-      v = static_cast<std::uint64_t>(s);
-      return true;
-    }
+    if (!binary) return text.try_unsigned(v);
     return read_raw(v);
   }
   bool try_int(int& v) {
@@ -201,8 +197,8 @@ inline Gmsh_entities read_gmsh_entities(Gmsh_input& in) {
   for (int d = 0; d < 4; ++d) counts[d] = in.size_value(count_names[d]);
   for (int d = 0; d < 4; ++d) {
     for (std::uint64_t i = 0; i < counts[d]; ++i) {
-      std::string what = std::string(dim_names[d]) + " entity " + number(std::int64_t(i) + 1) + " of " +
-                         number(std::int64_t(counts[d]));
+      std::string what = std::string(dim_names[d]) + " entity " + unsigned_number(std::uint64_t(i) + 1) + " of " +
+                         unsigned_number(std::uint64_t(counts[d]));
       int tag;
       if (!in.try_int(tag)) in.fail_expected(what, "its tag (an integer)");
       int reals = d == 0 ? 3 : 6;
@@ -214,7 +210,7 @@ inline Gmsh_entities read_gmsh_entities(Gmsh_input& in) {
       if (!in.try_size(nphys)) in.fail_expected(what, "its number of physical tags");
       for (std::uint64_t k = 0; k < nphys; ++k) {
         int phys;
-        if (!in.try_int(phys)) in.fail_expected(what, "physical tag " + number(std::int64_t(k) + 1) + " of " + number(std::int64_t(nphys)));
+        if (!in.try_int(phys)) in.fail_expected(what, "physical tag " + unsigned_number(std::uint64_t(k) + 1) + " of " + unsigned_number(std::uint64_t(nphys)));
         if (k == 0) e.physical[d][tag] = phys;
       }
       if (d > 0) {
@@ -222,7 +218,7 @@ inline Gmsh_entities read_gmsh_entities(Gmsh_input& in) {
         if (!in.try_size(nbound)) in.fail_expected(what, "its number of bounding entities");
         for (std::uint64_t k = 0; k < nbound; ++k) {
           int b;
-          if (!in.try_int(b)) in.fail_expected(what, "bounding entity " + number(std::int64_t(k) + 1) + " of " + number(std::int64_t(nbound)));
+          if (!in.try_int(b)) in.fail_expected(what, "bounding entity " + unsigned_number(std::uint64_t(k) + 1) + " of " + unsigned_number(std::uint64_t(nbound)));
         }
       }
     }
@@ -273,7 +269,7 @@ inline void read_gmsh_nodes(Gmsh_input& in, Mesh_data& m, Gmsh_node_map& map) {
   std::uint64_t max_tag = in.size_value("the largest node tag");
   if (total >= invalid_index)
     in.text.fail_at_last_token("expected fewer than 2^32 - 1 nodes (32-bit indices), found " +
-                               number(std::int64_t(total)));
+                               unsigned_number(std::uint64_t(total)));
   std::size_t left = static_cast<std::size_t>(in.text.end() - in.text.position());
   // Each node takes at least 8 bytes in ASCII (tag and 3 coordinates) and
   // 32 in binary: that bounds what a corrupt header can make us allocate.
@@ -284,7 +280,7 @@ inline void read_gmsh_nodes(Gmsh_input& in, Mesh_data& m, Gmsh_node_map& map) {
   std::uint64_t read = 0;
   for (std::uint64_t b = 1; b <= blocks; ++b) {
     // Built only when a message needs it: files may hold millions of blocks.
-    auto block = [&] { return "node block " + number(std::int64_t(b)) + " of " + number(std::int64_t(blocks)); };
+    auto block = [&] { return "node block " + unsigned_number(std::uint64_t(b)) + " of " + unsigned_number(std::uint64_t(blocks)); };
     int dim, entity, parametric;
     if (!in.try_int(dim) || !in.try_int(entity) || !in.try_int(parametric))
       in.fail_expected(block(), "its entity dimension, entity tag and parametric flag (integers)");
@@ -295,19 +291,19 @@ inline void read_gmsh_nodes(Gmsh_input& in, Mesh_data& m, Gmsh_node_map& map) {
     std::uint64_t n;
     if (!in.try_size(n)) in.fail_expected(block(), "its number of nodes");
     if (n > total - read)
-      in.text.fail_at_last_token(block() + ": its " + number(std::int64_t(n)) + " nodes exceed the " +
-                                 number(std::int64_t(total)) + " nodes declared in the $Nodes header: expected at most " +
-                                 number(std::int64_t(total - read)));
+      in.text.fail_at_last_token(block() + ": its " + unsigned_number(std::uint64_t(n)) + " nodes exceed the " +
+                                 unsigned_number(std::uint64_t(total)) + " nodes declared in the $Nodes header: expected at most " +
+                                 unsigned_number(std::uint64_t(total - read)));
     block_tags.clear();
     for (std::uint64_t i = 0; i < n; ++i) {
       std::uint64_t t;
       if (!in.try_size(t))
-        in.fail_expected(block(), "the tag of node " + number(std::int64_t(i) + 1) + " of " + number(std::int64_t(n)));
+        in.fail_expected(block(), "the tag of node " + unsigned_number(std::uint64_t(i) + 1) + " of " + unsigned_number(std::uint64_t(n)));
       if (t == 0 || t > max_tag)
-        in.text.fail_at_last_token(block() + ": node tag " + number(std::int64_t(t)) + " is out of range: expected 1 to " +
-                                   number(std::int64_t(max_tag)) + " (the largest tag of the $Nodes header)");
+        in.text.fail_at_last_token(block() + ": node tag " + unsigned_number(std::uint64_t(t)) + " is out of range: expected 1 to " +
+                                   unsigned_number(std::uint64_t(max_tag)) + " (the largest tag of the $Nodes header)");
       if (!map.insert(t, static_cast<Index>(read + i)))
-        in.text.fail_at_last_token(block() + ": node tag " + number(std::int64_t(t)) +
+        in.text.fail_at_last_token(block() + ": node tag " + unsigned_number(std::uint64_t(t)) +
                                    " is defined twice: expected unique node tags");
       block_tags.push_back(t);
     }
@@ -319,23 +315,23 @@ inline void read_gmsh_nodes(Gmsh_input& in, Mesh_data& m, Gmsh_node_map& map) {
       std::uint64_t tag = block_tags[static_cast<std::size_t>(i)];
       for (int k = 0; k < 3; ++k) {
         if (!in.try_real(p[k]))
-          in.fail_expected(block(), std::string("the ") + axis[k] + " coordinate of node " + number(std::int64_t(tag)) +
+          in.fail_expected(block(), std::string("the ") + axis[k] + " coordinate of node " + unsigned_number(std::uint64_t(tag)) +
                            " (a real number)");
         if (!std::isfinite(p[k]))
-          in.text.fail_at_last_token("node " + number(std::int64_t(tag)) + ": the " + axis[k] +
+          in.text.fail_at_last_token("node " + unsigned_number(std::uint64_t(tag)) + ": the " + axis[k] +
                                      " coordinate is not a finite number (expected a finite real)");
       }
       for (int k = 0; k < extra; ++k) {
         double u;
         if (!in.try_real(u))
-          in.fail_expected(block(), "parametric coordinate " + number(k + 1) + " of node " + number(std::int64_t(tag)));
+          in.fail_expected(block(), "parametric coordinate " + number(k + 1) + " of node " + unsigned_number(std::uint64_t(tag)));
       }
       m.points.push_back(p);
     }
   }
   if (read != total)
-    in.text.fail("the $Nodes header declares " + number(std::int64_t(total)) + " nodes but its blocks hold " +
-                 number(std::int64_t(read)) + ": expected the same number");
+    in.text.fail("the $Nodes header declares " + unsigned_number(std::uint64_t(total)) + " nodes but its blocks hold " +
+                 unsigned_number(std::uint64_t(read)) + ": expected the same number");
   in.expect_word("$EndNodes", " after the nodes");
   m.point_refs.assign(m.points.size(), 0);
 }
@@ -351,7 +347,7 @@ inline void read_gmsh_elements(Gmsh_input& in, Mesh_data& m, const Gmsh_node_map
   std::uint64_t skipped_volume_elements = 0;
   int skipped_volume_type = 0;
   for (std::uint64_t b = 1; b <= blocks; ++b) {
-    auto block = [&] { return "element block " + number(std::int64_t(b)) + " of " + number(std::int64_t(blocks)); };
+    auto block = [&] { return "element block " + unsigned_number(std::uint64_t(b)) + " of " + unsigned_number(std::uint64_t(blocks)); };
     int dim, entity, type;
     if (!in.try_int(dim) || !in.try_int(entity) || !in.try_int(type))
       in.fail_expected(block(), "its entity dimension, entity tag and element type (integers)");
@@ -363,7 +359,7 @@ inline void read_gmsh_elements(Gmsh_input& in, Mesh_data& m, const Gmsh_node_map
     std::uint64_t n;
     if (!in.try_size(n)) in.fail_expected(block(), "its number of elements");
     if (n > total - seen)
-      in.text.fail_at_last_token(block() + ": its " + number(std::int64_t(n)) + " elements exceed the " + number(std::int64_t(total)) +
+      in.text.fail_at_last_token(block() + ": its " + unsigned_number(std::uint64_t(n)) + " elements exceed the " + unsigned_number(std::uint64_t(total)) +
                    " elements declared in the $Elements header");
     seen += n;
     int ref = entities.reference(dim, entity);
@@ -374,18 +370,18 @@ inline void read_gmsh_elements(Gmsh_input& in, Mesh_data& m, const Gmsh_node_map
     for (std::uint64_t i = 0; i < n; ++i) {
       std::uint64_t element_tag;
       if (!in.try_size(element_tag))
-        in.fail_expected(block(), "the tag of element " + number(std::int64_t(i) + 1) + " of " + number(std::int64_t(n)));
+        in.fail_expected(block(), "the tag of element " + unsigned_number(std::uint64_t(i) + 1) + " of " + unsigned_number(std::uint64_t(n)));
       std::array<Index, 4> v{};
       for (int k = 0; k < nodes; ++k) {
         std::uint64_t t;
         if (!in.try_size(t))
-          in.fail_expected("element " + number(std::int64_t(element_tag)) + " (type " + number(type) + ")",
+          in.fail_expected("element " + unsigned_number(std::uint64_t(element_tag)) + " (type " + number(type) + ")",
                            number(nodes) + " node tags");
         if (k >= 4) continue;  // only the first 4 nodes of linear types are used
         Index idx = map.find(t);
         if (idx == invalid_index && (type == 1 || type == 2 || type == 4 || type == 15))
-          in.text.fail_at_last_token("element " + number(std::int64_t(element_tag)) + ": node tag " +
-                                     number(std::int64_t(t)) + " is not defined in $Nodes: expected the tag of a node");
+          in.text.fail_at_last_token("element " + unsigned_number(std::uint64_t(element_tag)) + ": node tag " +
+                                     unsigned_number(std::uint64_t(t)) + " is not defined in $Nodes: expected the tag of a node");
         v[k] = idx;
       }
       switch (type) {
@@ -411,12 +407,12 @@ inline void read_gmsh_elements(Gmsh_input& in, Mesh_data& m, const Gmsh_node_map
     }
   }
   if (seen != total)
-    in.text.fail("the $Elements header declares " + number(std::int64_t(total)) + " elements but its blocks hold " +
-                 number(std::int64_t(seen)) + ": expected the same number");
+    in.text.fail("the $Elements header declares " + unsigned_number(std::uint64_t(total)) + " elements but its blocks hold " +
+                 unsigned_number(std::uint64_t(seen)) + ": expected the same number");
   // A file of only second-order or hexahedral cells would otherwise read as
   // a mesh without volume: say why instead.
   if (m.tetrahedra.empty() && skipped_volume_elements != 0)
-    in.text.fail("the $Elements section holds " + number(std::int64_t(skipped_volume_elements)) +
+    in.text.fail("the $Elements section holds " + unsigned_number(std::uint64_t(skipped_volume_elements)) +
                  " volume elements (type " + number(skipped_volume_type) +
                  ") but no linear tetrahedra: expected element type 4 (convert with: gmsh file.msh -order 1 -save)");
   in.expect_word("$EndElements", " after the elements");
@@ -449,7 +445,7 @@ inline void skip_gmsh_section(Gmsh_input& in, std::string_view header) {
   in.text.read_word();
 }
 
-inline Mesh_data read_gmsh_buffer(const std::string& path, const std::vector<char>& bytes) {
+inline Mesh_data read_gmsh_buffer(const std::string& path, std::span<const char> bytes) {
   Gmsh_input in(path, bytes);
   if (in.text.peek_word() != "$MeshFormat")
     in.text.fail_expected("$MeshFormat at the start of a Gmsh .msh file");
@@ -734,6 +730,12 @@ inline void write_gmsh_file(Atomic_output_file& file, const Mesh_data& m, bool b
 inline Mesh_data read_gmsh(const std::string& path) {
   std::vector<char> bytes = detail::read_file_bytes(path);
   return detail::read_gmsh_buffer(path, bytes);
+}
+
+/// The same reader on the bytes of a file in memory; `name` stands for the
+/// file in error messages. Never reads outside `bytes`.
+inline Mesh_data read_gmsh_from_memory(std::span<const char> bytes, const std::string& name) {
+  return detail::read_gmsh_buffer(name, bytes);
 }
 
 /// Writes a Gmsh MSH 4.1 file (ASCII, or binary with `binary`) through a

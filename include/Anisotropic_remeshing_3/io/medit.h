@@ -44,6 +44,7 @@
 #include <filesystem>
 #include <limits>
 #include <string>
+#include <span>
 #include <string_view>
 #include <system_error>
 #include <type_traits>
@@ -170,6 +171,19 @@ class Text_scanner {
   /// Reads an integer token; leaves the position unchanged and returns false
   /// when the next token is not exactly an integer.
   bool try_integer(std::int64_t& value) {
+    skip_space();
+    const char* p = cur_;
+    if (p != end_ && *p == '+' && p + 1 != end_ && p[1] != '-') ++p;
+    auto [stop, ec] = std::from_chars(p, end_, value);
+    if (ec != std::errc() || !is_delimiter(stop)) return false;
+    remember_token_start();
+    cur_ = stop;
+    return true;
+  }
+
+  /// Reads an unsigned integer token (all of 0 .. 2^64 - 1, as Gmsh's
+  /// size_t values); false, position unchanged, otherwise (also for "-1").
+  bool try_unsigned(std::uint64_t& value) {
     skip_space();
     const char* p = cur_;
     if (p != end_ && *p == '+' && p + 1 != end_ && p[1] != '-') ++p;
@@ -347,6 +361,8 @@ class Binary_scanner {
 /// Numbers in messages. Entity numbers in messages are 1-based, as users
 /// count them in the files.
 inline std::string number(std::int64_t i) { return std::to_string(i); }
+/// Unsigned values (Gmsh's size_t counts and tags may exceed 2^63).
+inline std::string unsigned_number(std::uint64_t i) { return std::to_string(i); }
 
 /// What an index list refers to, for range checks and messages.
 struct Entry_kind {
@@ -706,12 +722,16 @@ inline void skip_ascii_section(Text_scanner& in) {
     if (std::isalpha(c)) return;
     if (c == '"') {
       // A quoted string may hold blanks: skip words until the closing quote.
+      const Text_scanner::Mark opening = in.mark();
       std::string_view w = in.read_word();
       bool closed = w.size() >= 2 && w.back() == '"';
       while (!closed && !in.at_end()) {
         w = in.read_word();
         closed = w.back() == '"';
       }
+      if (!closed)
+        throw Error(in.location_of(opening) +
+                    ": the quoted string that starts here has no closing quote (\"), found end of file");
       continue;
     }
     in.read_word();
@@ -751,31 +771,49 @@ inline void check_ascii_keyword(Text_scanner& in, std::string_view keyword, bool
     in.fail_at_last_token("expected 'Dimension 3' before " + std::string(keyword));
 }
 
-inline void reject_binary_content(const std::vector<char>& bytes, const std::string& path,
+inline void reject_binary_content(std::span<const char> bytes, const std::string& path,
                                   const char* binary_extension) {
   if (bytes.size() >= 4 && (bytes[0] == 1 || bytes[3] == 1) && (bytes[1] == 0 && bytes[2] == 0))
     throw Error(path + ":1: this looks like a binary Medit file: expected ASCII text "
                 "(rename the file to " + binary_extension + ")");
 }
 
-inline Mesh_data read_medit_ascii_mesh(const std::string& path, const std::vector<char>& bytes) {
+/// The end of a file in which no Medit keyword was found: say that it is not
+/// a Medit file (naming its first word) rather than that it misses End.
+[[noreturn]] inline void fail_not_medit_text(const std::string& path, std::span<const char> bytes,
+                                             const char* what, const char* keywords) {
+  Text_scanner first(path, bytes.data(), bytes.data() + bytes.size(), '#');
+  std::string found = first.found();
+  first.fail(std::string("not a Medit ") + what + ": the file holds no Medit keyword (" + keywords +
+             "); it starts with " + found);
+}
+
+inline Mesh_data read_medit_ascii_mesh(const std::string& path, std::span<const char> bytes) {
   reject_binary_content(bytes, path, ".meshb");
   Text_scanner in(path, bytes.data(), bytes.data() + bytes.size(), '#');
   Mesh_data m;
   Medit_sections_seen seen;
-  bool have_dimension = false;
+  bool have_dimension = false, have_keyword = false;
   for (;;) {
-    if (in.at_end())
+    if (in.at_end()) {
+      if (!have_keyword && !bytes.empty())
+        fail_not_medit_text(path, bytes, "mesh", "MeshVersionFormatted, Dimension, Vertices, Tetrahedra, End");
+      if (bytes.empty()) in.fail("the file is empty: expected a Medit mesh (MeshVersionFormatted, Dimension, ..., End)");
       in.fail("expected a keyword or End, found end of file (the file is truncated or misses End)");
+    }
     std::string_view keyword = in.read_word();
     if (keyword == "End") break;
-    if (read_ascii_header_keyword(in, keyword, have_dimension)) continue;
+    if (read_ascii_header_keyword(in, keyword, have_dimension)) {
+      have_keyword = true;
+      continue;
+    }
     Medit_section s = medit_section_by_keyword(keyword);
     check_ascii_keyword(in, keyword, have_dimension, s != Medit_section::none);
     if (s == Medit_section::none) {
       skip_ascii_section(in);
       continue;
     }
+    have_keyword = true;
     int si = static_cast<int>(s);
     const Medit_section_info& info = medit_section_info(s);
     std::string here = in.location_of(Text_scanner::Mark{in.line(), in.position()});
@@ -977,7 +1015,7 @@ inline void read_binary_dimension(Binary_scanner& in) {
                        " is not supported: expected 3 (this library adapts 3D tetrahedral meshes)");
 }
 
-inline Mesh_data read_medit_binary_mesh(const std::string& path, const std::vector<char>& bytes) {
+inline Mesh_data read_medit_binary_mesh(const std::string& path, std::span<const char> bytes) {
   Binary_scanner in(path, bytes.data(), bytes.size());
   Medit_binary_format f = read_medit_binary_header(in);
   Mesh_data m;
@@ -1062,18 +1100,25 @@ inline void prepare_fields(Solution_data& sol, const Solution_layout& layout, st
 
 constexpr int max_solution_fields = 1000;  // libMeshb's limit on types per keyword
 
-inline Solution_data read_medit_ascii_solution(const std::string& path, const std::vector<char>& bytes) {
+inline Solution_data read_medit_ascii_solution(const std::string& path, std::span<const char> bytes) {
   reject_binary_content(bytes, path, ".solb");
   Text_scanner in(path, bytes.data(), bytes.data() + bytes.size(), '#');
   Solution_data sol;
-  bool have_dimension = false, have_solution = false;
+  bool have_dimension = false, have_solution = false, have_keyword = false;
   std::string first_solution;
   for (;;) {
-    if (in.at_end())
+    if (in.at_end()) {
+      if (!have_keyword && !have_solution && !bytes.empty())
+        fail_not_medit_text(path, bytes, "solution", "MeshVersionFormatted, Dimension, SolAtVertices, End");
+      if (bytes.empty()) in.fail("the file is empty: expected a Medit solution (MeshVersionFormatted, Dimension, ..., End)");
       in.fail("expected a keyword or End, found end of file (the file is truncated or misses End)");
+    }
     std::string_view keyword = in.read_word();
     if (keyword == "End") break;
-    if (read_ascii_header_keyword(in, keyword, have_dimension)) continue;
+    if (read_ascii_header_keyword(in, keyword, have_dimension)) {
+      have_keyword = true;
+      continue;
+    }
     bool is_solution = keyword == "SolAtVertices";
     check_ascii_keyword(in, keyword, have_dimension, is_solution);
     if (!is_solution) {
@@ -1122,7 +1167,7 @@ inline Solution_data read_medit_ascii_solution(const std::string& path, const st
   return sol;
 }
 
-inline Solution_data read_medit_binary_solution(const std::string& path, const std::vector<char>& bytes) {
+inline Solution_data read_medit_binary_solution(const std::string& path, std::span<const char> bytes) {
   Binary_scanner in(path, bytes.data(), bytes.size());
   Medit_binary_format f = read_medit_binary_header(in);
   Solution_data sol;
@@ -1418,13 +1463,21 @@ inline void check_writable_solution(const Solution_data& sol, const std::string&
 
 /// Reads a Medit mesh: ".meshb" binary (versions 1 to 4), ".mesh" ASCII; any
 /// other name is recognized by its first bytes. Throws Error on bad input.
-inline Mesh_data read_medit_mesh(const std::string& path) {
-  std::vector<char> bytes = detail::read_file_bytes(path);
-  std::string ext = detail::lower_extension(path);
+/// The same reader on the bytes of a file already in memory (a buffer, a
+/// network message, a fuzzer's input). `name` stands for the file in error
+/// messages and, by its extension, chooses the encoding as read_medit_mesh()
+/// does. Throws Error on bad input; never reads outside `bytes`.
+inline Mesh_data read_medit_mesh_from_memory(std::span<const char> bytes, const std::string& name) {
+  std::string ext = detail::lower_extension(name);
   bool binary = ext == ".meshb" ||
                 (ext != ".mesh" && bytes.size() >= 4 && bytes[1] == 0 && bytes[2] == 0 &&
                  (bytes[0] == 1 || bytes[3] == 1));
-  return binary ? detail::read_medit_binary_mesh(path, bytes) : detail::read_medit_ascii_mesh(path, bytes);
+  return binary ? detail::read_medit_binary_mesh(name, bytes) : detail::read_medit_ascii_mesh(name, bytes);
+}
+
+inline Mesh_data read_medit_mesh(const std::string& path) {
+  std::vector<char> bytes = detail::read_file_bytes(path);
+  return read_medit_mesh_from_memory(bytes, path);
 }
 
 /// Writes a Medit mesh through a temporary file. `binary_version` 0 picks by
@@ -1455,14 +1508,19 @@ inline void write_medit_mesh(const std::string& path, const Mesh_data& mesh, int
 /// Reads a Medit solution (".solb" binary, ".sol" ASCII): the SolAtVertices
 /// section, with any number of scalar, vector and symmetric tensor fields
 /// (tensors in Medit order xx xy yy xz yz zz). Other sections are skipped.
-inline Solution_data read_medit_solution(const std::string& path) {
-  std::vector<char> bytes = detail::read_file_bytes(path);
-  std::string ext = detail::lower_extension(path);
+/// The same reader on bytes in memory; `name` as for read_medit_mesh_from_memory().
+inline Solution_data read_medit_solution_from_memory(std::span<const char> bytes, const std::string& name) {
+  std::string ext = detail::lower_extension(name);
   bool binary = ext == ".solb" ||
                 (ext != ".sol" && bytes.size() >= 4 && bytes[1] == 0 && bytes[2] == 0 &&
                  (bytes[0] == 1 || bytes[3] == 1));
-  return binary ? detail::read_medit_binary_solution(path, bytes)
-                : detail::read_medit_ascii_solution(path, bytes);
+  return binary ? detail::read_medit_binary_solution(name, bytes)
+                : detail::read_medit_ascii_solution(name, bytes);
+}
+
+inline Solution_data read_medit_solution(const std::string& path) {
+  std::vector<char> bytes = detail::read_file_bytes(path);
+  return read_medit_solution_from_memory(bytes, path);
 }
 
 /// Writes a Medit solution through a temporary file: ".sol" ASCII, ".solb"

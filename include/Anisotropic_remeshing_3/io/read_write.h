@@ -4,6 +4,10 @@
 //   mesh output: .mesh .meshb .msh .vtu (VTK, for viewing only)
 //   solutions  : .sol .solb (Medit)
 //
+// read_mesh_from_memory() and read_solution_from_memory() read the bytes of
+// a file already in memory, a name standing for the file (its extension
+// picks the format, and messages name it).
+//
 // Extensions are matched without regard to case. Every writer goes through a
 // temporary file renamed on success (atomic_file.h); a tool should also call
 // check_not_same_file(input, output) before writing.
@@ -17,6 +21,7 @@
 #include <Anisotropic_remeshing_3/io/vtu.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
 
+#include <span>
 #include <string>
 
 namespace Anisotropic_remeshing_3::io {
@@ -45,6 +50,15 @@ inline Mesh_data read_mesh(const std::string& path) {
   detail::unknown_extension(path, "read a mesh", ".mesh, .meshb or .msh");
 }
 
+/// Reads a mesh held in memory: `name` stands for the file in messages and
+/// chooses the format by its extension, as read_mesh() does.
+inline Mesh_data read_mesh_from_memory(std::span<const char> bytes, const std::string& name) {
+  std::string ext = detail::lower_extension(name);
+  if (ext == ".mesh" || ext == ".meshb") return read_medit_mesh_from_memory(bytes, name);
+  if (ext == ".msh") return read_gmsh_from_memory(bytes, name);
+  detail::unknown_extension(name, "read a mesh", ".mesh, .meshb or .msh");
+}
+
 /// Writes a mesh, choosing the format from the extension (.mesh .meshb .msh .vtu).
 inline void write_mesh(const std::string& path, const Mesh_data& mesh, const Write_options& options = {}) {
   std::string ext = detail::lower_extension(path);
@@ -62,6 +76,13 @@ inline Solution_data read_solution(const std::string& path) {
   std::string ext = detail::lower_extension(path);
   if (ext == ".sol" || ext == ".solb") return read_medit_solution(path);
   detail::unknown_extension(path, "read a solution", ".sol or .solb");
+}
+
+/// Reads a solution held in memory (`name`: as for read_mesh_from_memory()).
+inline Solution_data read_solution_from_memory(std::span<const char> bytes, const std::string& name) {
+  std::string ext = detail::lower_extension(name);
+  if (ext == ".sol" || ext == ".solb") return read_medit_solution_from_memory(bytes, name);
+  detail::unknown_extension(name, "read a solution", ".sol or .solb");
 }
 
 /// Writes a solution (.sol .solb).

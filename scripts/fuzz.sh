@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# Fuzzes every file reader with libFuzzer (clang, AddressSanitizer, UBSan).
+#   scripts/fuzz.sh [SECONDS_PER_TARGET]     default 25
+# Configures build-fuzz/ with clang++ and -DAR3_BUILD_FUZZERS=ON, builds the
+# targets of fuzz/ (JOBS=<n>, default 2), then runs each one for the given
+# time on its committed seeds (fuzz/corpus/<target>/, read only) plus a
+# working corpus in build-fuzz/corpus/<target>/ that grows from run to run.
+# Prints the executions of each target. Fails on any crash, sanitizer report,
+# leak, timeout or out-of-memory: the input is then in
+# build-fuzz/artifacts/<target>/ (reproduce: build-fuzz/fuzz/fuzz_<target> FILE).
+# TARGETS="medit_mesh gmsh_ascii" limits the run to some targets.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+seconds=${1:-25}
+[[ "$seconds" =~ ^[0-9]+$ && "$seconds" -gt 0 ]] || { echo "usage: $0 [SECONDS_PER_TARGET]" >&2; exit 2; }
+jobs=${JOBS:-2}
+build_dir=build-fuzz
+targets=(${TARGETS:-medit_mesh medit_meshb medit_sol medit_solb gmsh_ascii gmsh_binary})
+
+command -v clang++ >/dev/null || { echo "fuzz: clang++ not found (scripts/install-deps.sh installs clang)" >&2; exit 1; }
+
+echo "==== configure $build_dir/ (clang++, libFuzzer + ASan + UBSan) ===="
+cmake -S . -B "$build_dir" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DAR3_BUILD_FUZZERS=ON \
+  -DAR3_BUILD_TESTS=OFF -DAR3_BUILD_TOOLS=OFF -DAR3_BUILD_EXAMPLES=OFF >/dev/null
+echo "==== build ($build_dir/, -j$jobs) ===="
+cmake --build "$build_dir" -j "$jobs" --target "${targets[@]/#/fuzz_}"
+
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:symbolize=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+
+summary=()
+failed=0
+for t in "${targets[@]}"; do
+  corpus="$build_dir/corpus/$t"
+  artifacts="$build_dir/artifacts/$t"
+  log="$build_dir/fuzz-$t.log"
+  mkdir -p "$corpus" "$artifacts"
+  echo "==== fuzz_$t: ${seconds} s ===="
+  status=0
+  "$build_dir/fuzz/fuzz_$t" "$corpus" "fuzz/corpus/$t" -max_total_time="$seconds" -timeout=10 \
+    -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts/" >"$log" 2>&1 || status=$?
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
+  units=$(find "$corpus" -type f | wc -l)
+  crashes=$(find "$artifacts" -type f | wc -l)
+  tail -n 3 "$log"
+  if [[ $status -ne 0 || $crashes -ne 0 ]]; then
+    failed=1
+    echo "fuzz_$t FAILED (exit $status): see $log and $artifacts/" >&2
+    grep -m 5 -E 'ERROR|SUMMARY|runtime error|unexpected|abort' "$log" >&2 || true
+  fi
+  summary+=("$(printf '%-12s %12s executions  %5s corpus files  %d crash(es)  exit %d' "$t" "${execs:-?}" "$units" "$crashes" "$status")")
+done
+
+echo
+echo "==== fuzz summary (${seconds} s per target) ===="
+printf '%s\n' "${summary[@]}"
+if [[ $failed -ne 0 ]]; then
+  echo "fuzz: FAILED" >&2
+  exit 1
+fi
+echo "fuzz: no crash"

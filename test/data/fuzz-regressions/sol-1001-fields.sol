@@ -1,0 +1,7 @@
+MeshVersionFormatted 2
+Dimension 3
+SolAtVertices
+1
+1001 1
+1
+End
