@@ -11,3 +11,17 @@ add_test(NAME example_adaptive_loop
          COMMAND adaptive_loop ${PROJECT_SOURCE_DIR}/data/cube-linear-00.mesh
                  ${CMAKE_CURRENT_BINARY_DIR}/adaptive_loop 300 3)
 set_tests_properties(example_adaptive_loop PROPERTIES TIMEOUT 1200)
+
+# The mesh concept on a user's own arrays (examples/user_mesh.cpp): adapts the
+# cube in the solver's arrays and exits non-zero unless the result is valid.
+add_executable(user_mesh user_mesh.cpp)
+target_link_libraries(user_mesh PRIVATE Anisotropic_remeshing_3::Anisotropic_remeshing_3 ar3_build_flags)
+add_test(NAME example_user_mesh
+         COMMAND user_mesh ${PROJECT_SOURCE_DIR}/data/cube-linear-00.mesh ${CMAKE_CURRENT_BINARY_DIR}/user-mesh-adapted.mesh)
+
+# CGAL Mesh_3 then in-place adaptation of the C3t3 (the CGAL backend); exits
+# non-zero unless the triangulation and the domain pass every check.
+add_executable(mesh_3_then_adapt mesh_3_then_adapt.cpp)
+target_link_libraries(mesh_3_then_adapt PRIVATE Anisotropic_remeshing_3::Anisotropic_remeshing_3 ar3_build_flags)
+add_test(NAME example_mesh_3_then_adapt
+         COMMAND mesh_3_then_adapt ${CMAKE_CURRENT_BINARY_DIR}/torus-adapted)

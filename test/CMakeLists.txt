@@ -20,3 +20,16 @@ foreach(script ${AR3_SCRIPT_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME ${name} COMMAND bash ${script} "$<$<TARGET_EXISTS:ar3>:$<TARGET_FILE:ar3>>" ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${name}.work)
 endforeach()
+
+# Compile-time concept check: a call of adapt() with a broken mesh type must
+# fail to compile with Remeshable_mesh_3 in the first error line. Named
+# *_compile_fail.sh so the *_test.sh loop above does not pick it up.
+get_target_property(AR3_EIGEN_INCLUDES Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+set(AR3_COMPILE_FAIL_INCLUDES)
+foreach(dir ${AR3_EIGEN_INCLUDES} ${CGAL_INCLUDE_DIRS})
+  list(APPEND AR3_COMPILE_FAIL_INCLUDES "-I${dir}")
+endforeach()
+add_test(NAME concepts_compile_fail
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/concepts_compile_fail.sh ${CMAKE_CXX_COMPILER} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/concepts_compile_fail.work ${AR3_COMPILE_FAIL_INCLUDES})
+set_tests_properties(concepts_compile_fail PROPERTIES TIMEOUT 300)

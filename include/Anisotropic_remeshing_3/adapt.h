@@ -336,6 +336,20 @@ Adapt_report adapt(Mesh& mesh, const Field& field, const Adapt_parameters& p = {
   return internal::run_passes(mesh, bounded, p, cb, start, std::move(report), final_metrics, vertex_fields);
 }
 
+/// Any other argument types: a compile error whose first line names the
+/// concept that is not modelled (the compiler's notes then say which
+/// requirement fails), instead of "no matching function for call to adapt".
+template <class Mesh, class Field>
+  requires(!Remeshable_mesh_3<Mesh> || !Metric_field_3<Field>)
+Adapt_report adapt(Mesh&, const Field&, const Adapt_parameters& = {}, const Adapt_callbacks& = {},
+                   std::vector<Metric_3>* = nullptr, std::vector<Vertex_field>* = nullptr) {
+  static_assert(Remeshable_mesh_3<Mesh>,
+                "adapt(): the mesh type does not model the concept Remeshable_mesh_3 (concepts.h, doc/concepts.md)");
+  static_assert(Metric_field_3<Field>,
+                "adapt(): the field type does not model the concept Metric_field_3 (concepts.h, doc/concepts.md)");
+  return {};
+}
+
 }  // namespace Anisotropic_remeshing_3
 
 #endif

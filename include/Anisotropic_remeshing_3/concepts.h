@@ -50,6 +50,8 @@ concept Remeshable_mesh_3 = requires(M& m, const M& cm, Index v, Index t, int i,
   { cm.subdomain(t) } -> std::convertible_to<int>;
   { m.add_tet(tv, i) } -> std::convertible_to<Index>;
   { m.remove_tet(t) };
+  { cm.local_index(t, v) } -> std::convertible_to<int>;
+  { cm.neighbor_index(t, t) } -> std::convertible_to<int>;
   // features
   { cm.is_feature_edge(v, v) } -> std::convertible_to<bool>;
   { cm.feature_edge_ref(v, v) } -> std::convertible_to<int>;
@@ -57,6 +59,9 @@ concept Remeshable_mesh_3 = requires(M& m, const M& cm, Index v, Index t, int i,
   { m.remove_feature_edge(v, v) };
   // neighbourhoods
   { cm.ball(v, out) };
+  { cm.shell(v, v, out, t) };
+  // renumbering between passes
+  { m.compact() } -> std::convertible_to<std::vector<Index>>;
 };
 
 /// A metric field: the metric of each input vertex, and the metric at a new

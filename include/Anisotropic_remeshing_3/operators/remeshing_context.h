@@ -141,7 +141,7 @@ class Remeshing_context {
            CGAL::POSITIVE;
   }
   bool is_positive_with(const std::array<Index, 4>& v, Index moved, const Vector_3& p) const {
-    auto pt = [&](int i) -> const Vector_3& { return v[i] == moved ? p : mesh_.point(v[i]); };
+    auto pt = [&](int i) -> Vector_3 { return v[i] == moved ? p : Vector_3(mesh_.point(v[i])); };  // by value: point() may return one
     return orientation(pt(0), pt(1), pt(2), pt(3)) == CGAL::POSITIVE;
   }
   static CGAL::Orientation orientation(const Vector_3& a, const Vector_3& b, const Vector_3& c, const Vector_3& d) {

@@ -179,6 +179,9 @@ bool smooth_vertex(Context& ctx, Index v) {
         break;
       }
     if (!positive) continue;
+    // Optional: a backend with cells outside the domain checks them too.
+    if constexpr (requires { mesh.accepts_move(v, p); })
+      if (!mesh.accepts_move(v, p)) continue;
     mesh.set_point(v, p);
     ctx.set_metric(v, m);
     const Index src[4] = {hv[0], hv[1], hv[2], hv[3]};

@@ -1,0 +1,58 @@
+// Tests of concepts.h: which types model Remeshable_mesh_3 and Metric_field_3.
+// A type missing one requirement is rejected (the compile-time error it gets
+// at a call of adapt() is tested by concepts_compile_fail.sh).
+#include <Anisotropic_remeshing_3/adapt.h>
+#include <Anisotropic_remeshing_3/backends/CGAL_triangulation_3.h>
+#include <Anisotropic_remeshing_3/concepts.h>
+#include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
+#include <Anisotropic_remeshing_3/metric_fields/vertex_metric_field.h>
+
+#include <CGAL/Tetrahedral_remeshing/Remeshing_triangulation_3.h>
+#include <gtest/gtest.h>
+
+namespace {
+
+namespace ar3 = Anisotropic_remeshing_3;
+using Remeshing_tr = CGAL::Tetrahedral_remeshing::Remeshing_triangulation_3<CGAL::Exact_predicates_inexact_constructions_kernel>;
+
+/// Everything of Tet_mesh_3 but one requirement: remove_tet.
+struct Mesh_without_remove_tet : ar3::Tet_mesh_3 {
+  void remove_tet(ar3::Index) = delete;
+};
+/// Everything but the shell (a requirement that joined the concept with the CGAL backend).
+struct Mesh_without_shell : ar3::Tet_mesh_3 {
+  void shell(ar3::Index, ar3::Index, std::vector<ar3::Index>&, ar3::Index) const = delete;
+};
+/// Everything but compact() (the renumbering between passes).
+struct Mesh_without_compact : ar3::Tet_mesh_3 {
+  std::vector<ar3::Index> compact() = delete;
+};
+/// A wrong return type: tet_vertices must give 4 indices.
+struct Mesh_with_wrong_tet_vertices : ar3::Tet_mesh_3 {
+  int tet_vertices(ar3::Index) const { return 0; }
+};
+struct Field_without_interpolate {
+  ar3::Metric_3 vertex_metric(ar3::Index, const ar3::Vector_3&) const { return {}; }
+};
+
+static_assert(ar3::Remeshable_mesh_3<ar3::Tet_mesh_3>);
+static_assert(ar3::Remeshable_mesh_3<ar3::Triangulation_3_mesh<Remeshing_tr>>);
+static_assert(!ar3::Remeshable_mesh_3<Mesh_without_remove_tet>);
+static_assert(!ar3::Remeshable_mesh_3<Mesh_without_shell>);
+static_assert(!ar3::Remeshable_mesh_3<Mesh_without_compact>);
+static_assert(!ar3::Remeshable_mesh_3<Mesh_with_wrong_tet_vertices>);
+static_assert(!ar3::Remeshable_mesh_3<int>);
+static_assert(ar3::Metric_field_3<ar3::Analytic_metric_field<ar3::Metric_3 (*)(const ar3::Vector_3&)>>);
+static_assert(ar3::Metric_field_3<ar3::Vertex_metric_field>);
+static_assert(!ar3::Metric_field_3<Field_without_interpolate>);
+
+TEST(Concepts, ModelsAndNonModels) {
+  EXPECT_TRUE(ar3::Remeshable_mesh_3<ar3::Tet_mesh_3>);
+  EXPECT_TRUE(ar3::Remeshable_mesh_3<ar3::Triangulation_3_mesh<Remeshing_tr>>);
+  EXPECT_FALSE(ar3::Remeshable_mesh_3<Mesh_without_remove_tet>);
+  EXPECT_FALSE(ar3::Remeshable_mesh_3<Mesh_without_shell>);
+  EXPECT_FALSE(ar3::Remeshable_mesh_3<Mesh_without_compact>);
+  EXPECT_FALSE(ar3::Metric_field_3<Field_without_interpolate>);
+}
+
+}  // namespace
