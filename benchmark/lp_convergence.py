@@ -51,7 +51,7 @@ def load(directory, kind):
 
 def svg_plot(series, path):
     """series: list of (label, colour, [(x, y)], slope) on log-log axes."""
-    width, height, left, right, top, bottom = 720, 480, 80, 210, 40, 60
+    width, height, left, right, top, bottom = 780, 480, 80, 270, 40, 60
     xs = [x for _, _, pts, _ in series for x, _ in pts]
     ys = [y for _, _, pts, _ in series for _, y in pts]
     x0, x1 = math.floor(math.log10(min(xs))), math.ceil(math.log10(max(xs)))
@@ -93,6 +93,17 @@ def svg_plot(series, path):
                f'transform="rotate(-90 20 {top + ph / 2})">L2 error</text>')
     ly = top + 20
     for label, colour, pts, slope in series:
+        if slope == "points":  # reference points, crosses without a line
+            for x, y in pts:
+                X, Y = sx(x), sy(y)
+                out.append(f'<path d="M{X - 5:.1f},{Y - 5:.1f}L{X + 5:.1f},{Y + 5:.1f}M{X - 5:.1f},{Y + 5:.1f}'
+                           f'L{X + 5:.1f},{Y - 5:.1f}" stroke="{colour}" stroke-width="2"/>')
+            X = left + pw + 27
+            out.append(f'<path d="M{X - 5},{ly - 9}L{X + 5},{ly + 1}M{X - 5},{ly + 1}L{X + 5},{ly - 9}" '
+                       f'stroke="{colour}" stroke-width="2"/>')
+            out.append(f'<text x="{left + pw + 46}" y="{ly}" font-size="12">{label}</text>')
+            ly += 20
+            continue
         d = " ".join(f'{"M" if i == 0 else "L"}{sx(x):.1f},{sy(y):.1f}' for i, (x, y) in enumerate(pts))
         dash = ' stroke-dasharray="6,4"' if slope is None else ""
         out.append(f'<path d="{d}" fill="none" stroke="{colour}" stroke-width="2"{dash}/>')
@@ -113,7 +124,7 @@ def main():
     lp, uniform = load(directory, "lp"), load(directory, "uniform")
     summary = {"lp": lp, "uniform": uniform}
     series = []
-    for name, rows, colour in (("Lp metric, p = 2", lp, "#c0392b"), ("uniform", uniform, "#2471a3")):
+    for name, rows, colour in (("Lp, p = 2", lp, "#c0392b"), ("uniform", uniform, "#2471a3")):
         if len(rows) >= 2:
             slope, _ = fit_slope([r["vertices"] for r in rows], [r["l2_error"] for r in rows])
             summary["slope_" + ("lp" if rows is lp else "uniform")] = slope
@@ -123,6 +134,8 @@ def main():
         v0, e0 = lp[0]["vertices"], lp[0]["l2_error"]
         v1 = max(r["vertices"] for r in lp + uniform)
         series.append(("N^(-2/3) (theory)", "#7f8c8d", [(v0, e0), (v1, e0 * (v1 / v0) ** (-2 / 3))], None))
+    # mmg3d fed the exact Hessian's L2 metric, on this field (the issue's figures).
+    series.append(("mmg3d, exact Hessian (quoted)", "#000000", [(4500, 7.1e-4), (13200, 2.8e-4)], "points"))
     json.dump(summary, open(os.path.join(directory, "summary.json"), "w"), indent=1)
 
     lines = ["| N | kind | vertices | tets | C(adapted)/N | L2 error | unit % | min q | mean q | wall s | peak MB |",
