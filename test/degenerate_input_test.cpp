@@ -7,6 +7,8 @@
 #include <Anisotropic_remeshing_3/Tet_mesh_3.h>
 #include <Anisotropic_remeshing_3/adapt.h>
 #include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
+#include <Anisotropic_remeshing_3/metric_fields/background_metric_field.h>
+#include <Anisotropic_remeshing_3/metric_fields/lp_metric.h>
 #include <Anisotropic_remeshing_3/statistics.h>
 #include <Anisotropic_remeshing_3/validity.h>
 #include <gtest/gtest.h>
@@ -146,6 +148,32 @@ TEST(Degenerate_input, ConstantMetric) {
   // With gradation and bounds that change nothing in a constant field.
   adapt_checked(make_grid(o), [m](const Vector_3&) { return m; },
                 {.max_passes = 2, .optimization_passes = 1, .hgrad = 1.3, .hmin = 1e-3, .hmax = 10});
+}
+
+TEST(Degenerate_input, FieldWithAnEmptyRegion) {
+  // u = 10 max(0, x − 0.5)³ is flat for x <= 0.5: its Hessian vanishes there,
+  // the Lp metric sits at its eigenvalue floor and the sizes end at hmax;
+  // the other half is refined. Adapted through the metric on its background mesh.
+  const Grid_options o{.n = 4, .subdomains = 2, .jitter = 0.2};
+  const Mesh_data grid = make_grid(o);
+  std::vector<double> u;
+  for (const auto& x : grid.points) u.push_back(10.0 * std::pow(std::max(0.0, x[0] - 0.5), 3));
+  Lp_parameters q;
+  q.complexity = 300;
+  q.hmax = 0.5;
+  const std::vector<Metric_3> metrics = lp_metric(grid, u, q);
+  for (std::size_t v = 0; v < grid.points.size(); ++v)
+    if (grid.points[v][0] < 0.01) EXPECT_NEAR(metrics[v].sizes().maxCoeff(), 0.5, 1e-9) << v;
+  const Background_metric_field field(grid, metrics);
+  Mesh_data after;
+  adapt_checked(grid, [&field](const Vector_3& p) { return field.interpolate(p, {}, {}); }, {.max_passes = 4}, &after);
+  std::size_t flat = 0, curved = 0;
+  for (const auto& t : after.tetrahedra) {
+    double x = 0.0;
+    for (Index v : t) x += 0.25 * after.points[v][0];
+    (x < 0.5 ? flat : curved) += 1;
+  }
+  EXPECT_GT(curved, 2 * flat) << flat << " tets in the flat half, " << curved << " in the other";
 }
 
 }  // namespace
