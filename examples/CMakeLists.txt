@@ -6,10 +6,10 @@ add_test(NAME example_adapt_to_analytic_metric
 
 add_executable(adaptive_loop adaptive_loop.cpp)
 target_link_libraries(adaptive_loop PRIVATE Anisotropic_remeshing_3::Anisotropic_remeshing_3 ar3_build_flags)
-# Small in CI: complexity 300, 3 cycles per field.
+# Small in CI (it also runs under the sanitizers): complexity 150, 2 cycles per field.
 add_test(NAME example_adaptive_loop
          COMMAND adaptive_loop ${PROJECT_SOURCE_DIR}/data/cube-linear-00.mesh
-                 ${CMAKE_CURRENT_BINARY_DIR}/adaptive_loop-output 300 3)
+                 ${CMAKE_CURRENT_BINARY_DIR}/adaptive_loop-output 150 2)
 set_tests_properties(example_adaptive_loop PROPERTIES TIMEOUT 1200)
 
 # The mesh concept on a user's own arrays (examples/user_mesh.cpp): adapts the

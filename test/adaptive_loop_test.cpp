@@ -46,13 +46,13 @@ TEST(AdaptiveLoop, ValidMeshFieldConservedComplexityKept) {
   std::vector<int> cycles_seen;
   Loop_callbacks cb = validating_callbacks(&validations);
   cb.on_cycle_end = [&](const Loop_cycle_report& r) { cycles_seen.push_back(r.cycle); };
-  const Loop_result r = adaptive_loop(input, u, loop_parameters(300, 3), cb);
+  const Loop_result r = adaptive_loop(input, u, loop_parameters(300, 2), cb);
 
   EXPECT_TRUE(valid_by_oracle(r.mesh));
   EXPECT_TRUE(kept(before, r.mesh));  // patches, volumes, planes of the cube
   EXPECT_GT(validations, 3);
-  EXPECT_EQ(cycles_seen, (std::vector<int>{1, 2, 3}));
-  ASSERT_EQ(r.cycles.size(), 3u);
+  EXPECT_EQ(cycles_seen, (std::vector<int>{1, 2}));
+  ASSERT_EQ(r.cycles.size(), 2u);
   ASSERT_EQ(r.field.size(), r.mesh.points.size());
   ASSERT_EQ(r.metric.size(), r.mesh.points.size());
   // The field at the output vertices is u there, exactly.
@@ -85,7 +85,8 @@ TEST(AdaptiveLoop, ErrorFallsWithComplexityFasterThanUniform) {
     q.uniform = uniform;
     return adaptive_loop(input, u, q).cycles.back();
   };
-  const Loop_cycle_report small = last(100, false, 3), large = last(800, false, 3);
+  // Two cycles each (the second sees the shock); small sizes: the test runs under the sanitizers too.
+  const Loop_cycle_report small = last(100, false, 2), large = last(800, false, 2);
   // A uniform mesh needs no second cycle: its metric does not depend on u.
   const Loop_cycle_report uniform = last(800, true, 1);
   // Theory: error ∝ N^(−2/3), ×8 in N → ÷4. Asked: at least ÷2.5 here (coarse N).
