@@ -303,5 +303,59 @@ cmp -s cube.mesh "$source_dir/data/cube-linear-00.mesh" || fail "loop changed it
 run error-wrong-size 1 "$ar3" error loop.mesh --field tanh-plane --solution u.sol
 expect_in error-wrong-size "u.sol"
 
+section "surfaces: --geometry, --hausd, --nosurf, ar3 distance"
+cp "$source_dir/data/cube-cylinder.mesh" cc.mesh
+printf '# the quarter cylinder of the UGAWG case\npatch 5 cylinder 0 0 0  0 0 1  0.5\n' > cc.geometry
+# largest_vertex_distance LOG: the largest vertex distance on the "total" line of ar3 distance.
+largest_vertex_distance() { sed -n 's/^total.*max \/ mean: vertices \([^ ]*\) .*/\1/p' "$1"; }
+run cc-geometry 0 "$ar3" adapt cc.mesh --hmax 0.12 --geometry cc.geometry -o cc-geo.mesh
+expect_in cc-geometry "geometry: cc.geometry (patch 5 cylinder)"
+expect_in cc-geometry "vertices moved onto it"
+run cc-geometry-check 0 "$ar3" check cc-geo.mesh
+run cc-geometry-distance 0 "$ar3" distance cc-geo.mesh --geometry cc.geometry --json cc-geo-distance.json
+d=$(largest_vertex_distance cc-geometry-distance.log)
+awk -v d="$d" 'BEGIN { exit !(d != "" && d + 0 <= 1e-12) }' || fail "--geometry: a patch-5 vertex is $d from the cylinder"
+grep -q '"patch": 5' cc-geo-distance.json || fail "ar3 distance --json: no patch 5 in cc-geo-distance.json"
+# All seven patch ids are still there (Medit triangle refs are the last column).
+ids=$(awk '/^Triangles/ { n = -1; next } n == -1 { n = $1; next } n > 0 { print $4; if (--n == 0) exit }' cc-geo.mesh | sort -un | tr '\n' ' ')
+[[ "$ids" == "1 2 3 4 5 6 7 " ]] || fail "--geometry: patch ids after adapt are '$ids', expected 1 to 7"
+# Without a geometry the points go on the discrete surface: vertices stay close to the cylinder.
+run cc-discrete 0 "$ar3" adapt cc.mesh --hmax 0.12 -o cc-disc.mesh --quiet
+run cc-discrete-check 0 "$ar3" check cc-disc.mesh
+run cc-discrete-distance 0 "$ar3" distance cc-disc.mesh --geometry cc.geometry
+d=$(largest_vertex_distance cc-discrete-distance.log)
+awk -v d="$d" 'BEGIN { exit !(d != "" && d + 0 <= 2e-2) }' || fail "discrete surface: a patch-5 vertex is $d from the cylinder"
+# The surface metric alone (as mmg3d -hausd): the deviation falls below the input's.
+run cc-hausd 0 "$ar3" adapt cc.mesh --hausd 0.002 --geometry cc.geometry -o cc-hausd.mesh
+expect_in cc-hausd "surface metric: Hausdorff tolerance 0.002"
+run cc-hausd-distance 0 "$ar3" distance cc-hausd.mesh --geometry cc.geometry
+c_in=$(sed -n 's/^total.*centroids \([^ ]*\) .*/\1/p' cc-geometry-distance.log)
+c=$(sed -n 's/^total.*centroids \([^ ]*\) .*/\1/p' cc-hausd-distance.log)
+awk -v c="$c" 'BEGIN { exit !(c != "" && c + 0 <= 0.002) }' || fail "--hausd 0.002: a centroid is $c from the cylinder"
+run cc-hausd-input 0 "$ar3" adapt cc.mesh --hausd input -o cc-hausd-input.mesh --quiet
+# --nosurf: the boundary triangles are those of the input.
+run cc-nosurf 0 "$ar3" adapt cc.mesh --hmax 0.12 --nosurf -o cc-nosurf.mesh
+expect_in cc-nosurf "boundary kept as it is (--nosurf)"
+run cc-nosurf-in 0 "$ar3" distance cc.mesh --geometry cc.geometry
+run cc-nosurf-out 0 "$ar3" distance cc-nosurf.mesh --geometry cc.geometry
+[[ "$(grep '^total' cc-nosurf-in.log)" == "$(grep '^total' cc-nosurf-out.log)" ]] ||
+  fail "--nosurf changed the boundary: $(grep '^total' cc-nosurf-out.log)"
+# Errors: with the file and line.
+printf 'patch 5 cylinder 0 0 0  0 0 1  0.5\npatch 9 sphere 0 0 0 1\n' > missing.geometry
+run geometry-missing-patch 1 "$ar3" adapt cc.mesh --hmax 0.2 --geometry missing.geometry -o bad.mesh
+expect_in geometry-missing-patch "missing.geometry:2: patch 9 (sphere) is not a boundary patch of the mesh"
+printf '\npatch 5 ellipsoid 0 0 0 1 2 3\n' > unknown.geometry
+run geometry-unknown-type 1 "$ar3" adapt cc.mesh --hmax 0.2 --geometry unknown.geometry -o bad.mesh
+expect_in geometry-unknown-type "unknown.geometry:2: unknown surface type 'ellipsoid'"
+run hausd-negative 2 "$ar3" adapt cc.mesh --hausd -1 -o bad.mesh
+expect_in hausd-negative "--hausd: expected a positive number or 'input'"
+run angle-bad 2 "$ar3" adapt cc.mesh --angle 200 -o bad.mesh
+expect_in angle-bad "--angle: expected a dihedral angle in degrees in (0, 180)"
+run nosurf-geometry 2 "$ar3" adapt cc.mesh --nosurf --geometry cc.geometry -o bad.mesh
+run distance-no-geometry 2 "$ar3" distance cc.mesh
+expect_in distance-no-geometry "missing --geometry FILE"
+[[ -e bad.mesh ]] && fail "a refused adapt run wrote bad.mesh"
+cmp -s cc.mesh "$source_dir/data/cube-cylinder.mesh" || fail "adapt changed its input cc.mesh"
+
 echo
 echo "ar3_test: all passed in $((SECONDS - start)) s"

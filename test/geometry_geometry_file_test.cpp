@@ -77,11 +77,11 @@ TEST(GeometryFile, MissingFileAndPatchesTheMeshDoesNotHave) {
   m.triangle_refs = {1, 5};
   const Analytic_geometry_3 good = parse_geometry("patch 5 cylinder 0 0 0 0 0 1 0.25\n", "g.txt");
   EXPECT_NO_THROW(bind_to_mesh(good, m, "g.txt"));
-  const Analytic_geometry_3 bad = parse_geometry("patch 7 sphere 0 0 0 1\n", "g.txt");
+  const Analytic_geometry_3 bad = parse_geometry("# a comment\npatch 7 sphere 0 0 0 1\n", "g.txt");
   try {
     bind_to_mesh(bad, m, "g.txt");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), "g.txt: patch 7 (sphere) is not a boundary patch of the mesh (its patches: 1 5)");
+    EXPECT_EQ(std::string(e.what()), "g.txt:2: patch 7 (sphere) is not a boundary patch of the mesh (its patches: 1 5)");
   }
 }

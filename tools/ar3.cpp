@@ -17,13 +17,17 @@
 #include <Anisotropic_remeshing_3/adapt.h>
 #include <Anisotropic_remeshing_3/adaptive_loop.h>
 #include <Anisotropic_remeshing_3/error.h>
+#include <Anisotropic_remeshing_3/geometry/geometry_source.h>
+#include <Anisotropic_remeshing_3/geometry/surface_distance.h>
 #include <Anisotropic_remeshing_3/interpolation_error.h>
 #include <Anisotropic_remeshing_3/io/atomic_file.h>
 #include <Anisotropic_remeshing_3/io/read_write.h>
 #include <Anisotropic_remeshing_3/io/vtu.h>
 #include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/background_metric_field.h>
+#include <Anisotropic_remeshing_3/metric_fields/intersection_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/lp_metric.h>
+#include <Anisotropic_remeshing_3/metric_fields/surface_metric.h>
 #include <Anisotropic_remeshing_3/metric_fields/vertex_metric_field.h>
 #include <Anisotropic_remeshing_3/plot.h>
 #include <Anisotropic_remeshing_3/progress.h>
@@ -516,6 +520,26 @@ int run_adapt(const Arguments& a) {
     throw Usage_error{"--hmin and --hmax: need 0 <= hmin <= hmax and hmax > 0, got hmin = " + a.get("--hmin", "0") +
                       ", hmax = " + a.get("--hmax", "inf")};
   p.validate_each_pass = a.has("--validate-each-pass");
+  p.keep_boundary = a.has("--nosurf");
+  const std::string geometry_path = a.get("--geometry");
+  if (a.has("--geometry") && geometry_path.empty()) throw Usage_error{"--geometry needs a file name"};
+  if (p.keep_boundary && a.has("--geometry"))
+    throw Usage_error{"--nosurf keeps the boundary as it is: --geometry would not be used"};
+  // --hausd EPS, or --hausd input: the input surface's own deviation.
+  const bool hausd = a.has("--hausd");
+  double hausd_eps = 0.0;
+  if (hausd && a.get("--hausd") != "input") {
+    hausd_eps = a.real("--hausd", 0.0);
+    if (!(hausd_eps > 0.0) || !std::isfinite(hausd_eps))
+      throw Usage_error{"--hausd: expected a positive number or 'input', got '" + a.get("--hausd") + "'"};
+  }
+  if (p.keep_boundary && hausd) throw Usage_error{"--nosurf keeps the boundary as it is: --hausd would not be used"};
+  ar3::Classification_options classification;
+  classification.ridge_angle_degrees = a.real("--angle", classification.ridge_angle_degrees);
+  if (!(classification.ridge_angle_degrees > 0.0 && classification.ridge_angle_degrees < 180.0))
+    throw Usage_error{"--angle: expected a dihedral angle in degrees in (0, 180), got " + a.get("--angle")};
+  if (hausd && !a.has("--hgrad") && source.solution_path.empty() && source.ugawg_case.empty())
+    p.hgrad = 1.3;  // as mmg3d: the surface metric alone needs gradation into the volume
 
   // Outputs: checked before any work, so a long run is not lost at the end.
   check_mesh_output(out);
@@ -556,12 +580,53 @@ int run_adapt(const Arguments& a) {
   std::optional<ar3::Background_metric_field> solution_field;
   if (!source.solution_path.empty())
     solution_field.emplace(input, read_metric_field(source.solution_path, input, source.scale).metrics());
-  ar3::Tet_mesh_3 mesh(input);
+  std::optional<ar3::Geometry_file> geometry;
+  if (!geometry_path.empty()) {
+    geometry.emplace(geometry_path, input);
+    p.geometry = &geometry->projector();
+  }
+  // The surface metric (eqs. 8-10) of the input boundary, intersected with
+  // the volume metric. Without a volume metric the volume sizes are hmax
+  // (default: a tenth of the bounding-box diagonal) graded from the surface.
+  std::optional<ar3::Background_metric_field> surface_field;
+  ar3::Surface_metric_report surface_report;
+  if (hausd) {
+    double hmax = p.hmax;
+    if (!std::isfinite(hmax)) {
+      hmax = 0.1 * ar3::detail::bounding_box_diagonal(input);
+      if (source.solution_path.empty() && source.ugawg_case.empty()) p.hmax = hmax;
+    }
+    std::vector<ar3::Metric_3> sm =
+        ar3::surface_metric(input, {.hausdorff = hausd_eps, .hmin = p.hmin, .hmax = hmax}, &surface_report);
+    if (solution_field) {
+      for (std::size_t v = 0; v < sm.size(); ++v) sm[v] = ar3::intersection(solution_field->metrics()[v], sm[v]);
+      solution_field.emplace(input, std::move(sm));
+    } else {
+      surface_field.emplace(ar3::Background_metric_field(input, std::move(sm)).located());
+    }
+  }
+  // The input's boundary triangles: curved patches without a true geometry
+  // are smoothed on them (they never drift from the input facets).
+  std::optional<ar3::Reference_surface_3> initial_surface;
+  std::optional<ar3::Boundary_projector> initial_projector;
+  if (!input.triangles.empty() && !p.keep_boundary) {
+    initial_surface.emplace(input, in);
+    initial_projector.emplace(*initial_surface);
+    p.initial_surface = &*initial_projector;
+  }
+  ar3::Tet_mesh_3 mesh(input, classification);
 
   if (!quiet) {
     std::cout << "adapting " << in << " (" << input.points.size() << " vertices, " << input.tetrahedra.size()
-              << " tetrahedra) to " << source.description() << "\n"
-              << ar3::pass_line_header(cycles > 1) << "\n";
+              << " tetrahedra) to " << source.description() << "\n";
+    if (hausd)
+      std::cout << "surface metric: Hausdorff tolerance " << surface_report.hausdorff
+                << " (input surface deviation " << surface_report.input_deviation << "), "
+                << surface_report.surface_vertices << " boundary vertices, hmax " << (std::isfinite(p.hmax) ? p.hmax : 0.1 * ar3::detail::bounding_box_diagonal(input))
+                << ", hgrad " << p.hgrad << "\n";
+    if (geometry) std::cout << "geometry: " << geometry->description() << "\n";
+    if (p.keep_boundary) std::cout << "boundary kept as it is (--nosurf)\n";
+    std::cout << ar3::pass_line_header(cycles > 1) << "\n";
   }
   ar3::Cycle_callbacks cb;
   if (!quiet)
@@ -594,8 +659,14 @@ int run_adapt(const Arguments& a) {
   std::vector<ar3::Adapt_report> reports;
   if (solution_field) {
     reports = ar3::adapt_cycles(mesh, *solution_field, p, 1, cb, &final_metrics, fields);
+  } else if (!source.ugawg_case.empty() && surface_field) {
+    const auto volume = analytic_metric(source);
+    reports = ar3::adapt_cycles(mesh, ar3::Intersection_metric_field(volume, *surface_field), p, cycles, cb,
+                                &final_metrics, fields);
   } else if (!source.ugawg_case.empty()) {
     reports = ar3::adapt_cycles(mesh, analytic_metric(source), p, cycles, cb, &final_metrics, fields);
+  } else if (surface_field) {
+    reports = ar3::adapt_cycles(mesh, *surface_field, p, cycles, cb, &final_metrics, fields);
   } else {
     reports = ar3::adapt_cycles(mesh, ar3::Analytic_metric_field([](const ar3::Vector_3&) { return ar3::Metric_3(); }),
                                 p, cycles, cb, &final_metrics, fields);
@@ -637,7 +708,11 @@ int run_adapt(const Arguments& a) {
   }
 
   double seconds = 0.0;
-  for (const auto& r : reports) seconds += r.seconds;
+  ar3::Operation_counts total;
+  for (const auto& r : reports) seconds += r.seconds, total += r.total;
+  if (geometry)
+    std::cout << "projection onto the geometry: " << total.projections << " vertices moved onto it, "
+              << total.projections_refused << " refused (a tet would have been inverted; the point stayed nearer the straight one)\n";
   std::cout << "wrote " << out << (solution_out.empty() ? "" : " and " + solution_out)
             << (json_out.empty() ? "" : " and " + json_out) << " (" << seconds << " s)\n"
             << out << " (metric: " << source.description() << ")\n"
@@ -736,6 +811,20 @@ int run_loop(const Arguments& a) {
             << " (" << seconds << " s)\n"
             << out << " (metric of the last cycle)\n"
             << ar3::format_statistics(result.cycles.back().statistics);
+  return 0;
+}
+
+int run_distance(const Arguments& a) {
+  const std::string path = a.positionals[0];
+  if (!a.has("--geometry") || a.get("--geometry").empty()) throw Usage_error{"missing --geometry FILE"};
+  const std::string json_out = a.get("--json");
+  if (a.has("--json") && json_out.empty()) throw Usage_error{"--json needs a file name"};
+  if (!json_out.empty()) check_output_folder(json_out);
+  const ar3::Mesh_data mesh = io::read_mesh(path);
+  const ar3::Geometry_file geometry(a.get("--geometry"), mesh);
+  const ar3::Surface_distance_report r = ar3::surface_distance(mesh, geometry.projector());
+  std::cout << path << ": distance to " << geometry.description() << "\n" << ar3::surface_distance_text(r);
+  if (!json_out.empty()) ar3::write_text_file(json_out, ar3::surface_distance_json(r));
   return 0;
 }
 
@@ -885,6 +974,21 @@ std::vector<Command> commands() {
            {{"--quiet", "-q"}, Arity::flag, "", "no progress lines (the final statistics are still printed)"},
            {{"--overwrite"}, Arity::flag, "", "allow an output to be the same file as an input"},
            {{"--validate-each-pass"}, Arity::flag, "", "run the full validity check after every pass (slow)"},
+           {{"--geometry"},
+            Arity::value,
+            "FILE",
+            "the true geometry of boundary patches: new and moved boundary points go on it.\n"
+            "FILE: the text format (lines 'patch ID plane|sphere|cylinder|cone|torus ...', doc/surfaces.md),\n"
+            "or a surface mesh (.stl: patch 1; .mesh/.meshb triangles, refs = patch ids)"},
+           {{"--hausd", "-hausd"},
+            Arity::value,
+            "EPS",
+            "surface metric (quadric fit, eqs. 8-10) for a distance EPS between the mesh and the surface,\n"
+            "intersected with the volume metric; 'input': the input surface's own deviation. Without\n"
+            "a volume metric, sizes away from the surface are hmax (default: bounding-box diagonal / 10)\n"
+            "and --hgrad defaults to 1.3"},
+           {{"--angle", "-ar"}, Arity::value, "DEG", "dihedral angle above which a boundary edge is a ridge (default 45)"},
+           {{"--nosurf", "-nosurf"}, Arity::flag, "", "keep boundary vertices, edges and faces as they are"},
            gmsh_binary_option,
            vtu_ascii_option,
            vtu_triangles_option,
@@ -962,6 +1066,18 @@ std::vector<Command> commands() {
                   help_option},
       .epilog = field_list(),
       .run = run_loop,
+  });
+  c.push_back({
+      .name = "distance",
+      .brief = "distance of a mesh's boundary to the true geometry, per patch",
+      .synopsis = "ar3 distance MESH --geometry FILE [--json FILE]",
+      .summary = "For every boundary patch the geometry has, the largest and mean distance of the patch's\n"
+                 "vertices, triangle centroids and edge midpoints to the surface (closest-point projection).",
+      .positionals = {"MESH"},
+      .options = {{{"--geometry"}, Arity::value, "FILE", "the geometry (text format, .stl or a surface .mesh; see ar3 adapt --help)"},
+                  {{"--json"}, Arity::value, "FILE", "also write the figures as JSON"},
+                  help_option},
+      .run = run_distance,
   });
   c.push_back({
       .name = "error",

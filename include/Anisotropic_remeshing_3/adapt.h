@@ -47,6 +47,17 @@ struct Adapt_parameters {
   int smoothing_sweeps = 2;       ///< smoothing sweeps per pass
   double swap_quality = 0.6;      ///< tets below this quality are worked on by swaps
   bool validate_each_pass = false;  ///< call `validator` after each pass
+  /// The true geometry of boundary patches: new and moved boundary points go
+  /// on it, and boundary vertices off it are moved onto it before the first
+  /// pass and after each pass. Null: the discrete surface (Hermite curves,
+  /// local quadrics). Must outlive adapt().
+  const Boundary_projector* geometry = nullptr;
+  /// The input's boundary as a surface (e.g. a Reference_surface_3 of its
+  /// triangles): vertices of curved patches without a true geometry are
+  /// smoothed on it, so the surface never drifts from the input facets.
+  /// Null: such vertices do not move. Must outlive adapt().
+  const Boundary_projector* initial_surface = nullptr;
+  bool keep_boundary = false;  ///< leave boundary vertices, edges and faces untouched (--nosurf)
   double convergence_ratio = 1e-3;  ///< stop size passes when splits + collapses ≤ this × vertices
 };
 
@@ -214,6 +225,63 @@ void smooth_vertices(Context& ctx, int sweeps) {
       if (mesh.is_vertex_alive(v)) smooth_vertex(ctx, v);
 }
 
+/// Moves boundary vertices that are off their patch's true geometry onto it
+/// (ridge vertices onto the intersection of their two patches), when every
+/// tet of the ball stays positive; otherwise as far as half or a quarter of
+/// the way, counted as refused. Corners stay.
+template <class Context>
+void project_boundary_vertices(Context& ctx) {
+  auto& mesh = ctx.mesh();
+  const Boundary_projector* g = ctx.geometry();
+  if (!g || ctx.keep_boundary()) return;
+  for (Index v = 0; v < mesh.vertex_capacity(); ++v) {
+    if (!mesh.is_vertex_alive(v)) continue;
+    const Vertex_class cls = mesh.vertex_class(v);
+    if (cls != Vertex_class::surface && cls != Vertex_class::ridge) continue;
+    mesh.ball(v, ctx.ball);
+    std::array<int, 3> patches{};
+    const int np = vertex_patches(mesh, v, ctx.ball, patches);
+    const Vector_3 x = mesh.point(v);
+    std::optional<Vector_3> target;
+    if (cls == Vertex_class::surface && np == 1) {
+      if (!g->has_patch(patches[0])) continue;
+      target = project_on(Local_surface{Local_surface::Kind::geometry, patches[0]}, g, x);
+    } else if (cls == Vertex_class::ridge && np == 2) {
+      Local_surface s[2];
+      for (int k = 0; k < 2; ++k) {
+        const Patch_star st = patch_star(mesh, v, ctx.ball, patches[k]);
+        s[k] = local_surface(mesh, g, patches[k], {{v, &st}});
+      }
+      if (s[0].kind != Local_surface::Kind::geometry) std::swap(s[0], s[1]);
+      if (s[0].kind != Local_surface::Kind::geometry || s[1].kind == Local_surface::Kind::none) continue;
+      double scale = 0.0;
+      for (Index t : ctx.ball)
+        for (Index w : mesh.tet_vertices(t)) scale = std::max(scale, (mesh.point(w) - x).norm());
+      target = project_on_both(s[0], s[1], g, x, scale);
+    }
+    if (!target || *target == x) continue;
+    bool moved = false;
+    for (double fraction : {1.0, 0.5, 0.25}) {
+      const Vector_3 p = fraction == 1.0 ? *target : Vector_3(x + fraction * (*target - x));
+      bool positive = true;
+      for (Index t : ctx.ball)
+        if (!ctx.is_positive_with(mesh.tet_vertices(t), v, p)) {
+          positive = false;
+          break;
+        }
+      if (!positive) continue;
+      if constexpr (requires { mesh.accepts_move(v, p); })
+        if (!mesh.accepts_move(v, p)) continue;
+      mesh.set_point(v, p);
+      if (fraction == 1.0) ++ctx.counts().projections;
+      else ++ctx.counts().projections_refused;
+      moved = true;
+      break;
+    }
+    if (!moved) ++ctx.counts().projections_refused;
+  }
+}
+
 template <class Mesh, class Field>
 Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& p, const Adapt_callbacks& cb,
                         std::chrono::steady_clock::time_point start, Adapt_report report,
@@ -226,6 +294,10 @@ Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
                     std::to_string(mesh.vertex_capacity()) + " vertices, got " + std::to_string(f.values.size()));
     ctx.vertex_fields() = std::move(*vertex_fields);
   }
+  ctx.set_geometry(p.geometry);
+  ctx.set_initial_surface(p.initial_surface);
+  ctx.set_keep_boundary(p.keep_boundary);
+  project_boundary_vertices(ctx);
   Cavity cavity;
   std::vector<Edge_work> edges;
   double unit_share = 0.0;
@@ -234,9 +306,7 @@ Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
     r.pass = pass;
     r.optimization = optimization;
     r.counts = ctx.counts();
-    r.counts.splits -= before.splits, r.counts.collapses -= before.collapses;
-    r.counts.edge_swaps -= before.edge_swaps, r.counts.face_swaps -= before.face_swaps;
-    r.counts.moves -= before.moves, r.counts.rejected -= before.rejected;
+    r.counts -= before;
     r.vertices = mesh.number_of_vertices(), r.tets = mesh.number_of_tets();
     collect_edges(ctx, edges, unit_share);
     r.unit_share = unit_share;
@@ -260,6 +330,7 @@ Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
     swap_bad_tets(ctx, cavity, p.swap_quality);
     smooth_vertices(ctx, p.smoothing_sweeps);
     swap_bad_tets(ctx, cavity, p.swap_quality);
+    project_boundary_vertices(ctx);
     // Renumber along the space-filling curve now and then: locality of memory.
     if ((pass % 4) == 3) ctx.renumber(mesh.compact());
     const Pass_report r = finish_pass(pass + 1, false, before);

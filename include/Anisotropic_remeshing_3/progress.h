@@ -66,7 +66,9 @@ inline std::string json_number(double x) {
 inline std::string json_counts(const Operation_counts& c) {
   return "{\"splits\": " + std::to_string(c.splits) + ", \"collapses\": " + std::to_string(c.collapses) +
          ", \"edge_swaps\": " + std::to_string(c.edge_swaps) + ", \"face_swaps\": " + std::to_string(c.face_swaps) +
-         ", \"moves\": " + std::to_string(c.moves) + ", \"rejected\": " + std::to_string(c.rejected) + "}";
+         ", \"moves\": " + std::to_string(c.moves) + ", \"rejected\": " + std::to_string(c.rejected) +
+         ", \"projections\": " + std::to_string(c.projections) +
+         ", \"projections_refused\": " + std::to_string(c.projections_refused) + "}";
 }
 
 }  // namespace internal::progress

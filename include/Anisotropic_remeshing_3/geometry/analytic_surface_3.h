@@ -27,6 +27,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <concepts>
 #include <string>
 #include <variant>
 
@@ -37,6 +38,13 @@ struct Surface_projection {
   Vector_3 point;
   Vector_3 normal;
   bool ambiguous = false;  ///< p was on an axis or at a centre: one of several closest points
+};
+
+/// A geometry the projection step can use: closest point and normal per patch.
+template <class G>
+concept Surface_geometry_3 = requires(const G& g, int patch, const Vector_3& p) {
+  { g.has_patch(patch) } -> std::convertible_to<bool>;
+  { g.project(patch, p) } -> std::convertible_to<Surface_projection>;
 };
 
 namespace geometry_detail {
@@ -191,9 +199,16 @@ class Analytic_geometry_3 {
   /// The closest point of patch `patch`'s surface to p, and its normal.
   Surface_projection project(int patch, const Vector_3& p) const { return surface(patch).project(p); }
   const std::map<int, Analytic_surface_3>& surfaces() const { return surfaces_; }
+  /// The line of the geometry file that gave a patch its surface (0: none).
+  void set_line(int patch, int line) { lines_[patch] = line; }
+  int line(int patch) const {
+    auto it = lines_.find(patch);
+    return it == lines_.end() ? 0 : it->second;
+  }
 
  private:
   std::map<int, Analytic_surface_3> surfaces_;
+  std::map<int, int> lines_;
 };
 
 }  // namespace Anisotropic_remeshing_3

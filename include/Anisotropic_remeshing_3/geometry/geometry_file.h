@@ -82,6 +82,7 @@ inline Analytic_geometry_3 parse_geometry(const std::string& text, const std::st
     } catch (const Error& e) {
       throw Error(where + e.what());
     }
+    g.set_line(patch, number);
   }
   return g;
 }
@@ -105,7 +106,8 @@ inline void bind_to_mesh(const Analytic_geometry_3& g, const Mesh_data& mesh, co
         if (!list.empty()) list += ' ';
         list += std::to_string(id);
       }
-      throw Error(source + ": patch " + std::to_string(patch) + " (" + surface.name() +
+      const int line = g.line(patch);
+      throw Error(source + (line ? ":" + std::to_string(line) : std::string()) + ": patch " + std::to_string(patch) + " (" + surface.name() +
                   ") is not a boundary patch of the mesh (its patches: " + (list.empty() ? "none" : list) + ")");
     }
 }

@@ -30,12 +30,6 @@
 
 namespace Anisotropic_remeshing_3 {
 
-/// A geometry the projection step can use: closest point and normal per patch.
-template <class G>
-concept Surface_geometry_3 = requires(const G& g, int patch, const Vector_3& p) {
-  { g.has_patch(patch) } -> std::convertible_to<bool>;
-  { g.project(patch, p) } -> std::convertible_to<Surface_projection>;
-};
 
 class Reference_surface_3 {
  public:

@@ -33,8 +33,19 @@ class Background_metric_field {
   Background_metric_field(Mesh_data mesh, std::vector<Metric_3> metrics)
       : state_(std::make_shared<State>(std::move(mesh), std::move(metrics))) {}
 
-  /// The metric of an input vertex (the engine's mesh is numbered as `mesh` at the start).
-  Metric_3 vertex_metric(Index v, const Vector_3&) const { return state_->metrics.at(v); }
+  /// The metric of an input vertex (the engine's mesh is numbered as `mesh` at
+  /// the start) — or, for the field returned by located(), the metric at p.
+  Metric_3 vertex_metric(Index v, const Vector_3& p) const {
+    if (located_) return interpolate(p, {}, {});
+    return state_->metrics.at(v);
+  }
+  /// The same field (shared state) that evaluates vertex metrics by locating
+  /// the vertex: for meshes that are not the field's own (later cycles).
+  Background_metric_field located() const {
+    Background_metric_field f = *this;
+    f.located_ = true;
+    return f;
+  }
 
   /// The metric at p, from the background mesh (the corners are not used).
   Metric_3 interpolate(const Vector_3& p, std::span<const Metric_3>, std::span<const double>) const {
@@ -70,6 +81,7 @@ class Background_metric_field {
     Interpolation_stats stats;
   };
   std::shared_ptr<State> state_;
+  bool located_ = false;
 };
 
 }  // namespace Anisotropic_remeshing_3

@@ -55,6 +55,7 @@ bool collapse_edge(Context& ctx, Cavity& cavity, Index a, Index b, const Collaps
     if (mesh.local_index(t, b) >= 0) ctx.shell.push_back(t);
   if (ctx.shell.empty()) return false;
   if (!collapse_keeps_topology(mesh, ctx.shell, a, b)) return false;
+  if (ctx.keep_boundary() && mesh.vertex_class(a) != Vertex_class::interior) return false;
 
   // Link condition on vertices: common neighbours of a and b are shell vertices.
   auto& link_a = ctx.link;

@@ -8,6 +8,7 @@
 
 #include <Anisotropic_remeshing_3/Metric_3.h>
 #include <Anisotropic_remeshing_3/concepts.h>
+#include <Anisotropic_remeshing_3/operators/boundary_projection.h>
 #include <Anisotropic_remeshing_3/operators/quality_acceptance.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -24,10 +25,19 @@ namespace Anisotropic_remeshing_3 {
 struct Operation_counts {
   std::size_t splits = 0, collapses = 0, edge_swaps = 0, face_swaps = 0, moves = 0;
   std::size_t rejected = 0;  // operations tried and refused (validity or quality)
+  std::size_t projections = 0;          // boundary vertices moved onto the true geometry
+  std::size_t projections_refused = 0;  // curved boundary points that would have inverted a tet: kept nearer the straight point
   std::size_t swaps() const { return edge_swaps + face_swaps; }
   Operation_counts& operator+=(const Operation_counts& o) {
     splits += o.splits, collapses += o.collapses, edge_swaps += o.edge_swaps;
     face_swaps += o.face_swaps, moves += o.moves, rejected += o.rejected;
+    projections += o.projections, projections_refused += o.projections_refused;
+    return *this;
+  }
+  Operation_counts& operator-=(const Operation_counts& o) {
+    splits -= o.splits, collapses -= o.collapses, edge_swaps -= o.edge_swaps;
+    face_swaps -= o.face_swaps, moves -= o.moves, rejected -= o.rejected;
+    projections -= o.projections, projections_refused -= o.projections_refused;
     return *this;
   }
 };
@@ -57,6 +67,17 @@ class Remeshing_context {
   Quality_acceptance& acceptance() { return acceptance_; }
   const Quality_acceptance& acceptance() const { return acceptance_; }
   Operation_counts& counts() { return counts_; }
+
+  /// The true geometry of boundary patches (none: the discrete surface).
+  const Boundary_projector* geometry() const { return geometry_; }
+  void set_geometry(const Boundary_projector* g) { geometry_ = g; }
+  /// The initial discrete surface (the input's boundary triangles), onto which
+  /// vertices moved on curved patches without a true geometry are projected.
+  const Boundary_projector* initial_surface() const { return initial_surface_; }
+  void set_initial_surface(const Boundary_projector* g) { initial_surface_ = g; }
+  /// When set, boundary vertices, edges and faces are not touched (--nosurf).
+  bool keep_boundary() const { return keep_boundary_; }
+  void set_keep_boundary(bool k) { keep_boundary_ = k; }
 
   const Metric_3& metric(Index v) const { return metric_[v]; }
   const Symmetric_3& log_metric(Index v) const { return log_metric_[v]; }
@@ -191,6 +212,9 @@ class Remeshing_context {
   std::vector<Vertex_field> fields_;
   Quality_acceptance acceptance_;
   Operation_counts counts_;
+  const Boundary_projector* geometry_ = nullptr;
+  const Boundary_projector* initial_surface_ = nullptr;
+  bool keep_boundary_ = false;
 };
 
 }  // namespace Anisotropic_remeshing_3

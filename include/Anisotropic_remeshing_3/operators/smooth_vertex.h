@@ -4,12 +4,17 @@
 // unit metric distance from w on the segment w→v: where v would be if every
 // edge had length 1. The move is tried at full, half and quarter length and
 // kept when every tet of the ball stays positive and the worst quality of the
-// ball improves. Boundary vertices move only inside their plane (surface) or
-// along their line (ridge), so planar patches and straight ridges are kept;
-// curved ones wait for a geometry (the surface issue); corners never move.
+// ball improves. Boundary vertices on planar patches and straight ridges move
+// inside their plane or along their line, exactly; on curved patches they move
+// in the tangent plane and are projected back onto the surface (the true
+// geometry when given, else the initial discrete surface when given); on
+// curved ridges they move along the tangent and are projected on the
+// intersection of the two patches when both surfaces are known (a geometry or
+// a plane), else they stay. Corners never move.
 #ifndef ANISOTROPIC_REMESHING_3_OPERATORS_SMOOTH_VERTEX_H
 #define ANISOTROPIC_REMESHING_3_OPERATORS_SMOOTH_VERTEX_H
 
+#include <Anisotropic_remeshing_3/operators/boundary_projection.h>
 #include <Anisotropic_remeshing_3/operators/remeshing_context.h>
 
 #include <algorithm>
@@ -110,6 +115,97 @@ Move_constraint move_constraint(const Mesh& mesh, Index v, const std::vector<Ind
   return c;
 }
 
+/// A move on a curved patch or ridge: the tangent subspace, and the projection
+/// back onto the surface.
+struct Curved_move {
+  int dimension = 0;                      // 2: surface, 1: ridge, 0: cannot move
+  Vector_3 direction = Vector_3::Zero();  // surface normal (2) or ridge tangent (1)
+  Local_surface surfaces[2];              // the patch (2) or the two patches (1)
+  bool initial = false;                   // project on the initial discrete surface
+  Vector_3 tangent_part(const Vector_3& d) const {
+    return dimension == 2 ? Vector_3(d - d.dot(direction) * direction) : Vector_3(d.dot(direction) * direction);
+  }
+};
+
+/// The distinct patches of the boundary faces around v (at most 3 kept).
+template <class Mesh>
+int vertex_patches(const Mesh& mesh, Index v, const std::vector<Index>& ball, std::array<int, 3>& out) {
+  int count = 0;
+  for (Index t : ball) {
+    const auto tv = mesh.tet_vertices(t);
+    for (int i = 0; i < 4; ++i) {
+      const int p = mesh.face_patch(t, i);
+      if (tv[i] == v || p == no_patch) continue;
+      if (std::find(out.begin(), out.begin() + std::min(count, 3), p) != out.begin() + std::min(count, 3)) continue;
+      if (count < 3) out[count] = p;
+      ++count;
+    }
+  }
+  return count;
+}
+
+template <class Context>
+Curved_move curved_move(Context& ctx, Index v) {
+  auto& mesh = ctx.mesh();
+  const Boundary_projector* g = ctx.geometry();
+  Curved_move c;
+  std::array<int, 3> patches{};
+  const int np = vertex_patches(mesh, v, ctx.ball, patches);
+  const Vector_3 x = mesh.point(v);
+  if (mesh.vertex_class(v) == Vertex_class::surface && np == 1) {
+    const Patch_star st = patch_star(mesh, v, ctx.ball, patches[0]);
+    if (st.faces == 0) return c;
+    c.surfaces[0] = local_surface(mesh, g, patches[0], {{v, &st}});
+    c.direction = st.normal;
+    if (c.surfaces[0].kind == Local_surface::Kind::geometry) {
+      const Surface_projection q = g->project(patches[0], x);
+      if (!q.ambiguous && q.normal.allFinite()) c.direction = q.normal;
+    } else if (c.surfaces[0].kind == Local_surface::Kind::none) {
+      const Boundary_projector* s = ctx.initial_surface();
+      if (!s || !s->has_patch(patches[0])) return c;
+      c.initial = true;
+    }
+    c.dimension = 2;
+    return c;
+  }
+  if (mesh.vertex_class(v) == Vertex_class::ridge && np == 2) {
+    Patch_star st[2] = {patch_star(mesh, v, ctx.ball, patches[0]), patch_star(mesh, v, ctx.ball, patches[1])};
+    for (int k = 0; k < 2; ++k) {
+      c.surfaces[k] = local_surface(mesh, g, patches[k], {{v, &st[k]}});
+      // A curved patch without a true geometry: its initial discrete surface.
+      const Boundary_projector* s = ctx.initial_surface();
+      if (c.surfaces[k].kind == Local_surface::Kind::none && s && s->has_patch(patches[k]))
+        c.surfaces[k].kind = Local_surface::Kind::geometry, c.surfaces[k].projector = s;
+    }
+    if (c.surfaces[0].kind == Local_surface::Kind::none || c.surfaces[1].kind == Local_surface::Kind::none) return c;
+    if (c.surfaces[0].kind != Local_surface::Kind::geometry) std::swap(c.surfaces[0], c.surfaces[1]), std::swap(st[0], st[1]);
+    if (c.surfaces[0].kind != Local_surface::Kind::geometry) return c;  // two planes: a straight ridge, handled exactly
+    Vector_3 n[2];
+    for (int k = 0; k < 2; ++k) {
+      n[k] = c.surfaces[k].kind == Local_surface::Kind::plane ? c.surfaces[k].normal : st[k].normal;
+      if (c.surfaces[k].kind == Local_surface::Kind::geometry) {
+        const Surface_projection q = (c.surfaces[k].projector ? c.surfaces[k].projector : g)->project(c.surfaces[k].patch, x);
+        if (q.ambiguous || !q.normal.allFinite()) return c;
+        n[k] = q.normal;
+      }
+    }
+    const Vector_3 t = n[0].cross(n[1]);
+    if (!(t.norm() > 1e-3)) return c;  // tangent surfaces: no stable ridge direction
+    c.direction = t.normalized();
+    c.dimension = 1;
+  }
+  return c;
+}
+
+/// The point of the surface (or ridge) of `c` for the trial point p.
+template <class Context>
+std::optional<Vector_3> project_move(const Context& ctx, const Curved_move& c, const Vector_3& p, double scale) {
+  const Boundary_projector* g = ctx.geometry();
+  if (c.dimension == 1) return project_on_both(c.surfaces[0], c.surfaces[1], g, p, scale);
+  if (c.initial) return project_on(Local_surface{Local_surface::Kind::geometry, c.surfaces[0].patch}, ctx.initial_surface(), p);
+  return project_on(c.surfaces[0], g, p);
+}
+
 /// Smooths v; returns true when it moved.
 template <class Context>
 bool smooth_vertex(Context& ctx, Index v) {
@@ -124,18 +220,25 @@ bool smooth_vertex(Context& ctx, Index v) {
       if (w != v) link.push_back(w);
   std::sort(link.begin(), link.end());
   link.erase(std::unique(link.begin(), link.end()), link.end());
+  if (ctx.keep_boundary() && mesh.vertex_class(v) != Vertex_class::interior) return false;
   const Move_constraint constraint = move_constraint(mesh, v, ctx.ball, link);
-  if (constraint.dimension == 0) return false;
+  Curved_move curved;
+  if (constraint.dimension == 0) {
+    curved = curved_move(ctx, v);
+    if (curved.dimension == 0) return false;
+  }
 
   const Vector_3 x = mesh.point(v);
   Vector_3 target = Vector_3::Zero();
+  double scale = 0.0;
   for (Index w : link) {
     const double l = ctx.edge_length(v, w);
     const Vector_3 xw = mesh.point(w);
     target += l > 0.0 ? Vector_3(xw + (x - xw) / l) : x;
+    scale = std::max(scale, (xw - x).norm());
   }
   target /= double(link.size());
-  const Vector_3 d = constraint.project(target - x);
+  const Vector_3 d = curved.dimension ? curved.tangent_part(target - x) : constraint.project(target - x);
   if (!(d.squaredNorm() > 0.0)) return false;
 
   double q_old = 1e300;
@@ -144,18 +247,31 @@ bool smooth_vertex(Context& ctx, Index v) {
     Vector_3 p = x + omega * d;
     for (int k = 0; k < 3; ++k)
       if (d[k] == 0.0) p[k] = x[k];
-    // Metric at p: from the ball tet containing it (Log-Euclidean for discrete fields).
+    if (curved.dimension) {
+      const auto q = project_move(ctx, curved, p, scale);
+      if (!q || !q->allFinite()) continue;
+      p = *q;
+    }
+    // Metric at p: from the ball tet containing it (Log-Euclidean for discrete
+    // fields). A point projected onto a curved surface may lie just outside the
+    // ball: the nearest tet then gives it, with clamped weights.
     Index host = invalid_index;
     std::array<double, 4> w{};
+    double best_min = -1e300;
     for (Index t : ctx.ball) {
       const auto tv = mesh.tet_vertices(t);
-      w = barycentric(p, mesh.point(tv[0]), mesh.point(tv[1]), mesh.point(tv[2]), mesh.point(tv[3]));
-      if (std::min({w[0], w[1], w[2], w[3]}) >= -1e-12) {
-        host = t;
-        break;
-      }
+      const auto wt = barycentric(p, mesh.point(tv[0]), mesh.point(tv[1]), mesh.point(tv[2]), mesh.point(tv[3]));
+      const double mn = std::min({wt[0], wt[1], wt[2], wt[3]});
+      if (mn > best_min) best_min = mn, host = t, w = wt;
+      if (mn >= -1e-12) break;
     }
-    if (host == invalid_index) continue;
+    if (host == invalid_index || !(best_min >= -1e-12 || curved.dimension)) continue;
+    if (best_min < 0.0) {
+      double sum = 0.0;
+      for (double& wi : w) wi = std::max(0.0, wi), sum += wi;
+      if (!(sum > 0.0)) continue;
+      for (double& wi : w) wi /= sum;
+    }
     const auto hv = mesh.tet_vertices(host);
     const std::array<Metric_3, 4> corners = {ctx.metric(hv[0]), ctx.metric(hv[1]), ctx.metric(hv[2]),
                                              ctx.metric(hv[3])};
