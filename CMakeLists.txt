@@ -18,6 +18,30 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(Threads REQUIRED)
 
+# OpenCASCADE (Debian's libocct-* packages): STEP, IGES and BRep models as the
+# true geometry (geometry/cad_geometry_3.h). Optional: ON by default when the
+# packages are found; without it the library builds and tests, and
+# `--geometry MODEL.step` says it was built without OpenCASCADE.
+find_package(OpenCASCADE QUIET)
+option(AR3_WITH_OCCT "Read CAD models (STEP, IGES, BRep) through OpenCASCADE" ${OpenCASCADE_FOUND})
+set(AR3_HAVE_OCCT OFF)
+if(AR3_WITH_OCCT)
+  if(NOT OpenCASCADE_FOUND)
+    message(FATAL_ERROR "AR3_WITH_OCCT is ON but OpenCASCADE was not found: install libocct-modeling-algorithms-dev "
+                        "and libocct-data-exchange-dev (scripts/install-deps.sh) or configure with -DAR3_WITH_OCCT=OFF")
+  endif()
+  set(AR3_HAVE_OCCT ON)
+  # Only the toolkits cad_geometry_3.h uses (OCCT's own dependencies come along).
+  add_library(ar3_occt INTERFACE)
+  target_include_directories(ar3_occt SYSTEM INTERFACE ${OpenCASCADE_INCLUDE_DIR})
+  target_link_libraries(ar3_occt INTERFACE TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKTopAlgo TKGeomAlgo
+                        TKShHealing TKXSBase TKSTEP TKIGES)
+  target_compile_definitions(ar3_occt INTERFACE AR3_HAVE_OCCT)
+  message(STATUS "OpenCASCADE ${OpenCASCADE_VERSION}: CAD geometry (STEP, IGES, BRep) enabled")
+else()
+  message(STATUS "OpenCASCADE not used: CAD geometry disabled (AR3_WITH_OCCT=OFF)")
+endif()
+
 # ---- the header-only library -------------------------------------------------
 add_library(Anisotropic_remeshing_3 INTERFACE)
 add_library(Anisotropic_remeshing_3::Anisotropic_remeshing_3 ALIAS Anisotropic_remeshing_3)
@@ -56,6 +80,9 @@ if(AR3_BUILD_TESTS)
 endif()
 if(AR3_BUILD_TOOLS)
   add_subdirectory(tools)
+  if(AR3_HAVE_OCCT)
+    target_link_libraries(ar3 PRIVATE ar3_occt)
+  endif()
 endif()
 if(AR3_BUILD_EXAMPLES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/examples/CMakeLists.txt)
   add_subdirectory(examples)

@@ -16,6 +16,7 @@ packages=(
   googletest libgtest-dev       # unit tests
   time                          # /usr/bin/time -v: peak memory in benchmark/
   libbenchmark-dev              # benchmark/
+  libocct-modeling-algorithms-dev libocct-data-exchange-dev  # OpenCASCADE 7.6: STEP/IGES/BRep CAD geometry (optional, AR3_WITH_OCCT)
   librsvg2-bin                  # rsvg-convert: SVG plots to PNG in the docs and benchmarks
 )
 

@@ -3,6 +3,13 @@ include(GoogleTest)
 
 # Every test/<name>_test.cpp is one test program, named after the file it tests.
 file(GLOB AR3_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# The CAD geometry's tests need OpenCASCADE (AR3_WITH_OCCT).
+set(AR3_OCCT_TESTS geometry_cad_geometry_3_test metric_fields_cad_surface_metric_test)
+if(NOT AR3_HAVE_OCCT)
+  foreach(name ${AR3_OCCT_TESTS})
+    list(REMOVE_ITEM AR3_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
+  endforeach()
+endif()
 foreach(src ${AR3_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -11,6 +18,9 @@ foreach(src ${AR3_TEST_SOURCES})
     AR3_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     AR3_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     AR3_BINARY="$<$<TARGET_EXISTS:ar3>:$<TARGET_FILE:ar3>>")
+  if(name IN_LIST AR3_OCCT_TESTS)
+    target_link_libraries(${name} PRIVATE ar3_occt)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200)
 endforeach()
 

@@ -357,5 +357,82 @@ expect_in distance-no-geometry "missing --geometry FILE"
 [[ -e bad.mesh ]] && fail "a refused adapt run wrote bad.mesh"
 cmp -s cc.mesh "$source_dir/data/cube-cylinder.mesh" || fail "adapt changed its input cc.mesh"
 
+section "CAD models: --geometry MODEL.step (OpenCASCADE, doc/cad.md)"
+cp "$source_dir/data/cube-cylinder.step" "$source_dir/data/cone-cone.step" "$source_dir/data/cone-cone.meshb" .
+"$ar3" distance cc.mesh --geometry cube-cylinder.step >cad-probe.log 2>&1
+if grep -qF "built without OpenCASCADE" cad-probe.log; then
+  echo "ar3 was built without OpenCASCADE (AR3_WITH_OCCT=OFF): CAD cases skipped, only the refusal checked"
+  run cad-without-occt 1 "$ar3" adapt cc.mesh --hmax 0.2 --geometry cube-cylinder.step -o bad.mesh
+  expect_in cad-without-occt "cube-cylinder.step: a CAD model (.step), but this program was built without OpenCASCADE"
+else
+  # The association, by distance: patch k -> face k, ridges -> edges, corners -> vertices.
+  run cad-distance-input 0 "$ar3" distance cc.mesh --geometry cube-cylinder.step
+  expect_in cad-distance-input "patch 5 -> face 5 (cylinder), 112 vertices"
+  expect_in cad-distance-input "ridge 2|5 -> edge 5 (circle)"
+  expect_in cad-distance-input "10 corners -> CAD vertices"
+  # Cone-cone from its 17-vertex tessellation, uniform h = 0.2, one cycle:
+  # valid, every boundary vertex on its face, the association side file.
+  run cad-cone 0 "$ar3" adapt cone-cone.meshb --hmax 0.2 --geometry cone-cone.step -o cone.mesh --cad-association cone.cad
+  expect_in cad-cone "patch 3 -> face 3 (cone)"
+  run cad-cone-check 0 "$ar3" check cone.mesh
+  run cad-cone-distance 0 "$ar3" distance cone.mesh --geometry cone-cone.step
+  d=$(largest_vertex_distance cad-cone-distance.log)
+  awk -v d="$d" 'BEGIN { exit !(d != "" && d + 0 <= 1e-9) }' || fail "cone-cone: a boundary vertex is $d from its CAD face"
+  head -n 2 cone.cad | grep -qx "ar3-cad-association 1" || fail "cone.cad: no 'ar3-cad-association 1' header"
+  [[ $(grep -cE '^[0-9]+ vertex ' cone.cad) -eq 6 ]] || fail "cone.cad: expected the 6 CAD vertices, got $(grep -cE '^[0-9]+ vertex ' cone.cad)"
+  # The CAD curvature for the surface metric.
+  run cad-curvature 0 "$ar3" adapt cc.mesh --hmax 0.25 --hausd 0.01 --geometry cube-cylinder.step --cad-curvature -o cc-cadk.mesh
+  expect_in cad-curvature "principal curvatures of the CAD faces"
+  # Refusals: a model of another shape names the patches that found no face;
+  # an unreadable file gets OpenCASCADE's reason; options need a CAD model.
+  run cad-mismatch 1 "$ar3" adapt cc.mesh --hmax 0.2 --geometry cone-cone.step -o bad.mesh
+  expect_in cad-mismatch "cone-cone.step: the CAD model does not match the mesh's boundary"
+  expect_in cad-mismatch "patch 5 (112 vertices) found no CAD face within"
+  printf 'ISO-10303-21;\nHEADER;\nthis is not STEP\n' > broken.step
+  run cad-unreadable 1 "$ar3" adapt cc.mesh --hmax 0.2 --geometry broken.step -o bad.mesh
+  expect_in cad-unreadable "broken.step: OpenCASCADE could not read it as STEP"
+  expect_in cad-unreadable "StepFile"
+  run cad-curvature-needs-hausd 2 "$ar3" adapt cc.mesh --hmax 0.2 --geometry cube-cylinder.step --cad-curvature -o bad.mesh
+  run cad-association-needs-cad 2 "$ar3" adapt cc.mesh --hmax 0.2 --geometry cc.geometry --cad-association x.cad -o bad.mesh
+  [[ -e bad.mesh ]] && fail "a refused CAD run wrote bad.mesh"
+fi
+
+section "boundary layers: ar3 layers, ar3 metric --boundary-layer"
+cp "$source_dir/data/sphere-in-box.mesh" sib.mesh
+# 10 layers, h0 = 1e-5, q = 1.2 on the sphere (patch 7): valid, every layer at every body vertex.
+run bl-layers 0 "$ar3" layers sib.mesh --body 7 --h0 1e-5 --growth 1.2 --layers 10 -o sib-layers.mesh --json bl.json
+expect_in bl-layers "10 of 10 layers complete at 159 body vertices, 1590 vertices"
+expect_in bl-layers "heights within 20 % of h0 q^k: 159 of 159 full columns"
+run bl-layers-check 0 "$ar3" check sib-layers.mesh
+expect_in bl-layers-check "valid tetrahedral mesh: 2556 vertices"
+grep -q '"layers_complete": 10' bl.json || fail "bl.json: no layers_complete 10"
+# Layers thicker than the room above the sphere: the columns stop and say where.
+run bl-collide 0 "$ar3" layers sib.mesh --body 7 --h0 0.05 --growth 1.5 --layers 6 -o sib-thick.mesh
+expect_in bl-collide "stopped: layer"
+expect_in bl-collide "would collide"
+# The metric route: eq. 11 at the vertices, then adapt to it.
+run bl-metric 0 "$ar3" metric sib.mesh --boundary-layer --body 7 --h0 0.01 --growth 1.3 --layers 5 --hmax 0.3 --hgrad 1.5 -o bl.sol
+expect_in bl-metric "boundary-layer metric at 966 vertices"
+run bl-adapt 0 "$ar3" adapt sib.mesh --metric bl.sol -o sib-bl.mesh --max-passes 2 -q
+run bl-adapt-check 0 "$ar3" check sib-bl.mesh
+# Bad input: an unknown body id, h0 <= 0, q < 1, a bad id list, a missing option; nothing written.
+run bl-unknown-id 1 "$ar3" layers sib.mesh --body 9 --h0 1e-5 --growth 1.2 -o bad-bl.mesh
+expect_in bl-unknown-id "body patch 9 is not a boundary patch of the mesh (patches: 1 2 3 4 5 6 7)"
+run bl-h0 1 "$ar3" layers sib.mesh --body 7 --h0 0 --growth 1.2 -o bad-bl.mesh
+expect_in bl-h0 "h0 must be a positive number"
+run bl-h0-negative 1 "$ar3" metric sib.mesh --boundary-layer --body 7 --h0 -1e-5 --growth 1.2 -o bad-bl.sol
+expect_in bl-h0-negative "h0 must be a positive number"
+run bl-q 1 "$ar3" layers sib.mesh --body 7 --h0 1e-5 --growth 0.9 -o bad-bl.mesh
+expect_in bl-q "the growth ratio q must be >= 1"
+run bl-q-metric 1 "$ar3" metric sib.mesh --boundary-layer --body 7 --h0 1e-5 --growth 0.5 -o bad-bl.sol
+expect_in bl-q-metric "the growth ratio q must be >= 1"
+run bl-ids 1 "$ar3" layers sib.mesh --body 7,x --h0 1e-5 --growth 1.2 -o bad-bl.mesh
+expect_in bl-ids "'x' in '7,x' is not a patch id"
+run bl-missing 2 "$ar3" layers sib.mesh --body 7 --growth 1.2 -o bad-bl.mesh
+expect_in bl-missing "missing --h0"
+run bl-metric-no-field 2 "$ar3" metric sib.mesh --lp 2 --complexity 100 -o bad-bl.sol
+expect_in bl-metric-no-field "missing FIELD"
+[[ -e bad-bl.mesh || -e bad-bl.sol ]] && fail "a refused boundary-layer run wrote its output"
+
 echo
 echo "ar3_test: all passed in $((SECONDS - start)) s"

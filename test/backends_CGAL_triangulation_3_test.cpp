@@ -140,8 +140,12 @@ TEST(CGAL_triangulation_3, SameTemplatesSameResultAsTetMesh3InPlace) {
   Tet_mesh_3 reference(mesh.to_mesh_data());
   const Analytic_metric_field field(ugawg::linear);
   std::vector<Metric_3> metrics, reference_metrics;
-  const Adapt_report r = adapt(mesh, field, cube_parameters, {}, &metrics);
-  const Adapt_report rr = adapt(reference, field, cube_parameters, {}, &reference_metrics);
+  // The CGAL backend refuses boundary swaps (it cannot re-plan its exterior
+  // cells for them): the same operations need them off on both.
+  Adapt_parameters p = cube_parameters;
+  p.boundary_swaps = false;
+  const Adapt_report r = adapt(mesh, field, p, {}, &metrics);
+  const Adapt_report rr = adapt(reference, field, p, {}, &reference_metrics);
   ASSERT_EQ(r.passes.size(), rr.passes.size());
   for (std::size_t k = 0; k < r.passes.size(); ++k) {
     EXPECT_EQ(r.passes[k].counts.splits, rr.passes[k].counts.splits) << "pass " << k + 1;

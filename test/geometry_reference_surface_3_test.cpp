@@ -1,6 +1,7 @@
 // Tests of geometry/reference_surface_3.h: closest points on a triangulated
 // surface per patch (on the facets, closest, with the facet's normal), STL
-// input, bad input, and the Surface_geometry_3 concept.
+// input, bad input, the Surface_geometry_3 concept, and the curved (PN
+// triangle) interpolation of the facets.
 #include <Anisotropic_remeshing_3/geometry/reference_surface_3.h>
 
 #include <gtest/gtest.h>
@@ -109,4 +110,67 @@ TEST(ReferenceSurface, BadInputIsAnError) {
   m.triangles[0] = {0, 1, 1};
   EXPECT_THROW(Reference_surface_3 s(m), Error);
   EXPECT_THROW(Reference_surface_3 s(Mesh_data{}), Error);
+}
+
+namespace {
+
+// The side of the cylinder x² + y² = 0.5², 0 ≤ z ≤ 1, as 12 × 4 quads split
+// in two (patch 1): chords of 30°, whose sagitta 0.5 (1 − cos 15°) = 1.70e-2
+// is the facets' distance from the cylinder.
+Mesh_data cylinder_surface() {
+  Mesh_data m;
+  const int nt = 12, nz = 4;
+  for (int k = 0; k <= nz; ++k)
+    for (int i = 0; i < nt; ++i) {
+      const double a = 2.0 * std::acos(-1.0) * i / nt;
+      m.points.push_back({0.5 * std::cos(a), 0.5 * std::sin(a), double(k) / nz});
+    }
+  for (int k = 0; k < nz; ++k)
+    for (int i = 0; i < nt; ++i) {
+      const Index a = k * nt + i, b = k * nt + (i + 1) % nt, c = a + nt, d = b + nt;
+      m.triangles.push_back({a, b, d}), m.triangles.push_back({a, d, c});
+      m.triangle_refs.insert(m.triangle_refs.end(), {1, 1});
+    }
+  return m;
+}
+
+}  // namespace
+
+// Curved: the lifted points lie on the cubic (PN) triangles, which interpolate
+// the input vertices and, on the cylinder, come within a tenth of the facets'
+// distance to it (measured here: the largest |r − 0.5| over 2000 points near
+// the surface); on the planar cube patches the two interpolations agree.
+TEST(ReferenceSurface, CurvedInterpolationIsCloserToTheSmoothSurface) {
+  const Mesh_data m = cylinder_surface();
+  const Reference_surface_3 flat(m), curved(m, "cylinder", Reference_surface_3::Interpolation::curved);
+  EXPECT_FALSE(flat.curved());
+  EXPECT_TRUE(curved.curved());
+  for (const auto& x : m.points) {
+    const Vector_3 p(x[0], x[1], x[2]);
+    EXPECT_LT((curved.project(1, p).point - p).norm(), 1e-15);
+  }
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> angle(0.0, 2.0 * std::acos(-1.0)), z(0.05, 0.95), r(0.45, 0.55);
+  double flat_error = 0.0, curved_error = 0.0, normal_error = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    const double a = angle(rng), rr = r(rng);
+    const Vector_3 p(rr * std::cos(a), rr * std::sin(a), z(rng));
+    const Surface_projection qf = flat.project(1, p), qc = curved.project(1, p);
+    flat_error = std::max(flat_error, std::abs(std::hypot(qf.point[0], qf.point[1]) - 0.5));
+    curved_error = std::max(curved_error, std::abs(std::hypot(qc.point[0], qc.point[1]) - 0.5));
+    const Vector_3 radial = Vector_3(qc.point[0], qc.point[1], 0).normalized();
+    normal_error = std::max(normal_error, std::acos(std::min(1.0, std::abs(qc.normal.dot(radial)))));
+  }
+  EXPECT_GT(flat_error, 1.5e-2);
+  EXPECT_LT(flat_error, 1.71e-2);
+  EXPECT_LT(curved_error, 0.1 * flat_error) << "curved " << curved_error << ", facets " << flat_error;
+  EXPECT_LT(normal_error, 0.05) << "radians";  // the facets' normals are off by up to 15° = 0.26
+
+  const Reference_surface_3 cube(cube_surface(), "cube", Reference_surface_3::Interpolation::curved);
+  std::uniform_real_distribution<double> u(-0.5, 1.5);
+  for (int k = 0; k < 200; ++k) {
+    const Vector_3 p(u(rng), u(rng), u(rng));
+    const Vector_3 expected(std::clamp(p[0], 0.0, 1.0), std::clamp(p[1], 0.0, 1.0), 0.0);
+    EXPECT_LT((cube.project(5, p).point - expected).norm(), 1e-12) << p.transpose();
+  }
 }

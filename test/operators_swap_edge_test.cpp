@@ -2,8 +2,11 @@
 // of n = 3..8 tets (counts, validity, boundary), the choice of the best
 // triangulation of the ring against brute-force enumeration of all of them
 // (n = 4..7, perturbed rings, anisotropic metrics), the 2 → 3 face swap, and
-// every swap on moved grids, checked against the validity oracle.
+// every swap on moved grids, checked against the validity oracle; the swap
+// of a boundary edge on a plane and a sphere, the removal of a boundary cap,
+// and their refusals.
 #include <Anisotropic_remeshing_3/Tet_mesh_3.h>
+#include <Anisotropic_remeshing_3/geometry/analytic_surface_3.h>
 #include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
 #include <Anisotropic_remeshing_3/operators/cavity.h>
 #include <Anisotropic_remeshing_3/operators/remeshing_context.h>
@@ -335,3 +338,207 @@ TEST(Swaps, EveryAppliedSwapKeepsTheMeshValidAndImproves) {
 }
 
 }  // namespace
+
+namespace boundary_swap {
+
+/// Two tets (a, b, r0, p) and (a, b, r1, p) on the boundary edge a–b: the
+/// quad a r0 b r1 (long diagonal a–b, along x) is on the surface z = f(x, y)
+/// as patch 1, the four side faces to the apex p below are patches 2..5.
+Mesh_data make_quad(const std::function<double(double, double)>& f, double s = 0.2) {
+  Mesh_data d;
+  auto point = [&](double x, double y) { d.points.push_back({x, y, f(x, y)}); };
+  point(-1.5 * s, 0), point(1.5 * s, 0), point(0, -0.5 * s), point(0, 0.5 * s);  // a b r0 r1
+  d.points.push_back({0.0, 0.0, -0.8 * s});                                        // p
+  d.tetrahedra = {{0, 1, 2, 4}, {0, 1, 3, 4}};
+  for (auto& tv : d.tetrahedra)
+    if (det6(d.points[tv[0]], d.points[tv[1]], d.points[tv[2]], d.points[tv[3]]) < 0) std::swap(tv[2], tv[3]);
+  d.tetrahedron_refs = {1, 1};
+  d.triangles = {{0, 1, 2}, {0, 1, 3}, {0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}};
+  d.triangle_refs = {1, 1, 2, 3, 4, 5};
+  d.point_refs.assign(5, 0);
+  return d;
+}
+
+/// The patch-1 triangles of a mesh, each as a sorted vertex triple.
+std::set<std::array<Index, 3>> patch_triangles(const Mesh_data& d, int patch) {
+  std::set<std::array<Index, 3>> s;
+  for (std::size_t i = 0; i < d.triangles.size(); ++i)
+    if (d.triangle_refs[i] == patch) {
+      std::array<Index, 3> t = d.triangles[i];
+      std::sort(t.begin(), t.end());
+      s.insert(t);
+    }
+  return s;
+}
+
+double volume(const Mesh_data& d) {
+  double v = 0.0;
+  for (const auto& tv : d.tetrahedra) v += det6(d.points[tv[0]], d.points[tv[1]], d.points[tv[2]], d.points[tv[3]]) / 6;
+  return v;
+}
+
+const Field identity([](const Vector_3&) { return Metric_3(); });
+
+}  // namespace boundary_swap
+
+// On a plane (the four points exactly coplanar): the long diagonal a–b of the
+// patch becomes r0–r1; two tets stay two, better; the mesh is valid, the
+// patch keeps its id and area, the side patches and the volume are unchanged.
+TEST(SwapBoundaryEdge, SwapsTheDiagonalOfAPlanarPatch) {
+  using namespace boundary_swap;
+  Tet_mesh_3 mesh(make_quad([](double, double) { return 0.0; }));
+  const Mesh_data before = mesh.to_mesh_data();
+  ASSERT_TRUE(valid_by_oracle(before));
+  const double q_old = worst_quality(mesh, identity);
+  Remeshing_context ctx(mesh, identity);
+  Cavity cavity;
+  ASSERT_TRUE(swap_boundary_edge(ctx, cavity, 0, 1));
+  EXPECT_EQ(ctx.counts().edge_swaps, 1u);
+  EXPECT_EQ(mesh.number_of_tets(), 2u);
+  const Mesh_data after = mesh.to_mesh_data();
+  ASSERT_TRUE(valid_by_oracle(after));
+  ASSERT_TRUE(consistent(mesh));
+  EXPECT_GT(worst_quality(mesh, identity), q_old);
+  EXPECT_EQ(patch_triangles(after, 1), (std::set<std::array<Index, 3>>{{0, 2, 3}, {1, 2, 3}}));
+  for (int side = 2; side <= 5; ++side) EXPECT_EQ(patch_triangles(after, side), patch_triangles(before, side));
+  EXPECT_NEAR(volume(after), volume(before), 1e-15);
+  std::vector<Index> shell;
+  mesh.shell(0, 1, shell);
+  EXPECT_TRUE(shell.empty()) << "the edge is gone";
+}
+
+// Refused, the mesh untouched: on a ridge (the two triangles in different
+// patches), under keep_boundary, when a new normal turns by more than 45°,
+// on a curved patch without a surface to compare against, and on a cylinder
+// along a–b, where a–b lies on the surface and r0–r1 would cut below it.
+TEST(SwapBoundaryEdge, RefusesRidgesKeptBoundariesTurnsAndEdgesOffTheSurface) {
+  using namespace boundary_swap;
+  Cavity cavity;
+  auto untouched = [&](Tet_mesh_3& mesh, const Mesh_data& before, const char* why) {
+    SCOPED_TRACE(why);
+    Remeshing_context ctx(mesh, identity);
+    EXPECT_FALSE(swap_boundary_edge(ctx, cavity, 0, 1));
+    EXPECT_TRUE(same_mesh(mesh.to_mesh_data(), before));
+  };
+  {
+    Mesh_data d = make_quad([](double, double) { return 0.0; });
+    d.triangle_refs[1] = 6;  // (a, b, r1) in another patch: a–b is a ridge
+    Tet_mesh_3 mesh(d);
+    untouched(mesh, mesh.to_mesh_data(), "ridge");
+  }
+  {
+    Tet_mesh_3 mesh(make_quad([](double, double) { return 0.0; }));
+    const Mesh_data before = mesh.to_mesh_data();
+    Remeshing_context ctx(mesh, identity);
+    ctx.set_keep_boundary(true);
+    EXPECT_FALSE(swap_boundary_edge(ctx, cavity, 0, 1));
+    EXPECT_TRUE(same_mesh(mesh.to_mesh_data(), before));
+  }
+  {
+    // r1 high above: the new triangles' normals turn by more than 45°
+    // (the new faces through r0–r1 lean towards r1).
+    Tet_mesh_3 mesh(make_quad([](double x, double y) { return y > 0 && x == 0 ? 0.3 : 0.0; }));
+    untouched(mesh, mesh.to_mesh_data(), "normal turn");
+  }
+  {
+    // A dome without a surface to compare against.
+    Tet_mesh_3 mesh(make_quad([](double x, double y) { return -0.2 * (x * x + y * y); }));
+    untouched(mesh, mesh.to_mesh_data(), "curved, no surface");
+  }
+  {
+    const double R = 1.0;
+    Analytic_geometry_3 g;
+    g.assign(1, Analytic_surface_3::cylinder(Vector_3(0, 0, -R), Vector_3(1, 0, 0), R));
+    const Boundary_projector proj(g);
+    Tet_mesh_3 mesh(make_quad([&](double, double y) { return std::sqrt(R * R - y * y) - R; }));
+    const Mesh_data before = mesh.to_mesh_data();
+    Remeshing_context ctx(mesh, identity);
+    ctx.set_geometry(&proj);
+    EXPECT_FALSE(swap_boundary_edge(ctx, cavity, 0, 1));
+    EXPECT_TRUE(same_mesh(mesh.to_mesh_data(), before));
+  }
+}
+
+// On a sphere the short chord r0–r1 is closer to the surface than a–b: the
+// swap is made, the mesh valid, the new boundary triangles in patch 1, and
+// the volume changes by exactly the tet (a, b, r0, r1) between the old and
+// new surface triangles.
+TEST(SwapBoundaryEdge, SwapsOnASphereWhenTheNewEdgeIsCloser) {
+  using namespace boundary_swap;
+  const double R = 1.0;
+  Analytic_geometry_3 g;
+  g.assign(1, Analytic_surface_3::sphere(Vector_3(0, 0, -R), R));
+  const Boundary_projector proj(g);
+  Tet_mesh_3 mesh(make_quad([&](double x, double y) { return std::sqrt(R * R - x * x - y * y) - R; }));
+  const Mesh_data before = mesh.to_mesh_data();
+  Remeshing_context ctx(mesh, identity);
+  ctx.set_geometry(&proj);
+  Cavity cavity;
+  ASSERT_TRUE(swap_boundary_edge(ctx, cavity, 0, 1));
+  const Mesh_data after = mesh.to_mesh_data();
+  ASSERT_TRUE(valid_by_oracle(after));
+  ASSERT_TRUE(consistent(mesh));
+  EXPECT_EQ(patch_triangles(after, 1), (std::set<std::array<Index, 3>>{{0, 2, 3}, {1, 2, 3}}));
+  const auto& P = before.points;
+  const double t = std::abs(det6(P[0], P[1], P[2], P[3])) / 6;
+  EXPECT_GT(t, 0.0);
+  EXPECT_NEAR(std::abs(volume(after) - volume(before)), t, 1e-15);
+}
+
+// A cap: one tet (a, b, r0, r1) whose faces (a, b, r0) and (a, b, r1) are on
+// patch 1, a–b at height h above the plane z = 0 of the patch and r0, r1 on
+// it, resting on two tets to an apex below. The boundary swap of a–b removes
+// the cap: its faces (a, r0, r1) and (b, r0, r1) become patch-1 triangles of
+// the tets below, the volume drops by the cap's, the mesh is valid. Without a
+// surface to compare against, or when the cap is the whole mesh, it stays.
+TEST(SwapBoundaryEdge, RemovesACapWhoseEdgeIsOffTheSurface) {
+  using namespace boundary_swap;
+  const double h = 0.01;
+  Mesh_data d;
+  d.points = {{-0.3, 0, h}, {0.3, 0, h}, {0, -0.1, 0}, {0, 0.1, 0}, {0, 0, -0.16}};
+  d.tetrahedra = {{0, 1, 2, 3}, {0, 2, 3, 4}, {1, 2, 3, 4}};
+  for (auto& tv : d.tetrahedra)
+    if (det6(d.points[tv[0]], d.points[tv[1]], d.points[tv[2]], d.points[tv[3]]) < 0) std::swap(tv[2], tv[3]);
+  d.tetrahedron_refs = {1, 1, 1};
+  d.triangles = {{0, 1, 2}, {0, 1, 3}, {0, 2, 4}, {0, 3, 4}, {1, 2, 4}, {1, 3, 4}};
+  d.triangle_refs = {1, 1, 2, 3, 4, 5};
+  d.point_refs.assign(5, 0);
+  Analytic_geometry_3 g;
+  g.assign(1, Analytic_surface_3::plane(Vector_3(0, 0, 0), Vector_3(0, 0, 1)));
+  const Boundary_projector proj(g);
+  Cavity cavity;
+  {
+    Tet_mesh_3 mesh(d);
+    const Mesh_data before = mesh.to_mesh_data();
+    ASSERT_TRUE(valid_by_oracle(before));
+    Remeshing_context ctx(mesh, identity);
+    EXPECT_FALSE(swap_boundary_edge(ctx, cavity, 0, 1)) << "no surface";
+    EXPECT_TRUE(same_mesh(mesh.to_mesh_data(), before));
+    ctx.set_geometry(&proj);
+    ASSERT_TRUE(swap_boundary_edge(ctx, cavity, 0, 1));
+    EXPECT_EQ(ctx.counts().edge_swaps, 1u);
+    EXPECT_EQ(mesh.number_of_tets(), 2u);
+    const Mesh_data after = mesh.to_mesh_data();
+    ASSERT_TRUE(valid_by_oracle(after));
+    ASSERT_TRUE(consistent(mesh));
+    EXPECT_EQ(patch_triangles(after, 1), (std::set<std::array<Index, 3>>{{0, 2, 3}, {1, 2, 3}}));
+    for (int side = 2; side <= 5; ++side) EXPECT_EQ(patch_triangles(after, side), patch_triangles(before, side));
+    const auto& P = before.points;
+    EXPECT_NEAR(volume(before) - volume(after), det6(P[0], P[1], P[2], P[3]) / 6 * (det6(P[0], P[1], P[2], P[3]) > 0 ? 1 : -1), 1e-15);
+    for (Index v = 0; v < 5; ++v) EXPECT_TRUE(mesh.is_tet_alive(mesh.incident_tet(v))) << "vertex " << v;
+  }
+  {
+    // The cap alone: nothing would be left at a and b.
+    Mesh_data one = d;
+    one.tetrahedra.resize(1), one.tetrahedron_refs.resize(1);
+    one.points.resize(4), one.point_refs.resize(4);
+    one.triangles = {{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}};
+    one.triangle_refs = {1, 1, 2, 3};
+    Tet_mesh_3 mesh(one);
+    const Mesh_data before = mesh.to_mesh_data();
+    Remeshing_context ctx(mesh, identity);
+    ctx.set_geometry(&proj);
+    EXPECT_FALSE(swap_boundary_edge(ctx, cavity, 0, 1));
+    EXPECT_TRUE(same_mesh(mesh.to_mesh_data(), before));
+  }
+}

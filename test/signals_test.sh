@@ -67,12 +67,29 @@ start=$(date +%s%N)
 "$ar3" convert big.meshb whole.vtu --vtu-ascii > /dev/null
 duration_ms=$((($(date +%s%N) - start) / 1000000))
 rm -f whole.vtu
-echo "convert big.meshb -> .vtu takes $duration_ms ms; sending SIGTERM at 10 moments of it"
+# A signal that arrives before main() (while the shared libraries, OpenCASCADE's
+# among them, are loaded) meets no handler yet: each signal is timed from the
+# moment this ar3 has opened big.meshb, which main() does after installing it.
+start=$(date +%s%N)
+"$ar3" --help > /dev/null
+startup_ms=$((($(date +%s%N) - start) / 1000000))
+work_ms=$((duration_ms > startup_ms + 10 ? duration_ms - startup_ms : 10))
+echo "convert big.meshb -> .vtu takes $duration_ms ms (start-up $startup_ms ms); sending SIGTERM at 10 moments of the $work_ms ms after start-up"
+started() {  # $1: pid; true once it holds big.meshb or a temporary open, false once it ended
+  local k
+  for ((k = 0; k < 4000; ++k)); do
+    kill -0 "$1" 2> /dev/null || return 1
+    if ls -l "/proc/$1/fd" 2> /dev/null | grep -q -e 'big\.meshb' -e '\.tmp\.'; then return 0; fi
+    sleep 0.0005
+  done
+  return 0
+}
 interrupted=0
 for k in 1 2 3 4 5 6 7 8 9 10; do
-  delay_ms=$((duration_ms * k / 11))
+  delay_ms=$((work_ms * (k - 1) / 10))
   "$ar3" convert big.meshb out.vtu --vtu-ascii > convert.out 2> convert.err &
   pid=$!
+  started "$pid" || true
   sleep "$(printf '%d.%03d' $((delay_ms / 1000)) $((delay_ms % 1000)))"
   kill -TERM "$pid" 2> /dev/null || true
   status=0

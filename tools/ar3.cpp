@@ -16,6 +16,7 @@
 #include <Anisotropic_remeshing_3/Tet_mesh_3.h>
 #include <Anisotropic_remeshing_3/adapt.h>
 #include <Anisotropic_remeshing_3/adaptive_loop.h>
+#include <Anisotropic_remeshing_3/boundary_layers.h>
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/geometry/geometry_source.h>
 #include <Anisotropic_remeshing_3/geometry/surface_distance.h>
@@ -25,9 +26,14 @@
 #include <Anisotropic_remeshing_3/io/vtu.h>
 #include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/background_metric_field.h>
+#include <Anisotropic_remeshing_3/metric_fields/boundary_layer_metric.h>
+#include <Anisotropic_remeshing_3/metric_fields/gradation.h>
 #include <Anisotropic_remeshing_3/metric_fields/intersection_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/lp_metric.h>
 #include <Anisotropic_remeshing_3/metric_fields/surface_metric.h>
+#ifdef AR3_HAVE_OCCT
+#include <Anisotropic_remeshing_3/metric_fields/cad_surface_metric.h>
+#endif
 #include <Anisotropic_remeshing_3/metric_fields/vertex_metric_field.h>
 #include <Anisotropic_remeshing_3/plot.h>
 #include <Anisotropic_remeshing_3/progress.h>
@@ -85,6 +91,7 @@ struct Command {
   std::vector<Option> options;
   std::string epilog = {};
   std::function<int(const struct Arguments&)> run;
+  std::size_t optional_positionals = 0;  // the last ones may be left out
 };
 
 struct Arguments {
@@ -182,7 +189,7 @@ Arguments parse(const Command& cmd, int argc, char** argv, int first) {
     if (!a.positionals.empty()) throw Usage_error{"the input is given twice (as -in and as " + a.positionals[0] + ")"};
     a.positionals.insert(a.positionals.begin(), a.get("-in"));
   }
-  if (a.positionals.size() < cmd.positionals.size())
+  if (a.positionals.size() < cmd.positionals.size() - cmd.optional_positionals)
     throw Usage_error{"missing " + cmd.positionals[a.positionals.size()]};
   if (a.positionals.size() > cmd.positionals.size())
     throw Usage_error{"unexpected argument '" + a.positionals[cmd.positionals.size()] + "'"};
@@ -459,7 +466,77 @@ ar3::Scalar_field_3 analytic_field(const Arguments& a) {
   }
 }
 
+/// --body IDS --h0 H --growth Q [--law L] [--layers K] (of `ar3 layers` and `ar3 metric --boundary-layer`).
+ar3::Boundary_layer_law boundary_layer_law(const Arguments& a, int default_layers) {
+  for (const char* o : {"--body", "--h0", "--growth"})
+    if (!a.has(o)) throw Usage_error{std::string("missing ") + o};
+  ar3::Boundary_layer_law law;
+  const std::string kind = a.get("--law", "geometric");
+  if (kind != "geometric" && kind != "exponential") throw Usage_error{"--law: geometric or exponential, got '" + kind + "'"};
+  law.kind = kind == "geometric" ? ar3::Boundary_layer_law::Kind::geometric : ar3::Boundary_layer_law::Kind::exponential;
+  law.h0 = a.real("--h0", 0.0);
+  law.growth = a.real("--growth", 1.2);
+  law.layers = a.integer("--layers", default_layers, 0);
+  law.check();
+  return law;
+}
+
+/// The metric route: eq. 11 at the vertices, intersected with FIELD's Lp metric
+/// or a --background metric when given, graded with --hgrad.
+int run_boundary_layer_metric(const Arguments& a) {
+  const std::string mesh_path = a.positionals[0];
+  if (!a.has("-o")) throw Usage_error{"missing -o METRIC.sol"};
+  const std::string out = a.get("-o");
+  if (!a.has("--overwrite")) io::check_not_same_file(mesh_path, out);
+  check_output_folder(out);
+  const ar3::Boundary_layer_law law = boundary_layer_law(a, 0);
+  const std::vector<int> body = ar3::parse_patch_ids(a.get("--body"));
+  const ar3::Mesh_data data = io::read_mesh(mesh_path);
+  const ar3::Tet_mesh_3 mesh(data);
+  double hmax = a.real("--hmax", 0.0);
+  if (!(hmax > 0.0)) {
+    std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+    for (const auto& p : data.points)
+      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+    hmax = std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+  }
+  std::vector<ar3::Metric_3> metric = ar3::boundary_layer_metric_at_vertices(mesh, body, law, hmax);
+  metric.resize(data.points.size());
+  std::string with;
+  if (a.positionals.size() > 1) {
+    if (a.has("--complexity") == a.has("--error")) throw Usage_error{"with FIELD, give exactly one of --complexity N or --error E"};
+    const ar3::Solution_data field = io::read_solution(a.positionals[1]);
+    io::check_solution_size(field, data.points.size(), a.positionals[1]);
+    ar3::Lp_parameters q = lp_parameters(a);
+    q.hgrad = 0.0;
+    const std::vector<ar3::Metric_3> lp = ar3::lp_metric(data, field, q);
+    for (std::size_t v = 0; v < metric.size(); ++v) metric[v] = ar3::intersection(metric[v], lp[v]);
+    with = ", intersected with the Lp metric of " + a.positionals[1];
+  }
+  if (a.has("--background")) {
+    const ar3::Solution_data sol = io::read_solution(a.get("--background"));
+    io::check_solution_size(sol, data.points.size(), a.get("--background"));
+    const auto background = ar3::Vertex_metric_field::from_solution(sol, a.get("--background"));
+    for (std::size_t v = 0; v < metric.size(); ++v) metric[v] = ar3::intersection(metric[v], background.metrics()[v]);
+    with += ", intersected with " + a.get("--background");
+  }
+  if (a.has("--hgrad")) {
+    std::vector<ar3::Vector_3> points;
+    for (const auto& p : data.points) points.emplace_back(p[0], p[1], p[2]);
+    ar3::gradate(metric, points, ar3::unique_edges(data.tetrahedra), {.beta = a.real("--hgrad", 1.5)});
+  }
+  io::write_solution(out, ar3::to_solution(metric), write_options(a));
+  std::cout << mesh_path << " -> " << out << ": boundary-layer metric at " << metric.size() << " vertices (h0 " << law.h0
+            << ", growth " << law.growth << ", thickness " << law.thickness() << ", hmax " << hmax << with
+            << "), complexity " << ar3::metric_complexity(data, metric) << "\n";
+  return 0;
+}
+
 int run_metric(const Arguments& a) {
+  if (a.has("--boundary-layer")) return run_boundary_layer_metric(a);
+  for (const char* o : {"--body", "--h0", "--growth", "--law", "--layers", "--background"})
+    if (a.has(o)) throw Usage_error{std::string(o) + " is an option of --boundary-layer"};
+  if (a.positionals.size() < 2) throw Usage_error{"missing FIELD"};
   const std::string mesh_path = a.positionals[0], field_path = a.positionals[1];
   if (!a.has("-o")) throw Usage_error{"missing -o METRIC.sol"};
   const std::string out = a.get("-o");
@@ -476,6 +553,59 @@ int run_metric(const Arguments& a) {
   io::write_solution(out, ar3::to_solution(metric), write_options(a));
   std::cout << field_path << " -> " << out << ": L" << p << " metric at " << metric.size()
             << " vertices, complexity " << ar3::metric_complexity(mesh, metric) << "\n";
+  return 0;
+}
+
+int run_layers(const Arguments& a) {
+  const std::string in = a.positionals[0];
+  if (!a.has("-o")) throw Usage_error{"missing -o OUT"};
+  const std::string out = a.get("-o");
+  if (!a.has("--overwrite")) io::check_not_same_file(in, out);
+  check_output_folder(out);
+  ar3::Boundary_layer_options opt;
+  opt.law = boundary_layer_law(a, 10);
+  if (opt.law.layers < 1) throw Usage_error{"--layers must be >= 1"};
+  opt.body = ar3::parse_patch_ids(a.get("--body"));
+  opt.hmax = a.real("--hmax", 0.0);
+  ar3::Tet_mesh_3 mesh(io::read_mesh(in));
+  const ar3::Boundary_layer_report r = ar3::generate_boundary_layers(mesh, opt);
+  const ar3::Boundary_layer_measures m = ar3::measure_boundary_layers(mesh, r, opt.law);
+  const ar3::Mesh_data result = mesh.to_mesh_data();
+  const ar3::Validity_report valid = ar3::check_validity(result);
+  if (!valid.valid()) throw ar3::Error("boundary layers: the result is not valid (not written): " + valid.summary());
+  io::write_mesh(out, result, write_options(a));
+  std::cout << in << " -> " << out << ": " << r.layers_complete << " of " << r.layers_requested
+            << " layers complete at " << r.columns << " body vertices, " << (r.vertices_after - r.vertices_before)
+            << " vertices and " << (long long)(r.tets_after) - (long long)(r.tets_before) << " tets added ("
+            << r.tets_before << " -> " << r.tets_after << "), " << r.swaps << " swaps, " << r.seconds << " s\n";
+  for (std::size_t k = 0; k < r.inserted.size(); ++k)
+    std::cout << "  layer " << k + 1 << ": height " << opt.law.layer_height(int(k) + 1) << ", " << r.inserted[k]
+              << " points, " << r.aligned[k] << " on grad phi\n";
+  std::cout << "  heights within 20 % of h0 q^k: " << m.heights_within << " of " << m.columns_measured
+            << " full columns (worst " << m.worst_height_error * 100 << " %); column edges within 15 deg of grad phi: "
+            << m.column_edges_aligned << " of " << m.column_edges << " (worst " << m.worst_column_angle_degrees << " deg)\n";
+  const std::size_t shown = std::min<std::size_t>(r.stops.size(), 10);
+  for (std::size_t i = 0; i < shown; ++i) {
+    const auto& s = r.stops[i];
+    std::cout << "  stopped: layer " << s.layer << " at body vertex " << s.body_vertex + 1 << ", top ("
+              << s.point[0] << ", " << s.point[1] << ", " << s.point[2] << "): " << s.reason << "\n";
+  }
+  if (r.stops.size() > shown) std::cout << "  ... " << r.stops.size() - shown << " more columns stopped\n";
+  if (a.has("--json")) {
+    std::ostringstream j;
+    j.precision(12);
+    j << "{\n  \"input\": \"" << in << "\",\n  \"h0\": " << opt.law.h0 << ",\n  \"growth\": " << opt.law.growth
+      << ",\n  \"layers_requested\": " << r.layers_requested << ",\n  \"layers_complete\": " << r.layers_complete
+      << ",\n  \"columns\": " << r.columns << ",\n  \"vertices_before\": " << r.vertices_before
+      << ",\n  \"vertices_after\": " << r.vertices_after << ",\n  \"tets_before\": " << r.tets_before
+      << ",\n  \"tets_after\": " << r.tets_after << ",\n  \"swaps\": " << r.swaps << ",\n  \"seconds\": " << r.seconds
+      << ",\n  \"columns_measured\": " << m.columns_measured << ",\n  \"heights_within_20_percent\": " << m.heights_within
+      << ",\n  \"worst_height_error\": " << m.worst_height_error << ",\n  \"column_edges\": " << m.column_edges
+      << ",\n  \"column_edges_within_15_degrees\": " << m.column_edges_aligned
+      << ",\n  \"worst_column_angle_degrees\": " << m.worst_column_angle_degrees << ",\n  \"stops\": " << r.stops.size()
+      << ",\n  \"valid\": " << (valid.valid() ? "true" : "false") << "\n}\n";
+    ar3::write_text_file(a.get("--json"), j.str());
+  }
   return 0;
 }
 
@@ -534,6 +664,14 @@ int run_adapt(const Arguments& a) {
       throw Usage_error{"--hausd: expected a positive number or 'input', got '" + a.get("--hausd") + "'"};
   }
   if (p.keep_boundary && hausd) throw Usage_error{"--nosurf keeps the boundary as it is: --hausd would not be used"};
+  // CAD models (doc/cad.md): the curvature metric and the association side file.
+  const bool cad_curvature = a.has("--cad-curvature");
+  if (cad_curvature && !hausd) throw Usage_error{"--cad-curvature is the curvature of the surface metric: it needs --hausd"};
+  if ((cad_curvature || a.has("--cad-association")) && !ar3::is_cad_model_path(geometry_path))
+    throw Usage_error{std::string(cad_curvature ? "--cad-curvature" : "--cad-association") +
+                      " needs --geometry MODEL (.step, .stp, .iges, .igs or .brep)"};
+  const std::string cad_out = a.get("--cad-association");
+  if (a.has("--cad-association") && cad_out.empty()) throw Usage_error{"--cad-association needs a file name"};
   ar3::Classification_options classification;
   classification.ridge_angle_degrees = a.real("--angle", classification.ridge_angle_degrees);
   if (!(classification.ridge_angle_degrees > 0.0 && classification.ridge_angle_degrees < 180.0))
@@ -571,6 +709,12 @@ int run_adapt(const Arguments& a) {
   if (!json_out.empty()) check_output_folder(json_out);
   if (!json_out.empty() && (same_path(json_out, out) || same_path(json_out, solution_out)))
     throw Usage_error{"--json " + json_out + ": the report would overwrite another output of this run"};
+  if (!cad_out.empty()) {
+    check_output_folder(cad_out);
+    for (const std::string& o : {out, solution_out, json_out, field_out, in, geometry_path})
+      if (!o.empty() && same_path(cad_out, o))
+        throw Usage_error{"--cad-association " + cad_out + ": would overwrite another file of this run"};
+  }
 
   // Input: read and validated before anything else.
   const ar3::Mesh_data input = io::read_mesh(in);
@@ -596,8 +740,12 @@ int run_adapt(const Arguments& a) {
       hmax = 0.1 * ar3::detail::bounding_box_diagonal(input);
       if (source.solution_path.empty() && source.ugawg_case.empty()) p.hmax = hmax;
     }
-    std::vector<ar3::Metric_3> sm =
-        ar3::surface_metric(input, {.hausdorff = hausd_eps, .hmin = p.hmin, .hmax = hmax}, &surface_report);
+    const ar3::Surface_metric_parameters sp{.hausdorff = hausd_eps, .hmin = p.hmin, .hmax = hmax};
+    std::vector<ar3::Metric_3> sm;
+#ifdef AR3_HAVE_OCCT
+    if (cad_curvature) sm = ar3::cad_surface_metric(input, *geometry->cad(), sp, &surface_report);
+#endif
+    if (!cad_curvature) sm = ar3::surface_metric(input, sp, &surface_report);
     if (solution_field) {
       for (std::size_t v = 0; v < sm.size(); ++v) sm[v] = ar3::intersection(solution_field->metrics()[v], sm[v]);
       solution_field.emplace(input, std::move(sm));
@@ -605,12 +753,13 @@ int run_adapt(const Arguments& a) {
       surface_field.emplace(ar3::Background_metric_field(input, std::move(sm)).located());
     }
   }
-  // The input's boundary triangles: curved patches without a true geometry
-  // are smoothed on them (they never drift from the input facets).
+  // The input's boundary triangles, curved by their vertex normals: curved
+  // patches without a true geometry are smoothed on that surface (it never
+  // drifts to the input facets' error).
   std::optional<ar3::Reference_surface_3> initial_surface;
   std::optional<ar3::Boundary_projector> initial_projector;
   if (!input.triangles.empty() && !p.keep_boundary) {
-    initial_surface.emplace(input, in);
+    initial_surface.emplace(input, in, ar3::Reference_surface_3::Interpolation::curved);
     initial_projector.emplace(*initial_surface);
     p.initial_surface = &*initial_projector;
   }
@@ -625,6 +774,10 @@ int run_adapt(const Arguments& a) {
                 << surface_report.surface_vertices << " boundary vertices, hmax " << (std::isfinite(p.hmax) ? p.hmax : 0.1 * ar3::detail::bounding_box_diagonal(input))
                 << ", hgrad " << p.hgrad << "\n";
     if (geometry) std::cout << "geometry: " << geometry->description() << "\n";
+#ifdef AR3_HAVE_OCCT
+    if (geometry && geometry->cad()) std::cout << geometry->cad()->association_text();
+    if (cad_curvature) std::cout << "surface metric: principal curvatures of the CAD faces (not the quadric fit)\n";
+#endif
     if (p.keep_boundary) std::cout << "boundary kept as it is (--nosurf)\n";
     std::cout << ar3::pass_line_header(cycles > 1) << "\n";
   }
@@ -698,6 +851,11 @@ int run_adapt(const Arguments& a) {
     io::write_solution(field_out, out_fields);
   }
   write_mesh_for_users(out, result, metrics, source.given(), write_options(a));
+#ifdef AR3_HAVE_OCCT
+  if (!cad_out.empty())
+    ar3::write_text_file(cad_out, ar3::cad_association_text(ar3::cad_association_records(result, *geometry->cad()),
+                                                            geometry_path, result.points.size()));
+#endif
   if (!json_out.empty()) {
     std::string json = "{\n  \"input\": " + json_string(in) + ",\n  \"metric\": " + json_string(source.description()) +
                        ",\n  \"output\": " + json_string(out) + ",\n";
@@ -822,6 +980,9 @@ int run_distance(const Arguments& a) {
   if (!json_out.empty()) check_output_folder(json_out);
   const ar3::Mesh_data mesh = io::read_mesh(path);
   const ar3::Geometry_file geometry(a.get("--geometry"), mesh);
+#ifdef AR3_HAVE_OCCT
+  if (geometry.cad()) std::cout << geometry.cad()->association_text();
+#endif
   const ar3::Surface_distance_report r = ar3::surface_distance(mesh, geometry.projector());
   std::cout << path << ": distance to " << geometry.description() << "\n" << ar3::surface_distance_text(r);
   if (!json_out.empty()) ar3::write_text_file(json_out, ar3::surface_distance_json(r));
@@ -979,7 +1140,8 @@ std::vector<Command> commands() {
             "FILE",
             "the true geometry of boundary patches: new and moved boundary points go on it.\n"
             "FILE: the text format (lines 'patch ID plane|sphere|cylinder|cone|torus ...', doc/surfaces.md),\n"
-            "or a surface mesh (.stl: patch 1; .mesh/.meshb triangles, refs = patch ids)"},
+            "or a surface mesh (.stl: patch 1; .mesh/.meshb triangles, refs = patch ids),\n"
+            "or a CAD model (.step/.stp, .iges/.igs, .brep; OpenCASCADE): patches matched to faces (doc/cad.md)"},
            {{"--hausd", "-hausd"},
             Arity::value,
             "EPS",
@@ -987,6 +1149,10 @@ std::vector<Command> commands() {
             "intersected with the volume metric; 'input': the input surface's own deviation. Without\n"
             "a volume metric, sizes away from the surface are hmax (default: bounding-box diagonal / 10)\n"
             "and --hgrad defaults to 1.3"},
+           {{"--cad-curvature"}, Arity::flag, "", "with --hausd and a CAD --geometry: the CAD faces' principal curvatures\n"
+            "instead of the quadric fit"},
+           {{"--cad-association"}, Arity::value, "FILE", "with a CAD --geometry: write per boundary vertex its CAD face (u, v),\n"
+            "edge (t) or vertex (format in doc/cad.md)"},
            {{"--angle", "-ar"}, Arity::value, "DEG", "dihedral angle above which a boundary edge is a ridge (default 45)"},
            {{"--nosurf", "-nosurf"}, Arity::flag, "", "keep boundary vertices, edges and faces as they are"},
            gmsh_binary_option,
@@ -1006,6 +1172,13 @@ std::vector<Command> commands() {
                  "intersects them, bounds sizes to [hmin, hmax], grades with B > 1, and writes METRIC.sol.",
       .positionals = {"MESH", "FIELD"},
       .options = {{{"--lp"}, Arity::value, "P", "the norm, P >= 1 or inf (default 2)"},
+                  {{"--boundary-layer"}, Arity::flag, "", "the boundary-layer metric (eq. 11) of the body patches instead:\nFIELD is then optional (its Lp metric is intersected with it)"},
+                  {{"--body"}, Arity::value, "IDS", "with --boundary-layer: the body's patch ids, e.g. 7 or 1,2,7"},
+                  {{"--h0"}, Arity::value, "H", "with --boundary-layer: the first layer's height, > 0"},
+                  {{"--growth"}, Arity::value, "Q", "with --boundary-layer: the ratio q >= 1 (geometric law h0 q^k)\nor alpha >= 0 (exponential law h0 exp(alpha phi))"},
+                  {{"--law"}, Arity::value, "LAW", "with --boundary-layer: geometric (default) or exponential"},
+                  {{"--layers"}, Arity::value, "K", "with --boundary-layer: the layer count; the metric is off beyond\nthe K-th layer (default: no limit)"},
+                  {{"--background"}, Arity::value, "SOL", "with --boundary-layer: intersect with this metric (.sol)"},
                   {{"--complexity"}, Arity::value, "N", "target complexity (about half the vertex count)"},
                   {{"--error"}, Arity::value, "E", "target interpolation error"},
                   {{"--hmin", "-hmin"}, Arity::value, "H", "smallest size (default: none)"},
@@ -1015,6 +1188,29 @@ std::vector<Command> commands() {
                   {{"--overwrite"}, Arity::flag, "", "allow the output to be an input"},
                   help_option},
       .run = run_metric,
+      .optional_positionals = 1,
+  });
+  c.push_back({
+      .name = "layers",
+      .brief = "add boundary layers on body patches, layer by layer (Section 4.2)",
+      .synopsis = "ar3 layers IN --body IDS --h0 H --growth Q [--layers K] -o OUT",
+      .summary = "Builds the distance map to the body patches IDS and, for K layers of heights h0 q^k, inserts\n"
+                 "at every body vertex a point at the layer height along the edge closest to grad phi, aligns\n"
+                 "it with grad phi and swaps edges to raise the quality in the boundary-layer metric. The\n"
+                 "mesh away from the body is kept. Columns stop (and are reported) where layers would collide\n"
+                 "or a point cannot be inserted without an invalid tet. Prints the figures of the layers.",
+      .positionals = {"IN"},
+      .options = {{{"--body"}, Arity::value, "IDS", "the body's patch ids, e.g. 7 or 1,2,7 (required)"},
+                  {{"--h0"}, Arity::value, "H", "the first layer's height, > 0 (required)"},
+                  {{"--growth"}, Arity::value, "Q", "the ratio q >= 1 (geometric law) or alpha >= 0 (exponential; required)"},
+                  {{"--law"}, Arity::value, "LAW", "geometric (default) or exponential"},
+                  {{"--layers"}, Arity::value, "K", "the number of layers (default 10)"},
+                  {{"--hmax"}, Arity::value, "H", "largest size of the boundary-layer metric (default: the bounding-box diagonal)"},
+                  {{"-o", "--output"}, Arity::value, "OUT", "the mesh with its layers (required)"},
+                  {{"--json"}, Arity::value, "REPORT", "also write the figures as JSON"},
+                  {{"--overwrite"}, Arity::flag, "", "allow the output to be the input"},
+                  help_option},
+      .run = run_layers,
   });
   c.push_back({
       .name = "interpolate",
@@ -1074,7 +1270,7 @@ std::vector<Command> commands() {
       .summary = "For every boundary patch the geometry has, the largest and mean distance of the patch's\n"
                  "vertices, triangle centroids and edge midpoints to the surface (closest-point projection).",
       .positionals = {"MESH"},
-      .options = {{{"--geometry"}, Arity::value, "FILE", "the geometry (text format, .stl or a surface .mesh; see ar3 adapt --help)"},
+      .options = {{{"--geometry"}, Arity::value, "FILE", "the geometry (text format, .stl, a surface .mesh or a CAD model; see ar3 adapt --help)"},
                   {{"--json"}, Arity::value, "FILE", "also write the figures as JSON"},
                   help_option},
       .run = run_distance,

@@ -46,6 +46,11 @@ struct Adapt_parameters {
   double absolute_tolerance = 0.0;  ///< q_a during the size passes
   int smoothing_sweeps = 2;       ///< smoothing sweeps per pass
   double swap_quality = 0.6;      ///< tets below this quality are worked on by swaps
+  /// Swap edges of the boundary too (two triangles of a patch exchanged for
+  /// the other two on the same four points, within 45° and no farther from
+  /// the surface). The CGAL Triangulation_3 backend refuses them: it cannot
+  /// yet re-plan its exterior cells for them.
+  bool boundary_swaps = true;
   bool validate_each_pass = false;  ///< call `validator` after each pass
   /// The true geometry of boundary patches: new and moved boundary points go
   /// on it, and boundary vertices off it are moved onto it before the first
@@ -191,7 +196,7 @@ std::size_t split_long_edges(Context& ctx, Cavity& cavity, std::vector<Edge_work
 }
 
 template <class Context>
-void swap_bad_tets(Context& ctx, Cavity& cavity, double threshold) {
+void swap_bad_tets(Context& ctx, Cavity& cavity, double threshold, bool boundary_swaps = true) {
   auto& mesh = ctx.mesh();
   std::vector<std::pair<double, Index>> bad;
   for (Index t = 0; t < mesh.tet_capacity(); ++t)
@@ -212,8 +217,15 @@ void swap_bad_tets(Context& ctx, Cavity& cavity, double threshold) {
       }
     }
     if (done || !mesh.is_tet_alive(t)) continue;
-    for (int i = 0; i < 4; ++i)
-      if (swap_face(ctx, cavity, t, i)) break;
+    for (int i = 0; i < 4 && !done; ++i) done = swap_face(ctx, cavity, t, i);
+    if (done || !mesh.is_tet_alive(t) || !boundary_swaps) continue;
+    // Edges of the boundary: the tets of a curved patch often have two faces
+    // or three vertices on it, which only a swap of the surface edge mends.
+    for (const auto& ev : tet_edge_vertices)
+      if (mesh.vertex_class(tv[ev[0]]) != Vertex_class::interior &&
+          mesh.vertex_class(tv[ev[1]]) != Vertex_class::interior &&
+          swap_boundary_edge(ctx, cavity, tv[ev[0]], tv[ev[1]], t))
+        break;
   }
 }
 
@@ -327,9 +339,9 @@ Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
     collapse_short_edges(ctx, cavity, edges);
     collect_edges(ctx, edges, unit_share);
     split_long_edges(ctx, cavity, edges);
-    swap_bad_tets(ctx, cavity, p.swap_quality);
+    swap_bad_tets(ctx, cavity, p.swap_quality, p.boundary_swaps);
     smooth_vertices(ctx, p.smoothing_sweeps);
-    swap_bad_tets(ctx, cavity, p.swap_quality);
+    swap_bad_tets(ctx, cavity, p.swap_quality, p.boundary_swaps);
     project_boundary_vertices(ctx);
     // Renumber along the space-filling curve now and then: locality of memory.
     if ((pass % 4) == 3) ctx.renumber(mesh.compact());
@@ -352,7 +364,7 @@ Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
     collapse_short_edges(ctx, cavity, edges);
     collect_edges(ctx, edges, unit_share);
     split_long_edges(ctx, cavity, edges);
-    swap_bad_tets(ctx, cavity, p.swap_quality);
+    swap_bad_tets(ctx, cavity, p.swap_quality, p.boundary_swaps);
     smooth_vertices(ctx, p.smoothing_sweeps);
     finish_pass(pass + k + 1, true, before);
   }

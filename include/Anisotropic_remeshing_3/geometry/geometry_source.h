@@ -7,6 +7,9 @@
 #include <Anisotropic_remeshing_3/geometry/reference_surface_3.h>
 #include <Anisotropic_remeshing_3/io/read_write.h>
 #include <Anisotropic_remeshing_3/operators/boundary_projection.h>
+#ifdef AR3_HAVE_OCCT
+#include <Anisotropic_remeshing_3/geometry/cad_geometry_3.h>
+#endif
 
 #include <algorithm>
 #include <cctype>
@@ -16,10 +19,21 @@
 
 namespace Anisotropic_remeshing_3 {
 
+class Cad_geometry_3;  // geometry/cad_geometry_3.h, with OpenCASCADE (AR3_HAVE_OCCT)
+
+/// A CAD model file, by its extension: .step .stp .iges .igs .brep.
+inline bool is_cad_model_path(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext == ".step" || ext == ".stp" || ext == ".iges" || ext == ".igs" || ext == ".brep";
+}
+
 /// The true geometry given on the command line (--geometry FILE): the text
 /// format above (analytic surfaces per patch, checked against the mesh's
 /// patches), or a surface mesh — .stl (one patch, id 1), or .mesh/.meshb
-/// triangles whose refs are the patch ids — as a reference triangulation.
+/// triangles whose refs are the patch ids — as a reference triangulation, or
+/// a CAD model (.step/.stp, .iges/.igs, .brep; needs OpenCASCADE) whose faces
+/// are matched to the mesh's patches by distance (geometry/cad_geometry_3.h).
 class Geometry_file {
  public:
   Geometry_file(const std::string& path, const Mesh_data& mesh) : path_(path) {
@@ -31,6 +45,17 @@ class Geometry_file {
     } else if (ext == ".mesh" || ext == ".meshb") {
       reference_ = std::make_unique<Reference_surface_3>(io::read_mesh(path), path);
       projector_ = Boundary_projector(*reference_);
+    } else if (is_cad_model_path(path)) {
+#ifdef AR3_HAVE_OCCT
+      auto cad = std::make_shared<Cad_geometry_3>(path, mesh);
+      projector_ = Boundary_projector(*cad);
+      cad_ = std::move(cad);
+#else
+      throw Error(path + ": a CAD model (" + ext +
+                  "), but this program was built without OpenCASCADE: install libocct-modeling-algorithms-dev and "
+                  "libocct-data-exchange-dev and configure with -DAR3_WITH_OCCT=ON, or give the geometry as a "
+                  ".geometry file or a surface mesh");
+#endif
     } else {
       analytic_ = std::make_unique<Analytic_geometry_3>(read_geometry(path));
       bind_to_mesh(*analytic_, mesh, path);
@@ -43,6 +68,8 @@ class Geometry_file {
   const Boundary_projector& projector() const { return projector_; }
   const Analytic_geometry_3* analytic() const { return analytic_.get(); }
   const Reference_surface_3* reference() const { return reference_.get(); }
+  /// The CAD geometry (null unless the file is a CAD model).
+  const Cad_geometry_3* cad() const { return cad_.get(); }
   /// "PATH (patch 5 cylinder, ...)" for progress lines.
   std::string description() const {
     std::string d = path_ + " (";
@@ -50,6 +77,12 @@ class Geometry_file {
       bool first = true;
       for (const auto& [patch, surface] : analytic_->surfaces())
         d += (first ? "" : ", ") + std::string("patch ") + std::to_string(patch) + " " + surface.name(), first = false;
+    } else if (cad_) {
+#ifdef AR3_HAVE_OCCT
+      d += "CAD model";
+      for (const auto& p : cad_->association().patches)
+        d += ", patch " + std::to_string(p.patch) + " face " + std::to_string(p.face) + " " + cad_->model().face_kind(p.face);
+#endif
     } else {
       d += "reference triangulation";
     }
@@ -60,6 +93,7 @@ class Geometry_file {
   std::string path_;
   std::unique_ptr<Analytic_geometry_3> analytic_;
   std::unique_ptr<Reference_surface_3> reference_;
+  std::shared_ptr<const Cad_geometry_3> cad_;  // shared_ptr: complete or not, the class has one layout
   Boundary_projector projector_;
 };
 

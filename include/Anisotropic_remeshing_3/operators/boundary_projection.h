@@ -72,8 +72,9 @@ inline Vector_3 hermite(const Vector_3& x0, const Vector_3& t0, const Vector_3& 
 
 }  // namespace projection_detail
 
-/// The faces of patch `patch` around vertex v (in v's ball): the vertex normal
-/// (Max's weighting), and whether they are all in one plane.
+/// The faces of patch `patch` around vertex v (in v's ball; with `also`, only
+/// the faces through the edge v–also): the vertex normal (Max's weighting),
+/// and whether they are all in one plane.
 struct Patch_star {
   Vector_3 normal = Vector_3::Zero();
   bool planar = true;
@@ -81,13 +82,14 @@ struct Patch_star {
 };
 
 template <class Mesh>
-Patch_star patch_star(const Mesh& mesh, Index v, const std::vector<Index>& ball, int patch) {
+Patch_star patch_star(const Mesh& mesh, Index v, const std::vector<Index>& ball, int patch, Index also = invalid_index) {
   Patch_star s;
   Vector_3 first = Vector_3::Zero();
   for (Index t : ball) {
     const auto tv = mesh.tet_vertices(t);
     for (int i = 0; i < 4; ++i) {
-      if (tv[i] == v || mesh.face_patch(t, i) != patch) continue;
+      if (tv[i] == v || tv[i] == also || mesh.face_patch(t, i) != patch) continue;
+      if (also != invalid_index && tv[0] != also && tv[1] != also && tv[2] != also && tv[3] != also) continue;
       const auto& f = tet_face_vertices[i];
       int k = 0;
       while (k < 3 && tv[f[k]] != v) ++k;

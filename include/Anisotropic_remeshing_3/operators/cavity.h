@@ -32,10 +32,13 @@ class Cavity {
  public:
   /// Plans replacing `old_tets` by `new_tets`. When `renamed` is set, vertex
   /// renamed.first of the cavity boundary faces is read as renamed.second
-  /// (an edge collapse). Returns false when the result would not conform.
+  /// (an edge collapse). Faces of tets outside the cavity that no new tet
+  /// covers become boundary faces of patch `exposed_patch` when one is given
+  /// (a boundary cap removed); otherwise they are a hole. Returns false when
+  /// the result would not conform.
   template <Remeshable_mesh_3 Mesh>
   bool plan(const Mesh& mesh, std::span<const Index> old_tets, std::span<const New_tet> new_tets,
-            std::pair<Index, Index> renamed = {invalid_index, invalid_index}) {
+            std::pair<Index, Index> renamed = {invalid_index, invalid_index}, int exposed_patch = no_patch) {
     old_.assign(old_tets.begin(), old_tets.end());
     std::sort(old_.begin(), old_.end());
     new_.assign(new_tets.begin(), new_tets.end());
@@ -88,7 +91,10 @@ class Cavity {
           if (x.patch == no_patch) return false;  // an open face inside the domain: a hole
           links_.push_back({x, Face{}});
         } else if (x.tet != invalid_index) {
-          return false;  // a cavity face left uncovered
+          if (exposed_patch == no_patch || x.patch != no_patch) return false;  // a cavity face left uncovered
+          Face e = x;
+          e.patch = exposed_patch;
+          links_.push_back({e, Face{}});  // becomes a boundary face of the tet beyond
         }
         // An unmatched outer boundary face of the cavity was subdivided: dropped.
       } else {

@@ -42,8 +42,17 @@ Vector_3 boundary_edge_point(Context& ctx, Index a, Index b, double s, const Vec
   mesh.ball(a, ctx.ball);
   mesh.ball(b, ctx.ball2);
   if (!ridge) {
-    const Patch_star sa = patch_star(mesh, a, ctx.ball, patches[0]), sb = patch_star(mesh, b, ctx.ball2, patches[0]);
+    Patch_star sa = patch_star(mesh, a, ctx.ball, patches[0]), sb = patch_star(mesh, b, ctx.ball2, patches[0]);
     if (sa.faces == 0 || sb.faces == 0) return straight;
+    // At a ridge or corner end the patch may go on across the ridge (a patch
+    // given whole, with its ridges as features): the normal there is that of
+    // the boundary faces through the edge.
+    if (mesh.vertex_class(a) != Vertex_class::surface || mesh.vertex_class(b) != Vertex_class::surface) {
+      Patch_star edge_faces = patch_star(mesh, a, ctx.shell, patches[0], b);  // the faces through a and b
+      if (edge_faces.faces == 0) return straight;
+      if (mesh.vertex_class(a) != Vertex_class::surface) sa = edge_faces;
+      if (mesh.vertex_class(b) != Vertex_class::surface) sb = edge_faces;
+    }
     if (sa.planar && sb.planar && parallel(sa.normal, sb.normal)) return straight;
     return hermite(xa, surface_detail::hermite_tangent(e, sa.normal), xb, surface_detail::hermite_tangent(e, sb.normal), s);
   }

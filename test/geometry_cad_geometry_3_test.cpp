@@ -1,0 +1,316 @@
+// Tests of geometry/cad_geometry_3.h: reading STEP, IGES and BRep models,
+// projections onto faces (closed forms, the general search, trimming), edges,
+// the patch/ridge/corner association by distance and its refusals, the
+// association side file.
+#include <Anisotropic_remeshing_3/geometry/cad_geometry_3.h>
+#include <Anisotropic_remeshing_3/geometry/geometry_source.h>
+#include <Anisotropic_remeshing_3/io/read_write.h>
+#include <Anisotropic_remeshing_3/operators/boundary_projection.h>
+
+#include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepBuilderAPI_NurbsConvert.hxx>
+#include <BRep_Builder.hxx>
+#include <IGESControl_Controller.hxx>
+#include <IGESControl_Writer.hxx>
+#include <TopoDS_Compound.hxx>
+#include <gp_Cylinder.hxx>
+#include <gp_Pln.hxx>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <numbers>
+#include <set>
+
+namespace ar3 = Anisotropic_remeshing_3;
+
+// Under AddressSanitizer (CI): OpenCASCADE's STEP/IGES controllers keep static
+// tables it never frees, allocated through its own allocator (its libraries
+// have no frame pointers, so the stacks stop there). Read by LeakSanitizer at start.
+extern "C" const char* __lsan_default_suppressions() { return "leak:Standard_MMgrRaw\nleak:IFSelect_Editor\n"; }
+using ar3::Vector_3;
+
+namespace {
+
+const std::string data = AR3_DATA_DIR;
+
+std::shared_ptr<const ar3::Cad_model_3> cube_cylinder_model() {
+  static const auto m = std::make_shared<const ar3::Cad_model_3>(ar3::Cad_model_3::read(data + "/cube-cylinder.step"));
+  return m;
+}
+const ar3::Mesh_data& cube_cylinder_mesh() {
+  static const ar3::Mesh_data m = ar3::io::read_mesh(data + "/cube-cylinder.mesh");
+  return m;
+}
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("ar3_cad_test_" + name)).string();
+}
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ar3::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+static_assert(ar3::Surface_geometry_3<ar3::Cad_geometry_3>);
+
+TEST(CadModel, ReadsStepWithOpenCascadeNumbering) {
+  const auto& m = *cube_cylinder_model();
+  EXPECT_EQ(m.face_count(), 7);
+  EXPECT_EQ(m.edge_count(), 15);
+  EXPECT_EQ(m.vertex_count(), 10);
+  for (int f = 1; f <= 7; ++f) EXPECT_EQ(m.face_kind(f), f == 5 ? "cylinder" : "plane") << "face " << f;
+  EXPECT_NEAR(m.diagonal(), std::sqrt(3.0), 1e-6);
+  // Every vertex of the unit cube minus the quarter cylinder: coordinates in {0, 0.5, 1}.
+  for (int v = 1; v <= 10; ++v)
+    for (int k = 0; k < 3; ++k) {
+      const double x = m.vertex_point(v)[k];
+      EXPECT_TRUE(std::abs(x) < 1e-15 || std::abs(x - 0.5) < 1e-15 || std::abs(x - 1) < 1e-15) << v << " " << x;
+    }
+}
+
+TEST(CadModel, ClosedFormProjectionOnTheCylinder) {
+  const auto& m = *cube_cylinder_model();
+  // Face 5: the quarter cylinder x² + y² = 0.25, x, y ≥ 0, 0 ≤ z ≤ 1.
+  const ar3::Cad_location r = m.project_on_face(5, Vector_3(0.6, 0.8, 0.5));
+  EXPECT_EQ(r.entity, ar3::Cad_location::Entity::face);
+  EXPECT_LT((r.point - Vector_3(0.3, 0.4, 0.5)).norm(), 1e-15);
+  EXPECT_NEAR(r.distance, 0.5, 1e-15);
+  EXPECT_NEAR(std::abs(r.normal.dot(Vector_3(0.6, 0.8, 0.0))), 1.0, 1e-15);
+  // (u, v) give the point back.
+  EXPECT_LT((m.face_point(5, r.u, r.v) - r.point).norm(), 1e-15);
+}
+
+TEST(CadModel, ProjectionStaysInTheTrimmedFace) {
+  const auto& m = *cube_cylinder_model();
+  // The untrimmed cylinder's closest point (−0.3, 0.4, 0.5) has x < 0: the
+  // face's closest point is on its boundary line x = 0, y = 0.5.
+  const ar3::Cad_location a = m.project_on_face(5, Vector_3(-0.3, 0.4, 0.5));
+  EXPECT_LT((a.point - Vector_3(0, 0.5, 0.5)).norm(), 1e-12);
+  // Above the top (z > 1): on the top circle.
+  const ar3::Cad_location t = m.project_on_face(5, Vector_3(0.6, 0.8, 1.4));
+  EXPECT_LT((t.point - Vector_3(0.3, 0.4, 1.0)).norm(), 1e-12);
+  // Face 4 is z = 0 minus the quarter disc: (0.1, 0.1) is in the hole, the
+  // closest point of the face is on the circle.
+  const ar3::Cad_location b = m.project_on_face(4, Vector_3(0.1, 0.1, -0.2));
+  const double s = 0.5 / std::sqrt(2.0);
+  EXPECT_LT((b.point - Vector_3(s, s, 0)).norm(), 1e-12);
+  EXPECT_EQ(b.point[2], 0.0);  // on the plane's surface exactly
+  // Inside the face: the plane's coordinate exactly, the others kept.
+  const ar3::Cad_location c = m.project_on_face(2, Vector_3(0.7, 0.8, 1.3));
+  EXPECT_EQ(c.point[2], 1.0);
+  EXPECT_EQ(c.point[0], 0.7);
+  EXPECT_EQ(c.point[1], 0.8);
+}
+
+TEST(CadModel, EdgeProjection) {
+  const auto& m = *cube_cylinder_model();
+  // The circle edges are z = 0 and z = 1; the point (1, 1, z) goes to the middle of its arc.
+  int circles = 0;
+  for (int e = 1; e <= m.edge_count(); ++e) {
+    if (m.edge_kind(e) != "circle") continue;
+    ++circles;
+    const double z = m.edge_point(e, 0.3)[2];
+    const ar3::Cad_location r = m.project_on_edge(e, Vector_3(1, 1, z));
+    const double s = 0.5 / std::sqrt(2.0);
+    EXPECT_LT((r.point - Vector_3(s, s, z)).norm(), 1e-12);
+    EXPECT_LT((m.edge_point(e, r.u) - r.point).norm(), 1e-15);
+    // Beyond the arc's end (y < 0): its end point (0.5, 0, z).
+    EXPECT_LT((m.project_on_edge(e, Vector_3(0.5, -0.3, z)).point - Vector_3(0.5, 0, z)).norm(), 1e-12);
+  }
+  EXPECT_EQ(circles, 2);
+}
+
+TEST(CadModel, GeneralSurfaceSearchMatchesTheClosedForm) {
+  // A NURBS copy of a cylinder face: no closed form, the local search from
+  // the nearest sample (or the caller's (u, v)) must find the same points.
+  const gp_Cylinder cylinder(gp_Ax3(gp_Pnt(0, 0, 0), gp_Dir(0, 0, 1)), 0.5);
+  const TopoDS_Face face = BRepBuilderAPI_MakeFace(cylinder, 0.0, 0.5 * std::numbers::pi, 0.0, 1.0).Face();
+  BRepBuilderAPI_NurbsConvert convert(face);
+  const ar3::Cad_model_3 m(convert.Shape(), "nurbs cylinder");
+  ASSERT_EQ(m.face_count(), 1);
+  EXPECT_EQ(m.face_kind(1), "bspline");
+  for (const Vector_3& p : {Vector_3(0.6, 0.8, 0.5), Vector_3(0.2, 0.1, 0.9), Vector_3(1.0, 0.05, 0.2)}) {
+    const Vector_3 radial(p[0], p[1], 0);
+    const Vector_3 expected = 0.5 * radial / radial.norm() + Vector_3(0, 0, p[2]);
+    const ar3::Cad_location r = m.project_on_face(1, p);
+    EXPECT_LT((r.point - expected).norm(), 1e-12) << p.transpose();
+    const ar3::Cad_location g = m.project_on_face(1, p, std::array<double, 2>{r.u, r.v});
+    EXPECT_LT((g.point - expected).norm(), 1e-12);
+  }
+}
+
+TEST(CadModel, BrepAndIgesFiles) {
+  const auto& m = *cube_cylinder_model();
+  const std::string brep = temp_path("cube-cylinder.brep"), iges = temp_path("cube-cylinder.igs");
+  ASSERT_TRUE(BRepTools::Write(m.shape(), brep.c_str()));
+  const ar3::Cad_model_3 b = ar3::Cad_model_3::read(brep);
+  EXPECT_EQ(b.face_count(), 7);
+  EXPECT_EQ(b.face_kind(5), "cylinder");
+  IGESControl_Controller::Init();
+  IGESControl_Writer writer("MM", 1);  // BRep mode: faces, edges, vertices
+  writer.AddShape(m.shape());
+  writer.ComputeModel();
+  ASSERT_TRUE(writer.Write(iges.c_str()));
+  const ar3::Cad_model_3 i = ar3::Cad_model_3::read(iges);
+  EXPECT_EQ(i.face_count(), 7);
+  // Whatever surface type IGES gave the cylinder, the points are the same.
+  const ar3::Cad_geometry_3 g(std::make_shared<const ar3::Cad_model_3>(ar3::Cad_model_3::read(iges)), cube_cylinder_mesh());
+  const ar3::Surface_projection q = g.project(5, Vector_3(0.6, 0.8, 0.5));
+  EXPECT_LT((q.point - Vector_3(0.3, 0.4, 0.5)).norm(), 1e-9);
+  std::filesystem::remove(brep);
+  std::filesystem::remove(iges);
+}
+
+TEST(CadModel, ReadErrorsNameTheFileAndOpenCascadesReason) {
+  const std::string bad = temp_path("garbage.step");
+  std::ofstream(bad) << "this is not ISO-10303-21\n";
+  const std::string e = error_of([&] { ar3::Cad_model_3::read(bad); });
+  EXPECT_NE(e.find(bad), std::string::npos) << e;
+  EXPECT_NE(e.find("could not read it as STEP"), std::string::npos) << e;
+  EXPECT_NE(e.find("StepFile"), std::string::npos) << e;  // OpenCASCADE's own words
+  std::filesystem::remove(bad);
+  EXPECT_NE(error_of([] { ar3::Cad_model_3::read("/nonexistent/x.step"); }).find("cannot open"), std::string::npos);
+  EXPECT_NE(error_of([] { ar3::Cad_model_3::read(data + "/cube-cylinder.mesh"); }).find("not a CAD model file"),
+            std::string::npos);
+  const std::string empty_brep = temp_path("empty.brep");
+  std::ofstream(empty_brep) << "nothing\n";
+  EXPECT_NE(error_of([&] { ar3::Cad_model_3::read(empty_brep); }).find("could not read it as BRep"), std::string::npos);
+  std::filesystem::remove(empty_brep);
+}
+
+TEST(CadGeometry, AssociatesPatchesRidgesCorners) {
+  const ar3::Cad_geometry_3 g(cube_cylinder_model(), cube_cylinder_mesh());
+  const ar3::Cad_association& a = g.association();
+  ASSERT_EQ(a.patches.size(), 7u);
+  for (const auto& p : a.patches) {
+    EXPECT_EQ(p.face, p.patch);  // this tessellation numbered its patches as the CAD faces
+    EXPECT_LT(p.max_distance, 1e-12);
+  }
+  // The 15 CAD edges are the 15 ridges, each between two patches: one edge per pair.
+  ASSERT_EQ(a.ridges.size(), 15u);
+  std::set<int> edges;
+  for (const auto& r : a.ridges) {
+    ASSERT_EQ(r.edges.size(), 1u);
+    edges.insert(r.edges[0]);
+    EXPECT_LT(r.max_distance, 1e-12);
+  }
+  EXPECT_EQ(edges.size(), 15u);
+  ASSERT_EQ(a.corners.size(), 10u);
+  std::set<int> vertices;
+  for (const auto& c : a.corners) {
+    vertices.insert(c.cad_vertex);
+    EXPECT_LT(c.distance, 1e-12);
+  }
+  EXPECT_EQ(vertices.size(), 10u);
+  EXPECT_NE(g.association_text().find("patch 5 -> face 5 (cylinder)"), std::string::npos);
+  // The engine's view: a Boundary_projector over it.
+  const ar3::Boundary_projector projector(g);
+  EXPECT_TRUE(projector.has_patch(5));
+  EXPECT_FALSE(projector.has_patch(8));
+  EXPECT_LT((projector.project(5, Vector_3(0.6, 0.8, 0.5)).point - Vector_3(0.3, 0.4, 0.5)).norm(), 1e-15);
+}
+
+TEST(CadGeometry, AssociationIsByDistanceNotNumbering) {
+  ar3::Mesh_data mesh = cube_cylinder_mesh();
+  for (int& ref : mesh.triangle_refs) ref = 100 - 7 * ref;  // 93, 86, ..., 51
+  const ar3::Cad_geometry_3 g(cube_cylinder_model(), mesh);
+  for (int face = 1; face <= 7; ++face) EXPECT_EQ(g.face_of(100 - 7 * face), face);
+  EXPECT_FALSE(g.has_patch(5));
+}
+
+TEST(CadGeometry, RefusesAModelThatDoesNotMatch) {
+  const std::string e = error_of([] { ar3::Cad_geometry_3 g(data + "/cone-cone.step", cube_cylinder_mesh()); });
+  EXPECT_NE(e.find("cone-cone.step: the CAD model does not match"), std::string::npos) << e;
+  // Every patch of the cube-cylinder finds no face of the cones' model.
+  for (int patch = 1; patch <= 7; ++patch)
+    EXPECT_NE(e.find("patch " + std::to_string(patch) + " ("), std::string::npos) << patch << "\n" << e;
+  EXPECT_NE(e.find("found no CAD face"), std::string::npos);
+}
+
+TEST(CadGeometry, RefusesAmbiguousPatches) {
+  // Two faces on the same unit square: a patch on it lies on both alike.
+  const gp_Pln plane(gp_Pnt(0, 0, 0), gp_Dir(0, 0, 1));
+  TopoDS_Compound both;
+  BRep_Builder builder;
+  builder.MakeCompound(both);
+  builder.Add(both, BRepBuilderAPI_MakeFace(plane, 0, 1, 0, 1).Face());
+  builder.Add(both, BRepBuilderAPI_MakeFace(plane, 0, 1, 0, 1).Face());
+  ar3::Mesh_data square;
+  square.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  square.triangles = {{0, 1, 2}, {0, 2, 3}};
+  square.triangle_refs = {3, 3};
+  const std::string e = error_of([&] {
+    ar3::Cad_geometry_3 g(std::make_shared<const ar3::Cad_model_3>(both, "two-squares"), square);
+  });
+  EXPECT_NE(e.find("patch 3 (4 vertices) is ambiguous: it lies on CAD faces 1 and 2 alike"), std::string::npos) << e;
+  // One square alone: matched.
+  const ar3::Cad_geometry_3 one(
+      std::make_shared<const ar3::Cad_model_3>(BRepBuilderAPI_MakeFace(plane, 0, 1, 0, 1).Face(), "square"), square);
+  EXPECT_EQ(one.face_of(3), 1);
+}
+
+TEST(CadGeometry, AssociationSideFileLocatesEveryBoundaryVertex) {
+  const ar3::Mesh_data& mesh = cube_cylinder_mesh();
+  const ar3::Cad_geometry_3 g(cube_cylinder_model(), mesh);
+  const std::vector<ar3::Cad_vertex_record> records = ar3::cad_association_records(mesh, g);
+  const ar3::Cad_model_3& m = g.model();
+  std::size_t counts[3] = {0, 0, 0};
+  std::set<ar3::Index> boundary;
+  for (const auto& t : mesh.triangles) boundary.insert(t.begin(), t.end());
+  EXPECT_EQ(records.size(), boundary.size());
+  for (const auto& r : records) {
+    const auto& x = mesh.points[r.vertex - 1];
+    const Vector_3 p(x[0], x[1], x[2]);
+    // The recorded entity and parameters give the vertex back.
+    Vector_3 q;
+    if (r.entity == ar3::Cad_location::Entity::face) q = m.face_point(r.id, r.u, r.v), ++counts[0];
+    else if (r.entity == ar3::Cad_location::Entity::edge) q = m.edge_point(r.id, r.u), ++counts[1];
+    else q = m.vertex_point(r.id), ++counts[2];
+    EXPECT_LT((q - p).norm(), 1e-12) << "vertex " << r.vertex;
+  }
+  EXPECT_EQ(counts[2], 10u);  // the corners
+  // Ridge vertices: on two patches, not corners; each of the 15 ridges runs
+  // between two corners.
+  std::size_t on_ridges = 0;
+  for (const auto& r : g.association().ridges) on_ridges += r.vertices;
+  EXPECT_EQ(counts[1], on_ridges - 2 * 15);
+  EXPECT_EQ(counts[0], boundary.size() - counts[1] - counts[2]);
+  // Written and parsed back: the same records.
+  const std::string text = ar3::cad_association_text(records, "cube-cylinder.step", mesh.points.size());
+  const ar3::Cad_association_file f = ar3::parse_cad_association(text, "x.cad");
+  EXPECT_EQ(f.model, "cube-cylinder.step");
+  EXPECT_EQ(f.vertices, mesh.points.size());
+  ASSERT_EQ(f.records.size(), records.size());
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    EXPECT_EQ(f.records[i].vertex, records[i].vertex);
+    EXPECT_EQ(f.records[i].entity, records[i].entity);
+    EXPECT_EQ(f.records[i].id, records[i].id);
+    EXPECT_EQ(f.records[i].u, records[i].u);
+    EXPECT_EQ(f.records[i].v, records[i].v);
+  }
+  // Bad files: the line and what was expected.
+  EXPECT_NE(error_of([] { ar3::parse_cad_association("ar3-cad-association 1\n5 face 2 0.5\n", "y.cad"); })
+                .find("y.cad:2: face needs 2 parameters, got 1"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { ar3::parse_cad_association("ar3-cad-association 1\n5 surface 2 0.5 1\n", "y.cad"); })
+                .find("y.cad:2: unknown entity 'surface'"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { ar3::parse_cad_association("hello\n", "y.cad"); }).find("y.cad:1: expected 'ar3-cad-association 1'"),
+            std::string::npos);
+}
+
+TEST(CadGeometry, GeometryFileDispatchesCadModels) {
+  const ar3::Geometry_file g(data + "/cube-cylinder.step", cube_cylinder_mesh());
+  ASSERT_NE(g.cad(), nullptr);
+  EXPECT_EQ(g.analytic(), nullptr);
+  EXPECT_NE(g.description().find("patch 5 face 5 cylinder"), std::string::npos) << g.description();
+  EXPECT_LT((g.projector().project(5, Vector_3(0.6, 0.8, 0.5)).point - Vector_3(0.3, 0.4, 0.5)).norm(), 1e-15);
+}
