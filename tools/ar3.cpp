@@ -1306,6 +1306,12 @@ std::string main_help(const std::vector<Command>& cmds) {
 
 }  // namespace
 
+#ifdef AR3_HAVE_OCCT
+// Under LeakSanitizer: OpenCASCADE's STEP and IGES readers keep static tables
+// they never free (allocated through Standard_MMgrRaw); not leaks of ours.
+extern "C" const char* __lsan_default_suppressions() { return "leak:Standard_MMgrRaw\nleak:IFSelect_Editor\n"; }
+#endif
+
 int main(int argc, char** argv) {
   std::ios::sync_with_stdio(false);
   // SIGINT/SIGTERM/SIGHUP: remove the temporary outputs being written, then die by the signal.
