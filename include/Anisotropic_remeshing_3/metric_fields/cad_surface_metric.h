@@ -43,28 +43,6 @@ inline Local_quadric cad_local_quadric(const Cad_curvature& c) {
   return q;
 }
 
-/// The metric of eq. 10 from a quadric, with surface_metric()'s sizes:
-/// tangential eigenvalues max(|s_k| / ε, hmax⁻²) (s_k the eigenvalues of
-/// [[a, c/2], [c/2, b]]), normal hmax⁻², bounded by hmin when hmin > 0.
-inline Metric_3 quadric_metric(const Local_quadric& q, double epsilon, double hmin, double hmax) {
-  const double floor = 1.0 / (hmax * hmax);
-  if (!q.fitted || !(epsilon > 0.0)) return Metric_3::isotropic(hmax);
-  Eigen::Matrix2d shape;
-  shape << q.a, 0.5 * q.c, 0.5 * q.c, q.b;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(shape);
-  Matrix_3 frame;
-  Vector_3 lambda;
-  for (int k = 0; k < 2; ++k) {
-    frame.col(k) = eig.eigenvectors()(0, k) * q.u + eig.eigenvectors()(1, k) * q.v;
-    lambda[k] = std::max(std::abs(eig.eigenvalues()[k]) / epsilon, floor);
-  }
-  frame.col(2) = q.n;
-  lambda[2] = floor;
-  Metric_3 m = Metric_3::from_matrix(frame * lambda.asDiagonal() * frame.transpose());
-  if (hmin > 0.0) m = m.bounded(hmin, hmax);
-  return m;
-}
-
 /// The curvature of the patch's CAD face at boundary vertex v of `mesh`
 /// (the face's closest point to it).
 inline Cad_curvature cad_vertex_curvature(const Mesh_data& mesh, const Cad_geometry_3& g, Index v, int patch) {

@@ -191,6 +191,28 @@ struct Surface_metric_report {
   std::size_t unfitted = 0;         ///< stars with too few points for a fit (taken flat)
 };
 
+/// The metric of eq. 10 from a quadric, with the sizes above:
+/// tangential eigenvalues max(|s_k| / ε, hmax⁻²) (s_k the eigenvalues of
+/// [[a, c/2], [c/2, b]]), normal hmax⁻², bounded by hmin when hmin > 0.
+inline Metric_3 quadric_metric(const Local_quadric& q, double epsilon, double hmin, double hmax) {
+  const double floor = 1.0 / (hmax * hmax);
+  if (!q.fitted || !(epsilon > 0.0)) return Metric_3::isotropic(hmax);
+  Eigen::Matrix2d shape;
+  shape << q.a, 0.5 * q.c, 0.5 * q.c, q.b;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(shape);
+  Matrix_3 frame;
+  Vector_3 lambda;
+  for (int k = 0; k < 2; ++k) {
+    frame.col(k) = eig.eigenvectors()(0, k) * q.u + eig.eigenvectors()(1, k) * q.v;
+    lambda[k] = std::max(std::abs(eig.eigenvalues()[k]) / epsilon, floor);
+  }
+  frame.col(2) = q.n;
+  lambda[2] = floor;
+  Metric_3 m = Metric_3::from_matrix(frame * lambda.asDiagonal() * frame.transpose());
+  if (hmin > 0.0) m = m.bounded(hmin, hmax);
+  return m;
+}
+
 /// The surface metric at every vertex of `mesh` (interior vertices: hmax⁻² I).
 inline std::vector<Metric_3> surface_metric(const Mesh_data& mesh, const Surface_metric_parameters& p,
                                             Surface_metric_report* report = nullptr) {
@@ -202,7 +224,6 @@ inline std::vector<Metric_3> surface_metric(const Mesh_data& mesh, const Surface
   Surface_metric_report r;
   r.input_deviation = surface_deviation(mesh, g);
   r.hausdorff = p.hausdorff > 0.0 ? p.hausdorff : r.input_deviation;
-  const double floor = 1.0 / (p.hmax * p.hmax);
   std::vector<Metric_3> metrics(mesh.points.size(), Metric_3::isotropic(p.hmax));
   for (Index v = 0; v < mesh.points.size(); ++v) {
     if (g.stars[v].empty()) continue;
@@ -210,24 +231,8 @@ inline std::vector<Metric_3> surface_metric(const Mesh_data& mesh, const Surface
     bool first = true;
     for (const auto& s : g.stars[v]) {
       const Local_quadric q = fit_local_quadric(mesh, g, v, s);
-      Metric_3 m = Metric_3::isotropic(p.hmax);
-      if (!q.fitted) {
-        ++r.unfitted;
-      } else if (r.hausdorff > 0.0) {
-        Eigen::Matrix2d shape;
-        shape << q.a, 0.5 * q.c, 0.5 * q.c, q.b;
-        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(shape);
-        Matrix_3 frame;
-        Vector_3 lambda;
-        for (int k = 0; k < 2; ++k) {
-          frame.col(k) = eig.eigenvectors()(0, k) * q.u + eig.eigenvectors()(1, k) * q.v;
-          lambda[k] = std::max(std::abs(eig.eigenvalues()[k]) / r.hausdorff, floor);
-        }
-        frame.col(2) = q.n;
-        lambda[2] = floor;
-        m = Metric_3::from_matrix(frame * lambda.asDiagonal() * frame.transpose());
-        if (p.hmin > 0.0) m = m.bounded(p.hmin, p.hmax);
-      }
+      if (!q.fitted) ++r.unfitted;
+      const Metric_3 m = quadric_metric(q, r.hausdorff, p.hmin, p.hmax);
       metrics[v] = first ? m : intersection(metrics[v], m);
       first = false;
     }
