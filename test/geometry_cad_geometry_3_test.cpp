@@ -216,6 +216,23 @@ TEST(CadGeometry, AssociatesPatchesRidgesCorners) {
   EXPECT_TRUE(projector.has_patch(5));
   EXPECT_FALSE(projector.has_patch(8));
   EXPECT_LT((projector.project(5, Vector_3(0.6, 0.8, 0.5)).point - Vector_3(0.3, 0.4, 0.5)).norm(), 1e-15);
+  // Its ridges: every ridge's edge is found from either patch order, and a
+  // point near it lands on both faces; patches that share no edge have none.
+  EXPECT_TRUE(projector.knows_ridges());
+  for (const auto& r : a.ridges) {
+    const Vector_3 near = g.model().project_on_edge(r.edges[0], Vector_3(0.31, 0.42, 0.53)).point + Vector_3(1e-3, -2e-3, 1e-3);
+    for (const auto& [pa, pb] : {std::pair(r.patch_a, r.patch_b), std::pair(r.patch_b, r.patch_a)}) {
+      const auto q = projector.project_ridge(pa, pb, near);
+      ASSERT_TRUE(q) << r.patch_a << "|" << r.patch_b;
+      EXPECT_LT((projector.project(pa, *q).point - *q).norm(), 1e-12);
+      EXPECT_LT((projector.project(pb, *q).point - *q).norm(), 1e-12);
+    }
+  }
+  std::set<std::pair<int, int>> pairs;
+  for (const auto& r : a.ridges) pairs.insert(std::minmax(r.patch_a, r.patch_b));
+  for (int pa = 1; pa <= 7; ++pa)
+    for (int pb = pa + 1; pb <= 7; ++pb)
+      if (!pairs.count({pa, pb})) EXPECT_FALSE(projector.project_ridge(pa, pb, Vector_3(0.5, 0.5, 0.5)));
 }
 
 TEST(CadGeometry, AssociationIsByDistanceNotNumbering) {

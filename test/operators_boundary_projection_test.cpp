@@ -115,3 +115,43 @@ TEST(BoundaryProjection, PatchStarOfACubeCornerAndFace) {
   EXPECT_EQ(none.faces, 0);
   EXPECT_FALSE(none.planar);
 }
+
+namespace {
+
+// Two planes meeting along the y axis (patch 1: z = 0, patch 2: x = 0) that
+// also know their ridge, a little off it (as a CAD edge within its tolerance).
+struct Planes_with_ridge {
+  mutable int ridge_calls = 0;
+  bool has_patch(int patch) const { return patch == 1 || patch == 2; }
+  Surface_projection project(int patch, const Vector_3& p) const {
+    if (patch == 1) return {Vector_3(p[0], p[1], 0.0), Vector_3(0, 0, 1)};
+    return {Vector_3(0.0, p[1], p[2]), Vector_3(1, 0, 0)};
+  }
+  std::optional<Vector_3> project_ridge(int a, int b, const Vector_3& p) const {
+    ++ridge_calls;
+    if (std::pair<int, int>(std::minmax(a, b)) != std::pair(1, 2)) return std::nullopt;
+    return Vector_3(1e-9, p[1], -1e-9);
+  }
+};
+
+}  // namespace
+
+// A geometry that knows its ridges is asked for them: the ridge point is the
+// start, and the alternation then lands exactly on both planes; a geometry
+// without project_ridge does not claim to know them.
+TEST(BoundaryProjection, RidgeOfTheGeometryIsTheStartOfTheProjection) {
+  const Planes_with_ridge planes;
+  const Boundary_projector proj(planes);
+  EXPECT_TRUE(proj.knows_ridges());
+  Local_surface s1{Local_surface::Kind::geometry, 1}, s2{Local_surface::Kind::geometry, 2};
+  const auto q = project_on_both(s1, s2, &proj, Vector_3(0.3, 0.7, 0.2), 1.0);
+  ASSERT_TRUE(q);
+  EXPECT_EQ(planes.ridge_calls, 1);
+  EXPECT_EQ((*q)[0], 0.0);
+  EXPECT_EQ((*q)[2], 0.0);
+  EXPECT_NEAR((*q)[1], 0.7, 1e-15);
+  Analytic_geometry_3 g;
+  g.assign(1, Analytic_surface_3::plane(Vector_3(0, 0, 0), Vector_3(0, 0, 1)));
+  EXPECT_FALSE(Boundary_projector(g).knows_ridges());
+  EXPECT_FALSE(Boundary_projector(g).project_ridge(1, 2, Vector_3::Zero()));
+}

@@ -33,9 +33,10 @@
 // between two patches) are associated with the CAD edges the two faces share,
 // corners (vertices on three or more patches, or ending a ridge) with CAD
 // vertices, both checked by distance. It models Surface_geometry_3: project(patch, p)
-// is the trimmed face projection of the patch's face, so the engine's
-// alternating projections for ridge points converge onto the faces' common
-// edge, and boundary vertices end on their face.
+// is the trimmed face projection of the patch's face, and project_ridge(a,
+// b, p) the closest point of the CAD edges faces a and b share: the engine
+// starts ridge points there and refines them onto both faces, so boundary
+// vertices end on their face.
 //
 // Cad_vertex_record / write_cad_association / read_cad_association: the
 // side file giving, per boundary vertex of a mesh, its CAD entity (face with
@@ -855,6 +856,22 @@ class Cad_geometry_3 {
   Surface_projection project(int patch, const Vector_3& p) const {
     const Cad_location r = model_->project_on_face(face_of(patch), p);
     return {r.point, r.normal, r.ambiguous};
+  }
+  /// The closest point to p on the CAD edges the faces of patches a and b
+  /// share (the ridge between them); nullopt when they share none.
+  std::optional<Vector_3> project_ridge(int patch_a, int patch_b, const Vector_3& p) const {
+    const std::pair<int, int> key = std::minmax(patch_a, patch_b);
+    for (const auto& r : association_.ridges) {
+      if (std::pair<int, int>(std::minmax(r.patch_a, r.patch_b)) != key || r.edges.empty()) continue;
+      Cad_location best;
+      best.distance = std::numeric_limits<double>::infinity();
+      for (int e : r.edges) {
+        const Cad_location l = model_->project_on_edge(e, p);
+        if (l.distance < best.distance) best = l;
+      }
+      return best.point;
+    }
+    return std::nullopt;
   }
   int face_of(int patch) const {
     auto it = face_of_.find(patch);

@@ -40,16 +40,32 @@ namespace Anisotropic_remeshing_3 {
 class Boundary_projector {
  public:
   Boundary_projector() = default;
+  /// A geometry may also know its ridges: `g.project_ridge(patch_a, patch_b,
+  /// p)` -> std::optional<Vector_3>, the closest point on the curve where the
+  /// two patches meet (a CAD model's shared edges). Ridge points then go
+  /// there directly instead of by alternating projections onto both patches.
   template <Surface_geometry_3 G>
   explicit Boundary_projector(const G& g)
       : has_([&g](int patch) { return bool(g.has_patch(patch)); }),
-        project_([&g](int patch, const Vector_3& p) { return Surface_projection(g.project(patch, p)); }) {}
+        project_([&g](int patch, const Vector_3& p) { return Surface_projection(g.project(patch, p)); }) {
+    if constexpr (requires(int a, const Vector_3& p) {
+                    { g.project_ridge(a, a, p) } -> std::convertible_to<std::optional<Vector_3>>;
+                  })
+      ridge_ = [&g](int a, int b, const Vector_3& p) { return std::optional<Vector_3>(g.project_ridge(a, b, p)); };
+  }
   bool has_patch(int patch) const { return has_ && has_(patch); }
   Surface_projection project(int patch, const Vector_3& p) const { return project_(patch, p); }
+  bool knows_ridges() const { return bool(ridge_); }
+  /// The closest point on the ridge between patches a and b; nullopt when
+  /// the geometry does not know it.
+  std::optional<Vector_3> project_ridge(int a, int b, const Vector_3& p) const {
+    return ridge_ ? ridge_(a, b, p) : std::nullopt;
+  }
 
  private:
   std::function<bool(int)> has_;
   std::function<Surface_projection(int, const Vector_3&)> project_;
+  std::function<std::optional<Vector_3>(int, int, const Vector_3&)> ridge_;
 };
 static_assert(Surface_geometry_3<Boundary_projector>);
 
@@ -188,20 +204,31 @@ inline std::optional<Vector_3> project_on(const Local_surface& s, const Boundary
 /// on a true geometry when the other is a plane.
 inline std::optional<Vector_3> project_on_both(const Local_surface& s1, const Local_surface& s2,
                                                const Boundary_projector* g, Vector_3 p, double scale) {
-  const double tol = 1e-14 * std::max(scale, 1e-300);
-  for (int it = 0; it < 100; ++it) {
-    const auto q2 = project_on(s2, g, p);
-    if (!q2) return std::nullopt;
-    const auto q1 = project_on(s1, g, *q2);
-    if (!q1) return std::nullopt;
-    const double step = (*q1 - p).norm();
-    p = *q1;
-    if (step <= tol) {
-      const auto check = project_on(s2, g, p);
-      if (check && (*check - p).norm() <= 1e3 * tol) return p;
+  // Both on the true geometry, which knows the curve where they meet: start
+  // from its closest point there (the alternation below then only removes
+  // the curve's own tolerance against the surfaces, and keeps it if it fails).
+  std::optional<Vector_3> on_ridge;
+  if (g && g->knows_ridges() && s1.kind == Local_surface::Kind::geometry && s2.kind == Local_surface::Kind::geometry &&
+      !s1.projector && !s2.projector)
+    if (const auto q = g->project_ridge(s1.patch, s2.patch, p); q && q->allFinite()) on_ridge = *q, p = *q;
+  const auto alternate = [&]() -> std::optional<Vector_3> {
+    const double tol = 1e-14 * std::max(scale, 1e-300);
+    for (int it = 0; it < 100; ++it) {
+      const auto q2 = project_on(s2, g, p);
+      if (!q2) return std::nullopt;
+      const auto q1 = project_on(s1, g, *q2);
+      if (!q1) return std::nullopt;
+      const double step = (*q1 - p).norm();
+      p = *q1;
+      if (step <= tol) {
+        const auto check = project_on(s2, g, p);
+        if (check && (*check - p).norm() <= 1e3 * tol) return p;
+      }
     }
-  }
-  return std::nullopt;
+    return std::nullopt;
+  };
+  const auto q = alternate();
+  return q ? q : on_ridge;
 }
 
 /// The local surface of `patch` near vertices ends[0..n): the true geometry if
