@@ -308,7 +308,7 @@ cp "$source_dir/data/cube-cylinder.mesh" cc.mesh
 printf '# the quarter cylinder of the UGAWG case\npatch 5 cylinder 0 0 0  0 0 1  0.5\n' > cc.geometry
 # largest_vertex_distance LOG: the largest vertex distance on the "total" line of ar3 distance.
 largest_vertex_distance() { sed -n 's/^total.*max \/ mean: vertices \([^ ]*\) .*/\1/p' "$1"; }
-run cc-geometry 0 "$ar3" adapt cc.mesh --hmax 0.12 --geometry cc.geometry -o cc-geo.mesh
+run cc-geometry 0 "$ar3" adapt cc.mesh --hmax 0.12 --max-passes 4 --geometry cc.geometry -o cc-geo.mesh
 expect_in cc-geometry "geometry: cc.geometry (patch 5 cylinder)"
 expect_in cc-geometry "vertices moved onto it"
 run cc-geometry-check 0 "$ar3" check cc-geo.mesh
@@ -320,21 +320,31 @@ grep -q '"patch": 5' cc-geo-distance.json || fail "ar3 distance --json: no patch
 ids=$(awk '/^Triangles/ { n = -1; next } n == -1 { n = $1; next } n > 0 { print $4; if (--n == 0) exit }' cc-geo.mesh | sort -un | tr '\n' ' ')
 [[ "$ids" == "1 2 3 4 5 6 7 " ]] || fail "--geometry: patch ids after adapt are '$ids', expected 1 to 7"
 # Without a geometry the points go on the discrete surface: vertices stay close to the cylinder.
-run cc-discrete 0 "$ar3" adapt cc.mesh --hmax 0.12 -o cc-disc.mesh --quiet
+run cc-discrete 0 "$ar3" adapt cc.mesh --hmax 0.12 --max-passes 4 -o cc-disc.mesh --quiet
 run cc-discrete-check 0 "$ar3" check cc-disc.mesh
 run cc-discrete-distance 0 "$ar3" distance cc-disc.mesh --geometry cc.geometry
 d=$(largest_vertex_distance cc-discrete-distance.log)
 awk -v d="$d" 'BEGIN { exit !(d != "" && d + 0 <= 2e-2) }' || fail "discrete surface: a patch-5 vertex is $d from the cylinder"
 # The surface metric alone (as mmg3d -hausd): the deviation falls below the input's.
-run cc-hausd 0 "$ar3" adapt cc.mesh --hausd 0.002 --geometry cc.geometry -o cc-hausd.mesh
+run cc-hausd 0 "$ar3" adapt cc.mesh --hausd 0.002 --max-passes 4 --geometry cc.geometry -o cc-hausd.mesh
 expect_in cc-hausd "surface metric: Hausdorff tolerance 0.002"
 run cc-hausd-distance 0 "$ar3" distance cc-hausd.mesh --geometry cc.geometry
 c_in=$(sed -n 's/^total.*centroids \([^ ]*\) .*/\1/p' cc-geometry-distance.log)
 c=$(sed -n 's/^total.*centroids \([^ ]*\) .*/\1/p' cc-hausd-distance.log)
 awk -v c="$c" 'BEGIN { exit !(c != "" && c + 0 <= 0.002) }' || fail "--hausd 0.002: a centroid is $c from the cylinder"
-run cc-hausd-input 0 "$ar3" adapt cc.mesh --hausd input -o cc-hausd-input.mesh --quiet
+run cc-hausd-input 0 "$ar3" adapt cc.mesh --hausd input --max-passes 3 -o cc-hausd-input.mesh --quiet
+# The exact curvature of the analytic cylinder instead of the quadric fit: within ε too.
+run cc-hausd-exact 0 "$ar3" adapt cc.mesh --hausd 0.002 --max-passes 4 --geometry cc.geometry --exact-curvature -o cc-hausd-exact.mesh
+expect_in cc-hausd-exact "surface metric: principal curvatures of the geometry"
+run cc-hausd-exact-distance 0 "$ar3" distance cc-hausd-exact.mesh --geometry cc.geometry
+c=$(sed -n 's/^total.*centroids \([^ ]*\) .*/\1/p' cc-hausd-exact-distance.log)
+awk -v c="$c" 'BEGIN { exit !(c != "" && c + 0 <= 0.002) }' || fail "--hausd 0.002 --exact-curvature: a centroid is $c from the cylinder"
+run exact-needs-hausd 2 "$ar3" adapt cc.mesh --geometry cc.geometry --exact-curvature -o bad.mesh
+expect_in exact-needs-hausd "--exact-curvature is the curvature of the surface metric: it needs --hausd"
+run exact-needs-geometry 2 "$ar3" adapt cc.mesh --hausd 0.01 --exact-curvature -o bad.mesh
+expect_in exact-needs-geometry "--exact-curvature needs a --geometry"
 # --nosurf: the boundary triangles are those of the input.
-run cc-nosurf 0 "$ar3" adapt cc.mesh --hmax 0.12 --nosurf -o cc-nosurf.mesh
+run cc-nosurf 0 "$ar3" adapt cc.mesh --hmax 0.12 --max-passes 3 --nosurf -o cc-nosurf.mesh
 expect_in cc-nosurf "boundary kept as it is (--nosurf)"
 run cc-nosurf-in 0 "$ar3" distance cc.mesh --geometry cc.geometry
 run cc-nosurf-out 0 "$ar3" distance cc-nosurf.mesh --geometry cc.geometry
@@ -381,8 +391,8 @@ else
   head -n 2 cone.cad | grep -qx "ar3-cad-association 1" || fail "cone.cad: no 'ar3-cad-association 1' header"
   [[ $(grep -cE '^[0-9]+ vertex ' cone.cad) -eq 6 ]] || fail "cone.cad: expected the 6 CAD vertices, got $(grep -cE '^[0-9]+ vertex ' cone.cad)"
   # The CAD curvature for the surface metric.
-  run cad-curvature 0 "$ar3" adapt cc.mesh --hmax 0.25 --hausd 0.01 --geometry cube-cylinder.step --cad-curvature -o cc-cadk.mesh
-  expect_in cad-curvature "principal curvatures of the CAD faces"
+  run cad-curvature 0 "$ar3" adapt cc.mesh --hmax 0.25 --hausd 0.01 --max-passes 4 --geometry cube-cylinder.step --cad-curvature -o cc-cadk.mesh
+  expect_in cad-curvature "principal curvatures of the geometry"
   # Refusals: a model of another shape names the patches that found no face;
   # an unreadable file gets OpenCASCADE's reason; options need a CAD model.
   run cad-mismatch 1 "$ar3" adapt cc.mesh --hmax 0.2 --geometry cone-cone.step -o bad.mesh

@@ -154,6 +154,57 @@ TEST(AnalyticSurface, BadParametersAreRefused) {
   }
 }
 
+// Principal curvatures by hand at chosen points: the values, and directions
+// that are unit, tangent and orthogonal; undefined on an axis or at an apex.
+TEST(AnalyticSurface, PrincipalCurvaturesByHand) {
+  auto check_frame = [](const Surface_curvature& c) {
+    EXPECT_NEAR(c.d_max.norm(), 1.0, 1e-15);
+    EXPECT_NEAR(c.d_min.norm(), 1.0, 1e-15);
+    EXPECT_NEAR(c.d_max.dot(c.d_min), 0.0, 1e-15);
+    EXPECT_NEAR(c.d_max.dot(c.normal), 0.0, 1e-15);
+    EXPECT_NEAR(c.d_min.dot(c.normal), 0.0, 1e-15);
+    EXPECT_GE(c.k_max, c.k_min);
+  };
+  const auto plane = Analytic_surface_3::plane(Vector_3(0, 0, 1), Vector_3(0, 0, 2)).curvature(Vector_3(3, 4, 5));
+  EXPECT_TRUE(plane.defined);
+  EXPECT_EQ(plane.k_max, 0.0);
+  check_frame(plane);
+  const auto sphere = Analytic_surface_3::sphere(Vector_3(1, 0, 0), 0.25).curvature(Vector_3(1, 2, 0));
+  EXPECT_DOUBLE_EQ(sphere.k_max, 4.0);
+  EXPECT_DOUBLE_EQ(sphere.k_min, 4.0);
+  check_frame(sphere);
+  EXPECT_FALSE(Analytic_surface_3::sphere(Vector_3(1, 0, 0), 0.25).curvature(Vector_3(1, 0, 0)).defined);
+  // Cylinder of radius 0.5 around z: 2 around (direction ±y at (1, 0, z)), 0 along z.
+  const auto cyl = Analytic_surface_3::cylinder(Vector_3(0, 0, 0), Vector_3(0, 0, 1), 0.5).curvature(Vector_3(1, 0, 0.3));
+  EXPECT_DOUBLE_EQ(cyl.k_max, 2.0);
+  EXPECT_EQ(cyl.k_min, 0.0);
+  EXPECT_NEAR(std::abs(cyl.d_max[1]), 1.0, 1e-15);
+  EXPECT_NEAR(std::abs(cyl.d_min[2]), 1.0, 1e-15);
+  check_frame(cyl);
+  EXPECT_FALSE(Analytic_surface_3::cylinder(Vector_3(0, 0, 0), Vector_3(0, 0, 1), 0.5).curvature(Vector_3(0, 0, 2)).defined);
+  // Cone of half angle 30° along z from the origin: the point at distance 2
+  // along the generator has ρ = 1, curvature around cos 30° / 1.
+  const double a = std::numbers::pi / 6;
+  const auto cone_surface = Analytic_surface_3::cone(Vector_3(0, 0, 0), Vector_3(0, 0, 1), a);
+  const Vector_3 on_cone(std::sin(a) * 2, 0, std::cos(a) * 2);
+  const auto cone = cone_surface.curvature(on_cone + 0.01 * cone_surface.project(on_cone).normal);
+  EXPECT_NEAR(cone.k_max, std::cos(a), 1e-14);
+  EXPECT_EQ(cone.k_min, 0.0);
+  check_frame(cone);
+  EXPECT_FALSE(cone_surface.curvature(Vector_3(0, 0, -1)).defined);  // behind the apex
+  // Torus R = 1, r = 0.25 around z: outer equator 1/1.25 around the axis,
+  // inner equator 1/0.75, top 0; always 4 around the tube.
+  const auto torus = Analytic_surface_3::torus(Vector_3(0, 0, 0), Vector_3(0, 0, 1), 1.0, 0.25);
+  const auto outer = torus.curvature(Vector_3(1.3, 0, 0)), inner = torus.curvature(Vector_3(0, 0.7, 0)),
+             top = torus.curvature(Vector_3(-1, 0, 0.3));
+  EXPECT_DOUBLE_EQ(outer.k_max, 4.0);
+  EXPECT_NEAR(outer.k_min, 1 / 1.25, 1e-15);
+  EXPECT_NEAR(inner.k_min, 1 / 0.75, 1e-14);
+  EXPECT_NEAR(top.k_min, 0.0, 1e-15);
+  for (const auto& c : {outer, inner, top}) check_frame(c);
+  EXPECT_NEAR(std::abs(outer.d_min[1]), 1.0, 1e-15);  // around the axis at (1.25, 0, 0): ±y
+}
+
 TEST(AnalyticGeometry, PatchesAndErrors) {
   Analytic_geometry_3 g;
   g.assign(5, Analytic_surface_3::cylinder(Vector_3::Zero(), Vector_3(0, 0, 1), 0.25));

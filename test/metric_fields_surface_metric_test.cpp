@@ -153,6 +153,35 @@ TEST(SurfaceMetric, CylinderIsCurvedAroundAndFlatAlong) {
   EXPECT_GT(checked, 500);
 }
 
+// From the exact curvature of the analytic cylinder (patch 2), the same
+// metric without the fit's error: around the axis exactly 1/ε = 1000, along
+// it and normal hmax⁻²; at every tube vertex, open ends included, where the
+// fit is off. A patch the geometry does not describe keeps the fit.
+TEST(SurfaceMetric, ExactCurvatureOfAnAnalyticSurface) {
+  const double r = 0.5, eps = 1e-3, hmax = 0.4;
+  const Mesh_data m = tube(r, 2.0, 48, 20);
+  Analytic_geometry_3 g;
+  g.assign(2, Analytic_surface_3::cylinder(Vector_3(0, 0, 0), Vector_3(0, 0, 1), r));
+  Surface_metric_report report;
+  const std::vector<Metric_3> metric = analytic_surface_metric(m, g, {.hausdorff = eps, .hmax = hmax}, &report);
+  EXPECT_EQ(report.unfitted, 0u);
+  int checked = 0;
+  for (Index v = 0; v < m.points.size(); ++v) {
+    const Vector_3 n(m.points[v][0] / r, m.points[v][1] / r, 0);
+    const Vector_3 around = Vector_3(0, 0, 1).cross(n);
+    EXPECT_NEAR(around.dot(metric[v].matrix() * around), 1000.0, 1e-9) << v;
+    EXPECT_NEAR(metric[v].matrix()(2, 2), 1 / (hmax * hmax), 1e-9) << v;
+    EXPECT_NEAR(n.dot(metric[v].matrix() * n), 1 / (hmax * hmax), 1e-9) << v;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 48 * 21);
+  // Patch 2 not described: the quadric fit, as surface_metric().
+  const Analytic_geometry_3 none;
+  const std::vector<Metric_3> fitted = analytic_surface_metric(m, none, {.hausdorff = eps, .hmax = hmax});
+  const std::vector<Metric_3> reference = surface_metric(m, {.hausdorff = eps, .hmax = hmax});
+  for (Index v = 0; v < m.points.size(); ++v) EXPECT_EQ(fitted[v].matrix(), reference[v].matrix()) << v;
+}
+
 TEST(SurfaceMetric, FlatPatchesAndRidgesGetHmax) {
   // Two faces of a unit cube meeting along an edge, 5×5 squares each: patches 1 and 2.
   Mesh_data m;

@@ -66,7 +66,6 @@ grep -q 'interrupted by SIGINT' adapt.err ||
 start=$(date +%s%N)
 "$ar3" convert big.meshb whole.vtu --vtu-ascii > /dev/null
 duration_ms=$((($(date +%s%N) - start) / 1000000))
-rm -f whole.vtu
 # A signal that arrives before main() (while the shared libraries, OpenCASCADE's
 # among them, are loaded) meets no handler yet: each signal is timed from the
 # moment this ar3 has opened big.meshb, which main() does after installing it.
@@ -99,7 +98,11 @@ for k in 1 2 3 4 5 6 7 8 9 10; do
   else
     interrupted=$((interrupted + 1))
     [[ $status -eq 143 ]] || fail "SIGTERM after $delay_ms ms: exit status $status, expected 143 (128 + SIGTERM)"
-    [[ ! -e out.vtu ]] || fail "SIGTERM after $delay_ms ms: out.vtu exists"
+    # A signal after the rename (the file complete, the process on its way
+    # out) may still end it with 143: out.vtu is then the whole conversion.
+    if [[ -e out.vtu ]]; then
+      cmp -s out.vtu whole.vtu || fail "SIGTERM after $delay_ms ms: a partial out.vtu under the requested name"
+    fi
     grep -q 'interrupted by SIGTERM' convert.err ||
       fail "SIGTERM after $delay_ms ms: no message on standard error: $handler_hint"
   fi
@@ -108,6 +111,7 @@ for k in 1 2 3 4 5 6 7 8 9 10; do
   rm -f out.vtu
 done
 echo "$interrupted of 10 conversions were interrupted"
+[[ $interrupted -gt 0 ]] || fail "no conversion was interrupted: the signals all came after the end"
 # In the sanitizer build a finding exits 1 like an error: look for the report.
 ! grep -Eq 'Sanitizer|runtime error:' adapt.err convert-all.err || fail "a sanitizer report: $(grep -Eh -m 3 'Sanitizer|runtime error:' adapt.err convert-all.err)"
 [[ "$(sha256sum in.mesh)" == "$input_sum" ]] || fail "the input changed"

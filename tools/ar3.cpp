@@ -672,6 +672,11 @@ int run_adapt(const Arguments& a) {
                       " needs --geometry MODEL (.step, .stp, .iges, .igs or .brep)"};
   const std::string cad_out = a.get("--cad-association");
   if (a.has("--cad-association") && cad_out.empty()) throw Usage_error{"--cad-association needs a file name"};
+  // --exact-curvature: the geometry's own curvatures (analytic or CAD) for the surface metric.
+  const bool exact_curvature = cad_curvature || a.has("--exact-curvature");
+  if (exact_curvature && !hausd) throw Usage_error{"--exact-curvature is the curvature of the surface metric: it needs --hausd"};
+  if (exact_curvature && geometry_path.empty())
+    throw Usage_error{"--exact-curvature needs a --geometry of analytic surfaces (.geometry) or a CAD model"};
   ar3::Classification_options classification;
   classification.ridge_angle_degrees = a.real("--angle", classification.ridge_angle_degrees);
   if (!(classification.ridge_angle_degrees > 0.0 && classification.ridge_angle_degrees < 180.0))
@@ -742,10 +747,17 @@ int run_adapt(const Arguments& a) {
     }
     const ar3::Surface_metric_parameters sp{.hausdorff = hausd_eps, .hmin = p.hmin, .hmax = hmax};
     std::vector<ar3::Metric_3> sm;
+    if (exact_curvature && !geometry->analytic() && !ar3::is_cad_model_path(geometry_path))
+      throw Usage_error{"--exact-curvature needs a --geometry of analytic surfaces (.geometry) or a CAD model, not " +
+                        geometry_path};
+    if (exact_curvature && geometry->analytic())
+      sm = ar3::analytic_surface_metric(input, *geometry->analytic(), sp, &surface_report);
 #ifdef AR3_HAVE_OCCT
-    if (cad_curvature) sm = ar3::cad_surface_metric(input, *geometry->cad(), sp, &surface_report);
+    else if (exact_curvature && geometry->cad())
+      sm = ar3::cad_surface_metric(input, *geometry->cad(), sp, &surface_report);
 #endif
-    if (!cad_curvature) sm = ar3::surface_metric(input, sp, &surface_report);
+    else
+      sm = ar3::surface_metric(input, sp, &surface_report);
     if (solution_field) {
       for (std::size_t v = 0; v < sm.size(); ++v) sm[v] = ar3::intersection(solution_field->metrics()[v], sm[v]);
       solution_field.emplace(input, std::move(sm));
@@ -776,8 +788,8 @@ int run_adapt(const Arguments& a) {
     if (geometry) std::cout << "geometry: " << geometry->description() << "\n";
 #ifdef AR3_HAVE_OCCT
     if (geometry && geometry->cad()) std::cout << geometry->cad()->association_text();
-    if (cad_curvature) std::cout << "surface metric: principal curvatures of the CAD faces (not the quadric fit)\n";
 #endif
+    if (exact_curvature) std::cout << "surface metric: principal curvatures of the geometry (not the quadric fit)\n";
     if (p.keep_boundary) std::cout << "boundary kept as it is (--nosurf)\n";
     std::cout << ar3::pass_line_header(cycles > 1) << "\n";
   }
@@ -1149,6 +1161,8 @@ std::vector<Command> commands() {
             "intersected with the volume metric; 'input': the input surface's own deviation. Without\n"
             "a volume metric, sizes away from the surface are hmax (default: bounding-box diagonal / 10)\n"
             "and --hgrad defaults to 1.3"},
+           {{"--exact-curvature"}, Arity::flag, "", "with --hausd and a --geometry of analytic surfaces or a CAD model: the surface\n"
+                                                    "metric from the geometry's principal curvatures instead of the quadric fit"},
            {{"--cad-curvature"}, Arity::flag, "", "with --hausd and a CAD --geometry: the CAD faces' principal curvatures\n"
             "instead of the quadric fit"},
            {{"--cad-association"}, Arity::value, "FILE", "with a CAD --geometry: write per boundary vertex its CAD face (u, v),\n"

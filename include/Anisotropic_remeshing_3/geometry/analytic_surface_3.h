@@ -18,6 +18,13 @@
 // Normals point away from the centre, the axis or the tube centre (the plane's
 // is the given n). Points on an axis or at a centre, where the closest point
 // is not unique, take a fixed choice and are flagged by `ambiguous`.
+//
+// Principal curvatures at the closest point (`curvature`, unsigned here: the
+// surface metric uses |κ|): plane 0, 0; sphere 1/r, 1/r; cylinder 1/r around
+// the axis, 0 along it; cone cos α / ρ around (ρ the distance to the axis), 0
+// along the generator, undefined at the apex; torus 1/r around the tube and
+// |cos θ| / (R + r cos θ) around the axis (θ the angle on the tube from the
+// outer equator).
 #ifndef ANISOTROPIC_REMESHING_3_GEOMETRY_ANALYTIC_SURFACE_3_H
 #define ANISOTROPIC_REMESHING_3_GEOMETRY_ANALYTIC_SURFACE_3_H
 
@@ -38,6 +45,15 @@ struct Surface_projection {
   Vector_3 point;
   Vector_3 normal;
   bool ambiguous = false;  ///< p was on an axis or at a centre: one of several closest points
+};
+
+/// Principal curvatures at a surface point, k_max ≥ k_min, along the unit
+/// tangents d_max, d_min, with the unit normal; not `defined` at singular
+/// points (a cone's apex, an axis).
+struct Surface_curvature {
+  bool defined = false;
+  double k_max = 0.0, k_min = 0.0;
+  Vector_3 d_max = Vector_3::Zero(), d_min = Vector_3::Zero(), normal = Vector_3::Zero();
 };
 
 /// A geometry the projection step can use: closest point and normal per patch.
@@ -73,9 +89,27 @@ inline Axial axial(const Vector_3& p, const Vector_3& c, const Vector_3& a) {
 
 }  // namespace geometry_detail
 
+namespace geometry_detail {
+
+/// Curvature k1 along d1 and k2 along n × d1 (ordered so that k_max ≥ k_min).
+inline Surface_curvature principal(const Vector_3& n, const Vector_3& d1, double k1, double k2, bool defined = true) {
+  Surface_curvature c;
+  c.defined = defined;
+  c.normal = n;
+  const Vector_3 d2 = n.cross(d1).normalized();
+  if (k1 >= k2) c.k_max = k1, c.d_max = d1, c.k_min = k2, c.d_min = d2;
+  else c.k_max = k2, c.d_max = d2, c.k_min = k1, c.d_min = d1;
+  return c;
+}
+
+}  // namespace geometry_detail
+
 struct Plane_surface {
   Vector_3 point, normal;  // normal: unit
   Surface_projection project(const Vector_3& p) const { return {p - (p - point).dot(normal) * normal, normal}; }
+  Surface_curvature curvature(const Vector_3&) const {
+    return geometry_detail::principal(normal, geometry_detail::any_orthogonal(normal), 0.0, 0.0);
+  }
 };
 
 struct Sphere_surface {
@@ -88,6 +122,11 @@ struct Sphere_surface {
     const Vector_3 e = at_centre ? Vector_3(0, 0, 1) : Vector_3(d / n);
     return {center + radius * e, e, at_centre};
   }
+  Surface_curvature curvature(const Vector_3& p) const {
+    const Surface_projection q = project(p);
+    return geometry_detail::principal(q.normal, geometry_detail::any_orthogonal(q.normal), 1.0 / radius, 1.0 / radius,
+                                      !q.ambiguous);
+  }
 };
 
 struct Cylinder_surface {
@@ -96,6 +135,10 @@ struct Cylinder_surface {
   Surface_projection project(const Vector_3& p) const {
     const geometry_detail::Axial x = geometry_detail::axial(p, point, axis);
     return {point + x.z * axis + radius * x.e, x.e, x.on_axis};
+  }
+  Surface_curvature curvature(const Vector_3& p) const {
+    const geometry_detail::Axial x = geometry_detail::axial(p, point, axis);
+    return geometry_detail::principal(x.e, axis.cross(x.e).normalized(), 1.0 / radius, 0.0, !x.on_axis);
   }
 };
 
@@ -111,6 +154,14 @@ struct Cone_surface {
     if (t <= 0.0) return {apex, normal, true};  // behind the apex: the apex is closest
     return {apex + t * generator, normal, x.on_axis};
   }
+  Surface_curvature curvature(const Vector_3& p) const {
+    const geometry_detail::Axial x = geometry_detail::axial(p, apex, axis);
+    const double s = std::sin(half_angle), c = std::cos(half_angle);
+    const double t = x.rho * s + x.z * c, rho = t * s;  // the closest point's distance to the axis
+    const Vector_3 normal = -s * axis + c * x.e;
+    const bool defined = !x.on_axis && rho > 0.0;
+    return geometry_detail::principal(normal, axis.cross(x.e).normalized(), defined ? c / rho : 0.0, 0.0, defined);
+  }
 };
 
 struct Torus_surface {
@@ -124,6 +175,14 @@ struct Torus_surface {
     const bool at_tube_centre = !(n > 1e-14 * minor_radius);
     const Vector_3 e = at_tube_centre ? x.e : Vector_3(d / n);
     return {tube_centre + minor_radius * e, e, x.on_axis || at_tube_centre};
+  }
+  Surface_curvature curvature(const Vector_3& p) const {
+    const geometry_detail::Axial x = geometry_detail::axial(p, center, axis);
+    const Surface_projection q = project(p);
+    const double cos_theta = q.normal.dot(x.e);  // 1 on the outer equator, −1 on the inner
+    const double around_axis = std::abs(cos_theta) / (major_radius + minor_radius * cos_theta);
+    return geometry_detail::principal(q.normal, axis.cross(x.e).normalized(), around_axis, 1.0 / minor_radius,
+                                      !q.ambiguous);
   }
 };
 
@@ -162,6 +221,10 @@ class Analytic_surface_3 {
   Surface_projection project(const Vector_3& p) const {
     return std::visit([&](const auto& s) { return s.project(p); }, kind_);
   }
+  /// Principal curvatures (unsigned) at the closest point to p.
+  Surface_curvature curvature(const Vector_3& p) const {
+    return std::visit([&](const auto& s) { return s.curvature(p); }, kind_);
+  }
   /// Unsigned distance from p to the surface.
   double distance(const Vector_3& p) const { return (project(p).point - p).norm(); }
   const std::string& name() const { return name_; }
@@ -198,6 +261,8 @@ class Analytic_geometry_3 {
   }
   /// The closest point of patch `patch`'s surface to p, and its normal.
   Surface_projection project(int patch, const Vector_3& p) const { return surface(patch).project(p); }
+  /// The principal curvatures of patch `patch`'s surface at the closest point to p.
+  Surface_curvature curvature(int patch, const Vector_3& p) const { return surface(patch).curvature(p); }
   const std::map<int, Analytic_surface_3>& surfaces() const { return surfaces_; }
   /// The line of the geometry file that gave a patch its surface (0: none).
   void set_line(int patch, int line) { lines_[patch] = line; }

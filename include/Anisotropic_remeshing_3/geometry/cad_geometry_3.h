@@ -139,11 +139,9 @@ inline const char* entity_name(Cad_location::Entity e) {
 
 /// Principal curvatures of a face at a point (BRepLProp_SLProps), with the
 /// face-oriented normal: k_max ≥ k_min (signed, OpenCASCADE's convention).
-struct Cad_curvature {
-  bool defined = false;  ///< false at singular points (a cone's apex)
-  double k_max = 0.0, k_min = 0.0;
-  Vector_3 d_max = Vector_3::Zero(), d_min = Vector_3::Zero(), normal = Vector_3::Zero();
-};
+/// Principal curvatures of a face (geometry/analytic_surface_3.h); not
+/// `defined` at singular points (a cone's apex).
+using Cad_curvature = Surface_curvature;
 
 namespace cad_detail {
 

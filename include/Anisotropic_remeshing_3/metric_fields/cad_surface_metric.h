@@ -32,17 +32,6 @@
 
 namespace Anisotropic_remeshing_3 {
 
-/// The quadric of eqs. 8–10 a face's curvatures give at a point (a = κ1/2,
-/// b = κ2/2, c = 0 in the principal frame); not `fitted` where undefined.
-inline Local_quadric cad_local_quadric(const Cad_curvature& c) {
-  Local_quadric q;
-  if (!c.defined) return q;
-  q.u = c.d_max, q.v = c.d_min, q.n = c.normal;
-  q.a = 0.5 * c.k_max, q.b = 0.5 * c.k_min, q.c = 0.0;
-  q.fitted = true;
-  return q;
-}
-
 /// The curvature of the patch's CAD face at boundary vertex v of `mesh`
 /// (the face's closest point to it).
 inline Cad_curvature cad_vertex_curvature(const Mesh_data& mesh, const Cad_geometry_3& g, Index v, int patch) {
@@ -58,30 +47,13 @@ inline Cad_curvature cad_vertex_curvature(const Mesh_data& mesh, const Cad_geome
 inline std::vector<Metric_3> cad_surface_metric(const Mesh_data& mesh, const Cad_geometry_3& g,
                                                 const Surface_metric_parameters& p,
                                                 Surface_metric_report* report = nullptr) {
-  if (!(p.hmax > 0.0) || !std::isfinite(p.hmax)) throw Error("CAD surface metric: hmax must be a positive number");
-  if (!(p.hmin >= 0.0 && p.hmin <= p.hmax)) throw Error("CAD surface metric: need 0 <= hmin <= hmax");
-  if (!(p.hausdorff >= 0.0) || !std::isfinite(p.hausdorff))
-    throw Error("CAD surface metric: the Hausdorff tolerance must be a positive number (or 0: the mesh's own deviation)");
-  Surface_metric_report r;
-  r.input_deviation = surface_deviation(mesh, boundary_geometry(mesh));
-  r.hausdorff = p.hausdorff > 0.0 ? p.hausdorff : r.input_deviation;
-  const cad_detail::Boundary_topology topo = cad_detail::boundary_topology(mesh);
-  std::vector<Metric_3> metrics(mesh.points.size(), Metric_3::isotropic(p.hmax));
-  for (Index v = 0; v < mesh.points.size(); ++v) {
-    if (topo.patches[v].empty()) continue;
-    ++r.surface_vertices;
-    bool first = true;
-    for (int patch : topo.patches[v]) {
-      if (!g.has_patch(patch)) continue;
-      const Local_quadric q = cad_local_quadric(cad_vertex_curvature(mesh, g, v, patch));
-      if (!q.fitted) ++r.unfitted;
-      const Metric_3 m = quadric_metric(q, r.hausdorff, p.hmin, p.hmax);
-      metrics[v] = first ? m : intersection(metrics[v], m);
-      first = false;
-    }
-  }
-  if (report) *report = r;
-  return metrics;
+  return exact_surface_metric(
+      mesh, p,
+      [&](Index v, int patch) -> std::optional<Surface_curvature> {
+        if (!g.has_patch(patch)) return std::nullopt;
+        return cad_vertex_curvature(mesh, g, v, patch);
+      },
+      report);
 }
 
 }  // namespace Anisotropic_remeshing_3

@@ -28,6 +28,7 @@
 
 #include <Anisotropic_remeshing_3/Metric_3.h>
 #include <Anisotropic_remeshing_3/error.h>
+#include <Anisotropic_remeshing_3/geometry/analytic_surface_3.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
 
 #include <Eigen/Cholesky>
@@ -37,6 +38,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -213,9 +215,26 @@ inline Metric_3 quadric_metric(const Local_quadric& q, double epsilon, double hm
   return m;
 }
 
-/// The surface metric at every vertex of `mesh` (interior vertices: hmax⁻² I).
-inline std::vector<Metric_3> surface_metric(const Mesh_data& mesh, const Surface_metric_parameters& p,
-                                            Surface_metric_report* report = nullptr) {
+/// The quadric of eqs. 8–10 that exact principal curvatures give (a = κ1/2,
+/// b = κ2/2, c = 0 in the principal frame); not `fitted` where undefined.
+inline Local_quadric curvature_quadric(const Surface_curvature& c) {
+  Local_quadric q;
+  if (!c.defined) return q;
+  q.u = c.d_max, q.v = c.d_min, q.n = c.normal;
+  q.a = 0.5 * c.k_max, q.b = 0.5 * c.k_min, q.c = 0.0;
+  q.fitted = true;
+  return q;
+}
+
+/// The surface metric of eq. 10 from exact curvatures instead of the quadric
+/// fit: `curvature(v, patch)` -> Surface_curvature at boundary vertex v of
+/// `patch` (a patch it returns std::nullopt for keeps the quadric fit). The
+/// sizes, ε (from the input's deviation when p.hausdorff is 0), the
+/// intersection over a vertex's patches and the report are surface_metric()'s;
+/// `report->unfitted` counts the pairs where the curvature is undefined.
+template <class Curvature>
+std::vector<Metric_3> exact_surface_metric(const Mesh_data& mesh, const Surface_metric_parameters& p,
+                                           Curvature&& curvature, Surface_metric_report* report = nullptr) {
   if (!(p.hmax > 0.0) || !std::isfinite(p.hmax)) throw Error("surface metric: hmax must be a positive number");
   if (!(p.hmin >= 0.0 && p.hmin <= p.hmax)) throw Error("surface metric: need 0 <= hmin <= hmax");
   if (!(p.hausdorff >= 0.0) || !std::isfinite(p.hausdorff))
@@ -230,7 +249,8 @@ inline std::vector<Metric_3> surface_metric(const Mesh_data& mesh, const Surface
     ++r.surface_vertices;
     bool first = true;
     for (const auto& s : g.stars[v]) {
-      const Local_quadric q = fit_local_quadric(mesh, g, v, s);
+      const std::optional<Surface_curvature> c = curvature(v, s.patch);
+      const Local_quadric q = c ? curvature_quadric(*c) : fit_local_quadric(mesh, g, v, s);
       if (!q.fitted) ++r.unfitted;
       const Metric_3 m = quadric_metric(q, r.hausdorff, p.hmin, p.hmax);
       metrics[v] = first ? m : intersection(metrics[v], m);
@@ -239,6 +259,27 @@ inline std::vector<Metric_3> surface_metric(const Mesh_data& mesh, const Surface
   }
   if (report) *report = r;
   return metrics;
+}
+
+/// The surface metric at every vertex of `mesh` (interior vertices: hmax⁻² I).
+inline std::vector<Metric_3> surface_metric(const Mesh_data& mesh, const Surface_metric_parameters& p,
+                                            Surface_metric_report* report = nullptr) {
+  return exact_surface_metric(
+      mesh, p, [](Index, int) { return std::optional<Surface_curvature>(); }, report);
+}
+
+/// The surface metric from the exact curvatures of the analytic surfaces of
+/// `g` at the patches it describes (the quadric fit on the others).
+inline std::vector<Metric_3> analytic_surface_metric(const Mesh_data& mesh, const Analytic_geometry_3& g,
+                                                     const Surface_metric_parameters& p,
+                                                     Surface_metric_report* report = nullptr) {
+  return exact_surface_metric(
+      mesh, p,
+      [&](Index v, int patch) -> std::optional<Surface_curvature> {
+        if (!g.has_patch(patch)) return std::nullopt;
+        return g.curvature(patch, Vector_3(mesh.points[v][0], mesh.points[v][1], mesh.points[v][2]));
+      },
+      report);
 }
 
 }  // namespace Anisotropic_remeshing_3
