@@ -29,8 +29,10 @@ file(GLOB AR3_SCRIPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.
 foreach(script ${AR3_SCRIPT_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME ${name} COMMAND bash ${script} "$<$<TARGET_EXISTS:ar3>:$<TARGET_FILE:ar3>>" ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${name}.work)
-  # Many ar3 runs each: under the sanitizers (30-45x slower) more than ctest's default 1500 s.
-  set_tests_properties(${name} PROPERTIES TIMEOUT 3000)
+  # Many ar3 runs each: under the sanitizers (30-45x slower) more than ctest's
+  # default 1500 s. A high cost makes `ctest -j` start these long serial runs
+  # first, beside the unit tests, rather than last.
+  set_tests_properties(${name} PROPERTIES TIMEOUT 3000 COST 10000)
 endforeach()
 
 # Compile-time concept check: a call of adapt() with a broken mesh type must
