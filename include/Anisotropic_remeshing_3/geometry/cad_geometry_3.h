@@ -855,6 +855,12 @@ class Cad_geometry_3 {
     const Cad_location r = model_->project_on_face(face_of(patch), p);
     return {r.point, r.normal, r.ambiguous};
   }
+  /// The principal curvatures of the patch's face at its closest point to p.
+  Surface_curvature curvature(int patch, const Vector_3& p) const {
+    const int face = face_of(patch);
+    const Cad_location l = model_->project_on_face(face, p);
+    return model_->curvature(face, l.u, l.v);
+  }
   /// The closest point to p on the CAD edges the faces of patches a and b
   /// share (the ridge between them); nullopt when they share none.
   std::optional<Vector_3> project_ridge(int patch_a, int patch_b, const Vector_3& p) const {

@@ -35,10 +35,7 @@ namespace Anisotropic_remeshing_3 {
 /// The curvature of the patch's CAD face at boundary vertex v of `mesh`
 /// (the face's closest point to it).
 inline Cad_curvature cad_vertex_curvature(const Mesh_data& mesh, const Cad_geometry_3& g, Index v, int patch) {
-  const Vector_3 x(mesh.points[v][0], mesh.points[v][1], mesh.points[v][2]);
-  const int face = g.face_of(patch);
-  const Cad_location l = g.model().project_on_face(face, x);
-  return g.model().curvature(face, l.u, l.v);
+  return g.curvature(patch, Vector_3(mesh.points[v][0], mesh.points[v][1], mesh.points[v][2]));
 }
 
 /// The surface metric at every vertex of `mesh` from the CAD curvatures
@@ -47,13 +44,7 @@ inline Cad_curvature cad_vertex_curvature(const Mesh_data& mesh, const Cad_geome
 inline std::vector<Metric_3> cad_surface_metric(const Mesh_data& mesh, const Cad_geometry_3& g,
                                                 const Surface_metric_parameters& p,
                                                 Surface_metric_report* report = nullptr) {
-  return exact_surface_metric(
-      mesh, p,
-      [&](Index v, int patch) -> std::optional<Surface_curvature> {
-        if (!g.has_patch(patch)) return std::nullopt;
-        return cad_vertex_curvature(mesh, g, v, patch);
-      },
-      report);
+  return geometry_surface_metric(mesh, g, p, report);
 }
 
 }  // namespace Anisotropic_remeshing_3

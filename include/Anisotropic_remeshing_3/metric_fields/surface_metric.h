@@ -35,6 +35,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <map>
 #include <set>
 #include <string>
@@ -268,11 +269,17 @@ inline std::vector<Metric_3> surface_metric(const Mesh_data& mesh, const Surface
       mesh, p, [](Index, int) { return std::optional<Surface_curvature>(); }, report);
 }
 
-/// The surface metric from the exact curvatures of the analytic surfaces of
-/// `g` at the patches it describes (the quadric fit on the others).
-inline std::vector<Metric_3> analytic_surface_metric(const Mesh_data& mesh, const Analytic_geometry_3& g,
-                                                     const Surface_metric_parameters& p,
-                                                     Surface_metric_report* report = nullptr) {
+/// The surface metric from the exact curvatures of a geometry that gives
+/// them, `g.curvature(patch, p)` -> Surface_curvature at the closest point
+/// (Analytic_geometry_3, Cad_geometry_3), at the patches it describes; the
+/// quadric fit on the others.
+template <class G>
+  requires requires(const G& g, int patch, const Vector_3& p) {
+    { g.has_patch(patch) } -> std::convertible_to<bool>;
+    { g.curvature(patch, p) } -> std::convertible_to<Surface_curvature>;
+  }
+std::vector<Metric_3> geometry_surface_metric(const Mesh_data& mesh, const G& g, const Surface_metric_parameters& p,
+                                              Surface_metric_report* report = nullptr) {
   return exact_surface_metric(
       mesh, p,
       [&](Index v, int patch) -> std::optional<Surface_curvature> {
@@ -280,6 +287,13 @@ inline std::vector<Metric_3> analytic_surface_metric(const Mesh_data& mesh, cons
         return g.curvature(patch, Vector_3(mesh.points[v][0], mesh.points[v][1], mesh.points[v][2]));
       },
       report);
+}
+
+/// The surface metric from the analytic surfaces' exact curvatures.
+inline std::vector<Metric_3> analytic_surface_metric(const Mesh_data& mesh, const Analytic_geometry_3& g,
+                                                     const Surface_metric_parameters& p,
+                                                     Surface_metric_report* report = nullptr) {
+  return geometry_surface_metric(mesh, g, p, report);
 }
 
 }  // namespace Anisotropic_remeshing_3
