@@ -1,26 +1,75 @@
 #!/usr/bin/env bash
-# Boundary layers on the sphere in a box (doc/boundary_layers.md): adapt the
-# mesh isotropically (h = 0.1, the analytic sphere), add 10 layers with
-# h0 = 1e-5, q = 1.2 (`ar3 layers`), and, for comparison, the metric route
-# (`ar3 metric --boundary-layer` then `ar3 adapt`) with h0 = 5e-3.
+# Boundary layers (doc/boundary_layers.md), both routes, on the sphere in a box
+# first adapted isotropically (h = 0.1 on the analytic sphere) and on the
+# NACA 0012 wing in a box (data/naca-wing-in-box.mesh, as made by gmsh):
+#   - layer by layer (`ar3 layers`): sphere h0 = 1e-5 and 1e-3, wing h0 = 1e-4,
+#     q = 1.2, 10 layers;
+#   - the metric route (`ar3 adapt --boundary-layer`: M_bl of eq. 11 at every
+#     point, then the unit mesh), sphere h0 = 1e-3, q = 1.2, 10 layers, hmax 0.1;
+#   - for every result: `ar3 columns` (the wall-aligned cells, the same measure
+#     for both routes), `ar3 check`, the UGAWG statistics in M_bl (`ar3 metric
+#     --boundary-layer` on the result, then `ar3 stats`), wall time and peak
+#     memory (/usr/bin/time -v);
+#   - zoomed cuts of both sphere results and of the wing (doc/images/bl-*.png).
 # Usage: benchmark/boundary_layers.sh BUILD_DIR  -> benchmark/results/boundary-layers/*.json
 set -euo pipefail
 build=${1:?usage: $0 BUILD_DIR}
 src=$(cd "$(dirname "$0")/.." && pwd)
 ar3=$build/tools/ar3
 out=$src/benchmark/results/boundary-layers
+images=$src/doc/images
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-mkdir -p "$out"
+mkdir -p "$out" "$images"
+
+# timed NAME CMD...: runs CMD under /usr/bin/time -v; NAME.time holds wall time and peak memory.
+timed() {
+  local name=$1
+  shift
+  /usr/bin/time -v "$@" > "$work/$name.log" 2> "$work/$name.time"
+  cat "$work/$name.log"
+  local wall rss
+  wall=$(awk -F': ' '/Elapsed \(wall clock\)/{print $2}' "$work/$name.time")
+  rss=$(awk -F': ' '/Maximum resident set size/{print $2}' "$work/$name.time")
+  printf '{"run": "%s", "wall_clock": "%s", "peak_rss_kib": %s}\n' "$name" "$wall" "$rss" > "$out/$name-time.json"
+  echo "$name: wall $wall, peak RSS $rss KiB"
+}
+
+# measure NAME MESH BODY H0: columns, validity and statistics in M_bl of a result.
+measure() {
+  local name=$1 mesh=$2 body=$3 h0=$4
+  "$ar3" columns "$mesh" --body "$body" --h0 "$h0" --growth 1.2 --layers 10 --json "$out/$name-columns.json"
+  "$ar3" check "$mesh"
+  "$ar3" metric "$mesh" --boundary-layer --body "$body" --h0 "$h0" --growth 1.2 --layers 10 --hmax 0.1 \
+    -o "$work/$name-bl.sol" > /dev/null
+  "$ar3" stats "$mesh" --metric "$work/$name-bl.sol" --json "$out/$name-stats-in-Mbl.json" > /dev/null
+}
+
 n=$(awk '/^Vertices/{getline; print $1; exit}' "$src/data/sphere-in-box.mesh")
 { printf 'MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n%s\n1 1\n' "$n"; for ((i = 0; i < n; ++i)); do echo 0.1; done; echo End; } > "$work/iso.sol"
 "$ar3" adapt "$src/data/sphere-in-box.mesh" --metric "$work/iso.sol" --geometry "$src/data/sphere-in-box.geometry" \
   -o "$work/sphere-iso.mesh" -q --json "$out/sphere-isotropic-adapt.json" > /dev/null
-/usr/bin/time -f '%e s wall' "$ar3" layers "$work/sphere-iso.mesh" --body 7 --h0 1e-5 --growth 1.2 --layers 10 \
-  -o "$work/sphere-layers.mesh" --json "$out/sphere-layers.json"
-"$ar3" check "$work/sphere-layers.mesh"
-"$ar3" metric "$work/sphere-iso.mesh" --boundary-layer --body 7 --h0 5e-3 --growth 1.2 --layers 10 --hmax 0.1 \
-  --hgrad 1.5 -o "$work/bl.sol"
-/usr/bin/time -f '%e s wall' timeout 900 "$ar3" adapt "$work/sphere-iso.mesh" --metric "$work/bl.sol" \
-  --geometry "$src/data/sphere-in-box.geometry" -o "$work/sphere-direct.mesh" -q --json "$out/sphere-direct-adapt.json" \
-  || echo "the metric route did not finish in 900 s"
+
+for h0 in 1e-5 1e-3; do
+  timed "sphere-layers-h0-$h0" "$ar3" layers "$work/sphere-iso.mesh" --body 7 --h0 $h0 --growth 1.2 --layers 10 \
+    -o "$work/sphere-layers-$h0.mesh" --json "$out/sphere-layers-h0-$h0.json"
+  measure "sphere-layers-h0-$h0" "$work/sphere-layers-$h0.mesh" 7 $h0
+done
+timed sphere-metric-route-h0-1e-3 "$ar3" adapt "$work/sphere-iso.mesh" --boundary-layer --body 7 --h0 1e-3 --growth 1.2 \
+  --layers 10 --hmax 0.1 --hgrad 1.5 --geometry "$src/data/sphere-in-box.geometry" -o "$work/sphere-direct.mesh" -q \
+  --json "$out/sphere-metric-route-h0-1e-3.json"
+measure sphere-metric-route-h0-1e-3 "$work/sphere-direct.mesh" 7 1e-3
+
+timed wing-layers-h0-1e-4 "$ar3" layers "$src/data/naca-wing-in-box.mesh" --body 7 --h0 1e-4 --growth 1.2 --layers 10 \
+  -o "$work/wing-layers.mesh" --json "$out/wing-layers-h0-1e-4.json"
+measure wing-layers-h0-1e-4 "$work/wing-layers.mesh" 7 1e-4
+
+# Pictures: cuts coloured by the quality in M_bl, zoomed on the wall.
+picture() {
+  local name=$1 mesh=$2 cut=$3 window=$4
+  "$ar3" plot "$mesh" --metric "$work/$name-bl.sol" --cut "$cut" --window "$window" -o "$work/$name" > /dev/null
+  rsvg-convert -w 760 "$work/$name-cut.svg" -o "$images/bl-$name-cut.png"
+}
+picture sphere-layers-h0-1e-3 "$work/sphere-layers-1e-3.mesh" z=0.001 0.44,0.56,-0.06,0.06
+picture sphere-metric-route-h0-1e-3 "$work/sphere-direct.mesh" z=0.001 0.44,0.56,-0.06,0.06
+picture wing-layers-h0-1e-4 "$work/wing-layers.mesh" z=0.5 0.9,1.02,-0.06,0.06

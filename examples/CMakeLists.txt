@@ -25,3 +25,12 @@ add_executable(mesh_3_then_adapt mesh_3_then_adapt.cpp)
 target_link_libraries(mesh_3_then_adapt PRIVATE Anisotropic_remeshing_3::Anisotropic_remeshing_3 ar3_build_flags)
 add_test(NAME example_mesh_3_then_adapt
          COMMAND mesh_3_then_adapt ${CMAKE_CURRENT_BINARY_DIR}/torus-adapted)
+
+# Boundary layers layer by layer (examples/boundary_layers.cpp): 10 layers on
+# the sphere in a box; exits non-zero unless the result is valid, the mesh
+# away from the layers is the input's and every column edge is along grad phi.
+add_executable(boundary_layers boundary_layers.cpp)
+target_link_libraries(boundary_layers PRIVATE Anisotropic_remeshing_3::Anisotropic_remeshing_3 ar3_build_flags)
+add_test(NAME example_boundary_layers
+         COMMAND boundary_layers ${PROJECT_SOURCE_DIR}/data/sphere-in-box.mesh 7
+                 ${CMAKE_CURRENT_BINARY_DIR}/sphere-layers.vtu)

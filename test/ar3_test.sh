@@ -416,6 +416,36 @@ expect_in bl-layers "heights within 20 % of h0 q^k: 159 of 159 full columns"
 run bl-layers-check 0 "$ar3" check sib-layers.mesh
 expect_in bl-layers-check "valid tetrahedral mesh: 2556 vertices"
 grep -q '"layers_complete": 10' bl.json || fail "bl.json: no layers_complete 10"
+# Every column point is inserted on grad phi; the report-free measure finds the columns.
+expect_in bl-layers "column edges within 15 deg of grad phi: 1590 of 1590"
+run bl-columns 0 "$ar3" columns sib-layers.mesh --body 7 --h0 1e-5 --growth 1.2 --layers 10 --json columns.json
+expect_in bl-columns "159 of 159 body vertices off ridges (0 on ridges left out) with >= 10 cells"
+grep -q '"full_columns": 159' columns.json || fail "columns.json: no full_columns 159"
+run bl-columns-input 0 "$ar3" columns sib.mesh --body 7 --h0 1e-5 --growth 1.2 --layers 10
+expect_in bl-columns-input "0 of 159 body vertices off ridges"
+# A box face as the body: at its rim grad phi lies in the side walls; those columns stop and say where.
+run bl-rim 0 "$ar3" layers sib.mesh --body 1 --h0 1e-3 --growth 1.2 --layers 3 -o sib-rim.mesh
+expect_in bl-rim "stopped: layer 1 at body vertex"
+expect_in bl-rim "cannot be inserted without an invalid tet"
+run bl-rim-check 0 "$ar3" check sib-rim.mesh
+# The metric route with M_bl evaluated at every point (ar3 adapt --boundary-layer).
+run bl-adapt-exact 0 "$ar3" adapt sib.mesh --boundary-layer --body 7 --h0 0.02 --growth 1.3 --layers 3 --hmax 0.3 \
+  --max-passes 2 -o sib-blx.mesh
+expect_in bl-adapt-exact "boundary-layer metric (eq. 11) on patches 7: h0 0.02, growth 1.3, 3 layers"
+run bl-adapt-exact-check 0 "$ar3" check sib-blx.mesh
+run bl-adapt-no-bl 2 "$ar3" adapt sib.mesh --body 7 --h0 0.02 --growth 1.3 -o bad-bl.mesh
+expect_in bl-adapt-no-bl "--body is an option of --boundary-layer"
+run bl-adapt-ugawg 2 "$ar3" adapt sib.mesh --boundary-layer --body 7 --h0 0.02 --growth 1.3 --ugawg linear -o bad-bl.mesh
+expect_in bl-adapt-ugawg "--boundary-layer goes with --metric SOL, not --ugawg"
+run bl-adapt-bad-id 1 "$ar3" adapt sib.mesh --boundary-layer --body 8 --h0 0.02 --growth 1.3 -o bad-bl.mesh
+expect_in bl-adapt-bad-id "body patch 8 is not a boundary patch of the mesh"
+# A zoomed cut (ar3 plot --window) of the layers.
+run bl-plot-window 0 "$ar3" plot sib-layers.mesh --cut z=0.001 --window 0.4,0.6,-0.1,0.1 -o bl-zoom
+grep -q 'clip-path="url(#window)"' bl-zoom-cut.svg || fail "bl-zoom-cut.svg: no clip to the window"
+run bl-plot-bad-window 2 "$ar3" plot sib.mesh --window 0.6,0.4,0,1 -o bad-zoom
+expect_in bl-plot-bad-window "--window: need U0 < U1 and V0 < V1"
+run bl-plot-short-window 2 "$ar3" plot sib.mesh --window 0.4,0.6,0 -o bad-zoom
+expect_in bl-plot-short-window "--window: expected U0,U1,V0,V1 (four numbers)"
 # Layers thicker than the room above the sphere: the columns stop and say where.
 run bl-collide 0 "$ar3" layers sib.mesh --body 7 --h0 0.05 --growth 1.5 --layers 6 -o sib-thick.mesh
 expect_in bl-collide "stopped: layer"

@@ -5,10 +5,14 @@
 #include <Anisotropic_remeshing_3/io/read_write.h>
 #include <Anisotropic_remeshing_3/validity.h>
 
+#include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
+
 #include <gtest/gtest.h>
 
 #include <set>
 #include <string>
+
+#include "test_meshes.h"
 
 using namespace Anisotropic_remeshing_3;
 
@@ -58,11 +62,66 @@ TEST(BoundaryLayers, TenLayersOnTheSphere) {
   EXPECT_EQ(m.columns_measured, 159u);
   EXPECT_GE(m.heights_within, std::size_t(0.95 * 159));
   EXPECT_EQ(m.column_edges, 1590u);
-  EXPECT_GE(m.column_edges_aligned, std::size_t(0.95 * 1590));
+  // Every column vertex is inserted on ∇Φ: every column edge is along it.
+  EXPECT_EQ(m.column_edges_aligned, 1590u);
+  EXPECT_LT(m.worst_column_angle_degrees, 1e-3);
+  std::size_t on_edge = 0, in_star = 0;
+  for (int k = 0; k < 10; ++k) {
+    EXPECT_EQ(r.split_on_edge[k] + r.inserted_in_star[k], r.inserted[k]);
+    on_edge += r.split_on_edge[k], in_star += r.inserted_in_star[k];
+  }
+  EXPECT_GT(on_edge, 0u);
+  // The report-free measure finds the same columns.
+  const int id[] = {7};
+  const Wall_column_measures w = measure_wall_columns(mesh, id, opt.law);
+  EXPECT_EQ(w.body_vertices, 159u);
+  EXPECT_EQ(w.full_columns, 159u);
+  EXPECT_NEAR(w.median_first_height, 1e-5, 1e-6);
+  EXPECT_GE(w.layer_vertices, 1590u);
+  EXPECT_EQ(w.no_first_cell, 0u);
+}
+
+// The input has no layers: no aligned cell below 1.2 y_K at any body vertex.
+TEST(BoundaryLayers, WallColumnsOfAMeshWithoutLayers) {
+  const Tet_mesh_3 mesh = sphere_in_box();
+  const int id[] = {7};
+  const Wall_column_measures w = measure_wall_columns(mesh, id, {Boundary_layer_law::Kind::geometric, 1e-5, 1.2, 10});
+  EXPECT_EQ(w.body_vertices, 159u);
+  EXPECT_EQ(w.full_columns, 0u);
+  EXPECT_EQ(w.no_first_cell, 159u);
+  EXPECT_EQ(w.layer_vertices, 0u);
+}
+
+// A box face as the body: at its rim grad phi lies in the side walls, so the
+// point on it would make a flat tet on a wall: those columns stop at layer 1,
+// say where, and the others grow.
+TEST(BoundaryLayers, APointThatWouldMakeAnInvalidTetStopsItsColumn) {
+  Tet_mesh_3 mesh = sphere_in_box();
+  Boundary_layer_options opt;
+  opt.body = {1};
+  opt.law = {Boundary_layer_law::Kind::geometric, 1e-3, 1.2, 3};
+  const Boundary_layer_report r = generate_boundary_layers(mesh, opt);
+  EXPECT_EQ(r.columns, 97u);
+  EXPECT_EQ(r.layers_complete, 0);
+  ASSERT_EQ(r.stops.size(), 32u);  // the rim of the 9 x 9 face
+  for (const auto& s : r.stops) {
+    EXPECT_EQ(s.layer, 1);
+    EXPECT_NE(s.reason.find("cannot be inserted without an invalid tet"), std::string::npos) << s.reason;
+    EXPECT_NE(s.reason.find("(-0.999, "), std::string::npos) << s.reason;  // the point, on x = -1 + h0
+    EXPECT_DOUBLE_EQ(s.point[0], -1.0);
+    EXPECT_TRUE(std::abs(std::abs(s.point[1]) - 1.0) < 1e-12 || std::abs(std::abs(s.point[2]) - 1.0) < 1e-12);
+  }
+  ASSERT_EQ(r.inserted.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(r.inserted[k], 65u);
+  EXPECT_TRUE(check_validity(mesh.to_mesh_data()).valid());
+  const Boundary_layer_measures m = measure_boundary_layers(mesh, r, opt.law);
+  EXPECT_EQ(m.columns_measured, 65u);
+  EXPECT_EQ(m.column_edges_aligned, 195u);
 }
 
 // Layers thicker than the room above the body: the columns stop where the
-// layer would reach the next vertex up, and the report says where.
+// layer would reach the next vertex up (or where the point on ∇Φ is beyond
+// the star of the column's top), and the report says where.
 TEST(BoundaryLayers, StopsWhereLayersWouldCollide) {
   Tet_mesh_3 mesh = sphere_in_box();
   Boundary_layer_options opt;
@@ -73,7 +132,8 @@ TEST(BoundaryLayers, StopsWhereLayersWouldCollide) {
   ASSERT_FALSE(r.stops.empty());
   for (const auto& s : r.stops) {
     EXPECT_GE(s.layer, 1);
-    EXPECT_TRUE(s.reason.find("collide") != std::string::npos || s.reason.find("no edge") != std::string::npos)
+    EXPECT_TRUE(s.reason.find("collide") != std::string::npos || s.reason.find("no edge") != std::string::npos ||
+                s.reason.find("invalid tet") != std::string::npos)
         << s.reason;
   }
   EXPECT_TRUE(check_validity(mesh.to_mesh_data()).valid());
@@ -106,4 +166,57 @@ TEST(BoundaryLayers, BadInputIsRefused) {
   opt.law.growth = 1.2, opt.law.layers = 0;
   EXPECT_THROW(generate_boundary_layers(mesh, opt), Error);
   EXPECT_EQ(mesh.number_of_tets(), 3872u);  // untouched
+}
+
+// insert_in_star: a point inside a tet of the ball (1 → 4), on an edge of it
+// (the shell of the edge, 6 → 12), outside the ball, and on the boundary.
+namespace {
+Index vertex_at(const Tet_mesh_3& mesh, const Vector_3& p) {
+  for (Index v = 0; v < mesh.vertex_capacity(); ++v)
+    if (mesh.is_vertex_alive(v) && (Vector_3(mesh.point(v)) - p).norm() < 1e-12) return v;
+  return invalid_index;
+}
+}  // namespace
+
+TEST(BoundaryLayers, InsertInStar) {
+  using namespace ar3_test;
+  Grid_options o;
+  o.n = 2;
+  const Tet_mesh_3 base(make_grid(o));
+  const Invariants before = Invariants::of(base.to_mesh_data());
+  const Analytic_metric_field field([](const Vector_3&) { return Metric_3::isotropic(1.0); });
+  const Vector_3 centre(0.5, 0.5, 0.5);
+  struct Case {
+    Vector_3 p;
+    Vector_3 from;
+    bool inserted;
+    long long tets_added;
+  };
+  const Case cases[] = {
+      {centre + Vector_3(0.1, 0.13, 0.17), centre, true, 3},   // inside one tet
+      {centre + Vector_3(0.1, 0.1, 0.1), centre, true, 6},     // on the cube diagonal: its 6 tets
+      {centre + Vector_3(0.6, 0.0, 0.0), centre, false, 0},    // outside the ball
+      {Vector_3(0.0, 0.6, 0.55), Vector_3(0.0, 0.5, 0.5), false, 0},  // on the wall x = 0: a flat tet
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(boundary_layer_detail::format_point(c.p));
+    Tet_mesh_3 mesh = base;
+    Remeshing_context ctx(mesh, field);
+    Cavity cavity;
+    const Index from = vertex_at(mesh, c.from);
+    ASSERT_NE(from, invalid_index);
+    const Index v = boundary_layer_detail::insert_in_star(ctx, cavity, from, c.p);
+    EXPECT_EQ(v != invalid_index, c.inserted);
+    EXPECT_EQ((long long)mesh.number_of_tets() - (long long)base.number_of_tets(), c.tets_added);
+    EXPECT_EQ(mesh.number_of_vertices(), base.number_of_vertices() + (c.inserted ? 1 : 0));
+    if (v != invalid_index) {
+      EXPECT_EQ(Vector_3(mesh.point(v)), c.p);  // exactly at the point asked
+      std::vector<Index> shell;
+      mesh.shell(from, v, shell);
+      EXPECT_FALSE(shell.empty());  // the column edge (from, v)
+    }
+    const Mesh_data after = mesh.to_mesh_data();
+    EXPECT_TRUE(valid_by_oracle(after));  // every tet positive by exact predicates, conforming
+    EXPECT_TRUE(kept(before, after));     // volume, boundary patches and areas
+  }
 }

@@ -221,6 +221,30 @@ TEST(CutSvg, WidthAndAspectRatio) {
   EXPECT_GT(attribute("width"), 500.0);
 }
 
+TEST(CutSvg, WindowZoomsAndClips) {
+  const Mesh_data mesh = read_cube_linear_00();
+  const std::vector<double> quality = ar3::ugawg_tet_qualities(mesh, linear_metrics(mesh));
+  Cut_options options;
+  options.value = 0.41;
+  const std::string whole = ar3::cut_svg(mesh, quality, options);
+  // The lower-left quarter of the square: fewer polygons, clipped, and the
+  // axis ticks reach 0.5.
+  options.window = std::array<double, 4>{0.0, 0.5, 0.0, 0.5};
+  const std::string zoom = ar3::cut_svg(mesh, quality, options);
+  expect_svg_document(zoom);
+  EXPECT_LT(count(zoom, "<polygon"), count(whole, "<polygon"));
+  EXPECT_GT(count(zoom, "<polygon"), 0u);
+  EXPECT_NE(zoom.find("clip-path=\"url(#window)\""), std::string::npos);
+  EXPECT_EQ(whole.find("clip-path"), std::string::npos);
+  EXPECT_NE(zoom.find(">0.5<"), std::string::npos);
+  // A window that sees none of the cut: no polygon.
+  options.window = std::array<double, 4>{5.0, 6.0, 5.0, 6.0};
+  EXPECT_EQ(count(ar3::cut_svg(mesh, quality, options), "<polygon"), 0u);
+  // An empty window is refused.
+  options.window = std::array<double, 4>{0.5, 0.5, 0.0, 1.0};
+  EXPECT_THROW(ar3::cut_svg(mesh, quality, options), ar3::Error);
+}
+
 TEST(CutSvg, ColourBySubdomain) {
   Mesh_data mesh = read_cube_linear_00();
   for (std::size_t k = 0; k < mesh.tetrahedra.size(); ++k) mesh.tetrahedron_refs[k] = k % 2 ? 7 : 3;

@@ -427,6 +427,22 @@ int run_plot(const Arguments& a) {
     if (ec != std::errc() || end != cut.data() + cut.size())
       throw Usage_error{"--cut: '" + cut.substr(2) + "' is not a number"};
   }
+  // --window U0,U1,V0,V1: a zoom of the cut
+  std::optional<std::array<double, 4>> window;
+  if (a.has("--window")) {
+    const std::string w = a.get("--window");
+    std::array<double, 4> x{};
+    const char* s = w.data();
+    const char* end = w.data() + w.size();
+    for (int i = 0; i < 4; ++i) {
+      auto [next, ec] = std::from_chars(s, end, x[i]);
+      if (ec != std::errc() || (i < 3 && (next == end || *next != ',')) || (i == 3 && next != end))
+        throw Usage_error{"--window: expected U0,U1,V0,V1 (four numbers), got '" + w + "'"};
+      s = next + 1;
+    }
+    if (!(x[1] > x[0]) || !(x[3] > x[2])) throw Usage_error{"--window: need U0 < U1 and V0 < V1, got '" + w + "'"};
+    window = x;
+  }
   const std::string outputs[3] = {prefix + "-quality.svg", prefix + "-length.svg", prefix + "-cut.svg"};
   for (const std::string& o : outputs) {
     io::check_not_same_file(path, o);
@@ -438,7 +454,7 @@ int run_plot(const Arguments& a) {
   const std::string title = fs::path(path).filename().string() + " (metric: " + source.description() + ")";
   ar3::write_text_file(outputs[0], ar3::quality_histogram_svg(stats, title));
   ar3::write_text_file(outputs[1], ar3::length_histogram_svg(stats, title));
-  ar3::write_text_file(outputs[2], ar3::cut_svg(mesh, metrics, cut[0] - 'x', value, title));
+  ar3::write_text_file(outputs[2], ar3::cut_svg(mesh, metrics, cut[0] - 'x', value, title, window));
   for (const std::string& o : outputs) std::cout << "wrote " << o << "\n";
   return 0;
 }
@@ -574,38 +590,26 @@ int run_layers(const Arguments& a) {
   const ar3::Validity_report valid = ar3::check_validity(result);
   if (!valid.valid()) throw ar3::Error("boundary layers: the result is not valid (not written): " + valid.summary());
   io::write_mesh(out, result, write_options(a));
-  std::cout << in << " -> " << out << ": " << r.layers_complete << " of " << r.layers_requested
-            << " layers complete at " << r.columns << " body vertices, " << (r.vertices_after - r.vertices_before)
-            << " vertices and " << (long long)(r.tets_after) - (long long)(r.tets_before) << " tets added ("
-            << r.tets_before << " -> " << r.tets_after << "), " << r.swaps << " swaps, " << r.seconds << " s\n";
-  for (std::size_t k = 0; k < r.inserted.size(); ++k)
-    std::cout << "  layer " << k + 1 << ": height " << opt.law.layer_height(int(k) + 1) << ", " << r.inserted[k]
-              << " points, " << r.aligned[k] << " on grad phi\n";
-  std::cout << "  heights within 20 % of h0 q^k: " << m.heights_within << " of " << m.columns_measured
-            << " full columns (worst " << m.worst_height_error * 100 << " %); column edges within 15 deg of grad phi: "
-            << m.column_edges_aligned << " of " << m.column_edges << " (worst " << m.worst_column_angle_degrees << " deg)\n";
-  const std::size_t shown = std::min<std::size_t>(r.stops.size(), 10);
-  for (std::size_t i = 0; i < shown; ++i) {
-    const auto& s = r.stops[i];
-    std::cout << "  stopped: layer " << s.layer << " at body vertex " << s.body_vertex + 1 << ", top ("
-              << s.point[0] << ", " << s.point[1] << ", " << s.point[2] << "): " << s.reason << "\n";
-  }
-  if (r.stops.size() > shown) std::cout << "  ... " << r.stops.size() - shown << " more columns stopped\n";
-  if (a.has("--json")) {
-    std::ostringstream j;
-    j.precision(12);
-    j << "{\n  \"input\": \"" << in << "\",\n  \"h0\": " << opt.law.h0 << ",\n  \"growth\": " << opt.law.growth
-      << ",\n  \"layers_requested\": " << r.layers_requested << ",\n  \"layers_complete\": " << r.layers_complete
-      << ",\n  \"columns\": " << r.columns << ",\n  \"vertices_before\": " << r.vertices_before
-      << ",\n  \"vertices_after\": " << r.vertices_after << ",\n  \"tets_before\": " << r.tets_before
-      << ",\n  \"tets_after\": " << r.tets_after << ",\n  \"swaps\": " << r.swaps << ",\n  \"seconds\": " << r.seconds
-      << ",\n  \"columns_measured\": " << m.columns_measured << ",\n  \"heights_within_20_percent\": " << m.heights_within
-      << ",\n  \"worst_height_error\": " << m.worst_height_error << ",\n  \"column_edges\": " << m.column_edges
-      << ",\n  \"column_edges_within_15_degrees\": " << m.column_edges_aligned
-      << ",\n  \"worst_column_angle_degrees\": " << m.worst_column_angle_degrees << ",\n  \"stops\": " << r.stops.size()
-      << ",\n  \"valid\": " << (valid.valid() ? "true" : "false") << "\n}\n";
-    ar3::write_text_file(a.get("--json"), j.str());
-  }
+  std::cout << in << " -> " << out << ": " << ar3::boundary_layer_summary(r, m, opt.law);
+  const ar3::Wall_column_measures w = ar3::measure_wall_columns(mesh, opt.body, opt.law);
+  std::cout << "  " << ar3::wall_column_summary(w, opt.law);
+  if (a.has("--json")) ar3::write_text_file(a.get("--json"), ar3::boundary_layer_json(in, r, m, w, opt.law, valid.valid()));
+  return 0;
+}
+
+int run_columns(const Arguments& a) {
+  const std::string in = a.positionals[0];
+  const ar3::Boundary_layer_law law = boundary_layer_law(a, 10);
+  const std::vector<int> body = ar3::parse_patch_ids(a.get("--body"));
+  const ar3::Tet_mesh_3 mesh(io::read_mesh(in));
+  const ar3::Wall_column_measures w = ar3::measure_wall_columns(mesh, body, law, a.real("--angle", 15.0));
+  std::cout << in << ": " << mesh.number_of_vertices() << " vertices, " << mesh.number_of_tets() << " tets; "
+            << ar3::wall_column_summary(w, law, a.real("--angle", 15.0));
+  if (a.has("--json"))
+    ar3::write_text_file(a.get("--json"), "{\n  \"input\": \"" + in + "\",\n  \"vertices\": " +
+                                              std::to_string(mesh.number_of_vertices()) + ",\n  \"tets\": " +
+                                              std::to_string(mesh.number_of_tets()) + ",\n  \"wall_columns\": " +
+                                              ar3::wall_column_json(w) + "\n}\n");
   return 0;
 }
 
@@ -636,6 +640,15 @@ int run_adapt(const Arguments& a) {
   const Metric_source source = metric_source(a);
   const bool quiet = a.has("--quiet"), overwrite = a.has("--overwrite");
   const int cycles = a.integer("--cycles", 1, 1);
+  const bool boundary_layer = a.has("--boundary-layer");
+  for (const char* o : {"--body", "--h0", "--growth", "--law", "--layers"})
+    if (a.has(o) && !boundary_layer) throw Usage_error{std::string(o) + " is an option of --boundary-layer"};
+  if (boundary_layer && !source.ugawg_case.empty()) throw Usage_error{"--boundary-layer goes with --metric SOL, not --ugawg"};
+  if (boundary_layer && a.has("--hausd")) throw Usage_error{"--boundary-layer and --hausd: give one of them"};
+  const ar3::Boundary_layer_law bl_law = boundary_layer ? boundary_layer_law(a, 10) : ar3::Boundary_layer_law{};
+  const std::string metric_name =
+      !boundary_layer ? source.description()
+                      : "the boundary-layer metric" + (source.solution_path.empty() ? "" : " and " + source.solution_path);
   if (cycles > 1 && !source.solution_path.empty())
     throw Usage_error{"--cycles " + std::to_string(cycles) +
                       " needs a metric that can be evaluated at new vertices (--ugawg); a .sol metric is known at the "
@@ -776,10 +789,24 @@ int run_adapt(const Arguments& a) {
     p.initial_surface = &*initial_projector;
   }
   ar3::Tet_mesh_3 mesh(input, classification);
+  // --boundary-layer: M_bl from the input's body patches, at any point.
+  std::optional<ar3::Body_surface> bl_body;
+  std::optional<ar3::Distance_map> bl_map;
+  std::optional<ar3::Boundary_layer_metric_field> bl_field;
+  if (boundary_layer) {
+    bl_body.emplace(mesh, ar3::parse_patch_ids(a.get("--body")));
+    bl_map.emplace(ar3::distance_map(mesh, *bl_body));
+    const double hmax = std::isfinite(p.hmax) ? p.hmax : ar3::detail::bounding_box_diagonal(input);
+    bl_field.emplace(*bl_body, *bl_map, bl_law, hmax);
+  }
 
   if (!quiet) {
     std::cout << "adapting " << in << " (" << input.points.size() << " vertices, " << input.tetrahedra.size()
-              << " tetrahedra) to " << source.description() << "\n";
+              << " tetrahedra) to " << metric_name << "\n";
+    if (bl_field)
+      std::cout << "boundary-layer metric (eq. 11) on patches " << a.get("--body") << ": h0 " << bl_law.h0 << ", growth "
+                << bl_law.growth << ", " << bl_law.layers << " layers, thickness " << bl_law.thickness() << ", hmax "
+                << bl_field->hmax() << (solution_field ? ", intersected with the --metric" : "") << "\n";
     if (hausd)
       std::cout << "surface metric: Hausdorff tolerance " << surface_report.hausdorff
                 << " (input surface deviation " << surface_report.input_deviation << "), "
@@ -822,7 +849,12 @@ int run_adapt(const Arguments& a) {
 
   std::vector<ar3::Metric_3> final_metrics;
   std::vector<ar3::Adapt_report> reports;
-  if (solution_field) {
+  if (bl_field && solution_field) {
+    reports = ar3::adapt_cycles(mesh, ar3::Intersection_metric_field(*bl_field, *solution_field), p, 1, cb,
+                                &final_metrics, fields);
+  } else if (bl_field) {
+    reports = ar3::adapt_cycles(mesh, *bl_field, p, cycles, cb, &final_metrics, fields);
+  } else if (solution_field) {
     reports = ar3::adapt_cycles(mesh, *solution_field, p, 1, cb, &final_metrics, fields);
   } else if (!source.ugawg_case.empty() && surface_field) {
     const auto volume = analytic_metric(source);
@@ -862,14 +894,14 @@ int run_adapt(const Arguments& a) {
     }
     io::write_solution(field_out, out_fields);
   }
-  write_mesh_for_users(out, result, metrics, source.given(), write_options(a));
+  write_mesh_for_users(out, result, metrics, source.given() || boundary_layer, write_options(a));
 #ifdef AR3_HAVE_OCCT
   if (!cad_out.empty())
     ar3::write_text_file(cad_out, ar3::cad_association_text(ar3::cad_association_records(result, *geometry->cad()),
                                                             geometry_path, result.points.size()));
 #endif
   if (!json_out.empty()) {
-    std::string json = "{\n  \"input\": " + json_string(in) + ",\n  \"metric\": " + json_string(source.description()) +
+    std::string json = "{\n  \"input\": " + json_string(in) + ",\n  \"metric\": " + json_string(metric_name) +
                        ",\n  \"output\": " + json_string(out) + ",\n";
     if (!solution_out.empty()) json += "  \"output_metric\": " + json_string(solution_out) + ",\n";
     json += "  \"cycles\": " + ar3::adapt_reports_json(reports, "  ") +
@@ -885,7 +917,7 @@ int run_adapt(const Arguments& a) {
               << total.projections_refused << " refused (a tet would have been inverted; the point stayed nearer the straight one)\n";
   std::cout << "wrote " << out << (solution_out.empty() ? "" : " and " + solution_out)
             << (json_out.empty() ? "" : " and " + json_out) << " (" << seconds << " s)\n"
-            << out << " (metric: " << source.description() << ")\n"
+            << out << " (metric: " << metric_name << ")\n"
             << ar3::format_statistics(stats);
   return 0;
 }
@@ -1111,6 +1143,7 @@ std::vector<Command> commands() {
                   ugawg_option,
            metric_scale_option,
                   {{"--cut"}, Arity::value, "AXIS=VALUE", "cutting plane of PREFIX-cut.svg (default z=0.5)"},
+                  {{"--window"}, Arity::value, "U0,U1,V0,V1", "zoom of the cut: the plane's two other coordinates, in order"},
                   {{"-o", "--output"}, Arity::value, "PREFIX", "prefix of the three .svg files (required)"},
                   help_option},
       .run = run_plot,
@@ -1131,6 +1164,17 @@ std::vector<Command> commands() {
            metric_option,
            ugawg_option,
            metric_scale_option,
+           {{"--boundary-layer"},
+            Arity::flag,
+            "",
+            "the boundary-layer metric of eq. 11 (Section 3.4), evaluated exactly at every point by a\n"
+            "distance query to the body (--body, --h0, --growth, [--law, --layers]; with --metric SOL:\n"
+            "intersected with it): the metric route to boundary layers (doc/boundary_layers.md)"},
+           {{"--body"}, Arity::value, "IDS", "with --boundary-layer: the body's patch ids"},
+           {{"--h0"}, Arity::value, "H", "with --boundary-layer: the first layer's height"},
+           {{"--growth"}, Arity::value, "Q", "with --boundary-layer: the growth of the layer law"},
+           {{"--law"}, Arity::value, "LAW", "with --boundary-layer: geometric (default) or exponential"},
+           {{"--layers"}, Arity::value, "K", "with --boundary-layer: the number of layers (default 10)"},
            {{"-o", "-out", "--output"}, Arity::value, "OUT", "the adapted mesh (required)"},
            {{"--hgrad", "-hgrad"}, Arity::value, "B", "gradation of the metric, B > 1 (default: none; B <= 1: none)"},
            {{"--hmin", "-hmin"}, Arity::value, "H", "smallest size allowed (default: none)"},
@@ -1225,6 +1269,25 @@ std::vector<Command> commands() {
                   {{"--overwrite"}, Arity::flag, "", "allow the output to be the input"},
                   help_option},
       .run = run_layers,
+  });
+  c.push_back({
+      .name = "columns",
+      .brief = "measure the wall-aligned cells above body patches (any mesh: either boundary-layer route)",
+      .synopsis = "ar3 columns IN --body IDS --h0 H --growth Q [--layers K]",
+      .summary = "From every vertex of the body patches IDS, walks up the edges within --angle degrees of\n"
+                 "grad phi (the edge closest in angle at each step) below 1.2 times the layers' thickness,\n"
+                 "and prints how many such cells the columns have, the first cell's height and the vertices\n"
+                 "within the layers' thickness: the figures to compare `ar3 layers` with the metric route.",
+      .positionals = {"IN"},
+      .options = {{{"--body"}, Arity::value, "IDS", "the body's patch ids (required)"},
+                  {{"--h0"}, Arity::value, "H", "the first layer's height (required)"},
+                  {{"--growth"}, Arity::value, "Q", "the growth of the layer law (required)"},
+                  {{"--law"}, Arity::value, "LAW", "geometric (default) or exponential"},
+                  {{"--layers"}, Arity::value, "K", "the number of layers (default 10)"},
+                  {{"--angle"}, Arity::value, "DEG", "largest angle of a column edge to grad phi (default 15)"},
+                  {{"--json"}, Arity::value, "REPORT", "also write the figures as JSON"},
+                  help_option},
+      .run = run_columns,
   });
   c.push_back({
       .name = "interpolate",

@@ -2,6 +2,7 @@
 # Regenerates the gmsh-made test meshes of data/ from the .geo scripts here:
 #   data/sphere-in-box.mesh   (sphere-in-box.geo)
 #   data/torus-in-box.mesh    (torus-in-box.geo)
+#   data/naca-wing-in-box.mesh (naca-wing-in-box.geo)
 # The results are committed: gmsh is not needed to build or test (nor in CI).
 #
 #   data/gmsh/make.sh [AR3]     AR3: the ar3 program (default: $AR3, else build/tools/ar3)
@@ -19,7 +20,7 @@ echo "gmsh $(gmsh --version 2>&1)"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-for name in sphere-in-box torus-in-box; do
+for name in sphere-in-box torus-in-box naca-wing-in-box; do
   gmsh -3 "$here/$name.geo" -format msh41 -o "$work/$name.msh" >"$work/$name.log" 2>&1 ||
     { cat "$work/$name.log" >&2; exit 1; }
   "$ar3" convert "$work/$name.msh" "$data/$name.mesh"

@@ -4,33 +4,36 @@
 // From the body patches the user names, the distance map Φ (with ∇Φ by L2
 // projection) and the boundary-layer metric M_bl of eq. 11 are built
 // (metric_fields/). Every body vertex P starts a column: its current top T
-// (first P itself) and its direction n_P = ∇Φ(P)/‖∇Φ(P)‖. For each layer k,
-// with height y_k from the growth law (y_k = h0 (q^k − 1)/(q − 1) for the
-// geometric law), and for each column still growing:
-//   1. insertion: among the edges (T, W) going up (W not a layer vertex,
-//      (W − T)·n_P > 0), the one closest in angle to n_P is split at the point
-//      of height (x − P)·n_P = y_k (a split at a given point, exact
-//      orientation checks, through operators/cavity.h);
-//   2. alignment: the new vertex is moved to P + y_k n_P, the point of the
-//      column on ∇Φ (a smoothing move, tried at fractions 1, ½, ¼ of the way,
-//      every tet of its ball kept positive by exact predicates);
-//   3. swaps: every edge from a vertex of the new layer, except the column
+// (first P itself) and its direction n_P: the body's vertex normal where the
+// body is smooth at P (the exact ∇Φ at a smooth wall), else (ridges and
+// corners, where the normal is a cone) the unit L2-projected ∇Φ(P). For each
+// layer k, with height y_k from the growth law (y_k = h0 (q^k − 1)/(q − 1)
+// for the geometric law), and for each column still growing, the new point
+// is P + y_k n_P, exactly on the column's line:
+//   1. insertion: among the edges (T, W) going up within max_angle of n_P
+//      (W not a layer vertex), closest in angle first, the first whose split
+//      with the new point at P + y_k n_P keeps every tet positive (exact
+//      orientation tests; a split and an alignment move in one cavity,
+//      operators/cavity.h); the point is at most max_split_parameter of the
+//      way along the edge's rise. Else the point is inserted in the star of
+//      T (insert_in_star: the tets holding it, grown until the point sees
+//      every face of the cavity). So every column edge is along n_P.
+//   2. swaps: every edge from a vertex of the new layer, except the column
 //      edges, is offered to edge removal (operators/swap_edge.h), which keeps
 //      a change only if the worst quality measured in M_bl rises.
-// Only tets holding a body vertex or a new vertex are ever replaced (the
-// shells and balls of these vertices), so the input mesh elsewhere is kept
-// tet for tet.
+// Only tets in the shells and balls of the body vertices and of the new
+// points are replaced, so every input tet without a body vertex is kept.
 //
 // A column stops, and the report says where (layer, body vertex, point, why),
-// when: ‖∇Φ(P)‖ < min_gradient (the medial axis: fronts from two sides meet);
-// no edge goes up within max_angle of ∇Φ; the next vertex up is too close
-// (the split point would be past `max_split_parameter` of the edge: the layer
-// would collide with the mesh above or with another front); the exact
-// distance at the column's target differs from y_k by more than
+// when: ‖∇Φ(P)‖ < min_gradient (no direction: the medial axis); the exact
+// distance at the new point differs from y_k by more than
 // `collision_tolerance` (another part of the body is nearer: layers would
-// collide); the column edge lies on a boundary patch; or the split would
-// create an invalid tet. Generation ends at the requested count or when no
-// column is left.
+// collide); the room above T along n_P (where the ray leaves the ball of T)
+// is less than the rise to y_k over max_split_parameter (the layer would
+// collide with the mesh above); or the point on n_P cannot be inserted
+// without an invalid tet (e.g. it lies on a wall that is not body: a column
+// at the rim of the body). A point off the column's line is never inserted.
+// Generation ends at the requested count or when no column is left.
 #ifndef ANISOTROPIC_REMESHING_3_BOUNDARY_LAYERS_H
 #define ANISOTROPIC_REMESHING_3_BOUNDARY_LAYERS_H
 
@@ -45,8 +48,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -56,9 +61,9 @@ struct Boundary_layer_options {
   std::vector<int> body;            ///< the body's patch ids (required)
   Boundary_layer_law law;           ///< h0, growth, and the number of layers (≥ 1)
   double hmax = 0.0;                ///< M_bl's largest size (0: the bounding-box diagonal)
-  double max_angle_degrees = 60.0;  ///< a column edge is at most this far from ∇Φ
-  double min_gradient = 0.5;        ///< ‖∇Φ‖ below this: medial axis, the column stops
-  double max_split_parameter = 0.5; ///< the split point is at most this far along its edge
+  double max_angle_degrees = 60.0;  ///< an edge split for the column is at most this far from ∇Φ
+  double min_gradient = 0.1;        ///< ‖∇Φ‖ below this: no direction (the medial axis), the column stops
+  double max_split_parameter = 0.5; ///< the new point is at most this far along its edge, or along the room above
   double collision_tolerance = 0.2; ///< |Φ(target) − y_k| ≤ this · y_k
   int swap_passes = 4;              ///< rounds of edge removal and re-alignment per layer
 };
@@ -76,7 +81,8 @@ struct Boundary_layer_report {
   int layers_complete = 0;  ///< layers inserted at every column
   std::size_t columns = 0;  ///< body vertices
   std::vector<std::size_t> inserted;  ///< per layer, the points inserted
-  std::vector<std::size_t> aligned;   ///< per layer, the points moved all the way onto ∇Φ
+  std::vector<std::size_t> split_on_edge;     ///< per layer, the points inserted by splitting an edge going up
+  std::vector<std::size_t> inserted_in_star;  ///< per layer, the points inserted in the star of the column's top
   std::size_t tets_before = 0, tets_after = 0, vertices_before = 0, vertices_after = 0;
   std::size_t swaps = 0;
   std::vector<Boundary_layer_stop> stops;
@@ -89,6 +95,46 @@ struct Boundary_layer_report {
 
 namespace boundary_layer_detail {
 
+/// Whether edge (a, b) lies on a boundary or interface patch or is a
+/// feature edge; leaves its shell in ctx.shell.
+template <class Context>
+bool edge_on_boundary(Context& ctx, Index a, Index b) {
+  auto& mesh = ctx.mesh();
+  mesh.shell(a, b, ctx.shell, invalid_index);
+  for (Index t : ctx.shell) {
+    const auto tv = mesh.tet_vertices(t);
+    for (int i = 0; i < 4; ++i)
+      if (tv[i] != a && tv[i] != b && mesh.face_patch(t, i) != no_patch) return true;
+  }
+  return mesh.is_feature_edge(a, b);
+}
+
+/// Per vertex, the body triangles holding it.
+inline std::vector<std::vector<Index>> body_triangles_around(const Body_surface& body, std::size_t vertex_capacity) {
+  std::vector<std::vector<Index>> around(vertex_capacity);
+  for (Index k = 0; k < body.size(); ++k)
+    for (Index v : body.triangles()[k]) around[v].push_back(k);
+  return around;
+}
+
+/// The body's unit normal at a vertex from its triangles `around`
+/// (area-weighted; the triangles' normals point into the domain), turned to
+/// the side of `side` (∇Φ). Returns false on a ridge or corner: a triangle's
+/// normal is more than `ridge_degrees` from the vertex normal (n is still
+/// set, or left as is when the triangles' normals cancel).
+inline bool body_vertex_normal(const Body_surface& body, std::span<const Index> around, const Vector_3& side, Vector_3& n,
+                               double ridge_degrees = 30.0) {
+  Vector_3 sum = Vector_3::Zero();
+  for (Index k : around) sum += body.area_normal(k);
+  if (!(sum.norm() > 0.0)) return false;
+  const Vector_3 m = sum.normalized();
+  const double c = std::cos(ridge_degrees * std::numbers::pi / 180.0);
+  bool smooth = true;
+  for (Index k : around) smooth = smooth && body.area_normal(k).normalized().dot(m) >= c;
+  n = m.dot(side) >= 0.0 ? m : Vector_3(-m);
+  return smooth;
+}
+
 /// Splits interior edge (a, b) with the new vertex at p (on the segment, or
 /// anywhere the star of p over the shell's boundary is positive: a split
 /// and a move in one cavity). Returns the new vertex,
@@ -98,15 +144,8 @@ namespace boundary_layer_detail {
 template <class Context>
 Index split_edge_at(Context& ctx, Cavity& cavity, Index a, Index b, const Vector_3& p, bool& on_boundary) {
   auto& mesh = ctx.mesh();
-  on_boundary = false;
-  mesh.shell(a, b, ctx.shell, invalid_index);
-  if (ctx.shell.empty()) return invalid_index;
-  for (Index t : ctx.shell) {
-    const auto tv = mesh.tet_vertices(t);
-    for (int i = 0; i < 4; ++i)
-      if (tv[i] != a && tv[i] != b && mesh.face_patch(t, i) != no_patch) on_boundary = true;
-  }
-  if (on_boundary || mesh.is_feature_edge(a, b)) return on_boundary = true, invalid_index;
+  on_boundary = edge_on_boundary(ctx, a, b);
+  if (on_boundary || ctx.shell.empty()) return invalid_index;
   static thread_local std::vector<New_tet> halves;
   halves.clear();
   const Index m = invalid_index - 1;
@@ -133,43 +172,140 @@ Index split_edge_at(Context& ctx, Cavity& cavity, Index a, Index b, const Vector
     return ++ctx.counts().rejected, invalid_index;
   }
   cavity.commit(mesh);
-  ctx.set_metric(v, ctx.field().at(p));
   const Vector_3 ab = mesh.point(b) - mesh.point(a);
   const double s = std::clamp((p - mesh.point(a)).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
   const Index src[2] = {a, b};
   const double w[2] = {1.0 - s, s};
+  const Metric_3 corners[2] = {ctx.metric(a), ctx.metric(b)};
+  ctx.set_metric(v, ctx.field().interpolate(p, corners, w));
   ctx.interpolate_fields(v, src, w);
   ++ctx.counts().splits;
   return v;
 }
 
-/// Moves interior vertex v towards `target` (fractions 1, ½, ¼) if every tet
-/// of its ball stays positive. Returns the fraction reached (0: not moved).
+/// How far the ray from T (vertex `top`) along unit n goes inside the ball of
+/// `top` (the tets `ball`): the nearest crossing of a face opposite `top`;
+/// +∞ when n points out of the mesh there.
+template <class Mesh>
+double ray_exit(const Mesh& mesh, std::span<const Index> ball, Index top, const Vector_3& T, const Vector_3& n) {
+  double inside = std::numeric_limits<double>::infinity(), any = inside;
+  for (Index t : ball) {
+    std::array<Vector_3, 3> f;
+    int k = 0;
+    for (Index w : mesh.tet_vertices(t))
+      if (w != top) f[k++] = mesh.point(w);
+    const Vector_3 N = (f[1] - f[0]).cross(f[2] - f[0]);
+    const double denom = n.dot(N);
+    if (std::abs(denom) <= 1e-300) continue;
+    const double s = (f[0] - T).dot(N) / denom;
+    if (!(s > 0.0)) continue;
+    any = std::min(any, s);
+    const Vector_3 x = T + s * n;
+    const double area = N.squaredNorm(), tol = -1e-9 * area;
+    if (((f[1] - f[0]).cross(x - f[0])).dot(N) >= tol && ((f[2] - f[1]).cross(x - f[1])).dot(N) >= tol &&
+        ((f[0] - f[2]).cross(x - f[2])).dot(N) >= tol)
+      inside = std::min(inside, s);
+  }
+  return std::isfinite(inside) ? inside : any;  // no face hit exactly (rounding): the nearest plane
+}
+
+/// Inserts a vertex at p, which lies in (or on) a tet of the ball of `from`:
+/// the tets containing p form the cavity, grown across interior faces that p
+/// does not see positively (the cavity is then star-shaped from p), up to
+/// `max_tets`; the new tets join p to the cavity's boundary faces, which keep
+/// their patches. Never crosses a boundary or interface face. Returns the new
+/// vertex, or invalid_index when p is outside the ball of `from` or no
+/// star-shaped cavity is found (exact orientation tests throughout).
 template <class Context>
-double move_towards(Context& ctx, Index v, const Vector_3& target) {
+Index insert_in_star(Context& ctx, Cavity& cavity, Index from, const Vector_3& p, std::size_t max_tets = 64) {
   auto& mesh = ctx.mesh();
-  if (mesh.vertex_class(v) != Vertex_class::interior) return 0.0;
-  mesh.ball(v, ctx.ball);
-  const Vector_3 x = mesh.point(v);
-  for (double f : {1.0, 0.5, 0.25}) {
-    const Vector_3 p = x + f * (target - x);
-    bool positive = true;
-    for (Index t : ctx.ball)
-      if (!ctx.is_positive_with(mesh.tet_vertices(t), v, p)) {
-        positive = false;
+  mesh.ball(from, ctx.ball);
+  static thread_local std::vector<Index> region;
+  static thread_local std::vector<New_tet> tets;
+  region.clear();
+  Index host = invalid_index;
+  std::array<double, 4> bary{};
+  for (Index t : ctx.ball) {
+    const auto tv = mesh.tet_vertices(t);
+    bool inside = true;
+    for (int i = 0; i < 4 && inside; ++i) {
+      auto pt = [&](int j) -> Vector_3 { return j == i ? p : Vector_3(mesh.point(tv[j])); };
+      inside = ctx.orientation(pt(0), pt(1), pt(2), pt(3)) != CGAL::NEGATIVE;
+    }
+    if (!inside) continue;
+    region.push_back(t);
+    if (host == invalid_index) {
+      host = t;
+      auto pt = [&](int j) -> Vector_3 { return Vector_3(mesh.point(tv[j])); };
+      const double vol = (pt(1) - pt(0)).cross(pt(2) - pt(0)).dot(pt(3) - pt(0));
+      for (int i = 0; i < 4; ++i) {
+        std::array<Vector_3, 4> q = {pt(0), pt(1), pt(2), pt(3)};
+        q[i] = p;
+        bary[i] = (q[1] - q[0]).cross(q[2] - q[0]).dot(q[3] - q[0]) / vol;
+      }
+    }
+  }
+  if (region.empty()) return invalid_index;
+  // Two tets holding p on their common face: refused if that face is an interface.
+  for (Index t : region)
+    for (int i = 0; i < 4; ++i)
+      if (mesh.face_patch(t, i) != no_patch && std::find(region.begin(), region.end(), mesh.neighbor(t, i)) != region.end())
+        return invalid_index;
+  const Index m = invalid_index - 1;
+  for (bool grown = true; grown;) {
+    grown = false;
+    tets.clear();
+    for (std::size_t k = 0; k < region.size() && !grown; ++k) {
+      const Index t = region[k];
+      const auto tv = mesh.tet_vertices(t);
+      for (int i = 0; i < 4; ++i) {
+        const Index n = mesh.neighbor(t, i);
+        if (n != invalid_index && std::find(region.begin(), region.end(), n) != region.end()) continue;
+        New_tet nt;
+        nt.vertices = tv;
+        nt.vertices[i] = m;
+        nt.subdomain = mesh.subdomain(t);
+        nt.patch[i] = mesh.face_patch(t, i);
+        if (ctx.is_positive_with(nt.vertices, m, p)) {
+          tets.push_back(nt);
+          continue;
+        }
+        // p does not see this face: take the tet behind it into the cavity.
+        if (n == invalid_index || mesh.face_patch(t, i) != no_patch || mesh.subdomain(n) != mesh.subdomain(t) ||
+            region.size() >= max_tets)
+          return ++ctx.counts().rejected, invalid_index;
+        region.push_back(n);
+        grown = true;
         break;
       }
-    if (!positive) continue;
-    mesh.set_point(v, p);
-    ctx.set_metric(v, ctx.field().at(p));
-    ++ctx.counts().moves;
-    return f;
+    }
   }
-  return 0.0;
+  const auto hv = mesh.tet_vertices(host);
+  const Index v = mesh.add_vertex(p, Vertex_class::interior);
+  for (New_tet& nt : tets)
+    for (Index& x : nt.vertices)
+      if (x == m) x = v;
+  if (!cavity.plan(mesh, region, tets)) {
+    mesh.remove_vertex(v);
+    return ++ctx.counts().rejected, invalid_index;
+  }
+  cavity.commit(mesh);
+  const Index src[4] = {hv[0], hv[1], hv[2], hv[3]};
+  for (double& b : bary) b = std::max(0.0, b);
+  const double sum = bary[0] + bary[1] + bary[2] + bary[3];
+  for (double& b : bary) b /= sum;
+  const Metric_3 corners[4] = {ctx.metric(hv[0]), ctx.metric(hv[1]), ctx.metric(hv[2]), ctx.metric(hv[3])};
+  ctx.set_metric(v, ctx.field().interpolate(p, corners, bary));
+  ctx.interpolate_fields(v, src, bary);
+  ++ctx.counts().splits;
+  return v;
 }
 
 inline std::string format_point(const Vector_3& p) {
-  return "(" + std::to_string(p[0]) + ", " + std::to_string(p[1]) + ", " + std::to_string(p[2]) + ")";
+  std::ostringstream o;
+  o.precision(9);
+  o << "(" << p[0] << ", " << p[1] << ", " << p[2] << ")";
+  return o.str();
 }
 
 }  // namespace boundary_layer_detail
@@ -211,8 +347,14 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
     if (v >= layer_vertex.size()) layer_vertex.resize(std::max<std::size_t>(v + 1, layer_vertex.size() * 3 / 2), 0);
     layer_vertex[v] = 1;
   };
+  // n_P: the body's vertex normal where the body is smooth there (the exact
+  // ∇Φ at a smooth wall is its normal); on ridges and corners, where the
+  // normal is a cone, the L2-projected ∇Φ.
+  const auto around = body_triangles_around(body, mesh.vertex_capacity());
   for (Index p : body.vertices()) {
-    columns.push_back({p, p, field.vertex_normal(p)});
+    Vector_3 n = field.vertex_normal(p), smooth_normal;
+    if (body_vertex_normal(body, around[p], n, smooth_normal)) n = smooth_normal;
+    columns.push_back({p, p, n});
     mark_layer_vertex(p);
     r.column_vertices[p] = {p};
     r.column_normal[p] = columns.back().n;
@@ -223,14 +365,12 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
     r.stops.push_back({layer, c.root, mesh.point(c.top), std::move(why)});
   };
   std::vector<Index> link, new_vertices;
-  std::vector<Vector_3> targets;
   std::vector<std::pair<double, Index>> candidates;
   std::map<std::uint64_t, char> column_edges;
   for (int k = 1; k <= opt.law.layers; ++k) {
     const double y = opt.law.layer_height(k);
-    std::size_t inserted = 0, aligned = 0;
+    std::size_t inserted = 0, on_edge = 0, in_star = 0;
     new_vertices.clear();
-    targets.clear();
     for (Column& c : columns) {
       if (!c.growing) continue;
       const Vector_3 P = body.point(c.root);
@@ -246,15 +386,22 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
                        std::to_string(y) + ": another part of the body is nearer, layers would collide");
         continue;
       }
-      // The edge going up closest to n.
+      // The room above: where the ray T + s n leaves the ball of the top.
       mesh.ball(c.top, ctx.ball);
+      const Vector_3 T = mesh.point(c.top);
+      const double rise = y - (T - P).dot(c.n), room = ray_exit(mesh, ctx.ball, c.top, T, c.n);
+      if (!(rise <= opt.max_split_parameter * room)) {
+        stop(c, k, "the mesh above the column is at height " + std::to_string((T - P).dot(c.n) + room) +
+                       ", too close to the layer height " + std::to_string(y) + ": the layer would collide with the mesh above");
+        continue;
+      }
+      // The edges going up, closest to n first.
       link.clear();
       for (Index t : ctx.ball)
         for (Index w : mesh.tet_vertices(t))
           if (w != c.top) link.push_back(w);
       std::sort(link.begin(), link.end());
       link.erase(std::unique(link.begin(), link.end()), link.end());
-      const Vector_3 T = mesh.point(c.top);
       candidates.clear();
       for (Index w : link) {
         if (w < layer_vertex.size() && layer_vertex[w]) continue;
@@ -263,43 +410,33 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
         candidates.push_back({e.dot(c.n) / e.norm(), w});
       }
       std::sort(candidates.begin(), candidates.end(), std::greater<>());
-      if (candidates.empty() || candidates.front().first < cos_max) {
-        stop(c, k, "no edge goes up within " + std::to_string(opt.max_angle_degrees) + " degrees of grad phi");
-        continue;
-      }
-      const Index best = candidates.front().second;
-      const Vector_3 W = mesh.point(best);
-      const double rise = (W - T).dot(c.n);
-      const double t = (y - (T - P).dot(c.n)) / rise;
-      if (!(t > 0.0) || t > opt.max_split_parameter) {
-        stop(c, k, "the next vertex up is at height " + std::to_string((W - P).dot(c.n)) + ", too close to the layer height " +
-                       std::to_string(y) + ": the layer would collide with the mesh above");
-        continue;
-      }
       // The split of the edge closest to ∇Φ with the new point already on ∇Φ
-      // (split and alignment in one cavity) when that keeps every tet positive,
-      // else the next closest edges; else the split at the layer height on the
-      // closest edge, then the alignment move as far as it goes.
+      // (split and alignment in one cavity) when that keeps every tet
+      // positive, else the next closest edges within max_angle, each split
+      // at most max_split_parameter along it.
       bool on_boundary = false;
       Index v = invalid_index;
       for (const auto& [cs, w] : candidates) {
         if (cs < cos_max) break;
         const Vector_3 e = mesh.point(w) - T;
-        if ((y - (T - P).dot(c.n)) / e.dot(c.n) > opt.max_split_parameter) continue;
+        if (rise / e.dot(c.n) > opt.max_split_parameter) continue;
         v = split_edge_at(ctx, cavity, c.top, w, target, on_boundary);
         if (v != invalid_index) break;
       }
+      // Else the point on ∇Φ inserted in the star of the column's top: the
+      // column edge is then exactly along ∇Φ too. A point off ∇Φ is never
+      // inserted: the column stops.
       if (v != invalid_index) {
-        ++aligned;
+        ++on_edge;
       } else {
-        const Vector_3 on_edge = T + t * (W - T);
-        v = split_edge_at(ctx, cavity, c.top, best, on_edge, on_boundary);
-        if (v == invalid_index) {
-          stop(c, k, on_boundary ? "the column edge lies on a boundary patch"
-                                 : "inserting the point at " + format_point(on_edge) + " would create an invalid tet");
-          continue;
-        }
-        if (move_towards(ctx, v, target) == 1.0) ++aligned;
+        v = insert_in_star(ctx, cavity, c.top, target);
+        if (v != invalid_index) ++in_star;
+      }
+      if (v == invalid_index) {
+        const bool best_on_boundary = !candidates.empty() && edge_on_boundary(ctx, c.top, candidates.front().second);
+        stop(c, k, "the point on grad phi at " + format_point(target) + " cannot be inserted without an invalid tet" +
+                       (best_on_boundary ? " (the edge closest to grad phi lies on a boundary patch)" : ""));
+        continue;
       }
       mark_layer_vertex(v);
       ++inserted;
@@ -307,12 +444,8 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
       c.top = v;
       r.column_vertices[c.root].push_back(v);
       new_vertices.push_back(v);
-      targets.push_back(target);
     }
-    // Swaps in M_bl around the new layer (column edges kept), then the points
-    // a swap freed are moved onto ∇Φ; a few rounds.
-    std::vector<std::uint8_t> is_aligned(new_vertices.size(), 0);
-    for (std::size_t i = 0; i < new_vertices.size(); ++i) is_aligned[i] = mesh.point(new_vertices[i]) == targets[i];
+    // Swaps in M_bl around the new layer (column edges kept); a few rounds.
     for (int round = 0; round < opt.swap_passes; ++round) {
       std::size_t swapped = 0;
       for (Index v : new_vertices) {
@@ -329,13 +462,11 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
         }
       }
       r.swaps += swapped;
-      std::size_t moved = 0;
-      for (std::size_t i = 0; i < new_vertices.size(); ++i)
-        if (!is_aligned[i] && move_towards(ctx, new_vertices[i], targets[i]) == 1.0) is_aligned[i] = 1, ++aligned, ++moved;
-      if (!swapped && !moved) break;
+      if (!swapped) break;
     }
     r.inserted.push_back(inserted);
-    r.aligned.push_back(aligned);
+    r.split_on_edge.push_back(on_edge);
+    r.inserted_in_star.push_back(in_star);
     if (inserted == columns.size()) r.layers_complete = k;
     if (inserted == 0) break;
   }
@@ -391,6 +522,160 @@ Boundary_layer_measures measure_boundary_layers(const Mesh& mesh, const Boundary
     if (ok) ++m.heights_within;
   }
   return m;
+}
+
+/// A measure that needs no report, for any mesh (the layer route's or the
+/// metric route's): from every body vertex P, walk up the edges within
+/// `angle_tolerance_degrees` of the body's normal n_P at P (area-weighted, on
+/// the side of ∇Φ; body vertices on ridges are left out), each step taking the edge
+/// closest in angle, while the height (x − P)·n_P stays within 1.2 y_K. The
+/// steps are the wall-aligned cells of P's column.
+struct Wall_column_measures {
+  std::size_t body_vertices = 0;   ///< measured: the body vertices off ridges
+  std::size_t ridge_vertices = 0;  ///< left out: a body triangle's normal is more than 30° from the vertex normal
+  std::size_t full_columns = 0;     ///< body vertices with ≥ K aligned cells below 1.2 y_K
+  double mean_cells = 0.0;          ///< aligned cells per body vertex (at most 2K counted)
+  double median_first_height = 0.0; ///< of the first aligned cell, (W₁ − P)·n_P (0: none)
+  std::size_t no_first_cell = 0;    ///< body vertices without an aligned edge going up
+  std::size_t layer_vertices = 0;   ///< vertices off the body with Φ ≤ 1.2 y_K
+};
+
+template <Remeshable_mesh_3 Mesh>
+Wall_column_measures measure_wall_columns(const Mesh& mesh, std::span<const int> body_ids, const Boundary_layer_law& law,
+                                          double angle_tolerance_degrees = 15.0) {
+  Wall_column_measures m;
+  const Body_surface body(mesh, body_ids);
+  const Distance_map map = distance_map(mesh, body);
+  const double thickness = law.layer_height(law.layers), cos_tol = std::cos(angle_tolerance_degrees * std::numbers::pi / 180.0);
+  std::vector<std::uint8_t> on_body(mesh.vertex_capacity(), 0);
+  for (Index p : body.vertices()) on_body[p] = 1;
+  for (Index v = 0; v < mesh.vertex_capacity(); ++v)
+    if (mesh.is_vertex_alive(v) && !on_body[v] && map.is_near(v) && map.phi[v] <= 1.2 * thickness) ++m.layer_vertices;
+  const auto around = boundary_layer_detail::body_triangles_around(body, mesh.vertex_capacity());
+  std::vector<Index> ball, link;
+  std::vector<double> first;
+  std::size_t cells_total = 0;
+  for (Index p : body.vertices()) {
+    ++m.body_vertices;
+    const Vector_3 g = map.gradient[p];
+    if (!(g.norm() > 1e-12)) {
+      ++m.no_first_cell;
+      continue;
+    }
+    // n_P: the body's vertex normal (area-weighted, into the domain), the
+    // same for any volume mesh on the body.
+    // Body vertices on ridges are left out: their normal is a convention.
+    Vector_3 n;
+    const bool smooth = boundary_layer_detail::body_vertex_normal(body, around[p], g, n);
+    const Vector_3 P = mesh.point(p);
+    if (!smooth) {
+      --m.body_vertices;
+      ++m.ridge_vertices;
+      continue;
+    }
+    Index top = p;
+    int cells = 0;
+    while (cells < 2 * law.layers) {
+      mesh.ball(top, ball);
+      link.clear();
+      for (Index t : ball)
+        for (Index w : mesh.tet_vertices(t))
+          if (w != top) link.push_back(w);
+      std::sort(link.begin(), link.end());
+      link.erase(std::unique(link.begin(), link.end()), link.end());
+      const Vector_3 T = mesh.point(top);
+      Index best = invalid_index;
+      double best_cos = cos_tol;
+      for (Index w : link) {
+        const Vector_3 e = mesh.point(w) - T;
+        const double c = e.dot(n) / e.norm();
+        if (c >= best_cos && (mesh.point(w) - P).dot(n) <= 1.2 * thickness) best = w, best_cos = c;
+      }
+      if (best == invalid_index) break;
+      if (cells == 0) first.push_back((mesh.point(best) - P).dot(n));
+      ++cells;
+      top = best;
+    }
+    if (cells == 0) ++m.no_first_cell;
+    if (cells >= law.layers) ++m.full_columns;
+    cells_total += cells;
+  }
+  if (m.body_vertices) m.mean_cells = double(cells_total) / double(m.body_vertices);
+  if (!first.empty()) {
+    std::nth_element(first.begin(), first.begin() + first.size() / 2, first.end());
+    m.median_first_height = first[first.size() / 2];
+  }
+  return m;
+}
+
+/// What `ar3 layers` prints: the counts, each layer, the measures, and the first stops.
+inline std::string boundary_layer_summary(const Boundary_layer_report& r, const Boundary_layer_measures& m,
+                                          const Boundary_layer_law& law, std::size_t stops_shown = 10) {
+  std::ostringstream o;
+  o << r.layers_complete << " of " << r.layers_requested << " layers complete at " << r.columns << " body vertices, "
+    << (r.vertices_after - r.vertices_before) << " vertices and " << (long long)(r.tets_after) - (long long)(r.tets_before)
+    << " tets added (" << r.tets_before << " -> " << r.tets_after << "), " << r.swaps << " swaps, " << r.seconds << " s\n";
+  for (std::size_t k = 0; k < r.inserted.size(); ++k)
+    o << "  layer " << k + 1 << ": height " << law.layer_height(int(k) + 1) << ", " << r.inserted[k] << " points on grad phi ("
+      << r.split_on_edge[k] << " splitting an edge going up, " << r.inserted_in_star[k] << " in the star of the column top)\n";
+  o << "  heights within 20 % of h0 q^k: " << m.heights_within << " of " << m.columns_measured
+    << " full columns (worst " << m.worst_height_error * 100 << " %); column edges within 15 deg of grad phi: "
+    << m.column_edges_aligned << " of " << m.column_edges << " (worst " << m.worst_column_angle_degrees << " deg)\n";
+  const std::size_t shown = std::min(r.stops.size(), stops_shown);
+  for (std::size_t i = 0; i < shown; ++i) {
+    const auto& s = r.stops[i];
+    o << "  stopped: layer " << s.layer << " at body vertex " << s.body_vertex + 1 << ", top "
+      << boundary_layer_detail::format_point(s.point) << ": " << s.reason << "\n";
+  }
+  if (r.stops.size() > shown) o << "  ... " << r.stops.size() - shown << " more columns stopped\n";
+  return o.str();
+}
+
+/// One line on the wall-aligned columns.
+inline std::string wall_column_summary(const Wall_column_measures& w, const Boundary_layer_law& law,
+                                       double angle_tolerance_degrees = 15.0) {
+  std::ostringstream o;
+  o << "wall columns (edges within " << angle_tolerance_degrees << " deg of the body normal, below 1.2 x the thickness "
+    << law.layer_height(law.layers) << "): " << w.full_columns << " of " << w.body_vertices
+    << " body vertices off ridges (" << w.ridge_vertices << " on ridges left out) with >= "
+    << law.layers << " cells, " << w.mean_cells << " cells per body vertex, first cell " << w.median_first_height
+    << " (median; h0 " << law.h0 << "), " << w.no_first_cell << " without an aligned edge up; " << w.layer_vertices
+    << " vertices within the thickness\n";
+  return o.str();
+}
+
+inline std::string wall_column_json(const Wall_column_measures& w) {
+  std::ostringstream j;
+  j.precision(12);
+  j << "{\"body_vertices\": " << w.body_vertices << ", \"ridge_vertices\": " << w.ridge_vertices << ", \"full_columns\": " << w.full_columns
+    << ", \"mean_cells\": " << w.mean_cells << ", \"median_first_height\": " << w.median_first_height
+    << ", \"no_first_cell\": " << w.no_first_cell << ", \"layer_vertices\": " << w.layer_vertices << "}";
+  return j.str();
+}
+
+/// The JSON record of a layer run (benchmark/boundary_layers.sh).
+inline std::string boundary_layer_json(const std::string& input, const Boundary_layer_report& r,
+                                       const Boundary_layer_measures& m, const Wall_column_measures& w,
+                                       const Boundary_layer_law& law, bool valid) {
+  std::ostringstream j;
+  j.precision(12);
+  std::size_t on_edge = 0, in_star = 0;
+  for (std::size_t k = 0; k < r.inserted.size(); ++k) on_edge += r.split_on_edge[k], in_star += r.inserted_in_star[k];
+  std::string escaped;
+  for (char c : input) escaped += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+  j << "{\n  \"input\": \"" << escaped << "\",\n  \"h0\": " << law.h0 << ",\n  \"growth\": " << law.growth
+    << ",\n  \"layers_requested\": " << r.layers_requested << ",\n  \"layers_complete\": " << r.layers_complete
+    << ",\n  \"columns\": " << r.columns << ",\n  \"vertices_before\": " << r.vertices_before
+    << ",\n  \"vertices_after\": " << r.vertices_after << ",\n  \"tets_before\": " << r.tets_before
+    << ",\n  \"tets_after\": " << r.tets_after << ",\n  \"swaps\": " << r.swaps << ",\n  \"seconds\": " << r.seconds
+    << ",\n  \"split_on_edge\": " << on_edge << ",\n  \"inserted_in_star\": " << in_star
+    << ",\n  \"columns_measured\": " << m.columns_measured << ",\n  \"heights_within_20_percent\": " << m.heights_within
+    << ",\n  \"worst_height_error\": " << m.worst_height_error << ",\n  \"column_edges\": " << m.column_edges
+    << ",\n  \"column_edges_within_15_degrees\": " << m.column_edges_aligned
+    << ",\n  \"worst_column_angle_degrees\": " << m.worst_column_angle_degrees << ",\n  \"stops\": " << r.stops.size()
+    << ",\n  \"wall_columns\": " << wall_column_json(w)
+    << ",\n  \"valid\": " << (valid ? "true" : "false") << "\n}\n";
+  return j.str();
 }
 
 }  // namespace Anisotropic_remeshing_3

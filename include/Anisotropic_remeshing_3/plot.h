@@ -26,6 +26,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <span>
 #include <string>
@@ -57,6 +58,9 @@ struct Cut_options {
   std::string title;
   std::string scale_name = "quality";  // what the per-tet values are (legend, subtitle): "quality", a field's name
   bool negative_is_inverted = true;    // a negative value is an inverted tet (magenta); false for a field
+  /// A zoom: the picture shows the plane's coordinates [u0, u1] x [v0, v1]
+  /// (u, v: the two other axes in order) instead of the whole mesh.
+  std::optional<std::array<double, 4>> window;
 };
 
 /// The polygon in which the plane {p[axis] = value} cuts the tet p[0..3],
@@ -368,6 +372,13 @@ inline std::string cut_svg(const Mesh_data& mesh, std::span<const double> tet_qu
     v0 = std::min(v0, p[iv]), v1 = std::max(v1, p[iv]);
   }
   if (mesh.points.empty()) u0 = v0 = 0.0, u1 = v1 = 1.0;
+  if (options.window) {
+    const auto& w = *options.window;
+    if (!(w[1] > w[0]) || !(w[3] > w[2]) || !std::isfinite(w[0] + w[1] + w[2] + w[3]))
+      throw Error("cut_svg: the window needs u0 < u1 and v0 < v1, got " + label(w[0]) + ", " + label(w[1]) + ", " +
+                  label(w[2]) + ", " + label(w[3]));
+    u0 = w[0], u1 = w[1], v0 = w[2], v1 = w[3];
+  }
   if (!(u1 > u0)) u0 -= 0.5, u1 += 0.5;
   if (!(v1 > v0)) v0 -= 0.5, v1 += 0.5;
 
@@ -407,6 +418,12 @@ inline std::string cut_svg(const Mesh_data& mesh, std::span<const double> tet_qu
     }
     const auto section = tet_plane_section(p, options.axis, options.value);
     if (section.empty()) continue;
+    if (options.window) {  // sections wholly outside the zoom are left out
+      bool left_of = true, right_of = true, below = true, above = true;
+      for (const auto& q : section)
+        left_of = left_of && q[0] < u0, right_of = right_of && q[0] > u1, below = below && q[1] < v0, above = above && q[1] > v1;
+      if (left_of || right_of || below || above) continue;
+    }
     ++cut_count;
     std::string fill;
     if (options.colour_by_subdomain) {
@@ -446,7 +463,11 @@ inline std::string cut_svg(const Mesh_data& mesh, std::span<const double> tet_qu
   svg += text(left + drawn_width / 2, 43, subtitle, "middle", 12, " fill=\"#444444\"");
   // The domain's box, then the cut tets over it.
   svg += rect(sx(u0), sy(v1), drawn_width, drawn_height, "#f4f4f4", " stroke=\"#999999\" stroke-width=\"1\"");
-  svg += "<g stroke=\"#1a1a1a\" stroke-width=\"0.5\" stroke-linejoin=\"round\">\n" + polygons + "</g>\n";
+  if (options.window)
+    svg += "<defs><clipPath id=\"window\"><rect x=\"" + num(sx(u0)) + "\" y=\"" + num(sy(v1)) + "\" width=\"" +
+           num(drawn_width) + "\" height=\"" + num(drawn_height) + "\"/></clipPath></defs>\n";
+  svg += std::string("<g stroke=\"#1a1a1a\" stroke-width=\"0.5\" stroke-linejoin=\"round\"") +
+         (options.window ? " clip-path=\"url(#window)\"" : "") + ">\n" + polygons + "</g>\n";
   // Axes: ticks along the bottom and left sides of the box.
   const double du = tick_step(u1 - u0), dv = tick_step(v1 - v0);
   for (double u = std::ceil(u0 / du - 1e-9) * du; u <= u1 + 1e-9 * du; u += du) {
@@ -504,13 +525,14 @@ inline std::string cut_svg(const Mesh_data& mesh, std::span<const double> tet_qu
 /// cut_svg coloured by the UGAWG quality of each tet in the given vertex
 /// metrics, cutting at p[axis] = value (axis 0, 1, 2 for x, y, z).
 inline std::string cut_svg(const Mesh_data& mesh, std::span<const Metric_3> vertex_metrics, int axis, double value,
-                           const std::string& title) {
+                           const std::string& title, std::optional<std::array<double, 4>> window = std::nullopt) {
   if (axis < 0 || axis > 2) throw Error("cut_svg: the cut axis must be 0, 1 or 2 (x, y or z), got " + std::to_string(axis));
   const std::vector<double> quality = ugawg_tet_qualities(mesh, vertex_metrics);
   Cut_options options;
   options.axis = static_cast<Cut_axis>(axis);
   options.value = value;
   options.title = title;
+  options.window = window;
   return cut_svg(mesh, quality, options);
 }
 
