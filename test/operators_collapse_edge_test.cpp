@@ -1,7 +1,8 @@
 // Tests of operators/collapse_edge.h: the rank rule, the link condition (the
-// duplicate tet of the paper's Fig. 2), exact orientation, the new-length
-// bound, and collapses of every edge of grid meshes in both directions,
-// checked against the validity oracle and what a collapse must keep.
+// duplicate tet of the paper's Fig. 2; on the surface, the pinched boundary
+// of a lens), exact orientation, the new-length bound, and collapses of every
+// edge of grid meshes in both directions, checked against the validity oracle
+// and what a collapse must keep.
 #include <Anisotropic_remeshing_3/Tet_mesh_3.h>
 #include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
 #include <Anisotropic_remeshing_3/operators/cavity.h>
@@ -329,6 +330,83 @@ TEST(CollapseEdge, LinkConditionRefusesADuplicateTetFig2) {
   const std::size_t rejected = ctx.counts().rejected;
   EXPECT_FALSE(collapse_edge(ctx, cavity, a, b));
   EXPECT_EQ(ctx.counts().rejected, rejected) << "refused by the link test, before any geometric check";
+  EXPECT_TRUE(same_mesh(mesh.to_mesh_data(), before));
+}
+
+// The link condition on the surface. A lens: two domes of 3 tets each,
+// around the edges a–w (below) and a–w' (above), glued on the triangle
+// (a, b, x). Every vertex is on the boundary, and so are the three edges of
+// the triangle, an inner face: a tunnel through the surface, as in a layer
+// one tet thick. Collapsing a onto b (a short edge) passes the tet link
+// condition (x is on the ring of (a, b)), makes positive tets and keeps the
+// boundary normals within 45°, but merges the boundary edges a–x and b–x:
+// the two domes are left touching along the edge b–x, a boundary that is no
+// manifold (what `ar3 adapt` made in a boundary layer around a sphere, and
+// later operations turned into two pinched vertices). It must be refused by
+// the topological test, the mesh untouched.
+TEST(CollapseEdge, SurfaceLinkConditionRefusesPinchingTheBoundary) {
+  Mesh_data data;
+  data.points = {{0.0, 0.0, 0.0},   {0.2, 0.0, 0.0}, {0.1, 1.0, 0.0},  // a, b, x
+                 {0.07, 0.3, -0.4}, {0.13, 0.6, -0.4},                // v, w below
+                 {0.07, 0.3, 0.4},  {0.13, 0.6, 0.4}};                // v', w' above
+  const Index a = 0, b = 1, x = 2;
+  for (const Index v : {Index(3), Index(5)}) {
+    const Index w = v + 1;
+    for (std::array<Index, 4> tet : {std::array{a, w, b, x}, std::array{a, w, x, v}, std::array{a, w, v, b}}) {
+      if (det6(data.points[tet[0]], data.points[tet[1]], data.points[tet[2]], data.points[tet[3]]) < 0)
+        std::swap(tet[2], tet[3]);
+      data.tetrahedra.push_back(tet);
+      data.tetrahedron_refs.push_back(1);
+    }
+  }
+  data.point_refs.assign(data.points.size(), 0);
+  ASSERT_TRUE(valid_by_oracle(data));
+  Tet_mesh_3 mesh(data, {.ridge_angle_degrees = 180.0});  // one smooth patch, no ridges
+  for (Index v : {a, b, x}) ASSERT_EQ(mesh.vertex_class(v), Vertex_class::surface);
+  for (const auto& [v, w] : {std::pair{a, b}, std::pair{a, x}, std::pair{b, x}}) {
+    ASSERT_TRUE(is_boundary_edge(mesh, v, w));
+    ASSERT_FALSE(mesh.is_feature_edge(v, w));
+  }
+  std::vector<Index> shell;
+  mesh.shell(a, b, shell);
+  bool x_on_ring = false;
+  for (Index t : shell) x_on_ring = x_on_ring || mesh.local_index(t, x) >= 0;
+  ASSERT_TRUE(x_on_ring);
+  ASSERT_TRUE(collapse_keeps_topology(mesh, shell, a, b));  // the rank rule lets it through
+  ASSERT_EQ(worst_collapse_orientation(mesh, a, b), CGAL::POSITIVE);  // and so does geometry
+
+  // What the collapse would make if the surface were not checked: a
+  // non-manifold boundary.
+  {
+    std::vector<Index> old_to_new;
+    const Mesh_data naive = mesh.to_mesh_data(&old_to_new);
+    std::set<std::array<Index, 4>> removed;
+    for (Index t : shell) {
+      auto tv = mesh.tet_vertices(t);
+      for (Index& v : tv) v = old_to_new[v];
+      removed.insert(tv);
+    }
+    Mesh_data result;
+    result.points = naive.points;
+    for (auto tv : naive.tetrahedra) {
+      if (removed.count(tv)) continue;
+      for (Index& v : tv)
+        if (v == old_to_new[a]) v = old_to_new[b];
+      result.tetrahedra.push_back(tv);
+    }
+    const Validity_report r = check_validity(result);
+    EXPECT_EQ(r.positive_tets, result.tetrahedra.size());
+    EXPECT_GT(r.count(validity_kind::non_manifold_edge) + r.count(validity_kind::non_manifold_vertex), 0u)
+        << r.summary();
+  }
+
+  Remeshing_context ctx(mesh, unit_field);
+  ctx.acceptance().relative = no_quality_limit;
+  Cavity cavity;
+  const Mesh_data before = mesh.to_mesh_data();
+  EXPECT_FALSE(collapse_edge(ctx, cavity, a, b));
+  EXPECT_FALSE(collapse_edge(ctx, cavity, b, a));
+  EXPECT_EQ(ctx.counts().rejected, 0u) << "refused by the link test, before any geometric check";
   EXPECT_TRUE(same_mesh(mesh.to_mesh_data(), before));
 }
 

@@ -4,10 +4,12 @@
 // Checks, in order of cost: the rank rule (a may only move onto a vertex of
 // equal or higher rank, along a ridge or within a patch), the link condition
 // (vertices and edges adjacent to both a and b belong to the shell, so no
-// duplicate edge, face or tet appears), new edge lengths (no edge longer than
-// the split bound, or collapse and split would undo each other), exact
-// orientation of every re-attached tet, the 45° rule on boundary triangle
-// normals, the quality acceptance rule, and the conformity of the cavity.
+// duplicate edge, face or tet appears; on the surface, vertices joined to both
+// by surface edges make surface triangles with them, so the surface does not
+// pinch), new edge lengths (no edge longer than the split bound, or collapse
+// and split would undo each other), exact orientation of every re-attached
+// tet, the 45° rule on boundary triangle normals, the quality acceptance rule,
+// and the conformity of the cavity.
 #ifndef ANISOTROPIC_REMESHING_3_OPERATORS_COLLAPSE_EDGE_H
 #define ANISOTROPIC_REMESHING_3_OPERATORS_COLLAPSE_EDGE_H
 
@@ -42,6 +44,56 @@ bool collapse_keeps_topology(const Mesh& mesh, const std::vector<Index>& shell, 
   }
   // Interior a: the edge must not join a to the boundary through a boundary
   // face of the shell (impossible for an interior vertex), nothing else to check.
+  return true;
+}
+
+/// The link condition on the surface (outer boundary and interfaces): a
+/// vertex x joined to both a and b by surface edges must make a surface
+/// triangle (a, b, x) with them. Otherwise the triangle (a, b, x) is an inner
+/// face whose three edges lie on the surface (a tunnel, as across a layer one
+/// tet thick), and the collapse merges a–x into b–x: an edge of four surface
+/// triangles, the surface pinched there (the tet link condition cannot see it,
+/// x is a vertex of the shell). `ball_a` and `ball_b` are the balls of a and b.
+template <class Mesh>
+bool surface_link_condition(const Mesh& mesh, const std::vector<Index>& ball_a, const std::vector<Index>& ball_b,
+                            Index a, Index b) {
+  static thread_local std::vector<Index> around_a, around_b, apexes;
+  around_a.clear(), around_b.clear(), apexes.clear();
+  // The vertices joined to v by a surface edge (both others of each surface
+  // face through v); with v = a, the apexes of the surface faces through (a, b).
+  auto surface_neighbours = [&](const std::vector<Index>& ball, Index v, std::vector<Index>& out, bool with_apexes) {
+    for (Index t : ball) {
+      const auto tv = mesh.tet_vertices(t);
+      for (int i = 0; i < 4; ++i) {
+        if (tv[i] == v || (mesh.neighbor(t, i) != invalid_index && mesh.face_patch(t, i) == no_patch)) continue;
+        const auto& f = tet_face_vertices[i];
+        bool has_b = false;
+        for (int k = 0; k < 3; ++k) has_b = has_b || tv[f[k]] == b;
+        for (int k = 0; k < 3; ++k) {
+          const Index w = tv[f[k]];
+          if (w == v) continue;
+          out.push_back(w);
+          if (with_apexes && has_b && w != b) apexes.push_back(w);
+        }
+      }
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  };
+  surface_neighbours(ball_a, a, around_a, true);
+  if (around_a.empty()) return true;  // a is off the surface: the surface does not change
+  surface_neighbours(ball_b, b, around_b, false);
+  std::sort(apexes.begin(), apexes.end());
+  std::size_t i = 0, j = 0;
+  while (i < around_a.size() && j < around_b.size()) {
+    if (around_a[i] < around_b[j]) ++i;
+    else if (around_b[j] < around_a[i]) ++j;
+    else {
+      const Index x = around_a[i];
+      if (x != a && x != b && !std::binary_search(apexes.begin(), apexes.end(), x)) return false;
+      ++i, ++j;
+    }
+  }
   return true;
 }
 
@@ -91,6 +143,8 @@ bool collapse_edge(Context& ctx, Cavity& cavity, Index a, Index b, const Collaps
       }
     }
   }
+  // The same on the surface: no tunnel through it along (a, b).
+  if (!surface_link_condition(mesh, ctx.ball, ctx.ball2, a, b)) return false;
   // Link condition on edges: an edge (x, y) seen from both a and b (faces
   // a-x-y and b-x-y) must be seen from the edge (tet a-b-x-y).
   static thread_local std::vector<std::uint64_t> b_edges, shell_edges;
