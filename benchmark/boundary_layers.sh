@@ -2,8 +2,8 @@
 # Boundary layers (doc/boundary_layers.md), both routes, on the sphere in a box
 # first adapted isotropically (h = 0.1 on the analytic sphere) and on the
 # NACA 0012 wing in a box (data/naca-wing-in-box.mesh, as made by gmsh):
-#   - layer by layer (`ar3 layers`): sphere h0 = 1e-5 and 1e-3, wing h0 = 1e-4,
-#     q = 1.2, 10 layers;
+#   - layer by layer (`ar3 layers`, --method prisms and paper): sphere h0 = 1e-5
+#     and 1e-3, wing h0 = 1e-4, q = 1.2, 10 layers;
 #   - the metric route (`ar3 adapt --boundary-layer`: M_bl of eq. 11 at every
 #     point, then the unit mesh), sphere h0 = 1e-3, q = 1.2, 10 layers, hmax 0.1;
 #   - for every result: `ar3 columns` (the wall-aligned cells, the same measure
@@ -50,19 +50,25 @@ n=$(awk '/^Vertices/{getline; print $1; exit}' "$src/data/sphere-in-box.mesh")
 "$ar3" adapt "$src/data/sphere-in-box.mesh" --metric "$work/iso.sol" --geometry "$src/data/sphere-in-box.geometry" \
   -o "$work/sphere-iso.mesh" -q --json "$out/sphere-isotropic-adapt.json" > /dev/null
 
-for h0 in 1e-5 1e-3; do
-  timed "sphere-layers-h0-$h0" "$ar3" layers "$work/sphere-iso.mesh" --body 7 --h0 $h0 --growth 1.2 --layers 10 \
-    -o "$work/sphere-layers-$h0.mesh" --json "$out/sphere-layers-h0-$h0.json"
-  measure "sphere-layers-h0-$h0" "$work/sphere-layers-$h0.mesh" 7 $h0
+for method in prisms paper; do
+  for h0 in 1e-5 1e-3; do
+    name=sphere-layers-$method-h0-$h0
+    timed "$name" "$ar3" layers "$work/sphere-iso.mesh" --body 7 --h0 $h0 --growth 1.2 --layers 10 --method $method \
+      -o "$work/$name.mesh" --json "$out/$name.json"
+    measure "$name" "$work/$name.mesh" 7 $h0
+  done
 done
 timed sphere-metric-route-h0-1e-3 "$ar3" adapt "$work/sphere-iso.mesh" --boundary-layer --body 7 --h0 1e-3 --growth 1.2 \
   --layers 10 --hmax 0.1 --hgrad 1.5 --geometry "$src/data/sphere-in-box.geometry" -o "$work/sphere-direct.mesh" -q \
   --json "$out/sphere-metric-route-h0-1e-3.json"
 measure sphere-metric-route-h0-1e-3 "$work/sphere-direct.mesh" 7 1e-3
 
-timed wing-layers-h0-1e-4 "$ar3" layers "$src/data/naca-wing-in-box.mesh" --body 7 --h0 1e-4 --growth 1.2 --layers 10 \
-  -o "$work/wing-layers.mesh" --json "$out/wing-layers-h0-1e-4.json"
-measure wing-layers-h0-1e-4 "$work/wing-layers.mesh" 7 1e-4
+for method in prisms paper; do
+  name=wing-layers-$method-h0-1e-4
+  timed $name "$ar3" layers "$src/data/naca-wing-in-box.mesh" --body 7 --h0 1e-4 --growth 1.2 --layers 10 \
+    --method $method -o "$work/$name.mesh" --json "$out/$name.json"
+  measure $name "$work/$name.mesh" 7 1e-4
+done
 
 # Pictures: cuts coloured by the quality in M_bl, zoomed on the wall.
 picture() {
@@ -70,6 +76,8 @@ picture() {
   "$ar3" plot "$mesh" --metric "$work/$name-bl.sol" --cut "$cut" --window "$window" -o "$work/$name" > /dev/null
   rsvg-convert -w 760 "$work/$name-cut.svg" -o "$images/bl-$name-cut.png"
 }
-picture sphere-layers-h0-1e-3 "$work/sphere-layers-1e-3.mesh" z=0.001 0.44,0.56,-0.06,0.06
+for method in prisms paper; do
+  picture sphere-layers-$method-h0-1e-3 "$work/sphere-layers-$method-h0-1e-3.mesh" z=0.001 0.44,0.56,-0.06,0.06
+  picture wing-layers-$method-h0-1e-4 "$work/wing-layers-$method-h0-1e-4.mesh" z=0.5 0.9,0.91,0.008,0.018
+done
 picture sphere-metric-route-h0-1e-3 "$work/sphere-direct.mesh" z=0.001 0.44,0.56,-0.06,0.06
-picture wing-layers-h0-1e-4 "$work/wing-layers.mesh" z=0.5 0.9,1.02,-0.06,0.06

@@ -424,10 +424,16 @@ grep -q '"full_columns": 159' columns.json || fail "columns.json: no full_column
 run bl-columns-input 0 "$ar3" columns sib.mesh --body 7 --h0 1e-5 --growth 1.2 --layers 10
 expect_in bl-columns-input "0 of 159 body vertices off ridges"
 # A box face as the body: at its rim grad phi lies in the side walls; those columns stop and say where.
-run bl-rim 0 "$ar3" layers sib.mesh --body 1 --h0 1e-3 --growth 1.2 --layers 3 -o sib-rim.mesh
+run bl-rim 0 "$ar3" layers sib.mesh --body 1 --h0 1e-3 --growth 1.2 --layers 3 --method paper -o sib-rim.mesh
 expect_in bl-rim "stopped: layer 1 at body vertex"
 expect_in bl-rim "cannot be inserted without an invalid tet"
 run bl-rim-check 0 "$ar3" check sib-rim.mesh
+run bl-rim-prisms 0 "$ar3" layers sib.mesh --body 1 --h0 1e-3 --growth 1.2 --layers 3 -o sib-rim-prisms.mesh
+expect_in bl-rim-prisms "which is not the body: the layer cannot leave it there"
+expect_in bl-rim-prisms "layer 1: height 0.001, 65 points on the column lines"
+run bl-rim-prisms-check 0 "$ar3" check sib-rim-prisms.mesh
+run bl-bad-method 2 "$ar3" layers sib.mesh --body 7 --h0 1e-5 --growth 1.2 --method extrude -o bad-bl.mesh
+expect_in bl-bad-method "--method: prisms or paper, got 'extrude'"
 # The metric route with M_bl evaluated at every point (ar3 adapt --boundary-layer).
 run bl-adapt-exact 0 "$ar3" adapt sib.mesh --boundary-layer --body 7 --h0 0.02 --growth 1.3 --layers 3 --hmax 0.3 \
   --max-passes 2 -o sib-blx.mesh

@@ -32,9 +32,15 @@ std::set<std::array<Index, 4>> sorted_tets(const Tet_mesh_3& mesh, const std::ve
 }
 }  // namespace
 
-TEST(BoundaryLayers, TenLayersOnTheSphere) {
+class BoundaryLayersBothMethods : public ::testing::TestWithParam<Boundary_layer_method> {};
+INSTANTIATE_TEST_SUITE_P(Methods, BoundaryLayersBothMethods,
+                         ::testing::Values(Boundary_layer_method::prisms, Boundary_layer_method::paper),
+                         [](const auto& info) { return info.param == Boundary_layer_method::prisms ? "prisms" : "paper"; });
+
+TEST_P(BoundaryLayersBothMethods, TenLayersOnTheSphere) {
   Tet_mesh_3 mesh = sphere_in_box();
   Boundary_layer_options opt;
+  opt.method = GetParam();
   opt.body = {7};
   opt.law = {Boundary_layer_law::Kind::geometric, 1e-5, 1.2, 10};
   // The input tets without a body vertex.
@@ -65,12 +71,24 @@ TEST(BoundaryLayers, TenLayersOnTheSphere) {
   // Every column vertex is inserted on ∇Φ: every column edge is along it.
   EXPECT_EQ(m.column_edges_aligned, 1590u);
   EXPECT_LT(m.worst_column_angle_degrees, 1e-3);
+  const int id7[] = {7};
+  const std::size_t body_triangles = Body_surface(sphere_in_box(), id7).size();
+  EXPECT_EQ(body_triangles, 314u);
   std::size_t on_edge = 0, in_star = 0;
   for (int k = 0; k < 10; ++k) {
-    EXPECT_EQ(r.split_on_edge[k] + r.inserted_in_star[k], r.inserted[k]);
+    if (GetParam() == Boundary_layer_method::prisms) {
+      // Every column moved: each body triangle's prism is 3 tets.
+      EXPECT_EQ(r.prism_tets[k], 3 * body_triangles);
+      EXPECT_EQ(r.split_on_edge[k] + r.inserted_in_star[k], 0u);
+    } else {
+      EXPECT_EQ(r.split_on_edge[k] + r.inserted_in_star[k], r.inserted[k]);
+      EXPECT_EQ(r.prism_tets[k], 0u);
+    }
     on_edge += r.split_on_edge[k], in_star += r.inserted_in_star[k];
   }
-  EXPECT_GT(on_edge, 0u);
+  if (GetParam() == Boundary_layer_method::paper) EXPECT_GT(on_edge, 0u);
+  // The layer tets: with prisms at least the 3 per body triangle and layer.
+  if (GetParam() == Boundary_layer_method::prisms) EXPECT_GE(r.layer_tets, 30 * body_triangles);
   // The report-free measure finds the same columns.
   const int id[] = {7};
   const Wall_column_measures w = measure_wall_columns(mesh, id, opt.law);
@@ -92,12 +110,14 @@ TEST(BoundaryLayers, WallColumnsOfAMeshWithoutLayers) {
   EXPECT_EQ(w.layer_vertices, 0u);
 }
 
-// A box face as the body: at its rim grad phi lies in the side walls, so the
-// point on it would make a flat tet on a wall: those columns stop at layer 1,
-// say where, and the others grow.
-TEST(BoundaryLayers, APointThatWouldMakeAnInvalidTetStopsItsColumn) {
+// A box face as the body: at its rim grad phi lies in the side walls. With
+// the paper's insertion the point on it would make a flat tet on a wall;
+// with prisms moving the top would move the wall's faces. Either way those
+// columns stop at layer 1, say where, and the others grow.
+TEST_P(BoundaryLayersBothMethods, ColumnsAtTheRimOfTheBodyStopAndSayWhere) {
   Tet_mesh_3 mesh = sphere_in_box();
   Boundary_layer_options opt;
+  opt.method = GetParam();
   opt.body = {1};
   opt.law = {Boundary_layer_law::Kind::geometric, 1e-3, 1.2, 3};
   const Boundary_layer_report r = generate_boundary_layers(mesh, opt);
@@ -106,8 +126,14 @@ TEST(BoundaryLayers, APointThatWouldMakeAnInvalidTetStopsItsColumn) {
   ASSERT_EQ(r.stops.size(), 32u);  // the rim of the 9 x 9 face
   for (const auto& s : r.stops) {
     EXPECT_EQ(s.layer, 1);
-    EXPECT_NE(s.reason.find("cannot be inserted without an invalid tet"), std::string::npos) << s.reason;
-    EXPECT_NE(s.reason.find("(-0.999, "), std::string::npos) << s.reason;  // the point, on x = -1 + h0
+    if (GetParam() == Boundary_layer_method::paper) {
+      EXPECT_NE(s.reason.find("cannot be inserted without an invalid tet"), std::string::npos) << s.reason;
+      EXPECT_NE(s.reason.find("(-0.999, "), std::string::npos) << s.reason;  // the point, on x = -1 + h0
+    } else {
+      // Moving the top would move a wall's face: the column stays.
+      EXPECT_NE(s.reason.find("is on boundary patch"), std::string::npos) << s.reason;
+      EXPECT_NE(s.reason.find("which is not the body"), std::string::npos) << s.reason;
+    }
     EXPECT_DOUBLE_EQ(s.point[0], -1.0);
     EXPECT_TRUE(std::abs(std::abs(s.point[1]) - 1.0) < 1e-12 || std::abs(std::abs(s.point[2]) - 1.0) < 1e-12);
   }
@@ -122,9 +148,10 @@ TEST(BoundaryLayers, APointThatWouldMakeAnInvalidTetStopsItsColumn) {
 // Layers thicker than the room above the body: the columns stop where the
 // layer would reach the next vertex up (or where the point on ∇Φ is beyond
 // the star of the column's top), and the report says where.
-TEST(BoundaryLayers, StopsWhereLayersWouldCollide) {
+TEST_P(BoundaryLayersBothMethods, StopsWhereLayersWouldCollide) {
   Tet_mesh_3 mesh = sphere_in_box();
   Boundary_layer_options opt;
+  opt.method = GetParam();
   opt.body = {7};
   opt.law = {Boundary_layer_law::Kind::geometric, 0.05, 1.5, 6};  // y_6 = 0.83: beyond the box
   const Boundary_layer_report r = generate_boundary_layers(mesh, opt);
@@ -141,9 +168,10 @@ TEST(BoundaryLayers, StopsWhereLayersWouldCollide) {
 
 // Two opposite box faces as the body: the medial plane x = 0 is where the
 // layers from both sides would meet; 10 layers of 0.1 cannot fit.
-TEST(BoundaryLayers, OppositeWallsStopBeforeTheMedialPlane) {
+TEST_P(BoundaryLayersBothMethods, OppositeWallsStopBeforeTheMedialPlane) {
   Tet_mesh_3 mesh = sphere_in_box();
   Boundary_layer_options opt;
+  opt.method = GetParam();
   opt.body = {1, 2};
   opt.law = {Boundary_layer_law::Kind::geometric, 0.1, 1.0, 12};
   const Boundary_layer_report r = generate_boundary_layers(mesh, opt);
@@ -219,4 +247,36 @@ TEST(BoundaryLayers, InsertInStar) {
     EXPECT_TRUE(valid_by_oracle(after));  // every tet positive by exact predicates, conforming
     EXPECT_TRUE(kept(before, after));     // volume, boundary patches and areas
   }
+}
+
+// Prisms on the floor of a grid cube: the 4 columns off the rim move, the 12
+// on the rim (on the side walls) stay; the result is valid (exact
+// orientation), the volume and every patch's area are kept, and each layer's
+// prisms fill the 18 floor triangles with at least one moving column.
+TEST(BoundaryLayers, PrismsOnTheFloorOfAGridCube) {
+  using namespace ar3_test;
+  Grid_options o;
+  o.n = 3;
+  Tet_mesh_3 mesh(make_grid(o));
+  const Invariants before = Invariants::of(mesh.to_mesh_data());
+  Boundary_layer_options opt;
+  opt.body = {z_min};
+  opt.law = {Boundary_layer_law::Kind::geometric, 0.01, 1.5, 3};
+  const Boundary_layer_report r = generate_boundary_layers(mesh, opt);
+  EXPECT_EQ(r.columns, 16u);
+  EXPECT_EQ(r.stops.size(), 12u);
+  for (const auto& s : r.stops) EXPECT_NE(s.reason.find("is on boundary patch"), std::string::npos) << s.reason;
+  ASSERT_EQ(r.inserted.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(r.inserted[k], 4u);
+    EXPECT_GT(r.prism_tets[k], 0u);
+  }
+  const Mesh_data after = mesh.to_mesh_data();
+  EXPECT_TRUE(valid_by_oracle(after));
+  EXPECT_TRUE(kept(before, after));
+  const Boundary_layer_measures m = measure_boundary_layers(mesh, r, opt.law);
+  EXPECT_EQ(m.columns_measured, 4u);
+  EXPECT_EQ(m.heights_within, 4u);
+  EXPECT_EQ(m.column_edges_aligned, 12u);
+  EXPECT_LT(m.worst_height_error, 1e-9);
 }

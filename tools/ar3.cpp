@@ -451,7 +451,8 @@ int run_plot(const Arguments& a) {
   const ar3::Mesh_data mesh = io::read_mesh(path);
   const std::vector<ar3::Metric_3> metrics = vertex_metrics(source, mesh);
   const ar3::Mesh_statistics stats = ar3::compute_statistics(mesh, metrics);
-  const std::string title = fs::path(path).filename().string() + " (metric: " + source.description() + ")";
+  const std::string title = fs::path(path).filename().string() + " (metric: " +
+                            (source.solution_path.empty() ? source.description() : fs::path(source.solution_path).filename().string()) + ")";
   ar3::write_text_file(outputs[0], ar3::quality_histogram_svg(stats, title));
   ar3::write_text_file(outputs[1], ar3::length_histogram_svg(stats, title));
   ar3::write_text_file(outputs[2], ar3::cut_svg(mesh, metrics, cut[0] - 'x', value, title, window));
@@ -583,6 +584,9 @@ int run_layers(const Arguments& a) {
   if (opt.law.layers < 1) throw Usage_error{"--layers must be >= 1"};
   opt.body = ar3::parse_patch_ids(a.get("--body"));
   opt.hmax = a.real("--hmax", 0.0);
+  const std::string method = a.get("--method", "prisms");
+  if (method != "prisms" && method != "paper") throw Usage_error{"--method: prisms or paper, got '" + method + "'"};
+  opt.method = method == "prisms" ? ar3::Boundary_layer_method::prisms : ar3::Boundary_layer_method::paper;
   ar3::Tet_mesh_3 mesh(io::read_mesh(in));
   const ar3::Boundary_layer_report r = ar3::generate_boundary_layers(mesh, opt);
   const ar3::Boundary_layer_measures m = ar3::measure_boundary_layers(mesh, r, opt.law);
@@ -1261,6 +1265,8 @@ std::vector<Command> commands() {
       .options = {{{"--body"}, Arity::value, "IDS", "the body's patch ids, e.g. 7 or 1,2,7 (required)"},
                   {{"--h0"}, Arity::value, "H", "the first layer's height, > 0 (required)"},
                   {{"--growth"}, Arity::value, "Q", "the ratio q >= 1 (geometric law) or alpha >= 0 (exponential; required)"},
+                  {{"--method"}, Arity::value, "M", "prisms (default: the front advances, a sheet of prisms per layer)\n"
+                   "or paper (a point per column on the edge going up, then edge removal)"},
                   {{"--law"}, Arity::value, "LAW", "geometric (default) or exponential"},
                   {{"--layers"}, Arity::value, "K", "the number of layers (default 10)"},
                   {{"--hmax"}, Arity::value, "H", "largest size of the boundary-layer metric (default: the bounding-box diagonal)"},

@@ -8,31 +8,45 @@
 // body is smooth at P (the exact ∇Φ at a smooth wall), else (ridges and
 // corners, where the normal is a cone) the unit L2-projected ∇Φ(P). For each
 // layer k, with height y_k from the growth law (y_k = h0 (q^k − 1)/(q − 1)
-// for the geometric law), and for each column still growing, the new point
-// is P + y_k n_P, exactly on the column's line:
-//   1. insertion: among the edges (T, W) going up within max_angle of n_P
-//      (W not a layer vertex), closest in angle first, the first whose split
-//      with the new point at P + y_k n_P keeps every tet positive (exact
-//      orientation tests; a split and an alignment move in one cavity,
-//      operators/cavity.h); the point is at most max_split_parameter of the
-//      way along the edge's rise. Else the point is inserted in the star of
-//      T (insert_in_star: the tets holding it, grown until the point sees
-//      every face of the cavity). So every column edge is along n_P.
-//   2. swaps: every edge from a vertex of the new layer, except the column
-//      edges, is offered to edge removal (operators/swap_edge.h), which keeps
-//      a change only if the worst quality measured in M_bl rises.
-// Only tets in the shells and balls of the body vertices and of the new
-// points are replaced, so every input tet without a body vertex is kept.
+// for the geometric law), each column still growing gets its new point at
+// P + y_k n_P, exactly on the column's line, by one of two methods:
+//
+// prisms (the default): the front advances. The front is the body's
+// triangles at the columns' tops. Every tet above the front that holds a
+// moving top takes the top's new point instead, and each front triangle
+// becomes a prism from the old tops to the new points, cut into 3 tets (the
+// diagonal of each quad face starts at its column of lower index, so
+// neighbouring prisms agree). All of it is one cavity, every new tet checked
+// positive by exact predicates first. Where a tet above would invert, the
+// vertices of the mesh above in it are pushed away from the body (along ∇Φ,
+// as far as their balls stay positive) and the layer is tried again; a column
+// stops only where that does not help. The layers are then sheets of prisms,
+// as a solver expects.
+//
+// paper (Section 4.2): among the edges (T, W) going up within max_angle of
+// n_P, closest in angle first, the first whose split with the new point at
+// P + y_k n_P keeps every tet positive (a split and the alignment move in one
+// cavity); else the point is inserted in the star of T (insert_in_star). The
+// columns are exact, but the points of a layer are joined to the mesh above
+// rather than to each other.
+//
+// Then, with either method, every edge from a new point to the mesh above
+// (not the prisms' edges, not the column edges) is offered to edge removal
+// (operators/swap_edge.h), kept only if the worst quality in M_bl rises. Only
+// the balls of the body vertices and of the new points are remeshed, so
+// every input tet without a body vertex is kept (by its vertices; prisms may
+// push vertices of the mesh above).
 //
 // A column stops, and the report says where (layer, body vertex, point, why),
 // when: ‖∇Φ(P)‖ < min_gradient (no direction: the medial axis); the exact
 // distance at the new point differs from y_k by more than
 // `collision_tolerance` (another part of the body is nearer: layers would
-// collide); the room above T along n_P (where the ray leaves the ball of T)
-// is less than the rise to y_k over max_split_parameter (the layer would
-// collide with the mesh above); or the point on n_P cannot be inserted
-// without an invalid tet (e.g. it lies on a wall that is not body: a column
-// at the rim of the body). A point off the column's line is never inserted.
+// collide); paper: the room above T along n_P (where the ray leaves the ball
+// of T) is less than the rise to y_k over max_split_parameter, or the point
+// on n_P cannot be inserted without an invalid tet (e.g. it lies on a wall
+// that is not body: a column at the rim of the body); prisms: the top is on a
+// boundary patch that is not the body (the rim), or moving it would invert a
+// tet even after pushing. A point off the column's line is never inserted.
 // Generation ends at the requested count or when no column is left.
 #ifndef ANISOTROPIC_REMESHING_3_BOUNDARY_LAYERS_H
 #define ANISOTROPIC_REMESHING_3_BOUNDARY_LAYERS_H
@@ -51,14 +65,22 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 namespace Anisotropic_remeshing_3 {
 
+/// How a layer is inserted (see the file comment).
+enum class Boundary_layer_method {
+  prisms,  ///< the front advances: each layer is a sheet of prisms (3 tets each) on the previous one
+  paper    ///< the paper's: a point per column, splitting the edge going up, then edge removal
+};
+
 struct Boundary_layer_options {
   std::vector<int> body;            ///< the body's patch ids (required)
+  Boundary_layer_method method = Boundary_layer_method::prisms;
   Boundary_layer_law law;           ///< h0, growth, and the number of layers (≥ 1)
   double hmax = 0.0;                ///< M_bl's largest size (0: the bounding-box diagonal)
   double max_angle_degrees = 60.0;  ///< an edge split for the column is at most this far from ∇Φ
@@ -83,8 +105,14 @@ struct Boundary_layer_report {
   std::vector<std::size_t> inserted;  ///< per layer, the points inserted
   std::vector<std::size_t> split_on_edge;     ///< per layer, the points inserted by splitting an edge going up
   std::vector<std::size_t> inserted_in_star;  ///< per layer, the points inserted in the star of the column's top
+  std::vector<std::size_t> prism_tets;        ///< per layer, the tets of its prisms (method prisms)
   std::size_t tets_before = 0, tets_after = 0, vertices_before = 0, vertices_after = 0;
   std::size_t swaps = 0;
+  std::size_t pushed_rounds = 0;  ///< method prisms: retries after pushing the mesh above away
+  /// The layer tets (all four vertices on columns: the body's or the layers'),
+  /// and their quality (UGAWG mean ratio) in M_bl.
+  std::size_t layer_tets = 0, layer_tets_below_0_1 = 0;
+  double layer_quality_min = 0.0, layer_quality_mean = 0.0;
   std::vector<Boundary_layer_stop> stops;
   double seconds = 0.0;
   /// Per body vertex, its column's vertices from the body up (first: the body vertex).
@@ -301,6 +329,32 @@ Index insert_in_star(Context& ctx, Cavity& cavity, Index from, const Vector_3& p
   return v;
 }
 
+/// Moves interior vertex v towards `target` (fractions 1, ½, ¼) if every tet
+/// of its ball stays positive (exact predicates). Returns the fraction
+/// reached (0: not moved).
+template <class Context>
+double move_vertex_towards(Context& ctx, Index v, const Vector_3& target) {
+  auto& mesh = ctx.mesh();
+  if (mesh.vertex_class(v) != Vertex_class::interior) return 0.0;
+  mesh.ball(v, ctx.ball);
+  const Vector_3 x = mesh.point(v);
+  for (double f : {1.0, 0.5, 0.25}) {
+    const Vector_3 p = x + f * (target - x);
+    bool positive = true;
+    for (Index t : ctx.ball)
+      if (!ctx.is_positive_with(mesh.tet_vertices(t), v, p)) {
+        positive = false;
+        break;
+      }
+    if (!positive) continue;
+    mesh.set_point(v, p);
+    ctx.set_metric(v, ctx.field().vertex_metric(v, p));
+    ++ctx.counts().moves;
+    return f;
+  }
+  return 0.0;
+}
+
 inline std::string format_point(const Vector_3& p) {
   std::ostringstream o;
   o.precision(9);
@@ -367,83 +421,314 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
   std::vector<Index> link, new_vertices;
   std::vector<std::pair<double, Index>> candidates;
   std::map<std::uint64_t, char> column_edges;
-  for (int k = 1; k <= opt.law.layers; ++k) {
-    const double y = opt.law.layer_height(k);
-    std::size_t inserted = 0, on_edge = 0, in_star = 0;
-    new_vertices.clear();
-    for (Column& c : columns) {
+
+  // ---- method prisms: the front advances by one layer --------------------
+  // The front: the body triangles, as triples of columns, oriented with their
+  // normal into the domain; its vertices are the columns' tops. Every tet
+  // above the front that holds a moving top gets the top's new vertex
+  // instead (P + y_k n_P), and each front triangle becomes a prism from its
+  // tops to their new vertices, cut in 3 tets by the rule "the diagonal of a
+  // quad face starts at its column of lower index" (so neighbouring prisms
+  // agree; a column that stays makes its prisms pyramids or tets). Every new
+  // tet is checked positive by exact predicates before anything changes; a
+  // column whose move would invert a tet stays, and the report says where.
+  std::vector<int> column_of(mesh.vertex_capacity(), -1);
+  for (std::size_t i = 0; i < columns.size(); ++i) column_of[columns[i].root] = int(i);
+  std::vector<std::array<int, 3>> front;
+  for (const auto& tr : body.triangles()) front.push_back({column_of[tr[0]], column_of[tr[1]], column_of[tr[2]]});
+  std::vector<std::uint8_t> below;  // per tet: a prism tet of a layer (under the front)
+  std::set<int> body_ids(opt.body.begin(), opt.body.end());
+  std::map<Index, int> pushes;  // per vertex of the mesh above, the times it was pushed away
+  auto advance_front = [&](int k, double y, std::size_t& inserted, std::size_t& prism_count) {
+    below.resize(mesh.tet_capacity(), 0);
+    std::vector<char> moving(columns.size(), 0);
+    std::vector<Vector_3> target(columns.size());
+    for (std::size_t i = 0; i < columns.size(); ++i) {
+      Column& c = columns[i];
       if (!c.growing) continue;
-      const Vector_3 P = body.point(c.root);
       if (map.gradient[c.root].norm() < opt.min_gradient) {
         stop(c, k, "|grad phi| = " + std::to_string(map.gradient[c.root].norm()) + " < " +
                        std::to_string(opt.min_gradient) + ": the medial axis, layers from two sides would collide");
         continue;
       }
-      const Vector_3 target = P + y * c.n;
-      const Body_closest_point at_target = body.closest(target);
+      target[i] = body.point(c.root) + y * c.n;
+      const Body_closest_point at_target = body.closest(target[i]);
       if (std::abs(at_target.distance - y) > opt.collision_tolerance * y) {
         stop(c, k, "the distance at the target is " + std::to_string(at_target.distance) + " for a layer height " +
                        std::to_string(y) + ": another part of the body is nearer, layers would collide");
         continue;
       }
-      // The room above: where the ray T + s n leaves the ball of the top.
+      // A top on a boundary face other than the body under the first layer
+      // (a wall, an interface) stays: moving it would move that face.
       mesh.ball(c.top, ctx.ball);
-      const Vector_3 T = mesh.point(c.top);
-      const double rise = y - (T - P).dot(c.n), room = ray_exit(mesh, ctx.ball, c.top, T, c.n);
-      if (!(rise <= opt.max_split_parameter * room)) {
-        stop(c, k, "the mesh above the column is at height " + std::to_string((T - P).dot(c.n) + room) +
-                       ", too close to the layer height " + std::to_string(y) + ": the layer would collide with the mesh above");
+      int wall = no_patch;
+      for (Index t : ctx.ball) {
+        const auto tv = mesh.tet_vertices(t);
+        for (int f = 0; f < 4 && wall == no_patch; ++f) {
+          const int patch = mesh.face_patch(t, f);
+          if (patch == no_patch || tv[f] == c.top) continue;
+          if (k == 1 && body_ids.count(patch) && mesh.neighbor(t, f) == invalid_index) continue;
+          wall = patch;
+        }
+      }
+      if (wall != no_patch) {
+        stop(c, k, "the column's top is on boundary patch " + std::to_string(wall) +
+                       ", which is not the body: the layer cannot leave it there");
         continue;
       }
-      // The edges going up, closest to n first.
-      link.clear();
-      for (Index t : ctx.ball)
-        for (Index w : mesh.tet_vertices(t))
-          if (w != c.top) link.push_back(w);
-      std::sort(link.begin(), link.end());
-      link.erase(std::unique(link.begin(), link.end()), link.end());
-      candidates.clear();
-      for (Index w : link) {
-        if (w < layer_vertex.size() && layer_vertex[w]) continue;
-        const Vector_3 e = mesh.point(w) - T;
-        if (!(e.dot(c.n) > 0.0)) continue;
-        candidates.push_back({e.dot(c.n) / e.norm(), w});
+      moving[i] = 1;
+    }
+    std::vector<Index> renamed(mesh.vertex_capacity(), invalid_index);  // top -> its new vertex
+    std::vector<Index> region;
+    std::vector<New_tet> tets;
+    std::vector<char> prism_tet;
+    for (int round = 0; round < 64; ++round) {
+      std::fill(renamed.begin(), renamed.end(), invalid_index);
+      // Placeholders for the new vertices: ids past every vertex.
+      const Index base = Index(mesh.vertex_capacity());
+      std::vector<Vector_3> placeholder_point;
+      for (std::size_t i = 0; i < columns.size(); ++i)
+        if (moving[i]) {
+          renamed[columns[i].top] = base + Index(placeholder_point.size());
+          placeholder_point.push_back(target[i]);
+        }
+      if (placeholder_point.empty()) return;
+      auto point = [&](Index v) -> Vector_3 { return v >= base ? placeholder_point[v - base] : Vector_3(mesh.point(v)); };
+      auto positive = [&](const std::array<Index, 4>& v) {
+        return ctx.orientation(point(v[0]), point(v[1]), point(v[2]), point(v[3])) == CGAL::POSITIVE;
+      };
+      region.clear();
+      for (std::size_t i = 0; i < columns.size(); ++i)
+        if (moving[i]) {
+          mesh.ball(columns[i].top, ctx.ball);
+          for (Index t : ctx.ball)
+            if (!below[t]) region.push_back(t);
+        }
+      std::sort(region.begin(), region.end());
+      region.erase(std::unique(region.begin(), region.end()), region.end());
+      tets.clear();
+      prism_tet.clear();
+      std::vector<char> blocked(columns.size(), 0);
+      bool any_blocked = false;
+      std::vector<Index> offenders;  // vertices of the mesh above in a tet that would invert
+      auto block = [&](const std::array<Index, 4>& v) {
+        for (Index x : v)
+          if (x >= base) {
+            for (std::size_t i = 0; i < columns.size(); ++i)
+              if (moving[i] && renamed[columns[i].top] == x) blocked[i] = 1, any_blocked = true;
+          } else if (!(x < layer_vertex.size() && layer_vertex[x])) {
+            offenders.push_back(x);
+          }
+      };
+      std::map<std::array<Index, 3>, int> face_subdomain;
+      for (Index t : region) {
+        const auto tv = mesh.tet_vertices(t);
+        for (int f = 0; f < 4; ++f) {
+          std::array<Index, 3> key;
+          int m = 0;
+          for (int j = 0; j < 4; ++j)
+            if (j != f) key[m++] = tv[j];
+          std::sort(key.begin(), key.end());
+          face_subdomain[key] = mesh.subdomain(t);
+        }
+        New_tet nt;
+        nt.vertices = tv;
+        for (Index& x : nt.vertices)
+          if (renamed[x] != invalid_index) x = renamed[x];
+        nt.subdomain = mesh.subdomain(t);
+        if (!positive(nt.vertices)) {
+          block(nt.vertices);
+          continue;
+        }
+        tets.push_back(nt);
+        prism_tet.push_back(0);
       }
-      std::sort(candidates.begin(), candidates.end(), std::greater<>());
-      // The split of the edge closest to ∇Φ with the new point already on ∇Φ
-      // (split and alignment in one cavity) when that keeps every tet
-      // positive, else the next closest edges within max_angle, each split
-      // at most max_split_parameter along it.
-      bool on_boundary = false;
-      Index v = invalid_index;
-      for (const auto& [cs, w] : candidates) {
-        if (cs < cos_max) break;
-        const Vector_3 e = mesh.point(w) - T;
-        if (rise / e.dot(c.n) > opt.max_split_parameter) continue;
-        v = split_edge_at(ctx, cavity, c.top, w, target, on_boundary);
-        if (v != invalid_index) break;
+      // The prisms. Labels 0-2: the front triangle's tops in its order, 3-5 their new vertices.
+      static constexpr double unit[6][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}};
+      for (const auto& tri : front) {
+        if (!moving[tri[0]] && !moving[tri[1]] && !moving[tri[2]]) continue;
+        std::array<Index, 6> label;
+        for (int j = 0; j < 3; ++j) {
+          label[j] = columns[tri[j]].top;
+          label[j + 3] = moving[tri[j]] ? renamed[label[j]] : label[j];
+        }
+        std::array<Index, 3> key = {label[0], label[1], label[2]};
+        std::sort(key.begin(), key.end());
+        const auto above = face_subdomain.find(key);
+        if (above == face_subdomain.end()) {  // no tet above this front triangle in the cavity
+          for (int j = 0; j < 3; ++j)
+            if (moving[tri[j]]) blocked[tri[j]] = 1, any_blocked = true;
+          continue;
+        }
+        std::array<int, 3> o = {0, 1, 2};  // p < q < r by column index
+        std::sort(o.begin(), o.end(), [&](int x, int z) { return tri[x] < tri[z]; });
+        const int p = o[0], q = o[1], rr = o[2];
+        const std::array<std::array<int, 4>, 3> staircase = {
+            {{p, q, rr, rr + 3}, {p, q, rr + 3, q + 3}, {p, q + 3, rr + 3, p + 3}}};
+        for (auto st : staircase) {
+          auto u = [&](int j) { return Vector_3(unit[st[j]][0], unit[st[j]][1], unit[st[j]][2]); };
+          if ((u(1) - u(0)).cross(u(2) - u(0)).dot(u(3) - u(0)) < 0.0) std::swap(st[0], st[1]);
+          New_tet nt;
+          for (int j = 0; j < 4; ++j) nt.vertices[j] = label[st[j]];
+          bool degenerate = false;
+          for (int a = 0; a < 4; ++a)
+            for (int b = a + 1; b < 4; ++b) degenerate = degenerate || nt.vertices[a] == nt.vertices[b];
+          if (degenerate) continue;  // a column that stays
+          nt.subdomain = above->second;
+          if (!positive(nt.vertices)) {
+            block(nt.vertices);
+            continue;
+          }
+          tets.push_back(nt);
+          prism_tet.push_back(1);
+        }
       }
-      // Else the point on ∇Φ inserted in the star of the column's top: the
-      // column edge is then exactly along ∇Φ too. A point off ∇Φ is never
-      // inserted: the column stops.
-      if (v != invalid_index) {
-        ++on_edge;
-      } else {
-        v = insert_in_star(ctx, cavity, c.top, target);
-        if (v != invalid_index) ++in_star;
-      }
-      if (v == invalid_index) {
-        const bool best_on_boundary = !candidates.empty() && edge_on_boundary(ctx, c.top, candidates.front().second);
-        stop(c, k, "the point on grad phi at " + format_point(target) + " cannot be inserted without an invalid tet" +
-                       (best_on_boundary ? " (the edge closest to grad phi lies on a boundary patch)" : ""));
+      if (any_blocked) {
+        // First make room: the vertices of the mesh above in the tets that
+        // would invert are pushed away from the body (along ∇Φ, two layer
+        // heights, as far as their balls stay positive), then the layer is
+        // tried again; a column stops only where that does not help.
+        std::sort(offenders.begin(), offenders.end());
+        offenders.erase(std::unique(offenders.begin(), offenders.end()), offenders.end());
+        bool pushed = false;
+        for (Index x : round < 48 ? offenders : std::vector<Index>{}) {
+          if (pushes[x] >= 3 || !map.is_near(x) || mesh.vertex_class(x) != Vertex_class::interior) continue;
+          ++pushes[x];
+          const Vector_3 g = map.gradient[x];
+          if (!(g.norm() > 0.5)) continue;
+          const double h = y - opt.law.layer_height(k - 1);
+          pushed = move_vertex_towards(ctx, x, Vector_3(mesh.point(x)) + 2.0 * h * g.normalized()) > 0.0 || pushed;
+        }
+        if (pushed) {
+          ++r.pushed_rounds;
+          continue;
+        }
+        for (std::size_t i = 0; i < columns.size(); ++i)
+          if (blocked[i]) {
+            moving[i] = 0;
+            stop(columns[i], k, "moving the column's top to " + format_point(target[i]) +
+                                    " would invert a tet: the layer would collide with the mesh above");
+          }
         continue;
       }
-      mark_layer_vertex(v);
-      ++inserted;
-      column_edges[edge_key(c.top, v)] = 1;
-      c.top = v;
-      r.column_vertices[c.root].push_back(v);
-      new_vertices.push_back(v);
+      // Every new tet is positive: create the vertices, then the tets.
+      std::vector<Index> created_vertex;
+      for (const Vector_3& x : placeholder_point) created_vertex.push_back(mesh.add_vertex(x, Vertex_class::interior));
+      for (New_tet& nt : tets)
+        for (Index& x : nt.vertices)
+          if (x >= base) x = created_vertex[x - base];
+      if (!cavity.plan(mesh, region, tets)) {
+        for (Index v : created_vertex) mesh.remove_vertex(v);
+        for (std::size_t i = 0; i < columns.size(); ++i)
+          if (moving[i])
+            stop(columns[i], k, "the layer's prisms would not conform with the mesh around (not inserted)");
+        return;
+      }
+      const std::vector<Index>& made = cavity.commit(mesh);
+      below.resize(mesh.tet_capacity(), 0);
+      for (std::size_t j = 0; j < made.size(); ++j) below[made[j]] = prism_tet[j];
+      prism_count = std::size_t(std::count(prism_tet.begin(), prism_tet.end(), char(1)));
+      std::size_t next = 0;
+      for (std::size_t i = 0; i < columns.size(); ++i) {
+        if (!moving[i]) continue;
+        Column& c = columns[i];
+        const Index v = created_vertex[next++];
+        ctx.set_metric(v, field.at(mesh.point(v)));
+        const Index src[1] = {c.top};
+        const double w[1] = {1.0};
+        ctx.interpolate_fields(v, src, w);
+        mark_layer_vertex(v);
+        column_edges[edge_key(c.top, v)] = 1;
+        c.top = v;
+        r.column_vertices[c.root].push_back(v);
+        new_vertices.push_back(v);
+        ++inserted;
+      }
+      return;
+    }
+  };
+  for (int k = 1; k <= opt.law.layers; ++k) {
+    const double y = opt.law.layer_height(k);
+    std::size_t inserted = 0, on_edge = 0, in_star = 0;
+    new_vertices.clear();
+    std::size_t prism_count = 0;
+    if (opt.method == Boundary_layer_method::prisms) {
+      advance_front(k, y, inserted, prism_count);
+    } else {
+      for (Column& c : columns) {
+        if (!c.growing) continue;
+        const Vector_3 P = body.point(c.root);
+        if (map.gradient[c.root].norm() < opt.min_gradient) {
+          stop(c, k, "|grad phi| = " + std::to_string(map.gradient[c.root].norm()) + " < " +
+                         std::to_string(opt.min_gradient) + ": the medial axis, layers from two sides would collide");
+          continue;
+        }
+        const Vector_3 target = P + y * c.n;
+        const Body_closest_point at_target = body.closest(target);
+        if (std::abs(at_target.distance - y) > opt.collision_tolerance * y) {
+          stop(c, k, "the distance at the target is " + std::to_string(at_target.distance) + " for a layer height " +
+                         std::to_string(y) + ": another part of the body is nearer, layers would collide");
+          continue;
+        }
+        // The room above: where the ray T + s n leaves the ball of the top.
+        mesh.ball(c.top, ctx.ball);
+        const Vector_3 T = mesh.point(c.top);
+        const double rise = y - (T - P).dot(c.n), room = ray_exit(mesh, ctx.ball, c.top, T, c.n);
+        if (!(rise <= opt.max_split_parameter * room)) {
+          stop(c, k, "the mesh above the column is at height " + std::to_string((T - P).dot(c.n) + room) +
+                         ", too close to the layer height " + std::to_string(y) + ": the layer would collide with the mesh above");
+          continue;
+        }
+        // The edges going up, closest to n first.
+        link.clear();
+        for (Index t : ctx.ball)
+          for (Index w : mesh.tet_vertices(t))
+            if (w != c.top) link.push_back(w);
+        std::sort(link.begin(), link.end());
+        link.erase(std::unique(link.begin(), link.end()), link.end());
+        candidates.clear();
+        for (Index w : link) {
+          if (w < layer_vertex.size() && layer_vertex[w]) continue;
+          const Vector_3 e = mesh.point(w) - T;
+          if (!(e.dot(c.n) > 0.0)) continue;
+          candidates.push_back({e.dot(c.n) / e.norm(), w});
+        }
+        std::sort(candidates.begin(), candidates.end(), std::greater<>());
+        // The split of the edge closest to ∇Φ with the new point already on ∇Φ
+        // (split and alignment in one cavity) when that keeps every tet
+        // positive, else the next closest edges within max_angle, each split
+        // at most max_split_parameter along it.
+        bool on_boundary = false;
+        Index v = invalid_index;
+        for (const auto& [cs, w] : candidates) {
+          if (cs < cos_max) break;
+          const Vector_3 e = mesh.point(w) - T;
+          if (rise / e.dot(c.n) > opt.max_split_parameter) continue;
+          v = split_edge_at(ctx, cavity, c.top, w, target, on_boundary);
+          if (v != invalid_index) break;
+        }
+        // Else the point on ∇Φ inserted in the star of the column's top: the
+        // column edge is then exactly along ∇Φ too. A point off ∇Φ is never
+        // inserted: the column stops.
+        if (v != invalid_index) {
+          ++on_edge;
+        } else {
+          v = insert_in_star(ctx, cavity, c.top, target);
+          if (v != invalid_index) ++in_star;
+        }
+        if (v == invalid_index) {
+          const bool best_on_boundary = !candidates.empty() && edge_on_boundary(ctx, c.top, candidates.front().second);
+          stop(c, k, "the point on grad phi at " + format_point(target) + " cannot be inserted without an invalid tet" +
+                         (best_on_boundary ? " (the edge closest to grad phi lies on a boundary patch)" : ""));
+          continue;
+        }
+        mark_layer_vertex(v);
+        ++inserted;
+        column_edges[edge_key(c.top, v)] = 1;
+        c.top = v;
+        r.column_vertices[c.root].push_back(v);
+        new_vertices.push_back(v);
+      }
     }
     // Swaps in M_bl around the new layer (column edges kept); a few rounds.
     for (int round = 0; round < opt.swap_passes; ++round) {
@@ -458,6 +743,8 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
         link.erase(std::unique(link.begin(), link.end()), link.end());
         for (Index w : link) {
           if (column_edges.count(edge_key(v, w))) continue;
+          // The prisms' edges stay: only edges to the mesh above are offered.
+          if (opt.method == Boundary_layer_method::prisms && w < layer_vertex.size() && layer_vertex[w]) continue;
           if (remove_edge(ctx, cavity, v, w)) ++swapped;
         }
       }
@@ -467,8 +754,26 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
     r.inserted.push_back(inserted);
     r.split_on_edge.push_back(on_edge);
     r.inserted_in_star.push_back(in_star);
+    r.prism_tets.push_back(prism_count);
     if (inserted == columns.size()) r.layers_complete = k;
     if (inserted == 0) break;
+  }
+  // The layer tets' quality in M_bl.
+  {
+    std::vector<std::uint8_t> on_column(mesh.vertex_capacity(), 0);
+    for (const auto& [root, col] : r.column_vertices)
+      for (Index v : col) on_column[v] = 1;
+    double sum = 0.0, worst = 1.0;
+    for (Index t = 0; t < mesh.tet_capacity(); ++t) {
+      if (!mesh.is_tet_alive(t)) continue;
+      const auto tv = mesh.tet_vertices(t);
+      if (!(on_column[tv[0]] && on_column[tv[1]] && on_column[tv[2]] && on_column[tv[3]])) continue;
+      const double q = ctx.quality(tv);
+      ++r.layer_tets;
+      sum += q, worst = std::min(worst, q);
+      if (q < 0.1) ++r.layer_tets_below_0_1;
+    }
+    if (r.layer_tets) r.layer_quality_min = worst, r.layer_quality_mean = sum / double(r.layer_tets);
   }
   r.tets_after = mesh.number_of_tets();
   r.vertices_after = mesh.number_of_vertices();
@@ -615,9 +920,13 @@ inline std::string boundary_layer_summary(const Boundary_layer_report& r, const 
   o << r.layers_complete << " of " << r.layers_requested << " layers complete at " << r.columns << " body vertices, "
     << (r.vertices_after - r.vertices_before) << " vertices and " << (long long)(r.tets_after) - (long long)(r.tets_before)
     << " tets added (" << r.tets_before << " -> " << r.tets_after << "), " << r.swaps << " swaps, " << r.seconds << " s\n";
-  for (std::size_t k = 0; k < r.inserted.size(); ++k)
-    o << "  layer " << k + 1 << ": height " << law.layer_height(int(k) + 1) << ", " << r.inserted[k] << " points on grad phi ("
-      << r.split_on_edge[k] << " splitting an edge going up, " << r.inserted_in_star[k] << " in the star of the column top)\n";
+  for (std::size_t k = 0; k < r.inserted.size(); ++k) {
+    o << "  layer " << k + 1 << ": height " << law.layer_height(int(k) + 1) << ", " << r.inserted[k] << " points on the column lines";
+    if (r.prism_tets[k]) o << ", " << r.prism_tets[k] << " prism tets\n";
+    else o << " (" << r.split_on_edge[k] << " splitting an edge going up, " << r.inserted_in_star[k] << " in the star of the column top)\n";
+  }
+  o << "  layer tets (all vertices on columns): " << r.layer_tets << ", quality in M_bl min " << r.layer_quality_min
+    << " mean " << r.layer_quality_mean << ", " << r.layer_tets_below_0_1 << " below 0.1\n";
   o << "  heights within 20 % of h0 q^k: " << m.heights_within << " of " << m.columns_measured
     << " full columns (worst " << m.worst_height_error * 100 << " %); column edges within 15 deg of grad phi: "
     << m.column_edges_aligned << " of " << m.column_edges << " (worst " << m.worst_column_angle_degrees << " deg)\n";
@@ -669,6 +978,9 @@ inline std::string boundary_layer_json(const std::string& input, const Boundary_
     << ",\n  \"vertices_after\": " << r.vertices_after << ",\n  \"tets_before\": " << r.tets_before
     << ",\n  \"tets_after\": " << r.tets_after << ",\n  \"swaps\": " << r.swaps << ",\n  \"seconds\": " << r.seconds
     << ",\n  \"split_on_edge\": " << on_edge << ",\n  \"inserted_in_star\": " << in_star
+    << ",\n  \"pushed_rounds\": " << r.pushed_rounds << ",\n  \"layer_tets\": " << r.layer_tets
+    << ",\n  \"layer_quality_min\": " << r.layer_quality_min << ",\n  \"layer_quality_mean\": " << r.layer_quality_mean
+    << ",\n  \"layer_tets_below_0_1\": " << r.layer_tets_below_0_1
     << ",\n  \"columns_measured\": " << m.columns_measured << ",\n  \"heights_within_20_percent\": " << m.heights_within
     << ",\n  \"worst_height_error\": " << m.worst_height_error << ",\n  \"column_edges\": " << m.column_edges
     << ",\n  \"column_edges_within_15_degrees\": " << m.column_edges_aligned
