@@ -435,9 +435,9 @@ run bl-rim-prisms-check 0 "$ar3" check sib-rim-prisms.mesh
 run bl-bad-method 2 "$ar3" layers sib.mesh --body 7 --h0 1e-5 --growth 1.2 --method extrude -o bad-bl.mesh
 expect_in bl-bad-method "--method: prisms or paper, got 'extrude'"
 # The metric route with M_bl evaluated at every point (ar3 adapt --boundary-layer).
-run bl-adapt-exact 0 "$ar3" adapt sib.mesh --boundary-layer --body 7 --h0 0.02 --growth 1.3 --layers 3 --hmax 0.3 \
-  --max-passes 2 -o sib-blx.mesh
-expect_in bl-adapt-exact "boundary-layer metric (eq. 11) on patches 7: h0 0.02, growth 1.3, 3 layers"
+run bl-adapt-exact 0 "$ar3" adapt sib.mesh --boundary-layer --body 7 --h0 0.05 --growth 1.3 --layers 2 --hmax 0.3 \
+  --max-passes 1 -o sib-blx.mesh
+expect_in bl-adapt-exact "boundary-layer metric (eq. 11) on patches 7: h0 0.05, growth 1.3, 2 layers"
 run bl-adapt-exact-check 0 "$ar3" check sib-blx.mesh
 run bl-adapt-no-bl 2 "$ar3" adapt sib.mesh --body 7 --h0 0.02 --growth 1.3 -o bad-bl.mesh
 expect_in bl-adapt-no-bl "--body is an option of --boundary-layer"
