@@ -55,6 +55,7 @@
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/metric_fields/boundary_layer_metric.h>
 #include <Anisotropic_remeshing_3/metric_fields/distance_map.h>
+#include <Anisotropic_remeshing_3/operators/boundary_projection.h>
 #include <Anisotropic_remeshing_3/operators/cavity.h>
 #include <Anisotropic_remeshing_3/operators/remeshing_context.h>
 #include <Anisotropic_remeshing_3/operators/swap_edge.h>
@@ -487,10 +488,12 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
       // Placeholders for the new vertices: ids past every vertex.
       const Index base = Index(mesh.vertex_capacity());
       std::vector<Vector_3> placeholder_point;
+      std::vector<std::size_t> placeholder_column;
       for (std::size_t i = 0; i < columns.size(); ++i)
         if (moving[i]) {
           renamed[columns[i].top] = base + Index(placeholder_point.size());
           placeholder_point.push_back(target[i]);
+          placeholder_column.push_back(i);
         }
       if (placeholder_point.empty()) return;
       auto point = [&](Index v) -> Vector_3 { return v >= base ? placeholder_point[v - base] : Vector_3(mesh.point(v)); };
@@ -514,8 +517,7 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
       auto block = [&](const std::array<Index, 4>& v) {
         for (Index x : v)
           if (x >= base) {
-            for (std::size_t i = 0; i < columns.size(); ++i)
-              if (moving[i] && renamed[columns[i].top] == x) blocked[i] = 1, any_blocked = true;
+            blocked[placeholder_column[x - base]] = 1, any_blocked = true;
           } else if (!(x < layer_vertex.size() && layer_vertex[x])) {
             offenders.push_back(x);
           }
@@ -628,11 +630,9 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
       below.resize(mesh.tet_capacity(), 0);
       for (std::size_t j = 0; j < made.size(); ++j) below[made[j]] = prism_tet[j];
       prism_count = std::size_t(std::count(prism_tet.begin(), prism_tet.end(), char(1)));
-      std::size_t next = 0;
-      for (std::size_t i = 0; i < columns.size(); ++i) {
-        if (!moving[i]) continue;
-        Column& c = columns[i];
-        const Index v = created_vertex[next++];
+      for (std::size_t j = 0; j < created_vertex.size(); ++j) {
+        Column& c = columns[placeholder_column[j]];
+        const Index v = created_vertex[j];
         ctx.set_metric(v, field.at(mesh.point(v)));
         const Index src[1] = {c.top};
         const double w[1] = {1.0};
@@ -680,12 +680,7 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
           continue;
         }
         // The edges going up, closest to n first.
-        link.clear();
-        for (Index t : ctx.ball)
-          for (Index w : mesh.tet_vertices(t))
-            if (w != c.top) link.push_back(w);
-        std::sort(link.begin(), link.end());
-        link.erase(std::unique(link.begin(), link.end()), link.end());
+        link_of(mesh, c.top, ctx.ball, link);
         candidates.clear();
         for (Index w : link) {
           if (w < layer_vertex.size() && layer_vertex[w]) continue;
@@ -735,12 +730,7 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
       std::size_t swapped = 0;
       for (Index v : new_vertices) {
         mesh.ball(v, ctx.ball);
-        link.clear();
-        for (Index t : ctx.ball)
-          for (Index w : mesh.tet_vertices(t))
-            if (w != v) link.push_back(w);
-        std::sort(link.begin(), link.end());
-        link.erase(std::unique(link.begin(), link.end()), link.end());
+        link_of(mesh, v, ctx.ball, link);
         for (Index w : link) {
           if (column_edges.count(edge_key(v, w))) continue;
           // The prisms' edges stay: only edges to the mesh above are offered.
@@ -882,12 +872,7 @@ Wall_column_measures measure_wall_columns(const Mesh& mesh, std::span<const int>
     int cells = 0;
     while (cells < 2 * law.layers) {
       mesh.ball(top, ball);
-      link.clear();
-      for (Index t : ball)
-        for (Index w : mesh.tet_vertices(t))
-          if (w != top) link.push_back(w);
-      std::sort(link.begin(), link.end());
-      link.erase(std::unique(link.begin(), link.end()), link.end());
+      link_of(mesh, top, ball, link);
       const Vector_3 T = mesh.point(top);
       Index best = invalid_index;
       double best_cos = cos_tol;
