@@ -48,7 +48,13 @@ for t in "${targets[@]}"; do
   if [[ $status -ne 0 || $crashes -ne 0 ]]; then
     failed=1
     echo "fuzz_$t FAILED (exit $status): see $log and $artifacts/" >&2
-    grep -m 5 -E 'ERROR|SUMMARY|runtime error|unexpected|abort' "$log" >&2 || true
+    grep -m 5 -E 'ERROR|SUMMARY|runtime error|unexpected|does not start|abort' "$log" >&2 || true
+    # The failing inputs themselves, so that a CI log alone reproduces them
+    # (base64 -d > FILE; build-fuzz/fuzz/fuzz_<target> FILE).
+    for a in $(find "$artifacts" -type f | head -n 3); do
+      echo "---- $(basename "$a") ($(stat -c %s "$a") bytes), base64:" >&2
+      head -c 4096 "$a" | base64 >&2
+    done
   fi
   summary+=("$(printf '%-12s %12s executions  %5s corpus files  %d crash(es)  exit %d' "$t" "${execs:-?}" "$units" "$crashes" "$status")")
 done

@@ -94,7 +94,9 @@ TEST(AnalyticSurface, ClosestPointIsOnTheSurfaceAndClosest) {
       EXPECT_NEAR(c.implicit(q.point), 0.0, 1e-12) << c.surface.name();
       EXPECT_NEAR(q.normal.norm(), 1.0, 1e-14) << c.surface.name();
       const Vector_3 d = p - q.point;
-      if (d.norm() > 1e-9 && !q.ambiguous) EXPECT_LT(d.normalized().cross(q.normal).norm(), 1e-9) << c.surface.name();
+      if (d.norm() > 1e-9 && !q.ambiguous) {
+        EXPECT_LT(d.normalized().cross(q.normal).norm(), 1e-9) << c.surface.name();
+      }
       double best = 1e300;
       for (const Vector_3& s : sample) best = std::min(best, (s - p).norm());
       // The sample spacing bounds how much closer a sampled point may look.
@@ -146,12 +148,40 @@ TEST(AnalyticSurface, BadParametersAreRefused) {
   EXPECT_THROW(Analytic_surface_3::cone(o, z, pi / 2), Error);
   EXPECT_THROW(Analytic_surface_3::torus(o, z, 1.0, 1.0), Error);
   EXPECT_THROW(Analytic_surface_3::torus(o, z, -1.0, 0.5), Error);
+  // Finite but huge: the closest-point arithmetic would overflow (found by fuzz_geometry).
+  EXPECT_THROW(Analytic_surface_3::plane(Vector_3(1e308, -1e308, 1e308), Vector_3(1, -1, 1)), Error);
+  EXPECT_THROW(Analytic_surface_3::sphere(Vector_3(0, 2e100, 0), 1.0), Error);
+  EXPECT_THROW(Analytic_surface_3::torus(o, z, 1e308, 1e307), Error);
+  EXPECT_THROW(Analytic_surface_3::cone(Vector_3(1e308, 1e308, 0), Vector_3(1, 1, 0), pi / 4), Error);
+  EXPECT_THROW(Analytic_surface_3::cylinder(Vector_3(std::nan(""), 0, 0), z, 1.0), Error);
   try {
     Analytic_surface_3::cylinder(o, z, -1.0);
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("cylinder radius must be a positive number"), std::string::npos) << e.what();
   }
+}
+
+// At the largest accepted sizes every closest point is still finite, and a
+// direction with huge components is normalized without overflow.
+TEST(AnalyticSurface, LargestAcceptedParametersProjectFinitely) {
+  const double big = Analytic_surface_3::max_extent;
+  const Vector_3 far(big, -big, big), p(0.3, -0.2, 0.7);
+  const Analytic_surface_3 surfaces[] = {
+      Analytic_surface_3::plane(far, Vector_3(1e200, -1e200, 1e200)),
+      Analytic_surface_3::sphere(far, big),
+      Analytic_surface_3::cylinder(far, Vector_3(1, 1, 1), big),
+      Analytic_surface_3::cone(far, Vector_3(-1, 1, -1), pi / 4),
+      Analytic_surface_3::torus(far, Vector_3(0, 0, 1), big, big / 2)};
+  for (const Analytic_surface_3& s : surfaces) {
+    const Surface_projection q = s.project(p);
+    EXPECT_TRUE(q.point.allFinite()) << s.name();
+    EXPECT_TRUE(q.normal.allFinite()) << s.name();
+    EXPECT_NEAR(q.normal.norm(), 1.0, 1e-12) << s.name();
+  }
+  const auto* plane = std::get_if<Plane_surface>(&surfaces[0].kind());
+  ASSERT_NE(plane, nullptr);
+  EXPECT_NEAR((plane->normal - Vector_3(1, -1, 1) / std::sqrt(3.0)).norm(), 0.0, 1e-15);
 }
 
 // Principal curvatures by hand at chosen points: the values, and directions

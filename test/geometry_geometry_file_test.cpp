@@ -63,6 +63,9 @@ TEST(GeometryFile, ErrorsNameTheFileAndLine) {
   EXPECT_EQ(error_of("patch 5 sphere 0 0 0 1\npatch 5 sphere 0 0 0 2\n"), "g.txt:2: patch 5 is given two surfaces");
   EXPECT_EQ(error_of("patch 3 cone 0 0 0 0 0 1 90\n"), "g.txt:1: cone half angle must be in (0, 90) degrees, got 90.000000");
   EXPECT_EQ(error_of("patch 3 plane 0 0 0 0 0 0\n"), "g.txt:1: plane normal must be a non-zero finite vector");
+  EXPECT_EQ(error_of("patch 1 plane 1e308 -1e308 1e308 1 -1 1\n"),
+            "g.txt:1: plane point must have finite coordinates of at most 1e100 in magnitude, got 1e+308");
+  EXPECT_EQ(error_of("patch 1 torus 0 0 0 0 0 1 1e308 1e307\n"), "g.txt:1: torus major radius must be at most 1e100, got 1e+308");
 }
 
 TEST(GeometryFile, MissingFileAndPatchesTheMeshDoesNotHave) {

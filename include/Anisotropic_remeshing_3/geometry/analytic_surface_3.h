@@ -32,6 +32,7 @@
 #include <Anisotropic_remeshing_3/error.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numbers>
 #include <concepts>
@@ -190,23 +191,27 @@ struct Torus_surface {
 class Analytic_surface_3 {
  public:
   using Kind = std::variant<Plane_surface, Sphere_surface, Cylinder_surface, Cone_surface, Torus_surface>;
+  /// Largest coordinate or size accepted: beyond it the closest-point
+  /// arithmetic (squares, sums of products) could overflow to infinity.
+  static constexpr double max_extent = 1e100;
 
-  /// Checked constructors: directions are normalized, sizes must be positive.
+  /// Checked constructors: directions are normalized, sizes must be positive;
+  /// points and sizes are finite and at most max_extent in magnitude.
   static Analytic_surface_3 plane(const Vector_3& point, const Vector_3& normal) {
-    return Analytic_surface_3(Plane_surface{point, unit(normal, "plane normal")}, "plane");
+    return Analytic_surface_3(Plane_surface{bounded(point, "plane point"), unit(normal, "plane normal")}, "plane");
   }
   static Analytic_surface_3 sphere(const Vector_3& center, double radius) {
-    return Analytic_surface_3(Sphere_surface{center, positive(radius, "sphere radius")}, "sphere");
+    return Analytic_surface_3(Sphere_surface{bounded(center, "sphere centre"), positive(radius, "sphere radius")}, "sphere");
   }
   static Analytic_surface_3 cylinder(const Vector_3& point, const Vector_3& axis, double radius) {
-    return Analytic_surface_3(Cylinder_surface{point, unit(axis, "cylinder axis"), positive(radius, "cylinder radius")},
+    return Analytic_surface_3(Cylinder_surface{bounded(point, "cylinder axis point"), unit(axis, "cylinder axis"), positive(radius, "cylinder radius")},
                               "cylinder");
   }
   /// `half_angle` in radians, in (0, π/2).
   static Analytic_surface_3 cone(const Vector_3& apex, const Vector_3& axis, double half_angle) {
     if (!(half_angle > 0.0 && half_angle < std::numbers::pi / 2))
       throw Error("cone half angle must be in (0, 90) degrees, got " + std::to_string(half_angle * 180 / std::numbers::pi));
-    return Analytic_surface_3(Cone_surface{apex, unit(axis, "cone axis"), half_angle}, "cone");
+    return Analytic_surface_3(Cone_surface{bounded(apex, "cone apex"), unit(axis, "cone axis"), half_angle}, "cone");
   }
   static Analytic_surface_3 torus(const Vector_3& center, const Vector_3& axis, double major_radius,
                                   double minor_radius) {
@@ -215,7 +220,7 @@ class Analytic_surface_3 {
     if (!(minor_radius < major_radius))
       throw Error("torus minor radius must be below the major radius (a ring torus), got " +
                   std::to_string(minor_radius) + " >= " + std::to_string(major_radius));
-    return Analytic_surface_3(Torus_surface{center, unit(axis, "torus axis"), major_radius, minor_radius}, "torus");
+    return Analytic_surface_3(Torus_surface{bounded(center, "torus centre"), unit(axis, "torus axis"), major_radius, minor_radius}, "torus");
   }
 
   Surface_projection project(const Vector_3& p) const {
@@ -233,13 +238,26 @@ class Analytic_surface_3 {
  private:
   Analytic_surface_3(Kind k, std::string name) : kind_(std::move(k)), name_(std::move(name)) {}
   static Vector_3 unit(const Vector_3& v, const char* what) {
-    const double n = v.norm();
+    const double n = v.stableNorm();  // no overflow for large finite components
     if (!(n > 0.0) || !std::isfinite(n)) throw Error(std::string(what) + " must be a non-zero finite vector");
     return v / n;
   }
   static double positive(double x, const char* what) {
     if (!(x > 0.0) || !std::isfinite(x)) throw Error(std::string(what) + " must be a positive number, got " + std::to_string(x));
+    if (x > max_extent) throw Error(std::string(what) + " must be at most 1e100, got " + format_number(x));
     return x;
+  }
+  static Vector_3 bounded(const Vector_3& p, const char* what) {
+    for (int i = 0; i < 3; ++i)
+      if (!(std::abs(p[i]) <= max_extent))
+        throw Error(std::string(what) + " must have finite coordinates of at most 1e100 in magnitude, got " +
+                    format_number(p[i]));
+    return p;
+  }
+  static std::string format_number(double x) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.6g", x);
+    return buffer;
   }
   Kind kind_;
   std::string name_;
