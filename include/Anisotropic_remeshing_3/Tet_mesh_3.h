@@ -62,51 +62,28 @@ struct Classification_options {
   double ridge_angle_degrees = 45.0;
 };
 
-class Tet_mesh_3 {
+namespace internal {
+
+/// The index tables both mesh types of the library keep (Tet_mesh_3 and the
+/// CGAL Triangulation_3 adapter): per vertex a point, a class, one incident
+/// tet and a live flag; per tet 4 vertices, 4 neighbours, 4 face patches and
+/// a subdomain; free lists; the feature edges. It answers every read-only
+/// question of Remeshable_mesh_3 that needs only these tables (the
+/// neighbourhoods included); the derived class adds what changes the mesh,
+/// because there the two differ (the adapter mirrors every change in the
+/// triangulation).
+class Mesh_tables_3 {
  public:
   using Vertex = Index;
   using Tet = Index;
-
-  Tet_mesh_3() = default;
-
-  /// Builds the mesh, its adjacency, its boundary and the vertex classes.
-  /// Throws Error for out-of-range indices, faces in more than two tets and
-  /// tets with a repeated vertex (orientation is checked by validity.h).
-  explicit Tet_mesh_3(const Mesh_data& data, const Classification_options& options = {}) {
-    assign(data, options);
-  }
 
   // ---- vertices ---------------------------------------------------------------
   std::size_t vertex_capacity() const { return points_.size(); }
   std::size_t number_of_vertices() const { return points_.size() - free_vertices_.size(); }
   bool is_vertex_alive(Vertex v) const { return vertex_alive_[v] != 0; }
   const Vector_3& point(Vertex v) const { return points_[v]; }
-  void set_point(Vertex v, const Vector_3& p) { points_[v] = p; }
   Vertex_class vertex_class(Vertex v) const { return vertex_class_[v]; }
-  void set_vertex_class(Vertex v, Vertex_class c) { vertex_class_[v] = c; }
-  int vertex_ref(Vertex v) const { return vertex_ref_[v]; }
   Tet incident_tet(Vertex v) const { return vertex_tet_[v]; }
-  void set_incident_tet(Vertex v, Tet t) { vertex_tet_[v] = t; }
-
-  Vertex add_vertex(const Vector_3& p, Vertex_class c, int ref = 0) {
-    Vertex v;
-    if (!free_vertices_.empty()) {
-      v = free_vertices_.back();
-      free_vertices_.pop_back();
-      points_[v] = p, vertex_class_[v] = c, vertex_ref_[v] = ref, vertex_tet_[v] = invalid_index;
-      vertex_alive_[v] = 1;
-    } else {
-      v = Vertex(points_.size());
-      points_.push_back(p), vertex_class_.push_back(c), vertex_ref_.push_back(ref);
-      vertex_tet_.push_back(invalid_index), vertex_alive_.push_back(1);
-    }
-    return v;
-  }
-  void remove_vertex(Vertex v) {
-    vertex_alive_[v] = 0;
-    vertex_tet_[v] = invalid_index;
-    free_vertices_.push_back(v);
-  }
 
   // ---- tets -------------------------------------------------------------------
   std::size_t tet_capacity() const { return tets_.size(); }
@@ -114,33 +91,11 @@ class Tet_mesh_3 {
   bool is_tet_alive(Tet t) const { return tets_[t][0] != invalid_index; }
   const std::array<Index, 4>& tet_vertices(Tet t) const { return tets_[t]; }
   Tet neighbor(Tet t, int i) const { return neighbors_[t][i]; }
-  void set_neighbor(Tet t, int i, Tet n) { neighbors_[t][i] = n; }
   int face_patch(Tet t, int i) const { return face_patch_[t][i]; }
   void set_face_patch(Tet t, int i, int patch) { face_patch_[t][i] = patch; }
   int subdomain(Tet t) const { return subdomain_[t]; }
-
-  Tet add_tet(const std::array<Index, 4>& v, int subdomain) {
-    Tet t;
-    if (!free_tets_.empty()) {
-      t = free_tets_.back();
-      free_tets_.pop_back();
-      tets_[t] = v;
-      neighbors_[t] = {invalid_index, invalid_index, invalid_index, invalid_index};
-      face_patch_[t] = {no_patch, no_patch, no_patch, no_patch};
-      subdomain_[t] = subdomain;
-    } else {
-      t = Tet(tets_.size());
-      tets_.push_back(v);
-      neighbors_.push_back({invalid_index, invalid_index, invalid_index, invalid_index});
-      face_patch_.push_back({no_patch, no_patch, no_patch, no_patch});
-      subdomain_.push_back(subdomain);
-    }
-    return t;
-  }
-  void remove_tet(Tet t) {
-    tets_[t][0] = invalid_index;
-    free_tets_.push_back(t);
-  }
+  /// True when face i of t is on the boundary or on an interface.
+  bool is_boundary_face(Tet t, int i) const { return face_patch_[t][i] != no_patch; }
 
   /// Local index (0..3) of vertex v in tet t, or -1.
   int local_index(Tet t, Vertex v) const {
@@ -174,18 +129,19 @@ class Tet_mesh_3 {
     out.clear();
     const Tet start = vertex_tet_[v];
     if (start == invalid_index) return;
+    if (marks_.size() < tets_.size()) marks_.resize(tets_.size(), 0);
     out.push_back(start);
-    mark(start);
+    marks_[start] = 1;
     for (std::size_t k = 0; k < out.size(); ++k) {
       const Tet t = out[k];
       const int iv = local_index(t, v);
       for (int i = 0; i < 4; ++i) {
         if (i == iv) continue;
         const Tet n = neighbors_[t][i];
-        if (n != invalid_index && !is_marked(n)) mark(n), out.push_back(n);
+        if (n != invalid_index && !marks_[n]) marks_[n] = 1, out.push_back(n);
       }
     }
-    for (Tet t : out) unmark(t);
+    for (Tet t : out) marks_[t] = 0;
   }
 
   /// The tets containing edge (a, b) (its shell), in no particular order.
@@ -238,8 +194,216 @@ class Tet_mesh_3 {
     out.erase(std::unique(out.begin(), out.end()), out.end());
   }
 
-  /// True when face i of t is on the boundary or on an interface.
-  bool is_boundary_face(Tet t, int i) const { return face_patch_[t][i] != no_patch; }
+ protected:
+  /// A vertex slot for (p, c), from the free list or appended (`appended`
+  /// says which, so that the derived class sizes its own tables alike).
+  Vertex claim_vertex(const Vector_3& p, Vertex_class c, bool& appended) {
+    appended = free_vertices_.empty();
+    Vertex v;
+    if (!appended) {
+      v = free_vertices_.back();
+      free_vertices_.pop_back();
+      points_[v] = p, vertex_class_[v] = c, vertex_tet_[v] = invalid_index, vertex_alive_[v] = 1;
+    } else {
+      v = Vertex(points_.size());
+      points_.push_back(p), vertex_class_.push_back(c), vertex_tet_.push_back(invalid_index), vertex_alive_.push_back(1);
+    }
+    return v;
+  }
+  void release_vertex(Vertex v) {
+    vertex_alive_[v] = 0;
+    vertex_tet_[v] = invalid_index;
+    free_vertices_.push_back(v);
+  }
+  /// A tet slot for v with no neighbours and no face patches.
+  Tet claim_tet(const std::array<Index, 4>& v, int subdomain, bool& appended) {
+    appended = free_tets_.empty();
+    Tet t;
+    if (!appended) {
+      t = free_tets_.back();
+      free_tets_.pop_back();
+      tets_[t] = v;
+      neighbors_[t] = {invalid_index, invalid_index, invalid_index, invalid_index};
+      face_patch_[t] = {no_patch, no_patch, no_patch, no_patch};
+      subdomain_[t] = subdomain;
+    } else {
+      t = Tet(tets_.size());
+      tets_.push_back(v);
+      neighbors_.push_back({invalid_index, invalid_index, invalid_index, invalid_index});
+      face_patch_.push_back({no_patch, no_patch, no_patch, no_patch});
+      subdomain_.push_back(subdomain);
+    }
+    return t;
+  }
+  void release_tet(Tet t) {
+    tets_[t][0] = invalid_index;
+    free_tets_.push_back(t);
+  }
+
+  /// Drops dead entities and renumbers these tables: vertices along a Morton
+  /// (Z-order) curve of their quantized position, so that neighbours in
+  /// space are neighbours in memory, tets by their smallest new vertex index.
+  /// Feature edges left at a removed vertex are dropped. Returns the
+  /// old-to-new vertex map (invalid_index for removed vertices); the orders
+  /// (new index -> old index) let the derived class permute its own tables
+  /// alike (permute()).
+  std::vector<Index> compact_tables(std::vector<Vertex>& vertex_order, std::vector<Tet>& tet_order) {
+    Vector_3 lo = Vector_3::Constant(1e300), hi = Vector_3::Constant(-1e300);
+    for (Vertex v = 0; v < points_.size(); ++v)
+      if (vertex_alive_[v]) lo = lo.cwiseMin(points_[v]), hi = hi.cwiseMax(points_[v]);
+    const Vector_3 span = (hi - lo).cwiseMax(1e-300);
+    std::vector<std::pair<std::uint64_t, Vertex>> order;
+    for (Vertex v = 0; v < points_.size(); ++v)
+      if (vertex_alive_[v]) order.push_back({morton_code(points_[v], lo, span), v});
+    std::sort(order.begin(), order.end());
+    std::vector<Index> vmap(points_.size(), invalid_index);
+    vertex_order.resize(order.size());
+    for (Index i = 0; i < order.size(); ++i) vmap[order[i].second] = i, vertex_order[i] = order[i].second;
+
+    std::vector<std::pair<std::uint64_t, Tet>> torder;
+    for (Tet t = 0; t < tets_.size(); ++t) {
+      if (!is_tet_alive(t)) continue;
+      const auto& tv = tets_[t];
+      const Index m = std::min({vmap[tv[0]], vmap[tv[1]], vmap[tv[2]], vmap[tv[3]]});
+      torder.push_back({std::uint64_t(m) << 32 | t, t});
+    }
+    std::sort(torder.begin(), torder.end());
+    std::vector<Index> tmap(tets_.size(), invalid_index);
+    tet_order.resize(torder.size());
+    for (Index i = 0; i < torder.size(); ++i) tmap[torder[i].second] = i, tet_order[i] = torder[i].second;
+
+    for (Tet& t : vertex_tet_)
+      if (t != invalid_index) t = tmap[t];
+    permute(points_, vertex_order), permute(vertex_class_, vertex_order), permute(vertex_tet_, vertex_order);
+    vertex_alive_.assign(vertex_order.size(), 1);
+    free_vertices_.clear();
+    permute(tets_, tet_order), permute(neighbors_, tet_order), permute(face_patch_, tet_order), permute(subdomain_, tet_order);
+    for (auto& tv : tets_)
+      for (Index& v : tv) v = vmap[v];
+    for (auto& tn : neighbors_)
+      for (Tet& n : tn)
+        if (n != invalid_index) n = tmap[n];
+    free_tets_.clear();
+    marks_.assign(tets_.size(), 0);
+    std::unordered_map<std::uint64_t, int> features;
+    for (const auto& [key, ref] : feature_edges_) {
+      const Index a = vmap[Index(key >> 32)], b = vmap[Index(key & 0xffffffffu)];
+      if (a != invalid_index && b != invalid_index) features[edge_key(a, b)] = ref;  // else at a removed vertex
+    }
+    feature_edges_ = std::move(features);
+    return vmap;
+  }
+  /// The tables as plain records (see Tet_mesh_3::to_mesh_data), the vertex
+  /// references taken from `vertex_refs` (per vertex slot; null: all 0).
+  Mesh_data tables_to_mesh_data(const int* vertex_refs, std::vector<Index>* old_to_new) const {
+    Mesh_data d;
+    std::vector<Index> map(points_.size(), invalid_index);
+    for (Index v = 0; v < points_.size(); ++v) {
+      if (!vertex_alive_[v]) continue;
+      map[v] = Index(d.points.size());
+      d.points.push_back({points_[v][0], points_[v][1], points_[v][2]});
+      d.point_refs.push_back(vertex_refs ? vertex_refs[v] : 0);
+      if (vertex_class_[v] == Vertex_class::corner) d.corners.push_back(map[v]);
+    }
+    for (Tet t = 0; t < tets_.size(); ++t) {
+      if (!is_tet_alive(t)) continue;
+      const auto& tv = tets_[t];
+      d.tetrahedra.push_back({map[tv[0]], map[tv[1]], map[tv[2]], map[tv[3]]});
+      d.tetrahedron_refs.push_back(subdomain_[t]);
+      for (int i = 0; i < 4; ++i) {
+        if (face_patch_[t][i] == no_patch) continue;
+        const Tet n = neighbors_[t][i];
+        // Each interface face once: from the tet of smaller index.
+        if (n != invalid_index && n < t) continue;
+        const auto& f = tet_face_vertices[i];
+        d.triangles.push_back({map[tv[f[0]]], map[tv[f[1]]], map[tv[f[2]]]});
+        d.triangle_refs.push_back(face_patch_[t][i]);
+      }
+    }
+    std::vector<std::pair<std::uint64_t, int>> ridges(feature_edges_.begin(), feature_edges_.end());
+    std::sort(ridges.begin(), ridges.end());
+    for (const auto& [key, ref] : ridges) {
+      const Index a = Index(key >> 32), b = Index(key & 0xffffffffu);
+      if (map[a] == invalid_index || map[b] == invalid_index) continue;  // at a removed vertex
+      d.ridges.push_back(Index(d.edges.size()));
+      d.edges.push_back({map[a], map[b]});
+      d.edge_refs.push_back(ref);
+    }
+    if (old_to_new) *old_to_new = std::move(map);
+    return d;
+  }
+  /// a[i] = old a[order[i]].
+  template <class T>
+  static void permute(std::vector<T>& a, const std::vector<Index>& order) {
+    std::vector<T> r(order.size());
+    for (std::size_t i = 0; i < order.size(); ++i) r[i] = a[order[i]];
+    a = std::move(r);
+  }
+  static std::uint64_t morton_code(const Vector_3& p, const Vector_3& lo, const Vector_3& span) {
+    std::uint64_t code = 0;
+    std::uint32_t q[3];
+    for (int k = 0; k < 3; ++k)
+      q[k] = std::uint32_t(std::clamp((p[k] - lo[k]) / span[k], 0.0, 1.0) * 2097151.0);  // 21 bits
+    for (int bit = 20; bit >= 0; --bit)
+      for (int k = 0; k < 3; ++k) code = (code << 1) | ((q[k] >> bit) & 1u);
+    return code;
+  }
+
+  std::vector<Vector_3> points_;
+  std::vector<Vertex_class> vertex_class_;
+  std::vector<Tet> vertex_tet_;
+  std::vector<std::uint8_t> vertex_alive_;
+  std::vector<Vertex> free_vertices_;
+
+  std::vector<std::array<Index, 4>> tets_;
+  std::vector<std::array<Tet, 4>> neighbors_;
+  std::vector<std::array<int, 4>> face_patch_;
+  std::vector<int> subdomain_;
+  std::vector<Tet> free_tets_;
+
+  std::unordered_map<std::uint64_t, int> feature_edges_;
+
+  mutable std::vector<std::uint8_t> marks_;  // all 0 between calls of ball()
+  mutable std::vector<Tet> scratch_ball_;
+};
+
+}  // namespace internal
+
+class Tet_mesh_3 : public internal::Mesh_tables_3 {
+ public:
+  using Vertex = Index;
+  using Tet = Index;
+
+  Tet_mesh_3() = default;
+
+  /// Builds the mesh, its adjacency, its boundary and the vertex classes.
+  /// Throws Error for out-of-range indices, faces in more than two tets and
+  /// tets with a repeated vertex (orientation is checked by validity.h).
+  explicit Tet_mesh_3(const Mesh_data& data, const Classification_options& options = {}) {
+    assign(data, options);
+  }
+
+  // ---- changes (the reading side is Mesh_tables_3's) ---------------------------
+  void set_point(Vertex v, const Vector_3& p) { points_[v] = p; }
+  void set_vertex_class(Vertex v, Vertex_class c) { vertex_class_[v] = c; }
+  int vertex_ref(Vertex v) const { return vertex_ref_[v]; }
+  void set_incident_tet(Vertex v, Tet t) { vertex_tet_[v] = t; }
+
+  Vertex add_vertex(const Vector_3& p, Vertex_class c, int ref = 0) {
+    bool appended = false;
+    const Vertex v = claim_vertex(p, c, appended);
+    if (appended) vertex_ref_.push_back(ref);
+    else vertex_ref_[v] = ref;
+    return v;
+  }
+  void remove_vertex(Vertex v) { release_vertex(v); }
+
+  void set_neighbor(Tet t, int i, Tet n) { neighbors_[t][i] = n; }
+  Tet add_tet(const std::array<Index, 4>& v, int subdomain) {
+    bool appended = false;
+    return claim_tet(v, subdomain, appended);
+  }
+  void remove_tet(Tet t) { release_tet(t); }
 
   // ---- conversion -----------------------------------------------------------------
 
@@ -277,41 +441,7 @@ class Tet_mesh_3 {
   /// from the domain on the outer boundary). Ridges are written as Edges +
   /// Ridges (except those left at a removed vertex), corners as Corners.
   Mesh_data to_mesh_data(std::vector<Index>* old_to_new = nullptr) const {
-    Mesh_data d;
-    std::vector<Index> map(points_.size(), invalid_index);
-    for (Index v = 0; v < points_.size(); ++v) {
-      if (!vertex_alive_[v]) continue;
-      map[v] = Index(d.points.size());
-      d.points.push_back({points_[v][0], points_[v][1], points_[v][2]});
-      d.point_refs.push_back(vertex_ref_[v]);
-      if (vertex_class_[v] == Vertex_class::corner) d.corners.push_back(map[v]);
-    }
-    for (Tet t = 0; t < tets_.size(); ++t) {
-      if (!is_tet_alive(t)) continue;
-      const auto& tv = tets_[t];
-      d.tetrahedra.push_back({map[tv[0]], map[tv[1]], map[tv[2]], map[tv[3]]});
-      d.tetrahedron_refs.push_back(subdomain_[t]);
-      for (int i = 0; i < 4; ++i) {
-        if (face_patch_[t][i] == no_patch) continue;
-        const Tet n = neighbors_[t][i];
-        // Each interface face once: from the tet of smaller index.
-        if (n != invalid_index && n < t) continue;
-        const auto& f = tet_face_vertices[i];
-        d.triangles.push_back({map[tv[f[0]]], map[tv[f[1]]], map[tv[f[2]]]});
-        d.triangle_refs.push_back(face_patch_[t][i]);
-      }
-    }
-    std::vector<std::pair<std::uint64_t, int>> ridges(feature_edges_.begin(), feature_edges_.end());
-    std::sort(ridges.begin(), ridges.end());
-    for (const auto& [key, ref] : ridges) {
-      const Index a = Index(key >> 32), b = Index(key & 0xffffffffu);
-      if (map[a] == invalid_index || map[b] == invalid_index) continue;  // at a removed vertex
-      d.ridges.push_back(Index(d.edges.size()));
-      d.edges.push_back({map[a], map[b]});
-      d.edge_refs.push_back(ref);
-    }
-    if (old_to_new) *old_to_new = std::move(map);
-    return d;
+    return tables_to_mesh_data(vertex_ref_.data(), old_to_new);
   }
 
   /// Drops dead entities and renumbers vertices and tets along a Morton
@@ -320,75 +450,14 @@ class Tet_mesh_3 {
   /// which callers use to permute their per-vertex data. Feature edges left
   /// at a removed vertex are dropped.
   std::vector<Index> compact() {
-    // Sort live vertices by Morton code of their quantized position.
-    Vector_3 lo = Vector_3::Constant(1e300), hi = Vector_3::Constant(-1e300);
-    for (Index v = 0; v < points_.size(); ++v)
-      if (vertex_alive_[v]) lo = lo.cwiseMin(points_[v]), hi = hi.cwiseMax(points_[v]);
-    const Vector_3 span = (hi - lo).cwiseMax(1e-300);
-    std::vector<std::pair<std::uint64_t, Index>> order;
-    for (Index v = 0; v < points_.size(); ++v)
-      if (vertex_alive_[v]) order.push_back({morton_code(points_[v], lo, span), v});
-    std::sort(order.begin(), order.end());
-    std::vector<Index> vmap(points_.size(), invalid_index);
-    for (Index i = 0; i < order.size(); ++i) vmap[order[i].second] = i;
-
-    std::vector<std::pair<std::uint64_t, Tet>> torder;
-    for (Tet t = 0; t < tets_.size(); ++t) {
-      if (!is_tet_alive(t)) continue;
-      Index m = std::min({vmap[tets_[t][0]], vmap[tets_[t][1]], vmap[tets_[t][2]], vmap[tets_[t][3]]});
-      torder.push_back({std::uint64_t(m) << 32 | t, t});
-    }
-    std::sort(torder.begin(), torder.end());
-    std::vector<Index> tmap(tets_.size(), invalid_index);
-    for (Index i = 0; i < torder.size(); ++i) tmap[torder[i].second] = i;
-
-    Tet_mesh_3 r;
-    r.points_.resize(order.size());
-    r.vertex_class_.resize(order.size());
-    r.vertex_ref_.resize(order.size());
-    r.vertex_tet_.resize(order.size());
-    r.vertex_alive_.assign(order.size(), 1);
-    for (Index i = 0; i < order.size(); ++i) {
-      const Index v = order[i].second;
-      r.points_[i] = points_[v], r.vertex_class_[i] = vertex_class_[v], r.vertex_ref_[i] = vertex_ref_[v];
-      r.vertex_tet_[i] = vertex_tet_[v] == invalid_index ? invalid_index : tmap[vertex_tet_[v]];
-    }
-    const std::size_t nt = torder.size();
-    r.tets_.resize(nt), r.neighbors_.resize(nt), r.face_patch_.resize(nt), r.subdomain_.resize(nt);
-    for (Index i = 0; i < nt; ++i) {
-      const Tet t = torder[i].second;
-      for (int k = 0; k < 4; ++k) {
-        r.tets_[i][k] = vmap[tets_[t][k]];
-        r.neighbors_[i][k] = neighbors_[t][k] == invalid_index ? invalid_index : tmap[neighbors_[t][k]];
-      }
-      r.face_patch_[i] = face_patch_[t];
-      r.subdomain_[i] = subdomain_[t];
-    }
-    for (const auto& [key, ref] : feature_edges_) {
-      const Index a = vmap[Index(key >> 32)], b = vmap[Index(key & 0xffffffffu)];
-      if (a != invalid_index && b != invalid_index) r.feature_edges_[edge_key(a, b)] = ref;  // else at a removed vertex
-    }
-    *this = std::move(r);
+    std::vector<Vertex> vertex_order;
+    std::vector<Tet> tet_order;
+    std::vector<Index> vmap = compact_tables(vertex_order, tet_order);
+    permute(vertex_ref_, vertex_order);
     return vmap;
   }
 
  private:
-  static std::uint64_t morton_code(const Vector_3& p, const Vector_3& lo, const Vector_3& span) {
-    std::uint64_t code = 0;
-    std::uint32_t q[3];
-    for (int k = 0; k < 3; ++k)
-      q[k] = std::uint32_t(std::clamp((p[k] - lo[k]) / span[k], 0.0, 1.0) * 2097151.0);  // 21 bits
-    for (int bit = 20; bit >= 0; --bit)
-      for (int k = 0; k < 3; ++k) code = (code << 1) | ((q[k] >> bit) & 1u);
-    return code;
-  }
-
-  void mark(Tet t) const {
-    if (marks_.size() < tets_.size()) marks_.resize(tets_.size(), 0);
-    marks_[t] = 1;
-  }
-  bool is_marked(Tet t) const { return t < marks_.size() && marks_[t]; }
-  void unmark(Tet t) const { marks_[t] = 0; }
 
   /// Face adjacency in O(n log n): sort the 4n face keys, match equal neighbours.
   void build_adjacency() {
@@ -655,23 +724,7 @@ class Tet_mesh_3 {
     }
   }
 
-  std::vector<Vector_3> points_;
-  std::vector<Vertex_class> vertex_class_;
   std::vector<int> vertex_ref_;
-  std::vector<Tet> vertex_tet_;
-  std::vector<std::uint8_t> vertex_alive_;
-  std::vector<Vertex> free_vertices_;
-
-  std::vector<std::array<Index, 4>> tets_;
-  std::vector<std::array<Tet, 4>> neighbors_;
-  std::vector<std::array<int, 4>> face_patch_;
-  std::vector<int> subdomain_;
-  std::vector<Tet> free_tets_;
-
-  std::unordered_map<std::uint64_t, int> feature_edges_;
-
-  mutable std::vector<std::uint8_t> marks_;
-  mutable std::vector<Tet> scratch_ball_;
 };
 
 }  // namespace Anisotropic_remeshing_3

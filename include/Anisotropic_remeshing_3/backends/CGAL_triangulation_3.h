@@ -123,7 +123,7 @@ SPI make_patch_index(int id, int sa, int sb) {
 /// surface_patch_index(i), set_surface_patch_index(i, index)); in dimension 3.
 /// The triangulation is changed in place; see the top of this file.
 template <class Tr>
-class Triangulation_3_mesh {
+class Triangulation_3_mesh : public internal::Mesh_tables_3 {
  public:
   using Triangulation = Tr;
   using Tds = typename Tr::Triangulation_data_structure;
@@ -161,17 +161,11 @@ class Triangulation_3_mesh {
     return !tr.is_infinite(c) && c->subdomain_index() != Subdomain_index();
   }
 
-  // ---- vertices ---------------------------------------------------------------
-  std::size_t vertex_capacity() const { return points_.size(); }
-  std::size_t number_of_vertices() const { return points_.size() - free_vertices_.size(); }
-  bool is_vertex_alive(Vertex v) const { return vertex_alive_[v] != 0; }
-  const Vector_3& point(Vertex v) const { return points_[v]; }
+  // ---- changes, mirrored in the triangulation (the reading side is Mesh_tables_3's) ----
   void set_point(Vertex v, const Vector_3& p) {
     points_[v] = p;
     vh_[v]->set_point(make_point(p));
   }
-  Vertex_class vertex_class(Vertex v) const { return vertex_class_[v]; }
-  Tet incident_tet(Vertex v) const { return vertex_tet_[v]; }
   void set_incident_tet(Vertex v, Tet t) {
     vertex_tet_[v] = t;
     if (t != invalid_index) vh_[v]->set_cell(ch_[t]);
@@ -180,35 +174,17 @@ class Triangulation_3_mesh {
     const Vertex_handle h = tr_.tds().create_vertex();
     h->set_point(make_point(p));
     set_dimension(h, c);
-    Vertex v;
-    if (!free_vertices_.empty()) {
-      v = free_vertices_.back();
-      free_vertices_.pop_back();
-      vh_[v] = h, points_[v] = p, vertex_class_[v] = c, vertex_tet_[v] = invalid_index, vertex_alive_[v] = 1;
-    } else {
-      v = Vertex(points_.size());
-      vh_.push_back(h), points_.push_back(p), vertex_class_.push_back(c);
-      vertex_tet_.push_back(invalid_index), vertex_alive_.push_back(1);
-    }
+    bool appended = false;
+    const Vertex v = claim_vertex(p, c, appended);
+    if (appended) vh_.push_back(h);
+    else vh_[v] = h;
     return v;
   }
   void remove_vertex(Vertex v) {
     tr_.tds().delete_vertex(vh_[v]);
     vh_[v] = Vertex_handle();
-    vertex_alive_[v] = 0;
-    vertex_tet_[v] = invalid_index;
-    free_vertices_.push_back(v);
+    release_vertex(v);
   }
-
-  // ---- tets -------------------------------------------------------------------
-  std::size_t tet_capacity() const { return tets_.size(); }
-  std::size_t number_of_tets() const { return tets_.size() - free_tets_.size(); }
-  bool is_tet_alive(Tet t) const { return tets_[t][0] != invalid_index; }
-  const std::array<Index, 4>& tet_vertices(Tet t) const { return tets_[t]; }
-  Tet neighbor(Tet t, int i) const { return neighbors_[t][i]; }
-  int face_patch(Tet t, int i) const { return face_patch_[t][i]; }
-  void set_face_patch(Tet t, int i, int patch) { face_patch_[t][i] = patch; }
-  int subdomain(Tet t) const { return subdomain_[t]; }
 
   /// Links face i of t to n in the side table and in the triangulation. With
   /// n = invalid_index the face faces the exterior: it is glued back to the
@@ -235,21 +211,10 @@ class Triangulation_3_mesh {
   Tet add_tet(const std::array<Index, 4>& v, int subdomain) {
     const Cell_handle c = tr_.tds().create_cell(vh_[v[0]], vh_[v[1]], vh_[v[2]], vh_[v[3]]);
     c->set_subdomain_index(Subdomain_index(subdomain));
-    Tet t;
-    if (!free_tets_.empty()) {
-      t = free_tets_.back();
-      free_tets_.pop_back();
-      ch_[t] = c, tets_[t] = v;
-      neighbors_[t] = {invalid_index, invalid_index, invalid_index, invalid_index};
-      face_patch_[t] = {no_patch, no_patch, no_patch, no_patch};
-      subdomain_[t] = subdomain;
-    } else {
-      t = Tet(tets_.size());
-      ch_.push_back(c), tets_.push_back(v);
-      neighbors_.push_back({invalid_index, invalid_index, invalid_index, invalid_index});
-      face_patch_.push_back({no_patch, no_patch, no_patch, no_patch});
-      subdomain_.push_back(subdomain);
-    }
+    bool appended = false;
+    const Tet t = claim_tet(v, subdomain, appended);
+    if (appended) ch_.push_back(c);
+    else ch_[t] = c;
     return t;
   }
   void remove_tet(Tet t) {
@@ -261,84 +226,7 @@ class Triangulation_3_mesh {
       }
     tr_.tds().delete_cell(c);
     ch_[t] = Cell_handle();
-    tets_[t][0] = invalid_index;
-    free_tets_.push_back(t);
-  }
-
-  int local_index(Tet t, Vertex v) const {
-    const auto& tv = tets_[t];
-    for (int i = 0; i < 4; ++i)
-      if (tv[i] == v) return i;
-    return -1;
-  }
-  int neighbor_index(Tet t, Tet n) const {
-    for (int i = 0; i < 4; ++i)
-      if (neighbors_[t][i] == n) return i;
-    return -1;
-  }
-
-  // ---- features -----------------------------------------------------------------
-  bool is_feature_edge(Vertex a, Vertex b) const { return feature_edges_.count(edge_key(a, b)) != 0; }
-  int feature_edge_ref(Vertex a, Vertex b) const {
-    auto it = feature_edges_.find(edge_key(a, b));
-    return it == feature_edges_.end() ? 0 : it->second;
-  }
-  void add_feature_edge(Vertex a, Vertex b, int ref) { feature_edges_[edge_key(a, b)] = ref; }
-  void remove_feature_edge(Vertex a, Vertex b) { feature_edges_.erase(edge_key(a, b)); }
-  const std::unordered_map<std::uint64_t, int>& feature_edges() const { return feature_edges_; }
-
-  // ---- neighbourhoods -------------------------------------------------------------
-  void ball(Vertex v, std::vector<Tet>& out) const {
-    out.clear();
-    const Tet start = vertex_tet_[v];
-    if (start == invalid_index) return;
-    if (marks_.size() < tets_.size()) marks_.resize(tets_.size(), 0);
-    out.push_back(start);
-    marks_[start] = 1;
-    for (std::size_t k = 0; k < out.size(); ++k) {
-      const Tet t = out[k];
-      const int iv = local_index(t, v);
-      for (int i = 0; i < 4; ++i) {
-        if (i == iv) continue;
-        const Tet n = neighbors_[t][i];
-        if (n != invalid_index && !marks_[n]) marks_[n] = 1, out.push_back(n);
-      }
-    }
-    for (Tet t : out) marks_[t] = 0;
-  }
-
-  /// The domain cells around edge (a, b), by walking around it both ways
-  /// from `hint` (or from a cell of a's ball holding b).
-  void shell(Vertex a, Vertex b, std::vector<Tet>& out, Tet hint = invalid_index) const {
-    out.clear();
-    if (hint >= tets_.size() || !is_tet_alive(hint) || local_index(hint, a) < 0 || local_index(hint, b) < 0) {
-      hint = invalid_index;
-      ball(a, scratch_);
-      for (Tet t : scratch_)
-        if (local_index(t, b) >= 0) {
-          hint = t;
-          break;
-        }
-      if (hint == invalid_index) return;
-    }
-    Index others[2], n = 0;
-    for (Index v : tets_[hint])
-      if (v != a && v != b) others[n++] = v;
-    out.push_back(hint);
-    for (int side = 0; side < 2; ++side) {
-      Index cross = others[side], keep = others[1 - side];
-      Tet prev = hint;
-      for (std::size_t guard = 0; guard < tets_.size(); ++guard) {
-        const Tet cur = neighbors_[prev][local_index(prev, cross)];
-        if (cur == invalid_index) break;
-        if (cur == hint) return;
-        out.push_back(cur);
-        Index next = invalid_index;
-        for (Index v : tets_[cur])
-          if (v != a && v != b && v != keep) next = v;
-        cross = keep, keep = next, prev = cur;
-      }
-    }
+    release_tet(t);
   }
 
   // ---- the exterior (optional members the operators call) ----------------------------
@@ -391,68 +279,13 @@ class Triangulation_3_mesh {
   /// surface patch indices and vertex dimensions into the triangulation.
   /// Returns the old-to-new vertex map.
   std::vector<Index> compact() {
-    // The order of Tet_mesh_3::compact: vertices along a Morton curve, cells
-    // by their smallest new vertex index (so both backends run the same
+    // The order of Tet_mesh_3::compact (so both backends run the same
     // operations in the same order on the same input).
-    Vector_3 lo = Vector_3::Constant(1e300), hi = Vector_3::Constant(-1e300);
-    for (Vertex v = 0; v < points_.size(); ++v)
-      if (vertex_alive_[v]) lo = lo.cwiseMin(points_[v]), hi = hi.cwiseMax(points_[v]);
-    const Vector_3 span = (hi - lo).cwiseMax(1e-300);
-    std::vector<std::pair<std::uint64_t, Vertex>> order;
-    for (Vertex v = 0; v < points_.size(); ++v)
-      if (vertex_alive_[v]) order.push_back({morton_code(points_[v], lo, span), v});
-    std::sort(order.begin(), order.end());
-    std::vector<Index> vmap(points_.size(), invalid_index);
-    for (Index i = 0; i < order.size(); ++i) vmap[order[i].second] = i;
-    std::vector<std::pair<std::uint64_t, Tet>> torder;
-    for (Tet t = 0; t < tets_.size(); ++t) {
-      if (!is_tet_alive(t)) continue;
-      const auto& tv = tets_[t];
-      const Index m = std::min({vmap[tv[0]], vmap[tv[1]], vmap[tv[2]], vmap[tv[3]]});
-      torder.push_back({std::uint64_t(m) << 32 | t, t});
-    }
-    std::sort(torder.begin(), torder.end());
-    std::vector<Index> tmap(tets_.size(), invalid_index);
-    for (Index i = 0; i < torder.size(); ++i) tmap[torder[i].second] = i;
-    const std::size_t nv = order.size(), nt = torder.size();
-    {
-      std::vector<Vertex_handle> vh(nv);
-      std::vector<Vector_3> points(nv);
-      std::vector<Vertex_class> cls(nv);
-      std::vector<Tet> vt(nv);
-      for (Index i = 0; i < nv; ++i) {
-        const Vertex v = order[i].second;
-        vh[i] = vh_[v], points[i] = points_[v], cls[i] = vertex_class_[v];
-        vt[i] = vertex_tet_[v] == invalid_index ? invalid_index : tmap[vertex_tet_[v]];
-      }
-      vh_ = std::move(vh), points_ = std::move(points), vertex_class_ = std::move(cls), vertex_tet_ = std::move(vt);
-      vertex_alive_.assign(nv, 1);
-      free_vertices_.clear();
-    }
-    {
-      std::vector<Cell_handle> ch(nt);
-      std::vector<std::array<Index, 4>> tets(nt), neighbors(nt);
-      std::vector<std::array<int, 4>> patches(nt);
-      std::vector<int> sub(nt);
-      for (Index i = 0; i < nt; ++i) {
-        const Tet t = torder[i].second;
-        ch[i] = ch_[t], patches[i] = face_patch_[t], sub[i] = subdomain_[t];
-        for (int k = 0; k < 4; ++k) {
-          tets[i][k] = vmap[tets_[t][k]];
-          neighbors[i][k] = neighbors_[t][k] == invalid_index ? invalid_index : tmap[neighbors_[t][k]];
-        }
-      }
-      ch_ = std::move(ch), tets_ = std::move(tets), neighbors_ = std::move(neighbors);
-      face_patch_ = std::move(patches), subdomain_ = std::move(sub);
-      free_tets_.clear();
-    }
-    marks_.assign(nt, 0);
-    std::unordered_map<std::uint64_t, int> features;
-    for (const auto& [key, ref] : feature_edges_) {
-      const Index a = vmap[Index(key >> 32)], b = vmap[Index(key & 0xffffffffu)];
-      if (a != invalid_index && b != invalid_index) features[edge_key(a, b)] = ref;
-    }
-    feature_edges_ = std::move(features);
+    std::vector<Vertex> vertex_order;
+    std::vector<Tet> tet_order;
+    std::vector<Index> vmap = compact_tables(vertex_order, tet_order);
+    permute(vh_, vertex_order);
+    permute(ch_, tet_order);
     write_attributes();
     return vmap;
   }
@@ -488,41 +321,7 @@ class Triangulation_3_mesh {
   /// The domain as plain records, as Tet_mesh_3::to_mesh_data writes them
   /// (points of the live domain vertices in index order, cells with their
   /// subdomain, each boundary facet once with its patch id, ridges, corners).
-  Mesh_data to_mesh_data() const {
-    Mesh_data d;
-    std::vector<Index> map(points_.size(), invalid_index);
-    for (Vertex v = 0; v < points_.size(); ++v) {
-      if (!vertex_alive_[v]) continue;
-      map[v] = Index(d.points.size());
-      d.points.push_back({points_[v][0], points_[v][1], points_[v][2]});
-      d.point_refs.push_back(0);
-      if (vertex_class_[v] == Vertex_class::corner) d.corners.push_back(map[v]);
-    }
-    for (Tet t = 0; t < tets_.size(); ++t) {
-      if (!is_tet_alive(t)) continue;
-      const auto& tv = tets_[t];
-      d.tetrahedra.push_back({map[tv[0]], map[tv[1]], map[tv[2]], map[tv[3]]});
-      d.tetrahedron_refs.push_back(subdomain_[t]);
-      for (int i = 0; i < 4; ++i) {
-        if (face_patch_[t][i] == no_patch) continue;
-        const Tet n = neighbors_[t][i];
-        if (n != invalid_index && n < t) continue;
-        const auto& f = tet_face_vertices[i];
-        d.triangles.push_back({map[tv[f[0]]], map[tv[f[1]]], map[tv[f[2]]]});
-        d.triangle_refs.push_back(face_patch_[t][i]);
-      }
-    }
-    std::vector<std::pair<std::uint64_t, int>> ridges(feature_edges_.begin(), feature_edges_.end());
-    std::sort(ridges.begin(), ridges.end());
-    for (const auto& [key, ref] : ridges) {
-      const Index a = Index(key >> 32), b = Index(key & 0xffffffffu);
-      if (map[a] == invalid_index || map[b] == invalid_index) continue;
-      d.ridges.push_back(Index(d.edges.size()));
-      d.edges.push_back({map[a], map[b]});
-      d.edge_refs.push_back(ref);
-    }
-    return d;
-  }
+  Mesh_data to_mesh_data() const { return tables_to_mesh_data(nullptr, nullptr); }
 
  private:
   struct Removed_face {
@@ -553,15 +352,6 @@ class Triangulation_3_mesh {
     }
   };
 
-  static std::uint64_t morton_code(const Vector_3& p, const Vector_3& lo, const Vector_3& span) {
-    std::uint64_t code = 0;
-    std::uint32_t q[3];
-    for (int k = 0; k < 3; ++k)
-      q[k] = std::uint32_t(std::clamp((p[k] - lo[k]) / span[k], 0.0, 1.0) * 2097151.0);  // 21 bits per axis
-    for (int bit = 20; bit >= 0; --bit)
-      for (int k = 0; k < 3; ++k) code = (code << 1) | ((q[k] >> bit) & 1u);
-    return code;
-  }
   static typename Tr::Point make_point(const Vector_3& p) {
     using Bare = typename Tr::Geom_traits::Point_3;
     return typename Tr::Point(Bare(p[0], p[1], p[2]));
@@ -984,25 +774,10 @@ class Triangulation_3_mesh {
   }
 
   Tr& tr_;
-  std::vector<Vertex_handle> vh_;
-  std::vector<Vector_3> points_;
-  std::vector<Vertex_class> vertex_class_;
-  std::vector<Tet> vertex_tet_;
-  std::vector<std::uint8_t> vertex_alive_;
-  std::vector<Vertex> free_vertices_;
-
-  std::vector<Cell_handle> ch_;
-  std::vector<std::array<Index, 4>> tets_;
-  std::vector<std::array<Tet, 4>> neighbors_;
-  std::vector<std::array<int, 4>> face_patch_;
-  std::vector<int> subdomain_;
-  std::vector<Tet> free_tets_;
-
-  std::unordered_map<std::uint64_t, int> feature_edges_;
+  std::vector<Vertex_handle> vh_;  // per vertex, beside Mesh_tables_3's tables
+  std::vector<Cell_handle> ch_;    // per tet
   std::map<int, Surface_patch_index> patch_index_;
 
-  mutable std::vector<std::uint8_t> marks_;
-  mutable std::vector<Tet> scratch_;
   mutable std::vector<Cell_handle> cells_scratch_;
   mutable Exterior_plan plan_;
   mutable std::vector<Removed_face> removed_faces_;
