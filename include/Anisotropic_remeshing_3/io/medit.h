@@ -1455,6 +1455,28 @@ inline void check_writable_solution(const Solution_data& sol, const std::string&
   }
 }
 
+
+/// True when `bytes` are to be read as binary: the name ends in the binary
+/// extension, or in neither and the first 4 bytes are a Medit binary code
+/// (1 as a 32-bit integer in either byte order).
+inline bool is_medit_binary(std::span<const char> bytes, const std::string& ext, const char* ascii_ext,
+                            const char* binary_ext) {
+  return ext == binary_ext || (ext != ascii_ext && bytes.size() >= 4 && bytes[1] == 0 && bytes[2] == 0 &&
+                               (bytes[0] == 1 || bytes[3] == 1));
+}
+
+/// Refuses an output name without the ASCII or binary extension, or a binary
+/// version asked for an ASCII name. `what`: "mesh" or "solution".
+inline void check_medit_output_name(const std::string& path, const std::string& ext, const char* what,
+                                    const char* ascii_ext, const char* binary_ext, int binary_version) {
+  if (ext != ascii_ext && ext != binary_ext)
+    throw Error(path + ": cannot write a Medit " + what + ": expected a file name ending in " + ascii_ext + " or " +
+                binary_ext);
+  if (ext == ascii_ext && binary_version != 0)
+    throw Error(path + ": binary version " + number(binary_version) + " requested for an ASCII " + ascii_ext +
+                " file: name it " + binary_ext + " or ask for version 0");
+}
+
 }  // namespace detail
 
 // ============================================================================
@@ -1468,10 +1490,7 @@ inline void check_writable_solution(const Solution_data& sol, const std::string&
 /// messages and, by its extension, chooses the encoding as read_medit_mesh()
 /// does. Throws Error on bad input; never reads outside `bytes`.
 inline Mesh_data read_medit_mesh_from_memory(std::span<const char> bytes, const std::string& name) {
-  std::string ext = detail::lower_extension(name);
-  bool binary = ext == ".meshb" ||
-                (ext != ".mesh" && bytes.size() >= 4 && bytes[1] == 0 && bytes[2] == 0 &&
-                 (bytes[0] == 1 || bytes[3] == 1));
+  const bool binary = detail::is_medit_binary(bytes, detail::lower_extension(name), ".mesh", ".meshb");
   return binary ? detail::read_medit_binary_mesh(name, bytes) : detail::read_medit_ascii_mesh(name, bytes);
 }
 
@@ -1486,11 +1505,7 @@ inline Mesh_data read_medit_mesh(const std::string& path) {
 /// bits. 1 (float32 reals: lossy), 2, 3 or 4 force a binary version.
 inline void write_medit_mesh(const std::string& path, const Mesh_data& mesh, int binary_version = 0) {
   std::string ext = detail::lower_extension(path);
-  if (ext != ".mesh" && ext != ".meshb")
-    throw Error(path + ": cannot write a Medit mesh: expected a file name ending in .mesh or .meshb");
-  if (ext == ".mesh" && binary_version != 0)
-    throw Error(path + ": binary version " + detail::number(binary_version) +
-                " requested for an ASCII .mesh file: name it .meshb or ask for version 0");
+  detail::check_medit_output_name(path, ext, "mesh", ".mesh", ".meshb", binary_version);
   detail::check_writable(mesh, path);
   int version = 0;
   if (ext == ".meshb")
@@ -1510,10 +1525,7 @@ inline void write_medit_mesh(const std::string& path, const Mesh_data& mesh, int
 /// (tensors in Medit order xx xy yy xz yz zz). Other sections are skipped.
 /// The same reader on bytes in memory; `name` as for read_medit_mesh_from_memory().
 inline Solution_data read_medit_solution_from_memory(std::span<const char> bytes, const std::string& name) {
-  std::string ext = detail::lower_extension(name);
-  bool binary = ext == ".solb" ||
-                (ext != ".sol" && bytes.size() >= 4 && bytes[1] == 0 && bytes[2] == 0 &&
-                 (bytes[0] == 1 || bytes[3] == 1));
+  const bool binary = detail::is_medit_binary(bytes, detail::lower_extension(name), ".sol", ".solb");
   return binary ? detail::read_medit_binary_solution(name, bytes)
                 : detail::read_medit_ascii_solution(name, bytes);
 }
@@ -1527,11 +1539,7 @@ inline Solution_data read_medit_solution(const std::string& path) {
 /// binary (`binary_version` 0: version 2, or 3/4 when sizes need 64 bits).
 inline void write_medit_solution(const std::string& path, const Solution_data& sol, int binary_version = 0) {
   std::string ext = detail::lower_extension(path);
-  if (ext != ".sol" && ext != ".solb")
-    throw Error(path + ": cannot write a Medit solution: expected a file name ending in .sol or .solb");
-  if (ext == ".sol" && binary_version != 0)
-    throw Error(path + ": binary version " + detail::number(binary_version) +
-                " requested for an ASCII .sol file: name it .solb or ask for version 0");
+  detail::check_medit_output_name(path, ext, "solution", ".sol", ".solb", binary_version);
   detail::check_writable_solution(sol, path);
   int values_per_vertex = 0;
   for (const Field_data& f : sol.fields) values_per_vertex += field_size(f.kind);
