@@ -245,6 +245,31 @@ TEST(CutSvg, WindowZoomsAndClips) {
   EXPECT_THROW(ar3::cut_svg(mesh, quality, options), ar3::Error);
 }
 
+// A long title is squeezed into the picture (textLength no wider than it);
+// a short one is left as it is.
+TEST(CutSvg, LongTitlesFitThePicture) {
+  const Mesh_data mesh = read_cube_linear_00();
+  const std::vector<double> quality = ar3::ugawg_tet_qualities(mesh, linear_metrics(mesh));
+  Cut_options options;
+  options.title = "short";
+  EXPECT_EQ(ar3::cut_svg(mesh, quality, options).find("textLength"), std::string::npos);
+  options.width = 500;
+  options.title = std::string(200, 'W') + " · the adapted mesh of a long run";
+  const std::string svg = ar3::cut_svg(mesh, quality, options);
+  expect_svg_document(svg);
+  const std::size_t at = svg.find("textLength=\"");
+  ASSERT_NE(at, std::string::npos);
+  const double fitted = std::stod(svg.substr(at + 12));
+  EXPECT_GT(fitted, 100.0);
+  EXPECT_LE(fitted, 500.0 - 20.0);
+  EXPECT_NE(svg.find("lengthAdjust=\"spacingAndGlyphs\"", at), std::string::npos);
+  // The histograms too.
+  const ar3::Mesh_statistics stats = ar3::compute_statistics(mesh, linear_metrics(mesh));
+  const std::string histogram = ar3::quality_histogram_svg(stats, std::string(300, 'x'));
+  EXPECT_NE(histogram.find("textLength=\""), std::string::npos);
+  EXPECT_EQ(ar3::quality_histogram_svg(stats, "cube").find("textLength"), std::string::npos);
+}
+
 TEST(CutSvg, ColourBySubdomain) {
   Mesh_data mesh = read_cube_linear_00();
   for (std::size_t k = 0; k < mesh.tetrahedra.size(); ++k) mesh.tetrahedron_refs[k] = k % 2 ? 7 : 3;

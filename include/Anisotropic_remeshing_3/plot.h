@@ -213,6 +213,20 @@ inline std::string text(double x, double y, const std::string& s, const char* an
          std::to_string(size) + "\"" + extra + ">" + escape(s) + "</text>\n";
 }
 
+/// Centred text kept within `max_width` pixels: when its estimated width
+/// (0.6 em per character, a little more than a sans-serif average, so that
+/// bold text fits too) is larger, SVG's textLength squeezes it to fit.
+inline std::string fitted_text(double x, double y, const std::string& s, int size, double max_width,
+                               const char* extra = "") {
+  std::size_t glyphs = 0;
+  for (unsigned char c : s) glyphs += (c & 0xC0) != 0x80;  // UTF-8 code points
+  const double estimate = 0.6 * size * double(glyphs);
+  if (estimate <= max_width) return text(x, y, s, "middle", size, extra);
+  const std::string fit = std::string(extra) + " textLength=\"" + num(std::max(1.0, max_width), 1) +
+                          "\" lengthAdjust=\"spacingAndGlyphs\"";
+  return text(x, y, s, "middle", size, fit.c_str());
+}
+
 inline std::string rect(double x, double y, double w, double h, const std::string& fill, const char* extra = "") {
   return "<rect x=\"" + num(x) + "\" y=\"" + num(y) + "\" width=\"" + num(std::max(0.0, w)) + "\" height=\"" +
          num(std::max(0.0, h)) + "\" fill=\"" + fill + "\"" + extra + "/>\n";
@@ -263,8 +277,8 @@ std::string bar_chart(const Chart_frame& f, const std::string& title, const std:
   auto py = [&](double c) { return f.top + ph - c / y_max * ph; };
 
   std::string svg = svg_open(f.width, f.height);
-  svg += text(f.width / 2, 24, title, "middle", 15, " font-weight=\"bold\"");
-  svg += text(f.width / 2, 43, subtitle, "middle", 12, " fill=\"#444444\"");
+  svg += fitted_text(f.width / 2, 24, title, 15, f.width - 20, " font-weight=\"bold\"");
+  svg += fitted_text(f.width / 2, 43, subtitle, 12, f.width - 20, " fill=\"#444444\"");
   // Horizontal grid lines and count ticks.
   for (double c = 0.0; c <= y_max + 0.5 * step; c += step) {
     svg += line(f.left, py(c), f.left + pw, py(c), c == 0.0 ? "#333333" : "#e3e3e3", 1.0);
@@ -456,11 +470,13 @@ inline std::string cut_svg(const Mesh_data& mesh, std::span<const double> tet_qu
   std::string svg = svg_open(width, height);
   std::string title = options.title.empty() ? std::string() : options.title + " · ";
   title += std::string("cut ") + axis_names[a] + " = " + label(options.value);
-  svg += text(left + drawn_width / 2, 24, title, "middle", 15, " font-weight=\"bold\"");
+  // Centred over the drawing, within the picture.
+  const double centre = left + drawn_width / 2, room = 2 * std::min(centre, double(width) - centre) - 20;
+  svg += fitted_text(centre, 24, title, 15, room, " font-weight=\"bold\"");
   std::string subtitle = std::to_string(cut_count) + " of " + std::to_string(mesh.tetrahedra.size()) + " tetrahedra cut";
   if (!options.colour_by_subdomain && q_seen_min <= q_seen_max)
     subtitle += " · " + options.scale_name + " of those " + num(q_seen_min, 3) + " to " + num(q_seen_max, 3);
-  svg += text(left + drawn_width / 2, 43, subtitle, "middle", 12, " fill=\"#444444\"");
+  svg += fitted_text(centre, 43, subtitle, 12, room, " fill=\"#444444\"");
   // The domain's box, then the cut tets over it.
   svg += rect(sx(u0), sy(v1), drawn_width, drawn_height, "#f4f4f4", " stroke=\"#999999\" stroke-width=\"1\"");
   if (options.window)
