@@ -24,14 +24,10 @@ while [[ $# -gt 0 ]]; do
   esac
 done
 
-ar3=${AR3:-build/tools/ar3}
-if [[ ! -x $ar3 ]]; then
-  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build build --target ar3 -j "$(nproc)"
-fi
+source benchmark/common.sh
+ar3_binary
 mkdir -p "$out"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+make_work_dir
 
 # run NAME INPUT OUTPUT SCALE: adapt once, repeat times, keep the last result.
 run() {

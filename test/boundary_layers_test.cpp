@@ -86,9 +86,13 @@ TEST_P(BoundaryLayersBothMethods, TenLayersOnTheSphere) {
     }
     on_edge += r.split_on_edge[k], in_star += r.inserted_in_star[k];
   }
-  if (GetParam() == Boundary_layer_method::paper) EXPECT_GT(on_edge, 0u);
+  if (GetParam() == Boundary_layer_method::paper) {
+    EXPECT_GT(on_edge, 0u);
+  }
   // The layer tets: with prisms at least the 3 per body triangle and layer.
-  if (GetParam() == Boundary_layer_method::prisms) EXPECT_GE(r.layer_tets, 30 * body_triangles);
+  if (GetParam() == Boundary_layer_method::prisms) {
+    EXPECT_GE(r.layer_tets, 30 * body_triangles);
+  }
   // The report-free measure finds the same columns.
   const int id[] = {7};
   const Wall_column_measures w = measure_wall_columns(mesh, id, opt.law);

@@ -163,7 +163,9 @@ TEST(Degenerate_input, FieldWithAnEmptyRegion) {
   q.hmax = 0.5;
   const std::vector<Metric_3> metrics = lp_metric(grid, u, q);
   for (std::size_t v = 0; v < grid.points.size(); ++v)
-    if (grid.points[v][0] < 0.01) EXPECT_NEAR(metrics[v].sizes().maxCoeff(), 0.5, 1e-9) << v;
+    if (grid.points[v][0] < 0.01) {
+      EXPECT_NEAR(metrics[v].sizes().maxCoeff(), 0.5, 1e-9) << v;
+    }
   const Background_metric_field field(grid, metrics);
   Mesh_data after;
   adapt_checked(grid, [&field](const Vector_3& p) { return field.interpolate(p, {}, {}); }, {.max_passes = 4}, &after);

@@ -232,7 +232,9 @@ TEST(CadGeometry, AssociatesPatchesRidgesCorners) {
   for (const auto& r : a.ridges) pairs.insert(std::minmax(r.patch_a, r.patch_b));
   for (int pa = 1; pa <= 7; ++pa)
     for (int pb = pa + 1; pb <= 7; ++pb)
-      if (!pairs.count({pa, pb})) EXPECT_FALSE(projector.project_ridge(pa, pb, Vector_3(0.5, 0.5, 0.5)));
+      if (!pairs.count({pa, pb})) {
+        EXPECT_FALSE(projector.project_ridge(pa, pb, Vector_3(0.5, 0.5, 0.5)));
+      }
 }
 
 TEST(CadGeometry, AssociationIsByDistanceNotNumbering) {

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_files.h"
+
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -23,49 +25,11 @@ using namespace Anisotropic_remeshing_3;
 
 namespace {
 
-class Atomic_file : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("ar3_io_atomic_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+class Atomic_file : public ar3_test::Temp_dir_test {};
 
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string write_file(const std::string& name, const std::string& content) const {
-    std::string p = path(name);
-    std::ofstream(p, std::ios::binary) << content;
-    return p;
-  }
-  std::set<std::string> files() const {
-    std::set<std::string> names;
-    for (const auto& e : fs::directory_iterator(dir_)) names.insert(e.path().filename().string());
-    return names;
-  }
+using ar3_test::slurp;
 
-  fs::path dir_;
-};
-
-std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an Error, none was thrown";
-  return "";
-}
-
-#define EXPECT_HAS(message, part) EXPECT_NE((message).find(part), std::string::npos) << "message: " << (message)
+using ar3_test::error_of;
 
 }  // namespace
 

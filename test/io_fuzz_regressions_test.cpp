@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_files.h"
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -33,21 +35,7 @@ std::vector<fs::path> inputs() {
   return files;
 }
 
-/// The message of the Error `read` throws; a failure if it throws nothing
-/// or something else.
-template <class F>
-std::string error_of(F&& read) {
-  try {
-    read();
-  } catch (const Error& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "not an ar3 Error: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "read without an error";
-  return "";
-}
+using ar3_test::error_of;
 
 }  // namespace
 

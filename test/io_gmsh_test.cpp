@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_files.h"
+
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -16,51 +18,14 @@
 #include <string>
 #include <vector>
 
-#ifndef _WIN32
-#include <unistd.h>
-#endif
-
 namespace fs = std::filesystem;
 using namespace Anisotropic_remeshing_3;
 
 namespace {
 
-class Gmsh_io : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("ar3_io_gmsh_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+class Gmsh_io : public ar3_test::Temp_dir_test {};
 
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string write_file(const std::string& name, const std::string& content) const {
-    std::string p = path(name);
-    std::ofstream(p, std::ios::binary) << content;
-    return p;
-  }
-
-  fs::path dir_;
-};
-
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected an Error, got another exception: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "expected an Error, none was thrown";
-  return "";
-}
-
-#define EXPECT_HAS(message, part) EXPECT_NE((message).find(part), std::string::npos) << "message: " << (message)
+using ar3_test::error_of;
 
 // A unit cube meshed by Gmsh 4.8.4 (OpenCASCADE box, mesh size 2), with
 // physical groups: volume 7, surfaces 11 (bottom, z = 0) and 12 (the other

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_files.h"
+
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -15,54 +17,14 @@
 #include <string>
 #include <vector>
 
-#ifndef _WIN32
-#include <unistd.h>
-#endif
-
 namespace fs = std::filesystem;
 using namespace Anisotropic_remeshing_3;
 
 namespace {
 
-/// A folder of its own for each test, removed afterwards.
-class Medit_io : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("ar3_io_medit_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+class Medit_io : public ar3_test::Temp_dir_test {};
 
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  std::string write_file(const std::string& name, const std::string& content) const {
-    std::string p = path(name);
-    std::ofstream(p, std::ios::binary) << content;
-    return p;
-  }
-
-  fs::path dir_;
-};
-
-/// The message of the Error that `f` throws ("" and a failure if none).
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected an Error, got another exception: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "expected an Error, none was thrown";
-  return "";
-}
-
-#define EXPECT_HAS(message, part) EXPECT_NE((message).find(part), std::string::npos) << "message: " << (message)
+using ar3_test::error_of;
 
 /// Little builder of binary files, in either byte order.
 class Bytes {

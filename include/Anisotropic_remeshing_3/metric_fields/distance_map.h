@@ -88,7 +88,10 @@ class Body_surface {
     for (int p : wanted)
       if (!present.count(p)) {
         std::string list;
-        for (int q : present) list += (list.empty() ? "" : " ") + std::to_string(q);
+        for (int q : present) {
+          if (!list.empty()) list += ' ';
+          list += std::to_string(q);
+        }
         throw Error("boundary layer: body patch " + std::to_string(p) + " is not a boundary patch of the mesh (patches: " +
                     list + ")");
       }
