@@ -195,12 +195,12 @@ class Mesh_tables_3 {
   }
 
  protected:
-  /// A vertex slot for (p, c), from the free list or appended (`appended`
-  /// says which, so that the derived class sizes its own tables alike).
-  Vertex claim_vertex(const Vector_3& p, Vertex_class c, bool& appended) {
-    appended = free_vertices_.empty();
+  /// A vertex slot for (p, c), from the free list or appended. A derived
+  /// class's own per-vertex table is one shorter than ours exactly when the
+  /// slot was appended, so it can size itself alike.
+  Vertex claim_vertex(const Vector_3& p, Vertex_class c) {
     Vertex v;
-    if (!appended) {
+    if (!free_vertices_.empty()) {
       v = free_vertices_.back();
       free_vertices_.pop_back();
       points_[v] = p, vertex_class_[v] = c, vertex_tet_[v] = invalid_index, vertex_alive_[v] = 1;
@@ -216,10 +216,9 @@ class Mesh_tables_3 {
     free_vertices_.push_back(v);
   }
   /// A tet slot for v with no neighbours and no face patches.
-  Tet claim_tet(const std::array<Index, 4>& v, int subdomain, bool& appended) {
-    appended = free_tets_.empty();
+  Tet claim_tet(const std::array<Index, 4>& v, int subdomain) {
     Tet t;
-    if (!appended) {
+    if (!free_tets_.empty()) {
       t = free_tets_.back();
       free_tets_.pop_back();
       tets_[t] = v;
@@ -390,9 +389,8 @@ class Tet_mesh_3 : public internal::Mesh_tables_3 {
   void set_incident_tet(Vertex v, Tet t) { vertex_tet_[v] = t; }
 
   Vertex add_vertex(const Vector_3& p, Vertex_class c, int ref = 0) {
-    bool appended = false;
-    const Vertex v = claim_vertex(p, c, appended);
-    if (appended) vertex_ref_.push_back(ref);
+    const Vertex v = claim_vertex(p, c);
+    if (v == vertex_ref_.size()) vertex_ref_.push_back(ref);
     else vertex_ref_[v] = ref;
     return v;
   }
@@ -400,8 +398,7 @@ class Tet_mesh_3 : public internal::Mesh_tables_3 {
 
   void set_neighbor(Tet t, int i, Tet n) { neighbors_[t][i] = n; }
   Tet add_tet(const std::array<Index, 4>& v, int subdomain) {
-    bool appended = false;
-    return claim_tet(v, subdomain, appended);
+    return claim_tet(v, subdomain);
   }
   void remove_tet(Tet t) { release_tet(t); }
 

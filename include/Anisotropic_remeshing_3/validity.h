@@ -586,8 +586,10 @@ inline Validity_report check_validity(const Mesh_data& mesh, const Validity_opti
       } else {
         if (sink.wants_error(kind::non_conforming_face)) {
           std::string tets;
-          for (std::size_t i = begin; i < end && i < begin + 8; ++i)
-            tets += (i > begin ? " " : "") + std::to_string(number(faces[i].tet));
+          for (std::size_t i = begin; i < end && i < begin + 8; ++i) {
+            if (i > begin) tets += ' ';
+            tets += std::to_string(number(faces[i].tet));
+          }
           if (shared_by > 8) tets += " ...";
           sink.error(kind::non_conforming_face, faces[begin].tet,
                      face_name(key) + ": shared by " + std::to_string(shared_by) +

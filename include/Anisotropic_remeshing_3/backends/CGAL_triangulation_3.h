@@ -174,9 +174,8 @@ class Triangulation_3_mesh : public internal::Mesh_tables_3 {
     const Vertex_handle h = tr_.tds().create_vertex();
     h->set_point(make_point(p));
     set_dimension(h, c);
-    bool appended = false;
-    const Vertex v = claim_vertex(p, c, appended);
-    if (appended) vh_.push_back(h);
+    const Vertex v = claim_vertex(p, c);
+    if (v == vh_.size()) vh_.push_back(h);
     else vh_[v] = h;
     return v;
   }
@@ -211,9 +210,8 @@ class Triangulation_3_mesh : public internal::Mesh_tables_3 {
   Tet add_tet(const std::array<Index, 4>& v, int subdomain) {
     const Cell_handle c = tr_.tds().create_cell(vh_[v[0]], vh_[v[1]], vh_[v[2]], vh_[v[3]]);
     c->set_subdomain_index(Subdomain_index(subdomain));
-    bool appended = false;
-    const Tet t = claim_tet(v, subdomain, appended);
-    if (appended) ch_.push_back(c);
+    const Tet t = claim_tet(v, subdomain);
+    if (t == ch_.size()) ch_.push_back(c);
     else ch_[t] = c;
     return t;
   }

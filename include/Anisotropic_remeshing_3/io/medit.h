@@ -1455,7 +1455,6 @@ inline void check_writable_solution(const Solution_data& sol, const std::string&
   }
 }
 
-
 /// True when `bytes` are to be read as binary: the name ends in the binary
 /// extension, or in neither and the first 4 bytes are a Medit binary code
 /// (1 as a 32-bit integer in either byte order).
