@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,17 @@ struct Mesh_data {
   std::vector<Index> required_vertices;   // point indices
   std::vector<Index> required_edges;      // indices into `edges`
   std::vector<Index> required_triangles;  // indices into `triangles`
+
+  /// Names of boundary patches (triangle refs) and of subdomains
+  /// (tetrahedron refs), as CFD formats carry them: UGRID's .mapbc, SU2's
+  /// MARKER_TAG, CGNS BC and Family names, Gmsh physical names. Optional:
+  /// a ref without an entry simply has no name (writers then use the number).
+  /// Patch ids are the refs themselves, so renumbering is never needed.
+  std::map<int, std::string> patch_names;
+  std::map<int, std::string> subdomain_names;
+  /// The solver's boundary condition code of a patch, where the format has
+  /// one (the second column of UGRID's .mapbc: FUN3D's 3000, 4000, 5000...).
+  std::map<int, int> patch_bc_codes;
 };
 
 /// Kind of one field of a solution file (Medit codes 1, 2, 3).

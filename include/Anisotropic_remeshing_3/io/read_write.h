@@ -1,8 +1,10 @@
 // Anisotropic_remeshing_3 — read and write meshes and solutions by file name.
 //
-//   mesh input : .mesh .meshb (Medit), .msh (Gmsh 4.1, ASCII or binary)
-//   mesh output: .mesh .meshb .msh .vtu (VTK, for viewing only)
+//   mesh input : .mesh .meshb (Medit), .msh (Gmsh 4.1, ASCII or binary),
+//                .ugrid .b8.ugrid .lb8.ugrid (UGRID, with its .mapbc), .su2 (SU2)
+//   mesh output: the same, and .vtu (VTK)
 //   solutions  : .sol .solb (Medit)
+// doc/formats.md says what each format carries.
 //
 // read_mesh_from_memory() and read_solution_from_memory() read the bytes of
 // a file already in memory, a name standing for the file (its extension
@@ -18,6 +20,8 @@
 #include <Anisotropic_remeshing_3/io/atomic_file.h>
 #include <Anisotropic_remeshing_3/io/gmsh.h>
 #include <Anisotropic_remeshing_3/io/medit.h>
+#include <Anisotropic_remeshing_3/io/su2.h>
+#include <Anisotropic_remeshing_3/io/ugrid.h>
 #include <Anisotropic_remeshing_3/io/vtu.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
 
@@ -40,35 +44,60 @@ namespace detail {
   throw Error(path + ": cannot " + what + ": unknown file extension " +
               (ext.empty() ? std::string("(none)") : "'" + ext + "'") + ": expected " + accepted);
 }
+inline constexpr const char* mesh_input_extensions = ".mesh, .meshb, .msh, .ugrid (.b8.ugrid, .lb8.ugrid) or .su2";
+inline constexpr const char* mesh_output_extensions =
+    ".mesh, .meshb, .msh, .ugrid (.b8.ugrid, .lb8.ugrid), .su2 or .vtu";
 }  // namespace detail
 
-/// Reads a mesh, choosing the format from the extension (.mesh .meshb .msh).
+/// Whether read_mesh() takes a file of this name (by its extension).
+inline bool is_mesh_input(const std::string& path) {
+  std::string ext = detail::lower_extension(path);
+  return ext == ".mesh" || ext == ".meshb" || ext == ".msh" || ext == ".ugrid" || ext == ".su2";
+}
+
+/// Whether write_mesh() writes a file of this name (by its extension).
+inline bool is_mesh_output(const std::string& path) {
+  return is_mesh_input(path) || detail::lower_extension(path) == ".vtu";
+}
+
+/// The extensions read_mesh() and write_mesh() take, for messages.
+inline std::string mesh_input_extensions() { return detail::mesh_input_extensions; }
+inline std::string mesh_output_extensions() { return detail::mesh_output_extensions; }
+
+/// Reads a mesh, choosing the format from the extension (mesh_input_extensions()).
 inline Mesh_data read_mesh(const std::string& path) {
   std::string ext = detail::lower_extension(path);
   if (ext == ".mesh" || ext == ".meshb") return read_medit_mesh(path);
   if (ext == ".msh") return read_gmsh(path);
-  detail::unknown_extension(path, "read a mesh", ".mesh, .meshb or .msh");
+  if (ext == ".ugrid") return read_ugrid(path);
+  if (ext == ".su2") return read_su2(path);
+  detail::unknown_extension(path, "read a mesh", detail::mesh_input_extensions);
 }
 
 /// Reads a mesh held in memory: `name` stands for the file in messages and
-/// chooses the format by its extension, as read_mesh() does.
+/// chooses the format by its extension, as read_mesh() does (side files such
+/// as a UGRID's .mapbc are not read).
 inline Mesh_data read_mesh_from_memory(std::span<const char> bytes, const std::string& name) {
   std::string ext = detail::lower_extension(name);
   if (ext == ".mesh" || ext == ".meshb") return read_medit_mesh_from_memory(bytes, name);
   if (ext == ".msh") return read_gmsh_from_memory(bytes, name);
-  detail::unknown_extension(name, "read a mesh", ".mesh, .meshb or .msh");
+  if (ext == ".ugrid") return read_ugrid_from_memory(bytes, name);
+  if (ext == ".su2") return read_su2_from_memory(bytes, name);
+  detail::unknown_extension(name, "read a mesh", detail::mesh_input_extensions);
 }
 
-/// Writes a mesh, choosing the format from the extension (.mesh .meshb .msh .vtu).
+/// Writes a mesh, choosing the format from the extension (mesh_output_extensions()).
 inline void write_mesh(const std::string& path, const Mesh_data& mesh, const Write_options& options = {}) {
   std::string ext = detail::lower_extension(path);
   if (ext == ".mesh") return write_medit_mesh(path, mesh);
   if (ext == ".meshb") return write_medit_mesh(path, mesh, options.medit_binary_version);
   if (ext == ".msh") return write_gmsh(path, mesh, options.gmsh_binary);
+  if (ext == ".ugrid") return write_ugrid(path, mesh);
+  if (ext == ".su2") return write_su2(path, mesh);
   if (ext == ".vtu")
     return write_vtu(path, mesh, {}, {.binary = options.vtu_binary,
                                       .boundary_triangles = options.vtu_boundary_triangles});
-  detail::unknown_extension(path, "write a mesh", ".mesh, .meshb, .msh or .vtu");
+  detail::unknown_extension(path, "write a mesh", detail::mesh_output_extensions);
 }
 
 /// Reads a solution (.sol .solb).
