@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -58,9 +59,9 @@ TEST_F(Read_write, ReadsEveryMeshFormatByExtension) {
 
 TEST_F(Read_write, UnknownExtensionNamesFileAndAcceptedOnes) {
   std::string e = error_of([&] { io::read_mesh(path("mesh.stl")); });
-  EXPECT_HAS(e, "mesh.stl: cannot read a mesh: unknown file extension '.stl': expected .mesh, .meshb or .msh");
+  EXPECT_HAS(e, "mesh.stl: cannot read a mesh: unknown file extension '.stl': expected .mesh, .meshb, .msh, .ugrid (.b8.ugrid, .lb8.ugrid), .su2 or .vtu");
   e = error_of([&] { io::write_mesh(path("noext"), Mesh_data{}); });
-  EXPECT_HAS(e, "noext: cannot write a mesh: unknown file extension (none): expected .mesh, .meshb, .msh or .vtu");
+  EXPECT_HAS(e, "noext: cannot write a mesh: unknown file extension (none): expected .mesh, .meshb, .msh, .ugrid (.b8.ugrid, .lb8.ugrid), .su2 or .vtu");
   e = error_of([&] { io::read_solution(path("m.txt")); });
   EXPECT_HAS(e, "expected .sol or .solb");
   e = error_of([&] { io::write_solution(path("m.mesh"), Solution_data{}); });
@@ -125,7 +126,35 @@ TEST_F(Read_write, WritesVtu) {
   std::string text((std::istreambuf_iterator<char>(in)), {});
   EXPECT_NE(text.find("NumberOfPoints=\"64\" NumberOfCells=\"270\""), std::string::npos);
   EXPECT_GT(fs::file_size(path("m.vtu")), 0u);
-  EXPECT_THROW(io::read_mesh(path("m.vtu")), Error);  // VTU is an output format only
+  const Mesh_data back = io::read_mesh(path("m.vtu"));  // the default carries the triangles
+  EXPECT_EQ(back.tetrahedra, m.tetrahedra);
+  EXPECT_EQ(back.triangles, m.triangles);
+  EXPECT_EQ(back.triangle_refs, m.triangle_refs);
+  io::write_mesh(path("t.vtu"), m, {.vtu_boundary_triangles = false});
+  EXPECT_TRUE(io::read_mesh(path("t.vtu")).triangles.empty());
+}
+
+std::set<int> patch_ids(const Mesh_data& d) { return {d.triangle_refs.begin(), d.triangle_refs.end()}; }
+
+TEST_F(Read_write, EveryFormatRoundTripsTheMeshAndItsPatches) {
+  Mesh_data m = io::read_mesh(data_dir + "/cube-linear-00.mesh");
+  m.patch_names = {{1, "bottom"}};
+  for (const char* name : {"c.mesh", "c.meshb", "c.msh", "c.ugrid", "c.b8.ugrid", "c.lb8.ugrid", "c.su2", "c.vtu"}) {
+    SCOPED_TRACE(name);
+    ASSERT_TRUE(io::is_mesh_input(name) && io::is_mesh_output(name));
+    io::write_mesh(path(name), m);
+    const Mesh_data r = io::read_mesh(path(name));
+    EXPECT_EQ(r.points, m.points);
+    EXPECT_EQ(r.tetrahedra, m.tetrahedra);
+    EXPECT_EQ(r.triangles.size(), m.triangles.size());
+    EXPECT_EQ(patch_ids(r), patch_ids(m));
+    // The formats that name patches keep the name.
+    if (std::string(name).find("ugrid") != std::string::npos || std::string(name).find("su2") != std::string::npos) {
+      EXPECT_EQ(r.patch_names.at(1), "bottom");
+    }
+  }
+  EXPECT_FALSE(io::is_mesh_input("x.stl"));
+  EXPECT_FALSE(io::is_mesh_output("x.sol"));
 }
 
 TEST_F(Read_write, SolutionsByExtension) {

@@ -1,9 +1,13 @@
-// Tests of io/vtu.h: the VTK XML UnstructuredGrid writer. The files are
-// parsed back here (ASCII and appended raw binary) to check counts and values.
+// Tests of io/vtu.h and io/vtu_reader.h: the VTK XML UnstructuredGrid writer
+// and reader. The written files are parsed back here too (ASCII and appended
+// raw binary) to check counts and values independently of the reader, and
+// meshio reads them and writes files for the reader.
 #include <Anisotropic_remeshing_3/io/vtu.h>
+#include <Anisotropic_remeshing_3/io/vtu_reader.h>
 
 #include <gtest/gtest.h>
 
+#include "meshio_helper.h"
 #include "test_files.h"
 
 #include <bit>
@@ -13,6 +17,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -233,4 +238,237 @@ TEST_F(Vtu_io, EmptyMesh) {
   Vtu_file f(path("e.vtu"));
   EXPECT_EQ(f.attribute("NumberOfPoints"), 0u);
   EXPECT_EQ(f.attribute("NumberOfCells"), 0u);
+}
+
+TEST_F(Vtu_io, TriangleValuesFromTheirTets) {
+  Mesh_data m = two_tets();
+  io::Vtu_fields fields;
+  fields.cell_fields = {{"quality", {0.5, 0.75}}};
+  fields.int_cell_fields = {{"subdomain", {7, 8}}};
+  io::write_vtu(path("a.vtu"), m, fields, {.binary = false, .boundary_triangles = true, .triangle_values_from_tets = true});
+  Vtu_file f(path("a.vtu"));
+  // Triangles 0 1 2 and 0 1 3 are faces of tet 1; 1 2 4 of tet 2.
+  EXPECT_EQ(f.values("quality"), (std::vector<double>{0.5, 0.75, 0.5, 0.5, 0.75}));
+  EXPECT_EQ(f.values("subdomain"), (std::vector<double>{7, 8, 7, 7, 8}));
+  std::vector<double> refs;
+  std::size_t cell_data = f.text.find("<CellData>");
+  EXPECT_NE(f.text.find("Name=\"ref\"", cell_data), std::string::npos);
+}
+
+// ---- reading ----------------------------------------------------------------
+
+namespace {
+
+std::string base64_of(const std::string& bytes) {
+  static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
+    if (i + 1 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 1]) << 8;
+    if (i + 2 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 2]);
+    out += digits[(v >> 18) & 63];
+    out += digits[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? digits[(v >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? digits[v & 63] : '=';
+  }
+  return out;
+}
+
+template <class T>
+std::string bytes_of(const std::vector<T>& v, bool big_endian = false) {
+  std::string out;
+  for (T x : v) {
+    char b[sizeof(T)];
+    std::memcpy(b, &x, sizeof(T));
+    if (big_endian) std::reverse(b, b + sizeof(T));
+    out.append(b, sizeof(T));
+  }
+  return out;
+}
+
+/// One tetrahedron and one triangle in a hand-made file: `array(type, name,
+/// components, values...)` renders each DataArray in the encoding under test.
+struct Hand_made {
+  explicit Hand_made(std::string e, bool big = false, bool h64 = false)
+      : encoding(std::move(e)), big_endian(big), header64(h64) {}
+  std::string encoding;  // ascii, binary, binary-apart, appended-raw, appended-base64
+  bool big_endian = false;
+  bool header64 = false;
+  std::string appended;
+
+  template <class T>
+  std::string array(const std::string& type, const std::string& name, int components, const std::vector<T>& v) {
+    std::string head = "<DataArray type=\"" + type + "\" Name=\"" + name + "\" NumberOfComponents=\"" +
+                       std::to_string(components) + "\"";
+    std::string data = bytes_of(v, big_endian);
+    std::string size = header64 ? bytes_of(std::vector<std::uint64_t>{data.size()}, big_endian)
+                                : bytes_of(std::vector<std::uint32_t>{std::uint32_t(data.size())}, big_endian);
+    if (encoding == "ascii") {
+      std::ostringstream text;
+      for (T x : v) text << +x << ' ';
+      return head + " format=\"ascii\">\n" + text.str() + "\n</DataArray>\n";
+    }
+    if (encoding == "binary") return head + " format=\"binary\">" + base64_of(size + data) + "</DataArray>\n";
+    if (encoding == "binary-apart")
+      return head + " format=\"binary\">\n  " + base64_of(size) + base64_of(data) + "\n</DataArray>\n";
+    std::string offset = std::to_string(appended.size());
+    appended += encoding == "appended-raw" ? size + data : base64_of(size) + base64_of(data);
+    return head + " format=\"appended\" offset=\"" + offset + "\"/>\n";
+  }
+
+  std::string file() {
+    std::string body = "<Piece NumberOfPoints=\"4\" NumberOfCells=\"2\">\n<PointData>" +
+                       array<std::int32_t>("Int32", "medit:ref", 1, {5, 6, 7, 8}) + "</PointData>\n<CellData>" +
+                       array<double>("Float64", "quality", 1, {0.5, 0.5}) +
+                       array<std::int64_t>("Int64", "gmsh:physical", 1, {3, 11}) + "</CellData>\n<Points>" +
+                       array<float>("Float32", "Points", 3, {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1}) +
+                       "</Points>\n<Cells>" + array<std::int64_t>("Int64", "connectivity", 1, {0, 1, 2, 3, 0, 2, 1}) +
+                       array<std::uint32_t>("UInt32", "offsets", 1, {4, 7}) +
+                       array<std::uint8_t>("UInt8", "types", 1, {10, 5}) + "</Cells>\n</Piece>\n";
+    std::string out = std::string("<?xml version=\"1.0\"?>\n<!-- hand made -->\n<VTKFile type='UnstructuredGrid' "
+                                  "version=\"1.0\" byte_order=\"") +
+                      (big_endian ? "BigEndian" : "LittleEndian") + "\" header_type=\"" +
+                      (header64 ? "UInt64" : "UInt32") + "\">\n<UnstructuredGrid>\n" + body + "</UnstructuredGrid>\n";
+    if (!appended.empty())
+      out += std::string("<AppendedData encoding=\"") + (encoding == "appended-raw" ? "raw" : "base64") + "\">\n _" +
+             appended + "\n</AppendedData>\n";
+    return out + "</VTKFile>\n";
+  }
+};
+
+}  // namespace
+
+TEST_F(Vtu_io, ReadsEveryEncoding) {
+  for (const char* encoding : {"ascii", "binary", "binary-apart", "appended-raw", "appended-base64"})
+    for (bool big : {false, true})
+      for (bool h64 : {false, true}) {
+        SCOPED_TRACE(std::string(encoding) + (big ? " big-endian" : " little-endian") + (h64 ? " UInt64" : " UInt32"));
+        Hand_made h{encoding, big, h64};
+        const Mesh_data m = io::read_vtu(write_file("h.vtu", h.file()));
+        EXPECT_EQ(m.points, (std::vector<std::array<double, 3>>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}));
+        EXPECT_EQ(m.tetrahedra, (std::vector<std::array<Index, 4>>{{0, 1, 2, 3}}));
+        EXPECT_EQ(m.tetrahedron_refs, (std::vector<int>{3}));
+        EXPECT_EQ(m.triangles, (std::vector<std::array<Index, 3>>{{0, 2, 1}}));
+        EXPECT_EQ(m.triangle_refs, (std::vector<int>{11}));
+        EXPECT_EQ(m.point_refs, (std::vector<int>{5, 6, 7, 8}));
+      }
+}
+
+TEST_F(Vtu_io, ReadsWhatItWrites) {
+  Mesh_data m = two_tets();
+  m.edges = {{0, 1}};
+  m.edge_refs = {4};
+  for (bool binary : {false, true}) {
+    io::write_vtu(path("a.vtu"), m, some_fields(), {.binary = binary, .boundary_triangles = true});
+    const Mesh_data r = io::read_vtu(path("a.vtu"));
+    EXPECT_EQ(r.points, m.points);  // bit for bit, ASCII too
+    EXPECT_EQ(r.point_refs, m.point_refs);
+    EXPECT_EQ(r.tetrahedra, m.tetrahedra);
+    EXPECT_EQ(r.tetrahedron_refs, m.tetrahedron_refs);
+    EXPECT_EQ(r.triangles, m.triangles);
+    EXPECT_EQ(r.triangle_refs, m.triangle_refs);
+    EXPECT_TRUE(r.edges.empty());  // the writer does not write edges
+  }
+  io::write_vtu(path("e.vtu"), Mesh_data{});
+  EXPECT_TRUE(io::read_vtu(path("e.vtu")).points.empty());
+}
+
+TEST_F(Vtu_io, BadInput) {
+  auto read = [&](const std::string& text) {
+    const std::string p = write_file("bad.vtu", text);
+    return error_of([&] { io::read_vtu(p); });
+  };
+  Hand_made ascii{"ascii"};
+  const std::string good = ascii.file();
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string s = good;
+    std::size_t at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return s.replace(at, from.size(), to);
+  };
+  EXPECT_HAS(read(""), "bad.vtu:1: the file is empty");
+  EXPECT_HAS(read("hello"), "bad.vtu:1: expected <VTKFile ...> at the start");
+  EXPECT_HAS(read("<VTKFile type=\"PolyData\">"), "bad.vtu:1: VTKFile type=\"PolyData\": expected type=\"UnstructuredGrid\"");
+  EXPECT_HAS(read("<VTKFile type=\"UnstructuredGrid\" compressor=\"vtkZLibDataCompressor\">"),
+             "compressed data (compressor=\"vtkZLibDataCompressor\") is not supported");
+  EXPECT_HAS(read("<VTKFile type=\"UnstructuredGrid\" byte_order=\"Middle\">"), "byte_order=\"Middle\": expected");
+  EXPECT_HAS(read("<VTKFile type=\"UnstructuredGrid\" header_type=\"UInt16\">"), "header_type=\"UInt16\": expected");
+  EXPECT_HAS(read("<VTKFile type=\"UnstructuredGrid\">"), "expected a <Piece NumberOfPoints=... NumberOfCells=...>, found end of file");
+  EXPECT_HAS(read("<VTKFile type=\"UnstructuredGrid"), "bad.vtu:1: in the tag <VTKFile>: expected the closing quote");
+  EXPECT_HAS(read("<VTKFile type=\"UnstructuredGrid\" <"), "expected an attribute name");
+  EXPECT_HAS(read("<VTKFile type"), "expected '=' after the attribute type");
+  EXPECT_HAS(read("<!-- x"), "expected the end of this comment");
+  EXPECT_HAS(read(with("NumberOfCells=\"2\"", "")), "bad.vtu:5: the tag <Piece> has no NumberOfCells attribute");
+  EXPECT_HAS(read(with("NumberOfCells=\"2\"", "NumberOfCells=\"-2\"")), "NumberOfCells=\"-2\": expected a non-negative integer");
+  EXPECT_HAS(read(with("NumberOfPoints=\"4\"", "NumberOfPoints=\"4000\"")), "NumberOfPoints=\"4000\" NumberOfCells=\"2\": more than the file's");
+  EXPECT_HAS(read(with("<Piece", "<Piece NumberOfPoints=\"4\" NumberOfCells=\"2\"></Piece><Piece")), "a second <Piece>");
+  EXPECT_HAS(read(with("type=\"Float32\"", "type=\"Float128\"")), "DataArray type=\"Float128\": expected Int8");
+  EXPECT_HAS(read(with("format=\"ascii\"", "format=\"zip\"")), "DataArray format=\"zip\": expected ascii, binary or appended");
+  EXPECT_HAS(read(with("0 0 0 1 0 0", "0 0 nan 1 0 0")), "point 1: the z coordinate is not a finite number");
+  EXPECT_HAS(read(with("0 0 0 1 0 0", "0 0 zero 1 0 0")), "DataArray 'Points': value 3: expected a real number, found 'zero'");
+  EXPECT_HAS(read(with("0 0 0 1 0 0 0 1 0 0 0 1", "0 0 0 1 0 0 0 1 0 0 0")), "DataArray 'Points': expected 12 values, found 11");
+  EXPECT_HAS(read(with("0 0 0 1 0 0 0 1 0 0 0 1", "0 0 0 1 0 0 0 1 0 0 0 1 9")), "expected 12 values, found more: '9'");
+  EXPECT_HAS(read(with("NumberOfComponents=\"3\"", "NumberOfComponents=\"2\"")), "the points have 2 components: expected 3");
+  EXPECT_HAS(read(with("Name=\"offsets\"", "Name=\"ends\"")), "expected a DataArray Name=\"offsets\" in <Cells>, found none");
+  EXPECT_HAS(read(with("10 5", "13 5")), "cell 1: VTK type 13 is not supported: expected 10 (tetrahedron)");
+  EXPECT_HAS(read(with("10 5", "10 5.5")), "DataArray 'types': value 2 (a VTK cell type) is 5.5: expected an integer");
+  EXPECT_HAS(read(with("4 7", "3 7")), "cell 1 (VTK type 10) has 3 vertices: expected 4");
+  EXPECT_HAS(read(with("4 7", "4 2")), "DataArray 'offsets': value 2 (the end of cell 2) is 2: expected an integer from 4 to 16");
+  EXPECT_HAS(read(with("0 1 2 3 0 2 1", "0 1 2 4 0 2 1")), "DataArray 'connectivity': value 4 (a vertex of cell 1) is 4: expected an integer from 0 to 3");
+  EXPECT_HAS(read(with("3 11", "3 1e10")), "DataArray 'gmsh:physical': value 2 (a reference) is 1e+10: expected an integer from -2147483648");
+  EXPECT_HAS(read(with("</DataArray>\n</Cells>", "</Cells>")), "expected </DataArray>");
+
+  Hand_made raw{"appended-raw"};
+  std::string r = raw.file();
+  EXPECT_HAS(read(r.substr(0, r.size() - 40)), "bad.vtu: byte ");
+  EXPECT_HAS(read(r.substr(0, r.find("<AppendedData"))), "DataArray 'Points': format=\"appended\" but the file has no <AppendedData>");
+  std::string off = r;
+  off.replace(off.find("offset=\"0\""), 10, "offset=\"99999\"");
+  EXPECT_HAS(read(off), "offset 99999 is past the end of the file (the appended data has");
+  std::string size = r;
+  size[size.find('_', size.find("<AppendedData")) + 1] = 17;  // the byte count of the array at offset 0
+  EXPECT_HAS(read(size), "its header says 17 bytes, expected");
+  Hand_made b64{"binary"};
+  std::string b = b64.file();
+  b.replace(b.find("format=\"binary\">") + 16, 4, "!!!!");
+  EXPECT_HAS(read(b), "DataArray 'medit:ref': expected base64 data, found '!!!!");
+  b = b64.file();
+  std::size_t at = b.find("format=\"binary\">") + 16;
+  b.erase(at + 8, b.find("</DataArray>", at) - at - 8);
+  EXPECT_HAS(read(b), "DataArray 'medit:ref': expected 16 bytes of data in base64, found 2 (truncated?)");
+  EXPECT_HAS(error_of([&] { io::read_vtu(path("none.vtu")); }), "none.vtu: cannot open");
+}
+
+TEST_F(Vtu_io, MeshioReadsWhatWeWriteAndWeReadWhatMeshioWrites) {
+  AR3_SKIP_WITHOUT_MESHIO();
+  io::write_vtu(path("ours.vtu"), two_tets(), some_fields(), {.boundary_triangles = true});
+  io::write_vtu(path("ours-ascii.vtu"), two_tets(), some_fields(), {.binary = false, .boundary_triangles = true});
+  int status = 0;
+  const std::string out = ar3_test::run_python(dir_, R"PY(
+import meshio, numpy as np
+for name in ["ours.vtu", "ours-ascii.vtu"]:
+    m = meshio.read(name)
+    print(name, len(m.points), len(m.cells_dict["tetra"]), len(m.cells_dict["triangle"]),
+          [int(t) for t in m.cell_data_dict["ref"]["tetra"]], [int(t) for t in m.cell_data_dict["ref"]["triangle"]],
+          m.point_data["metric"].shape)
+points = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
+cells = [("tetra", np.array([[0, 1, 2, 3]])), ("triangle", np.array([[0, 2, 1], [0, 1, 3]]))]
+m = meshio.Mesh(points, cells, cell_data={"medit:ref": [np.array([4]), np.array([7, 9])]})
+meshio.write("theirs-ascii.vtu", m, binary=False)
+meshio.write("theirs-binary.vtu", m, binary=True, compression=None)
+meshio.write("theirs-zlib.vtu", m)
+)PY",
+                                               status);
+  ASSERT_EQ(status, 0) << out;
+  for (const char* name : {"ours.vtu", "ours-ascii.vtu"})
+    EXPECT_HAS(out, std::string(name) + " 5 2 3 [7, 8] [11, 12, 13] (5, 9)");
+  for (const char* name : {"theirs-ascii.vtu", "theirs-binary.vtu"}) {
+    SCOPED_TRACE(name);
+    const Mesh_data m = io::read_vtu(path(name));
+    EXPECT_EQ(m.points.size(), 4u);
+    EXPECT_EQ(m.tetrahedra, (std::vector<std::array<Index, 4>>{{0, 1, 2, 3}}));
+    EXPECT_EQ(m.tetrahedron_refs, (std::vector<int>{4}));
+    EXPECT_EQ(m.triangle_refs, (std::vector<int>{7, 9}));
+  }
+  EXPECT_HAS(error_of([&] { io::read_vtu(path("theirs-zlib.vtu")); }), "compressed data (compressor=\"vtkZLibDataCompressor\")");
 }

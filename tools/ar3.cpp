@@ -133,7 +133,7 @@ std::string lower_extension(const std::string& path) {
 
 bool looks_like_mesh_or_solution(const std::string& s) {
   const std::string ext = lower_extension(s);
-  return ext == ".mesh" || ext == ".meshb" || ext == ".msh" || ext == ".vtu" || ext == ".sol" || ext == ".solb";
+  return io::is_mesh_output(s) || ext == ".sol" || ext == ".solb";
 }
 
 /// Parses argv[first..] for `cmd`. Names map to the first spelling of their option.
@@ -228,7 +228,9 @@ const Option metric_scale_option{
 const Option help_option{{"--help", "-h"}, Arity::flag, "", "show this help and exit"};
 const Option vtu_ascii_option{{"--vtu-ascii"}, Arity::flag, "", ".vtu output: ASCII instead of appended binary"};
 const Option vtu_triangles_option{
-    {"--vtu-triangles"}, Arity::flag, "", ".vtu output: also write the boundary triangles as cells"};
+    {"--vtu-triangles"}, Arity::flag, "", ".vtu output: also write the boundary triangles as cells (the default)"};
+const Option vtu_tets_only_option{
+    {"--vtu-tets-only"}, Arity::flag, "", ".vtu output: the tetrahedra only, without the boundary triangles"};
 const Option gmsh_binary_option{{"--gmsh-binary"}, Arity::flag, "", ".msh output: binary instead of ASCII"};
 
 /// Where the metric comes from: a file, an analytic case, or none (identity).
@@ -291,7 +293,7 @@ io::Write_options write_options(const Arguments& a) {
   io::Write_options w;
   w.gmsh_binary = a.has("--gmsh-binary");
   w.vtu_binary = !a.has("--vtu-ascii");
-  w.vtu_boundary_triangles = a.has("--vtu-triangles");
+  w.vtu_boundary_triangles = !a.has("--vtu-tets-only");
   return w;
 }
 
@@ -311,15 +313,16 @@ void write_mesh_for_users(const std::string& path, const ar3::Mesh_data& mesh,
     f.name = "metric";
     fields.point_fields.push_back(std::move(f));
   }
-  io::write_vtu(path, mesh, fields, {.binary = w.vtu_binary, .boundary_triangles = w.vtu_boundary_triangles});
+  io::write_vtu(path, mesh, fields,
+                {.binary = w.vtu_binary, .boundary_triangles = w.vtu_boundary_triangles, .triangle_values_from_tets = true});
 }
 
 /// Refuses, before any long work, an output the writers could not produce.
 void check_mesh_output(const std::string& path) {
   const std::string ext = lower_extension(path);
-  if (ext != ".mesh" && ext != ".meshb" && ext != ".msh" && ext != ".vtu")
+  if (!io::is_mesh_output(path))
     throw Usage_error{"cannot write a mesh to " + path + ": unknown extension " + (ext.empty() ? "(none)" : ext) +
-                      " (expected .mesh, .meshb, .msh or .vtu)"};
+                      " (expected " + io::mesh_output_extensions() + ")"};
 }
 
 /// Whether two spellings name the same (maybe not yet existing) file.
@@ -587,10 +590,12 @@ int run_layers(const Arguments& a) {
   const std::string method = a.get("--method", "prisms");
   if (method != "prisms" && method != "paper") throw Usage_error{"--method: prisms or paper, got '" + method + "'"};
   opt.method = method == "prisms" ? ar3::Boundary_layer_method::prisms : ar3::Boundary_layer_method::paper;
-  ar3::Tet_mesh_3 mesh(io::read_mesh(in));
+  const ar3::Mesh_data input = io::read_mesh(in);
+  ar3::Tet_mesh_3 mesh(input);
   const ar3::Boundary_layer_report r = ar3::generate_boundary_layers(mesh, opt);
   const ar3::Boundary_layer_measures m = ar3::measure_boundary_layers(mesh, r, opt.law);
-  const ar3::Mesh_data result = mesh.to_mesh_data();
+  ar3::Mesh_data result = mesh.to_mesh_data();
+  ar3::copy_names(input, result);
   const ar3::Validity_report valid = ar3::check_validity(result);
   if (!valid.valid()) throw ar3::Error("boundary layers: the result is not valid (not written): " + valid.summary());
   io::write_mesh(out, result, write_options(a));
@@ -874,7 +879,8 @@ int run_adapt(const Arguments& a) {
   }
 
   std::vector<ar3::Index> old_to_new;
-  const ar3::Mesh_data result = mesh.to_mesh_data(&old_to_new);
+  ar3::Mesh_data result = mesh.to_mesh_data(&old_to_new);
+  ar3::copy_names(input, result);
   std::vector<ar3::Metric_3> metrics(result.points.size());
   for (std::size_t v = 0; v < old_to_new.size() && v < final_metrics.size(); ++v)
     if (old_to_new[v] != ar3::invalid_index) metrics[old_to_new[v]] = final_metrics[v];
@@ -986,7 +992,8 @@ int run_loop(const Arguments& a) {
       ar3::throw_if_invalid(mesh.to_mesh_data(), "mesh after cycle " + std::to_string(cycle) + ", pass " +
                                                      std::to_string(pass) + " (an internal error: please report it)");
     };
-  const ar3::Loop_result result = ar3::adaptive_loop(input, u, q, cb);
+  ar3::Loop_result result = ar3::adaptive_loop(input, u, q, cb);
+  ar3::copy_names(input, result.mesh);
   ar3::throw_if_invalid(result.mesh, "adapted mesh (an internal error: please report it; nothing was written)");
 
   ar3::Solution_data field;
@@ -1127,13 +1134,14 @@ std::vector<Command> commands() {
   });
   c.push_back({
       .name = "convert",
-      .brief = "convert between .mesh .meshb .msh (and write .vtu for viewing)",
+      .brief = "convert between .mesh .meshb .msh .ugrid .su2 .vtu",
       .synopsis = "ar3 convert IN OUT [--metric SOL | --ugawg CASE]",
-      .summary = "Converts a mesh by extension: reads .mesh .meshb .msh, writes .mesh .meshb .msh .vtu.\n"
+      .summary = "Converts a mesh by extension: reads and writes .mesh .meshb .msh .ugrid (.b8.ugrid .lb8.ugrid,\n"
+                 "with the .mapbc beside it) .su2 .vtu (doc/formats.md).\n"
                  "A .vtu also gets the cell data \"quality\" (UGAWG mean ratio in the metric, identity by\n"
                  "default) and \"subdomain\", and the point data \"metric\" when a metric is given.",
       .positionals = {"IN", "OUT"},
-      .options = {metric_option, ugawg_option, metric_scale_option, gmsh_binary_option, vtu_ascii_option, vtu_triangles_option, help_option},
+      .options = {metric_option, ugawg_option, metric_scale_option, gmsh_binary_option, vtu_ascii_option, vtu_triangles_option, vtu_tets_only_option, help_option},
       .run = run_convert,
   });
   c.push_back({
@@ -1158,7 +1166,7 @@ std::vector<Command> commands() {
       .synopsis = "ar3 adapt IN [--metric SOL | --ugawg CASE] -o OUT [options]\n"
                   "       ar3 adapt -in IN -sol SOL -out OUT [-hmin H] [-hmax H] [-hgrad B]   (mmg3d spellings)",
       .summary = "Adapts the tetrahedral mesh IN to a metric by local operations (split, collapse, swap, smooth)\n"
-                 "and writes OUT (.mesh .meshb .msh .vtu). Prints a progress line per pass and the statistics\n"
+                 "and writes OUT (.mesh .meshb .msh .ugrid .su2 .vtu). Prints a progress line per pass and the statistics\n"
                  "of the result. The input is validated first. With --metric SOL the metric of the result is\n"
                  "written beside OUT with SOL's extension (out.mesh -> out.sol). Without a metric, the identity\n"
                  "bounded by --hmin/--hmax: --hmax 0.1 asks for a uniform mesh of size 0.1.",
@@ -1219,7 +1227,7 @@ std::vector<Command> commands() {
            {{"--nosurf", "-nosurf"}, Arity::flag, "", "keep boundary vertices, edges and faces as they are"},
            gmsh_binary_option,
            vtu_ascii_option,
-           vtu_triangles_option,
+           vtu_triangles_option, vtu_tets_only_option,
            help_option},
       .epilog = "Outputs are written to a temporary file and renamed, so an interrupted run leaves no partial\n"
                 "output under the requested name.",
@@ -1334,7 +1342,7 @@ std::vector<Command> commands() {
                   {{"--hmax", "-hmax"}, Arity::value, "H", "largest size (default: the bounding-box diagonal)"},
                   {{"--hgrad", "-hgrad"}, Arity::value, "B", "gradation of the metric, B > 1 (default: none)"},
                   {{"--max-passes"}, Arity::value, "N", "size passes per cycle at most (default 10)"},
-                  {{"-o", "--output"}, Arity::value, "OUT", "the last mesh (.mesh .meshb .msh .vtu, required)"},
+                  {{"-o", "--output"}, Arity::value, "OUT", "the last mesh (.mesh .meshb .msh .ugrid .su2 .vtu, required)"},
                   {{"--metric-output"}, Arity::value, "FILE", "also write the last metric (.sol/.solb)"},
                   {{"--json"}, Arity::value, "REPORT", "write every cycle's report (passes, errors, statistics) as JSON"},
                   {{"--quiet", "-q"}, Arity::flag, "", "no progress lines (the cycle table is still printed)"},
@@ -1342,6 +1350,7 @@ std::vector<Command> commands() {
                   {{"--validate-each-pass"}, Arity::flag, "", "run the full validity check after every pass (slow)"},
                   gmsh_binary_option,
                   vtu_ascii_option,
+                  vtu_tets_only_option,
                   help_option},
       .epilog = field_list(),
       .run = run_loop,

@@ -49,6 +49,15 @@ struct Mesh_data {
   std::map<int, int> patch_bc_codes;
 };
 
+/// Copies the names and codes of the patches and subdomains from `from` to
+/// `to`: the mesh backends keep refs, not names, so a tool gives an adapted
+/// mesh the names of its input this way.
+inline void copy_names(const Mesh_data& from, Mesh_data& to) {
+  to.patch_names = from.patch_names;
+  to.subdomain_names = from.subdomain_names;
+  to.patch_bc_codes = from.patch_bc_codes;
+}
+
 /// Kind of one field of a solution file (Medit codes 1, 2, 3).
 enum class Field_kind : int { scalar = 1, vector = 2, symmetric_tensor = 3 };
 

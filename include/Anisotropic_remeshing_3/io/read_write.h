@@ -1,8 +1,9 @@
 // Anisotropic_remeshing_3 — read and write meshes and solutions by file name.
 //
 //   mesh input : .mesh .meshb (Medit), .msh (Gmsh 4.1, ASCII or binary),
-//                .ugrid .b8.ugrid .lb8.ugrid (UGRID, with its .mapbc), .su2 (SU2)
-//   mesh output: the same, and .vtu (VTK)
+//                .ugrid .b8.ugrid .lb8.ugrid (UGRID, with its .mapbc), .su2 (SU2),
+//                .vtu (VTK XML UnstructuredGrid)
+//   mesh output: the same
 //   solutions  : .sol .solb (Medit)
 // doc/formats.md says what each format carries.
 //
@@ -23,6 +24,7 @@
 #include <Anisotropic_remeshing_3/io/su2.h>
 #include <Anisotropic_remeshing_3/io/ugrid.h>
 #include <Anisotropic_remeshing_3/io/vtu.h>
+#include <Anisotropic_remeshing_3/io/vtu_reader.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
 
 #include <span>
@@ -35,7 +37,7 @@ struct Write_options {
   int medit_binary_version = 0;  // .meshb/.solb: 0 automatic (2, or 3/4 when needed), or 1-4
   bool gmsh_binary = false;      // .msh: binary instead of ASCII
   bool vtu_binary = true;        // .vtu: appended raw binary instead of ASCII
-  bool vtu_boundary_triangles = false;  // .vtu: also write the triangles as cells
+  bool vtu_boundary_triangles = true;   // .vtu: also write the boundary triangles as cells (their patch ids)
 };
 
 namespace detail {
@@ -44,7 +46,7 @@ namespace detail {
   throw Error(path + ": cannot " + what + ": unknown file extension " +
               (ext.empty() ? std::string("(none)") : "'" + ext + "'") + ": expected " + accepted);
 }
-inline constexpr const char* mesh_input_extensions = ".mesh, .meshb, .msh, .ugrid (.b8.ugrid, .lb8.ugrid) or .su2";
+inline constexpr const char* mesh_input_extensions = ".mesh, .meshb, .msh, .ugrid (.b8.ugrid, .lb8.ugrid), .su2 or .vtu";
 inline constexpr const char* mesh_output_extensions =
     ".mesh, .meshb, .msh, .ugrid (.b8.ugrid, .lb8.ugrid), .su2 or .vtu";
 }  // namespace detail
@@ -52,12 +54,12 @@ inline constexpr const char* mesh_output_extensions =
 /// Whether read_mesh() takes a file of this name (by its extension).
 inline bool is_mesh_input(const std::string& path) {
   std::string ext = detail::lower_extension(path);
-  return ext == ".mesh" || ext == ".meshb" || ext == ".msh" || ext == ".ugrid" || ext == ".su2";
+  return ext == ".mesh" || ext == ".meshb" || ext == ".msh" || ext == ".ugrid" || ext == ".su2" || ext == ".vtu";
 }
 
 /// Whether write_mesh() writes a file of this name (by its extension).
 inline bool is_mesh_output(const std::string& path) {
-  return is_mesh_input(path) || detail::lower_extension(path) == ".vtu";
+  return is_mesh_input(path);
 }
 
 /// The extensions read_mesh() and write_mesh() take, for messages.
@@ -71,6 +73,7 @@ inline Mesh_data read_mesh(const std::string& path) {
   if (ext == ".msh") return read_gmsh(path);
   if (ext == ".ugrid") return read_ugrid(path);
   if (ext == ".su2") return read_su2(path);
+  if (ext == ".vtu") return read_vtu(path);
   detail::unknown_extension(path, "read a mesh", detail::mesh_input_extensions);
 }
 
@@ -83,6 +86,7 @@ inline Mesh_data read_mesh_from_memory(std::span<const char> bytes, const std::s
   if (ext == ".msh") return read_gmsh_from_memory(bytes, name);
   if (ext == ".ugrid") return read_ugrid_from_memory(bytes, name);
   if (ext == ".su2") return read_su2_from_memory(bytes, name);
+  if (ext == ".vtu") return read_vtu_from_memory(bytes, name);
   detail::unknown_extension(name, "read a mesh", detail::mesh_input_extensions);
 }
 

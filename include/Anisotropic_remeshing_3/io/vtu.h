@@ -1,14 +1,19 @@
 // Anisotropic_remeshing_3 — VTK XML UnstructuredGrid (.vtu) output, for ParaView.
 //
-// Cells: the tetrahedra (VTK type 10), then, if asked, the boundary
-// triangles (VTK type 5). Point data: an int "ref" array (vertex references)
+// Cells: the tetrahedra (VTK type 10), then, if asked (write_mesh() asks by
+// default), the boundary triangles (VTK type 5), so that meshio and others
+// see the patches: their "ref" is the patch id. Point data: an int "ref" array (vertex references)
 // and any number of named fields: scalars, 3-vectors and symmetric tensors,
 // the latter written as 9-component tensors so that ParaView's Tensor Glyph
 // filter works (input tensors are in Medit order xx xy yy xz yz zz). Cell
 // data: an int "ref" array (subdomain of tetrahedra, patch of triangles) and
 // any number of named double or int arrays given per tetrahedron (triangle
-// cells then get NaN, or 0 for int arrays) or per cell (tetrahedra then
-// triangles).
+// cells then get NaN, or 0 for int arrays; or, with
+// triangle_values_from_tets, the value of the tetrahedron the triangle is a
+// face of, so that a surface colored by it in ParaView looks the same with or
+// without the triangles) or per cell (tetrahedra then triangles).
+//
+// io/vtu_reader.h reads such files back (and those of ParaView and meshio).
 //
 // Encodings: "appended raw" binary (the default: compact and fast; values
 // in this machine's byte order, 64-bit size headers) or ASCII (reals printed
@@ -22,6 +27,8 @@
 #include <Anisotropic_remeshing_3/io/medit.h>  // check_writable
 #include <Anisotropic_remeshing_3/mesh_data.h>
 
+#include <algorithm>
+#include <array>
 #include <bit>
 #include <cstdint>
 #include <functional>
@@ -42,6 +49,7 @@ struct Vtu_fields {
 struct Vtu_options {
   bool binary = true;               // appended raw binary; false: ASCII
   bool boundary_triangles = false;  // also write the triangles as cells
+  bool triangle_values_from_tets = false;  // per-tet arrays: a triangle gets its tet's value
 };
 
 namespace detail {
@@ -92,6 +100,30 @@ Vtu_array make_vtu_array(std::string type, std::string name, int components, std
     out.put('\n');
   };
   return a;
+}
+
+/// For each triangle, a tetrahedron of which it is a face (-1 if none).
+inline std::vector<std::int64_t> tet_of_triangles(const Mesh_data& m) {
+  using Face = std::array<Index, 3>;
+  std::vector<std::pair<Face, std::int64_t>> faces;
+  faces.reserve(m.tetrahedra.size() * 4);
+  for (std::size_t t = 0; t < m.tetrahedra.size(); ++t)
+    for (int k = 0; k < 4; ++k) {
+      Face f;
+      for (int j = 0, n = 0; j < 4; ++j)
+        if (j != k) f[n++] = m.tetrahedra[t][j];
+      std::sort(f.begin(), f.end());
+      faces.push_back({f, std::int64_t(t)});
+    }
+  std::sort(faces.begin(), faces.end());
+  std::vector<std::int64_t> out(m.triangles.size(), -1);
+  for (std::size_t i = 0; i < m.triangles.size(); ++i) {
+    Face f = m.triangles[i];
+    std::sort(f.begin(), f.end());
+    auto it = std::lower_bound(faces.begin(), faces.end(), std::pair<Face, std::int64_t>{f, -1});
+    if (it != faces.end() && it->first == f) out[i] = it->second;
+  }
+  return out;
 }
 
 inline void write_vtu_array_header(Atomic_output_file& out, const Vtu_array& a, bool binary,
@@ -172,18 +204,28 @@ inline void write_vtu(const std::string& path, const Mesh_data& mesh, const Vtu_
            number(std::int64_t(n_tets)) + " (one per tetrahedron)" +
            (n_tris ? " or " + number(std::int64_t(n_cells)) + " (one per cell)" : std::string()));
   };
+  // Per-tet arrays on triangle cells: NaN / 0, or the value of the tet behind.
+  const std::vector<std::int64_t> behind =
+      n_tris != 0 && options.triangle_values_from_tets ? detail::tet_of_triangles(mesh) : std::vector<std::int64_t>();
+  auto source = [&, n_tets](std::uint64_t i, std::size_t size) -> std::int64_t {
+    if (i < size) return std::int64_t(i);
+    if (behind.empty() || i < n_tets) return -1;
+    return behind[i - n_tets];
+  };
   for (const auto& [name, values] : fields.cell_fields) {
     check_cell_size(name, values.size());
     const std::vector<double>& v = values;
-    cell_arrays.push_back(make_vtu_array<double>("Float64", name, 1, n_cells, [&v](std::uint64_t i) {
-      return i < v.size() ? v[i] : std::numeric_limits<double>::quiet_NaN();
+    cell_arrays.push_back(make_vtu_array<double>("Float64", name, 1, n_cells, [&v, source](std::uint64_t i) {
+      const std::int64_t j = source(i, v.size());
+      return j >= 0 ? v[std::size_t(j)] : std::numeric_limits<double>::quiet_NaN();
     }));
   }
   for (const auto& [name, values] : fields.int_cell_fields) {
     check_cell_size(name, values.size());
     const std::vector<int>& v = values;
-    cell_arrays.push_back(make_vtu_array<std::int32_t>("Int32", name, 1, n_cells, [&v](std::uint64_t i) {
-      return i < v.size() ? v[i] : 0;
+    cell_arrays.push_back(make_vtu_array<std::int32_t>("Int32", name, 1, n_cells, [&v, source](std::uint64_t i) {
+      const std::int64_t j = source(i, v.size());
+      return j >= 0 ? v[std::size_t(j)] : 0;
     }));
   }
 
