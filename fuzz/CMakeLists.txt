@@ -14,7 +14,8 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "AR3_BUILD_FUZZERS needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
 endif()
 
-set(AR3_FUZZ_TARGETS medit_mesh medit_meshb medit_sol medit_solb gmsh_ascii gmsh_binary geometry)
+set(AR3_FUZZ_TARGETS medit_mesh medit_meshb medit_sol medit_solb gmsh_ascii gmsh_binary geometry
+                     ugrid_ascii ugrid_binary mapbc su2 vtu)
 set(AR3_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
 
 foreach(name ${AR3_FUZZ_TARGETS})

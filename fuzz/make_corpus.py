@@ -91,3 +91,71 @@ open('gmsh_binary/tet-truncated.msh','wb').write(g[:len(g)-30])
 # headerless body (the target adds the binary header in front)
 body=g[g.index(b'$EndMeshFormat\n')+len(b'$EndMeshFormat\n'):]
 open('gmsh_binary/body-only','wb').write(body)
+# ugrid, mapbc, su2, vtu (issue 22)
+for d in ['ugrid_ascii','ugrid_binary','mapbc','su2','vtu']: os.makedirs(d, exist_ok=True)
+def ugrid_ascii():
+    s='4 4 0 1 0 0 0\n'+''.join('%g %g %g\n'%p for p in pts)
+    s+=''.join('%d %d %d\n'%t for t in tris)+'1\n1\n2\n3\n1 2 3 4\n'
+    return s
+u=ugrid_ascii()
+open('ugrid_ascii/tet.ugrid','w').write(u)
+open('ugrid_ascii/tet-truncated.ugrid','w').write(u[:len(u)*2//3])
+def ugrid_binary(e, counts=(4,4,0,1,0,0,0)):
+    out=bytearray(struct.pack(e+'7i',*counts))
+    for p in pts: out+=struct.pack(e+'ddd',*p)
+    for t in tris: out+=struct.pack(e+'3i',*t)
+    out+=struct.pack(e+'4i',1,1,2,3)+struct.pack(e+'4i',1,2,3,4)
+    return bytes(out)
+b=ugrid_binary('<')
+open('ugrid_binary/tet.lb8.ugrid','wb').write(b)
+open('ugrid_binary/tet-big-endian','wb').write(ugrid_binary('>'))
+open('ugrid_binary/tet-truncated.lb8.ugrid','wb').write(b[:len(b)-10])
+open('mapbc/case.mapbc','w').write('3\n1 4000 wall\n2 5000 farfield\n3 3000 # no name\n')
+open('mapbc/bad.mapbc','w').write('2\n1 4000 wall\n1\n')
+su2='''% tet
+NDIME= 3
+NELEM= 1
+10 0 1 2 3 0
+NPOIN= 4 4
+0 0 0 0
+1 0 0 1
+0 1 0 2
+0 0 1 3
+NMARK= 2
+MARKER_TAG= wall
+MARKER_ELEMS= 1
+5 0 2 1
+MARKER_TAG=7
+MARKER_ELEMS= 3
+5 0 1 3
+5 0 3 2
+5 1 2 3
+FFD_NBOX= 0
+'''
+open('su2/tet.su2','w').write(su2)
+open('su2/tet-truncated.su2','w').write(su2[:len(su2)//2])
+open('su2/late-points.su2','w').write('NDIME=3\nNMARK=1\nMARKER_TAG= w\nMARKER_ELEMS= 1\n5 0 1 2\nNELEM=1\n10 0 1 2 3\nNPOIN=4\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n')
+import base64
+def vtu(encoding):
+    arrays=[('CellData','Int32','ref',1,'i',[1,5]),('PointData','Int32','ref',1,'i',[0,0,0,0]),
+            ('Points','Float64','Points',3,'d',[c for p in pts for c in p]),
+            ('Cells','Int64','connectivity',1,'q',[0,1,2,3,0,2,1]),('Cells','Int64','offsets',1,'q',[4,7]),
+            ('Cells','UInt8','types',1,'B',[10,5])]
+    sections={}
+    appended=b''
+    for sec,t,name,nc,f,v in arrays:
+        data=struct.pack('<%d%s'%(len(v),f),*v); head=struct.pack('<I',len(data))
+        if encoding=='ascii': x='<DataArray type="%s" Name="%s" NumberOfComponents="%d" format="ascii">%s</DataArray>\n'%(t,name,nc,' '.join(map(str,v)))
+        elif encoding=='binary': x='<DataArray type="%s" Name="%s" NumberOfComponents="%d" format="binary">%s%s</DataArray>\n'%(t,name,nc,base64.b64encode(head).decode(),base64.b64encode(data).decode())
+        else:
+            x='<DataArray type="%s" Name="%s" NumberOfComponents="%d" format="appended" offset="%d"/>\n'%(t,name,nc,len(appended)); appended+=head+data
+        sections.setdefault(sec,'')
+        sections[sec]+=x
+    s='<?xml version="1.0"?>\n<VTKFile type="UnstructuredGrid" version="1.0" byte_order="LittleEndian" header_type="UInt32">\n<UnstructuredGrid>\n<Piece NumberOfPoints="4" NumberOfCells="2">\n'
+    for sec in ['PointData','CellData','Points','Cells']: s+='<%s>\n%s</%s>\n'%(sec,sections[sec],sec)
+    s+='</Piece>\n</UnstructuredGrid>\n'
+    out=s.encode()
+    if appended: out+=b'<AppendedData encoding="raw">\n_'+appended+b'\n</AppendedData>\n'
+    return out+b'</VTKFile>\n'
+for e in ['ascii','binary','appended']: open('vtu/tet-%s.vtu'%e,'wb').write(vtu(e))
+v=vtu('appended'); open('vtu/tet-truncated.vtu','wb').write(v[:len(v)-40])

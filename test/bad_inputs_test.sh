@@ -100,6 +100,25 @@ name=truncated.msh; head -c 200 in/tet.msh > in/$name
 name=undefined-node.msh; sed '/^\$Elements/,/^\$EndElements/s/^5 1 2 3 4 *$/5 1 2 3 44/' in/tet.msh > in/$name
 name=truncated-binary.msh; head -c 300 in/tet-binary.msh > in/$name
 name=dir.mesh; mkdir in/$name
+# UGRID, SU2, VTU (issue 22): written by ar3 from in/tet.mesh, then broken.
+"$ar3" convert in/tet.mesh in/tet.ugrid > /dev/null
+"$ar3" convert in/tet.mesh in/tet.lb8.ugrid > /dev/null
+"$ar3" convert in/tet.mesh in/tet.su2 > /dev/null
+"$ar3" convert in/tet.mesh in/tet-raw.vtu --vtu-tets-only > /dev/null
+"$ar3" convert in/tet.mesh in/tet-ascii.vtu --vtu-ascii > /dev/null
+name=truncated.ugrid; head -c 60 in/tet.ugrid > in/$name
+name=prisms.ugrid; sed '1s/.*/4 4 0 1 0 1 0/' in/tet.ugrid > in/$name
+name=index.ugrid; sed '$s/.*/1 2 3 5/' in/tet.ugrid > in/$name
+name=swapped.b8.ugrid; cp in/tet.lb8.ugrid in/$name
+name=truncated.lb8.ugrid; head -c 100 in/tet.lb8.ugrid > in/$name
+name=named.ugrid; cp in/tet.ugrid in/$name; printf '2\n1 4000 wall\n' > in/named.mapbc
+name=nan.su2; sed 's/^1 0 0 1$/1 nan 0 1/' in/tet.su2 > in/$name
+name=index.su2; sed 's/^10 0 1 2 3 0$/10 0 1 2 4 0/' in/tet.su2 > in/$name
+name=prism.su2; sed 's/^10 0 1 2 3 0$/13 0 1 2 3 0 1/' in/tet.su2 > in/$name
+name=no-points.su2; sed '/^NPOIN/,$d' in/tet.su2 > in/$name
+name=compressed.vtu; sed 's/<VTKFile /<VTKFile compressor="vtkZLibDataCompressor" /' in/tet-ascii.vtu > in/$name
+name=truncated.vtu; head -c 900 in/tet-raw.vtu > in/$name
+name=hexahedron.vtu; sed '/Name="types"/,/DataArray>/s/^10 *$/12 /' in/tet-ascii.vtu > in/$name
 
 # Solutions at the 64 vertices of in/cube.mesh.
 sol() {  # sol NAME TYPE COUNT VALUE...: COUNT lines of the given values
@@ -213,6 +232,21 @@ bad in/version-2.2.msh      'in/version-2\.2\.msh:2: unsupported MSH format vers
 bad in/truncated.msh        'in/truncated\.msh:[0-9]+: '                       -- check in/truncated.msh
 bad in/undefined-node.msh   'in/undefined-node\.msh:[0-9]+: element 5: node tag 44 is not defined' -- check in/undefined-node.msh
 bad in/truncated-binary.msh 'in/truncated-binary\.msh: byte [0-9]+: '          -- adapt in/truncated-binary.msh -o out/x.mesh
+# UGRID (with its .mapbc), SU2, VTU.
+bad in/truncated.ugrid      'in/truncated\.ugrid:[0-9]+: .*expected'             -- check in/truncated.ugrid
+bad in/prisms.ugrid         'in/prisms\.ugrid:1: the header declares 1 prisms: expected 0' -- check in/prisms.ugrid
+bad in/index.ugrid          'in/index\.ugrid:[0-9]+: tetrahedron 1: vertex number 5 is out of range' -- adapt in/index.ugrid -o out/x.ugrid
+bad in/swapped.b8.ugrid     'in/swapped\.b8\.ugrid: byte 0: .*not big-endian'   -- check in/swapped.b8.ugrid
+bad in/truncated.lb8.ugrid  'in/truncated\.lb8\.ugrid: byte 0: .*truncated'      -- stats in/truncated.lb8.ugrid
+bad in/named.mapbc          'in/named\.mapbc:[0-9]+: patch 2 of 2: expected its patch id' -- check in/named.ugrid
+bad in/x.r8.ugrid           'in/x\.r8\.ugrid: Fortran-record UGRID'              -- check in/x.r8.ugrid
+bad in/nan.su2              'in/nan\.su2:[0-9]+: point 1: the x coordinate is not a finite' -- check in/nan.su2
+bad in/index.su2            'in/index\.su2:[0-9]+: in the section starting here: element 1: vertex index 4 is out of range' -- check in/index.su2
+bad in/prism.su2            'in/prism\.su2:[0-9]+: element 1 of 1: VTK type 13 \(prism\) is not supported' -- convert in/prism.su2 out/x.mesh
+bad in/no-points.su2        'in/no-points\.su2:[0-9]+: expected an NPOIN section' -- check in/no-points.su2
+bad in/compressed.vtu       'in/compressed\.vtu:[0-9]+: compressed data'          -- check in/compressed.vtu
+bad in/truncated.vtu        'in/truncated\.vtu: byte [0-9]+: .*truncated'         -- check in/truncated.vtu
+bad in/hexahedron.vtu       'in/hexahedron\.vtu:[0-9]+: cell 1: VTK type 12 is not supported' -- check in/hexahedron.vtu
 # Solutions (metrics) for in/cube.mesh.
 bad in/wrong-count.sol      'in/wrong-count\.sol: the solution has values at 63 vertices but the mesh has 64' -- stats in/cube.mesh --metric in/wrong-count.sol
 bad in/negative-size.sol    'in/negative-size\.sol.*vertex 1'                 -- adapt in/cube.mesh --metric in/negative-size.sol -o out/x.mesh

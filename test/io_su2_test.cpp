@@ -56,13 +56,16 @@ MARKER_ELEMS =3
 
 TEST(Patch_names, IdsFromNamesAndBack) {
   std::map<int, std::string> names;
-  EXPECT_EQ(io::detail::ids_of_patch_names({"wall", "2", "far", "wall", "1x", "07"}, names),
-            (std::vector<int>{1, 2, 3, 1, 4, 5}));
+  EXPECT_EQ(io::detail::ids_of_patch_names({"wall", "2", "far", "wall", "1x", "07", "0", "-4"}, names),
+            (std::vector<int>{1, 2, 3, 1, 4, 5, 0, -4}));
   EXPECT_EQ(names, (std::map<int, std::string>{{1, "wall"}, {3, "far"}, {4, "1x"}, {5, "07"}}));
   EXPECT_EQ(io::detail::patch_label(names, 3), "far");
   EXPECT_EQ(io::detail::patch_label(names, 2), "2");
-  EXPECT_EQ(io::detail::number_name("2147483648"), 0);
-  EXPECT_EQ(io::detail::number_name("-3"), 0);
+  EXPECT_FALSE(io::detail::number_name("2147483648"));
+  EXPECT_FALSE(io::detail::number_name("+3"));
+  EXPECT_FALSE(io::detail::number_name("-0"));
+  EXPECT_FALSE(io::detail::number_name(""));
+  EXPECT_EQ(io::detail::number_name("-3"), -3);
 }
 
 TEST_F(Su2_io, ReadsNamedMarkers) {

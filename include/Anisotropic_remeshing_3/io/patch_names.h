@@ -5,8 +5,8 @@
 // Mesh_data keys a patch by its integer ref (Mesh_data::patch_names maps
 // refs to names). The rule, the same for every format, makes ids and names
 // round-trip through each other:
-//   - reading: a name that is a plain decimal number ("7") is that id and
-//     gets no name; every other name gets the smallest positive id that no
+//   - reading: a name that is a plain decimal integer ("7", "0", "-2"; no
+//     sign '+', no leading zero) is that id and gets no name; every other name gets the smallest positive id that no
 //     number-name takes and no earlier name took, in file order; the same
 //     name twice is the same patch;
 //   - writing: a patch with a name is written under its name, one without
@@ -18,6 +18,7 @@
 
 #include <charconv>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <string_view>
@@ -25,13 +26,14 @@
 
 namespace Anisotropic_remeshing_3::io::detail {
 
-/// The id a name stands for when it is a plain decimal number from 1 to
-/// 2^31 - 1, else 0.
-inline int number_name(std::string_view name) {
-  if (name.empty() || name[0] == '0') return 0;
+/// The id a name stands for when it is a plain decimal integer.
+inline std::optional<int> number_name(std::string_view name) {
+  const std::size_t digits = !name.empty() && name[0] == '-' ? 1 : 0;
+  if (name.size() <= digits || (name[digits] == '0' && name.size() > digits + 1)) return std::nullopt;
+  if (name == "-0") return std::nullopt;
   int id = 0;
   auto [end, ec] = std::from_chars(name.data(), name.data() + name.size(), id);
-  if (ec != std::errc() || end != name.data() + name.size() || id < 1) return 0;
+  if (ec != std::errc() || end != name.data() + name.size()) return std::nullopt;
   return id;
 }
 
@@ -40,13 +42,13 @@ inline int number_name(std::string_view name) {
 inline std::vector<int> ids_of_patch_names(const std::vector<std::string>& tags, std::map<int, std::string>& names) {
   std::set<int> taken;
   for (const std::string& t : tags)
-    if (int id = number_name(t)) taken.insert(id);
+    if (auto id = number_name(t)) taken.insert(*id);
   std::map<std::string, int> id_of;
   std::vector<int> ids;
   int next = 1;
   for (const std::string& t : tags) {
-    if (int id = number_name(t)) {
-      ids.push_back(id);
+    if (auto id = number_name(t)) {
+      ids.push_back(*id);
       continue;
     }
     auto [it, inserted] = id_of.try_emplace(t, 0);

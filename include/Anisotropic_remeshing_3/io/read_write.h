@@ -2,7 +2,8 @@
 //
 //   mesh input : .mesh .meshb (Medit), .msh (Gmsh 4.1, ASCII or binary),
 //                .ugrid .b8.ugrid .lb8.ugrid (UGRID, with its .mapbc), .su2 (SU2),
-//                .vtu (VTK XML UnstructuredGrid)
+//                .vtu (VTK XML UnstructuredGrid), .cgns (CGNS, where the program
+//                was built with the CGNS library: AR3_HAVE_CGNS)
 //   mesh output: the same
 //   solutions  : .sol .solb (Medit)
 // doc/formats.md says what each format carries.
@@ -25,6 +26,9 @@
 #include <Anisotropic_remeshing_3/io/ugrid.h>
 #include <Anisotropic_remeshing_3/io/vtu.h>
 #include <Anisotropic_remeshing_3/io/vtu_reader.h>
+#if defined(AR3_HAVE_CGNS)
+#include <Anisotropic_remeshing_3/io/cgns.h>
+#endif
 #include <Anisotropic_remeshing_3/mesh_data.h>
 
 #include <span>
@@ -41,19 +45,30 @@ struct Write_options {
 };
 
 namespace detail {
+[[noreturn]] inline void no_cgns(const std::string& path) {
+  throw Error(path + ": cannot read or write CGNS: this program was built without the CGNS library "
+                     "(install libcgns-dev and configure with -DAR3_WITH_CGNS=ON)");
+}
+
 [[noreturn]] inline void unknown_extension(const std::string& path, const char* what, const char* accepted) {
   std::string ext = lower_extension(path);
   throw Error(path + ": cannot " + what + ": unknown file extension " +
               (ext.empty() ? std::string("(none)") : "'" + ext + "'") + ": expected " + accepted);
 }
+#if defined(AR3_HAVE_CGNS)
+inline constexpr const char* mesh_input_extensions = ".mesh, .meshb, .msh, .ugrid (.b8.ugrid, .lb8.ugrid), .su2, .vtu or .cgns";
+#else
 inline constexpr const char* mesh_input_extensions = ".mesh, .meshb, .msh, .ugrid (.b8.ugrid, .lb8.ugrid), .su2 or .vtu";
-inline constexpr const char* mesh_output_extensions =
-    ".mesh, .meshb, .msh, .ugrid (.b8.ugrid, .lb8.ugrid), .su2 or .vtu";
+#endif
+inline constexpr const char* mesh_output_extensions = mesh_input_extensions;
 }  // namespace detail
 
 /// Whether read_mesh() takes a file of this name (by its extension).
 inline bool is_mesh_input(const std::string& path) {
   std::string ext = detail::lower_extension(path);
+#if defined(AR3_HAVE_CGNS)
+  if (ext == ".cgns") return true;
+#endif
   return ext == ".mesh" || ext == ".meshb" || ext == ".msh" || ext == ".ugrid" || ext == ".su2" || ext == ".vtu";
 }
 
@@ -74,6 +89,11 @@ inline Mesh_data read_mesh(const std::string& path) {
   if (ext == ".ugrid") return read_ugrid(path);
   if (ext == ".su2") return read_su2(path);
   if (ext == ".vtu") return read_vtu(path);
+#if defined(AR3_HAVE_CGNS)
+  if (ext == ".cgns") return read_cgns(path);
+#else
+  if (ext == ".cgns") detail::no_cgns(path);
+#endif
   detail::unknown_extension(path, "read a mesh", detail::mesh_input_extensions);
 }
 
@@ -87,6 +107,8 @@ inline Mesh_data read_mesh_from_memory(std::span<const char> bytes, const std::s
   if (ext == ".ugrid") return read_ugrid_from_memory(bytes, name);
   if (ext == ".su2") return read_su2_from_memory(bytes, name);
   if (ext == ".vtu") return read_vtu_from_memory(bytes, name);
+  if (ext == ".cgns")
+    throw Error(name + ": cannot read CGNS from memory: the CGNS library reads files only (use read_mesh())");
   detail::unknown_extension(name, "read a mesh", detail::mesh_input_extensions);
 }
 
@@ -98,6 +120,11 @@ inline void write_mesh(const std::string& path, const Mesh_data& mesh, const Wri
   if (ext == ".msh") return write_gmsh(path, mesh, options.gmsh_binary);
   if (ext == ".ugrid") return write_ugrid(path, mesh);
   if (ext == ".su2") return write_su2(path, mesh);
+#if defined(AR3_HAVE_CGNS)
+  if (ext == ".cgns") return write_cgns(path, mesh);
+#else
+  if (ext == ".cgns") detail::no_cgns(path);
+#endif
   if (ext == ".vtu")
     return write_vtu(path, mesh, {}, {.binary = options.vtu_binary,
                                       .boundary_triangles = options.vtu_boundary_triangles});

@@ -1,0 +1,7 @@
+// libFuzzer target: the SU2 mesh (.su2) reader. See fuzz_common.h.
+#include "fuzz_common.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  ar3_fuzz::fuzz_mesh(data, size, "fuzz.su2");
+  return 0;
+}

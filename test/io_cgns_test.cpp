@@ -1,0 +1,189 @@
+// Tests of io/cgns.h: CGNS meshes through the CGNS library, named boundary
+// conditions and families, files written by the library directly (other
+// layouts: MIXED sections, BCs on vertices, no BCs), bad input, and meshio
+// reading what we write.
+#include <Anisotropic_remeshing_3/io/cgns.h>
+#include <Anisotropic_remeshing_3/io/read_write.h>
+
+#include <gtest/gtest.h>
+
+#include "meshio_helper.h"
+#include "test_files.h"
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using namespace Anisotropic_remeshing_3;
+
+namespace {
+
+class Cgns_io : public ar3_test::Temp_dir_test {};
+
+using ar3_test::error_of;
+
+Mesh_data two_tets() {
+  Mesh_data m;
+  m.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1.0 / 3.0}};
+  m.tetrahedra = {{0, 1, 2, 3}, {1, 2, 3, 4}};
+  m.tetrahedron_refs = {0, 0};
+  m.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 4, 3}, {2, 3, 4}, {1, 2, 4}};
+  m.triangle_refs = {1, 1, 2, 2, 7, 7};
+  m.patch_names = {{1, "wall"}, {2, "farfield"}};
+  return m;
+}
+
+/// Writes a CGNS file with the library directly: one base of the given
+/// dimension, `zones` unstructured zones of the 5 points above, and what
+/// `body(fn, base, zone)` adds to the first zone.
+void write_raw(const std::string& path, const std::function<void(int, int, int)>& body, int cell_dim = 3, int zones = 1,
+               double nan_at = 0) {
+  int fn = 0, base = 0, zone = 0, c = 0;
+  ASSERT_EQ(cg_open(path.c_str(), CG_MODE_WRITE, &fn), CG_OK) << cg_get_error();
+  ASSERT_EQ(cg_base_write(fn, "B", cell_dim, 3, &base), CG_OK);
+  for (int z = 1; z <= zones; ++z) {
+    cgsize_t size[3] = {5, 2, 0};
+    ASSERT_EQ(cg_zone_write(fn, base, ("Z" + std::to_string(z)).c_str(), size, CGNS_ENUMV(Unstructured), &zone), CG_OK);
+    const Mesh_data m = two_tets();
+    static const char* names[3] = {"CoordinateX", "CoordinateY", "CoordinateZ"};
+    for (int k = 0; k < 3; ++k) {
+      std::vector<double> x;
+      for (const auto& p : m.points) x.push_back(p[k]);
+      if (nan_at != 0 && k == 1) x[1] = std::numeric_limits<double>::quiet_NaN();
+      ASSERT_EQ(cg_coord_write(fn, base, zone, CGNS_ENUMV(RealDouble), names[k], x.data(), &c), CG_OK);
+    }
+    if (z == 1) body(fn, base, zone);
+  }
+  ASSERT_EQ(cg_close(fn), CG_OK);
+}
+
+void section(int fn, int base, int zone, const char* name, CGNS_ENUMT(ElementType_t) type, cgsize_t start, cgsize_t end,
+             const std::vector<cgsize_t>& nodes) {
+  int s = 0;
+  ASSERT_EQ(cg_section_write(fn, base, zone, name, type, start, end, 0, nodes.data(), &s), CG_OK) << cg_get_error();
+}
+
+}  // namespace
+
+TEST_F(Cgns_io, RoundTripKeepsPatchNames) {
+  const Mesh_data m = two_tets();
+  io::write_mesh(path("a.cgns"), m);
+  EXPECT_EQ(files(), (std::set<std::string>{"a.cgns"}));
+  const Mesh_data r = io::read_mesh(path("a.cgns"));
+  EXPECT_EQ(r.points, m.points);
+  EXPECT_EQ(r.tetrahedra, m.tetrahedra);
+  EXPECT_EQ(r.tetrahedron_refs, m.tetrahedron_refs);
+  EXPECT_EQ(r.triangles, m.triangles);  // already grouped by patch
+  EXPECT_EQ(r.triangle_refs, m.triangle_refs);
+  EXPECT_EQ(r.patch_names, m.patch_names);
+  EXPECT_TRUE(r.subdomain_names.empty());
+}
+
+TEST_F(Cgns_io, SubdomainsAreSections) {
+  Mesh_data m = two_tets();
+  m.tetrahedron_refs = {3, 5};
+  m.subdomain_names = {{5, "solid"}};
+  io::write_cgns(path("a.cgns"), m);
+  const Mesh_data r = io::read_cgns(path("a.cgns"));
+  // CGNS names sections: an unnamed subdomain keeps its number, a named one
+  // gets the first free id (patch_names.h).
+  EXPECT_EQ(r.tetrahedron_refs, (std::vector<int>{3, 1}));
+  EXPECT_EQ(r.subdomain_names, (std::map<int, std::string>{{1, "solid"}}));
+}
+
+TEST_F(Cgns_io, OtherLayouts) {
+  // A MIXED section, a BC on vertices (the bottom: vertices 1 2 3), no family.
+  write_raw(path("mixed.cgns"), [](int fn, int base, int zone) {
+    const std::vector<cgsize_t> mixed = {CGNS_ENUMV(TETRA_4), 1, 2, 3, 4, CGNS_ENUMV(TETRA_4), 2, 3, 4, 5,
+                                         CGNS_ENUMV(TRI_3),   1, 3, 2, CGNS_ENUMV(TRI_3),   1, 2, 4};
+    const std::vector<cgsize_t> offsets = {0, 5, 10, 14, 18};
+    int s = 0;
+    ASSERT_EQ(cg_poly_section_write(fn, base, zone, "all", CGNS_ENUMV(MIXED), 1, 4, 0, mixed.data(), offsets.data(), &s),
+              CG_OK)
+        << cg_get_error();
+    const cgsize_t bottom[3] = {1, 2, 3};
+    int bc = 0;
+    ASSERT_EQ(cg_boco_write(fn, base, zone, "bottom", CGNS_ENUMV(BCWall), CGNS_ENUMV(PointList), 3, bottom, &bc), CG_OK);
+  });
+  Mesh_data r = io::read_cgns(path("mixed.cgns"));
+  EXPECT_EQ(r.tetrahedra.size(), 2u);
+  EXPECT_EQ(r.triangles, (std::vector<std::array<Index, 3>>{{0, 2, 1}, {0, 1, 3}}));
+  EXPECT_EQ(r.triangle_refs, (std::vector<int>{1, 0}));
+  EXPECT_EQ(r.patch_names, (std::map<int, std::string>{{1, "bottom"}}));
+  EXPECT_EQ(r.subdomain_names, (std::map<int, std::string>{{1, "all"}}));
+  // No BC: each triangle section is a patch, named after it; an ElementList BC.
+  write_raw(path("sections.cgns"), [](int fn, int base, int zone) {
+    section(fn, base, zone, "GridElements", CGNS_ENUMV(TETRA_4), 1, 2, {1, 2, 3, 4, 2, 3, 4, 5});
+    section(fn, base, zone, "4", CGNS_ENUMV(TRI_3), 3, 3, {1, 3, 2});
+    section(fn, base, zone, "top", CGNS_ENUMV(TRI_3), 4, 5, {1, 2, 4, 2, 5, 4});
+    section(fn, base, zone, "points", CGNS_ENUMV(NODE), 6, 6, {1});
+  });
+  r = io::read_cgns(path("sections.cgns"));
+  EXPECT_EQ(r.tetrahedron_refs, (std::vector<int>{0, 0}));
+  EXPECT_EQ(r.triangle_refs, (std::vector<int>{4, 1, 1}));
+  EXPECT_EQ(r.patch_names, (std::map<int, std::string>{{1, "top"}}));
+}
+
+TEST_F(Cgns_io, BadInput) {
+  EXPECT_HAS(error_of([&] { io::read_mesh(path("none.cgns")); }), "none.cgns: cannot open: No such file");
+  write_file("text.cgns", "not a CGNS file\n");
+  EXPECT_HAS(error_of([&] { io::read_mesh(path("text.cgns")); }), "text.cgns: cannot read as CGNS: ");
+  auto tets = [](int fn, int base, int zone) {
+    section(fn, base, zone, "GridElements", CGNS_ENUMV(TETRA_4), 1, 2, {1, 2, 3, 4, 2, 3, 4, 5});
+  };
+  write_raw(path("two-zones.cgns"), tets, 3, 2);
+  EXPECT_HAS(error_of([&] { io::read_cgns(path("two-zones.cgns")); }), "two-zones.cgns: base 'B': 2 zones: expected one");
+  write_raw(path("surface.cgns"), tets, 2);
+  EXPECT_HAS(error_of([&] { io::read_cgns(path("surface.cgns")); }),
+             "surface.cgns: base 'B': cell dimension 2, physical dimension 3: expected 3 and 3");
+  write_raw(path("nan.cgns"), tets, 3, 1, 1);
+  EXPECT_HAS(error_of([&] { io::read_cgns(path("nan.cgns")); }),
+             "nan.cgns: zone 'Z1': vertex 2: CoordinateY is not a finite number");
+  write_raw(path("prism.cgns"), [](int fn, int base, int zone) {
+    section(fn, base, zone, "prisms", CGNS_ENUMV(PENTA_6), 1, 1, {1, 2, 3, 4, 5, 1});
+  });
+  EXPECT_HAS(error_of([&] { io::read_cgns(path("prism.cgns")); }),
+             "prism.cgns: zone 'Z1', section 'prisms', element 1: element type PENTA_6 is not supported: expected TETRA_4");
+  write_raw(path("index.cgns"), [](int fn, int base, int zone) {
+    section(fn, base, zone, "GridElements", CGNS_ENUMV(TETRA_4), 1, 2, {1, 2, 3, 4, 2, 3, 4, 9});
+  });
+  EXPECT_HAS(error_of([&] { io::read_cgns(path("index.cgns")); }),
+             "index.cgns: zone 'Z1', section 'GridElements', element 2: vertex 9 is out of range: expected 1 to 5");
+}
+
+TEST_F(Cgns_io, WriteRefusesBadNamesAndLeavesNothing) {
+  Mesh_data m = two_tets();
+  m.patch_names[1] = std::string(33, 'x');
+  EXPECT_HAS(error_of([&] { io::write_cgns(path("x.cgns"), m); }),
+             "x.cgns: cannot write the mesh: the name of patch 1 ('xxxxxxxxx");
+  m = two_tets();
+  m.tetrahedra[0][0] = 7;
+  EXPECT_HAS(error_of([&] { io::write_cgns(path("x.cgns"), m); }), "x.cgns: cannot write the mesh: tetrahedron 1");
+  EXPECT_TRUE(files().empty());
+}
+
+TEST_F(Cgns_io, MeshioReadsWhatWeWrite) {
+  AR3_SKIP_WITHOUT_MESHIO();
+  io::write_cgns(path("ours.cgns"), two_tets());
+  int status = 0;
+  const std::string out = ar3_test::run_python(dir_, R"PY(
+import meshio, numpy as np
+m = meshio.read("ours.cgns")
+print("ours", len(m.points), len(m.cells_dict["tetra"]), m.cells_dict["tetra"][1].tolist(), m.points[4].tolist())
+points = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
+meshio.write("theirs.cgns", meshio.Mesh(points, [("tetra", np.array([[0, 1, 2, 3]]))]))
+)PY",
+                                               status);
+  ASSERT_EQ(status, 0) << out;
+  // meshio's CGNS reader takes the points and the tetrahedra of "GridElements" only.
+  EXPECT_HAS(out, "ours 5 2 [1, 2, 3, 4] [1.0, 1.0, 0.3333333333333333]");
+  // meshio writes a bare HDF5 tree without the CGNS library's metadata: the
+  // library refuses it, and so, clearly, does ar3.
+  const std::string e = error_of([&] { io::read_cgns(path("theirs.cgns")); });
+  EXPECT_HAS(e, "theirs.cgns: ");
+}
