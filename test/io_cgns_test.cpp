@@ -187,3 +187,33 @@ meshio.write("theirs.cgns", meshio.Mesh(points, [("tetra", np.array([[0, 1, 2, 3
   const std::string e = error_of([&] { io::read_cgns(path("theirs.cgns")); });
   EXPECT_HAS(e, "theirs.cgns: ");
 }
+
+TEST_F(Cgns_io, FlowSolutionVertexFields) {
+  const Mesh_data m = two_tets();
+  Solution_data s;
+  s.vertex_count = 5;
+  s.fields = {{"Density", Field_kind::scalar, {1, 2, 3, 4, 5}},
+              {"Velocity", Field_kind::vector, {}},
+              {"", Field_kind::symmetric_tensor, {}}};
+  for (int v = 0; v < 5; ++v) {
+    for (int k = 0; k < 3; ++k) s.fields[1].values.push_back(10 * v + k);
+    for (int k = 0; k < 6; ++k) s.fields[2].values.push_back(100 * v + k);
+  }
+  io::write_cgns(path("s.cgns"), m, s);
+  EXPECT_EQ(io::read_cgns(path("s.cgns")).points, m.points);
+  const Solution_data r = io::read_solution(path("s.cgns"));
+  EXPECT_EQ(r.vertex_count, 5u);
+  ASSERT_EQ(r.fields.size(), 1u + 3 + 6);
+  EXPECT_EQ(r.fields[0].name, "Density");
+  EXPECT_EQ(r.fields[0].values, s.fields[0].values);
+  EXPECT_EQ(r.fields[2].name, "VelocityY");
+  EXPECT_EQ(r.fields[2].values, (std::vector<double>{1, 11, 21, 31, 41}));
+  EXPECT_EQ(r.fields[9].name, "Field3ZZ");
+  EXPECT_EQ(r.fields[9].values, (std::vector<double>{5, 105, 205, 305, 405}));
+  s.fields[0].values.pop_back();
+  EXPECT_HAS(error_of([&] { io::write_cgns(path("bad.cgns"), m, s); }),
+             "bad.cgns: cannot write the solution: field 'Density' has 4 values, expected 5");
+  EXPECT_FALSE(fs::exists(path("bad.cgns")));
+  io::write_cgns(path("none.cgns"), m);
+  EXPECT_HAS(error_of([&] { io::read_solution(path("none.cgns")); }), "none.cgns: no FlowSolution field at Vertex");
+}

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <random>
 #include <set>
 #include <string>
@@ -611,4 +612,19 @@ TEST_F(Gmsh_io, RejectsBinaryDataSizeOtherThanEight) {
   std::string e = error_of([&] { io::read_gmsh(p); });
   EXPECT_HAS(e, "bad.msh:2: ");
   EXPECT_HAS(e, "binary MSH with data size 4: expected 8");
+}
+
+TEST_F(Gmsh_io, PhysicalNamesArePatchAndSubdomainNames) {
+  const std::string p = path("cube.msh");
+  std::ofstream(p) << gmsh_ascii_cube;
+  Mesh_data m = io::read_gmsh(p);
+  EXPECT_EQ(m.patch_names, (std::map<int, std::string>{{11, "bottom"}, {12, "others"}}));
+  EXPECT_EQ(m.subdomain_names, (std::map<int, std::string>{{7, "fluid"}}));
+  m.patch_names[99] = "unused";    // no triangle has it: not written
+  m.patch_names[12] = "a \"quote";  // cannot be written in quotes: left out
+  io::write_gmsh(path("out.msh"), m);
+  const Mesh_data r = io::read_gmsh(path("out.msh"));
+  EXPECT_EQ(r.patch_names, (std::map<int, std::string>{{11, "bottom"}}));
+  EXPECT_EQ(r.subdomain_names, (std::map<int, std::string>{{7, "fluid"}}));
+  EXPECT_EQ(r.triangle_refs, m.triangle_refs);
 }

@@ -27,7 +27,13 @@
 // FamilyName and a Family of that name in the base. Written through a
 // temporary file renamed on success.
 //
-// Not read nor written (yet): FlowSolution fields, rind, grid connectivity.
+// Solution fields: read_cgns_solution() reads the FlowSolution nodes at
+// Vertex of that zone, every field as a scalar field (read_solution() does it
+// for .cgns, so `ar3 metric case.cgns case.cgns ...` works); write_cgns() with
+// a Solution_data writes them in one FlowSolution at Vertex (a vector field
+// NAME as NAMEX NAMEY NAMEZ, a tensor as NAMEXX NAMEXY NAMEYY NAMEXZ NAMEYZ
+// NAMEZZ, the Medit order). Not read nor written: rind, grid connectivity,
+// cell-centered solutions.
 #ifndef ANISOTROPIC_REMESHING_3_IO_CGNS_H
 #define ANISOTROPIC_REMESHING_3_IO_CGNS_H
 
@@ -320,7 +326,37 @@ struct Cgns_reader {
   }
 };
 
-inline void write_cgns_file(const std::string& file_path, const std::string& path, const Mesh_data& m) {
+inline void write_cgns_solution(Cgns_file& file, int base, int zone, const std::string& path, const Mesh_data& m,
+                                const Solution_data& solution) {
+  const int fn = file.id();
+  if (solution.fields.empty()) return;
+  int sol = 0, index = 0;
+  file.check(cg_sol_write(fn, base, zone, "FlowSolution", CGNS_ENUMV(Vertex), &sol), "cg_sol_write");
+  std::vector<double> values(m.points.size());
+  for (std::size_t f = 0; f < solution.fields.size(); ++f) {
+    const Field_data& field = solution.fields[f];
+    const std::string name = field.name.empty() ? "Field" + std::to_string(f + 1) : field.name;
+    const int size = field_size(field.kind);
+    if (field.values.size() != m.points.size() * std::size_t(size))
+      throw Error(path + ": cannot write the solution: field '" + name + "' has " + std::to_string(field.values.size()) +
+                  " values, expected " + std::to_string(m.points.size() * std::size_t(size)) + " (" +
+                  std::to_string(m.points.size()) + " vertices of " + field_kind_name(field.kind) + ")");
+    static const char* vector[3] = {"X", "Y", "Z"};
+    static const char* tensor[6] = {"XX", "XY", "YY", "XZ", "YZ", "ZZ"};
+    for (int c = 0; c < size; ++c) {
+      const std::string component =
+          name + (size == 1 ? std::string() : size == 3 ? std::string(vector[c]) : std::string(tensor[c]));
+      if (component.size() > 32)
+        throw Error(path + ": cannot write the solution: field name '" + component + "' is longer than 32 characters");
+      for (std::size_t v = 0; v < m.points.size(); ++v) values[v] = field.values[v * std::size_t(size) + std::size_t(c)];
+      file.check(cg_field_write(fn, base, zone, sol, CGNS_ENUMV(RealDouble), component.c_str(), values.data(), &index),
+                 "cg_field_write");
+    }
+  }
+}
+
+inline void write_cgns_file(const std::string& file_path, const std::string& path, const Mesh_data& m,
+                            const Solution_data* solution) {
   Cgns_file file(file_path, CG_MODE_WRITE, "write");
   const int fn = file.id();
   int base = 0, zone = 0, index = 0;
@@ -378,7 +414,50 @@ inline void write_cgns_file(const std::string& file_path, const std::string& pat
     file.check(cg_family_write(fn, base, label.c_str(), &family), "cg_family_write");
     next = last + 1;
   }
+  if (solution != nullptr) write_cgns_solution(file, base, zone, path, m, *solution);
   file.close();
+}
+
+inline Solution_data read_cgns_solution_file(const std::string& path) {
+  Cgns_file file(path, CG_MODE_READ, "read");
+  const int fn = file.id();
+  int bases = 0, zones = 0, solutions = 0;
+  file.check(cg_nbases(fn, &bases), "cg_nbases");
+  if (bases < 1) throw Error(path + ": the file has no CGNSBase: expected one");
+  file.check(cg_nzones(fn, 1, &zones), "cg_nzones");
+  if (zones != 1) throw Error(path + ": " + std::to_string(zones) + " zones: expected one (merge the zones first)");
+  char name[33] = {};
+  cgsize_t size[3] = {};
+  file.check(cg_zone_read(fn, 1, 1, name, size), "cg_zone_read");
+  Solution_data out;
+  out.vertex_count = static_cast<std::size_t>(std::max<cgsize_t>(size[0], 0));
+  file.check(cg_nsols(fn, 1, 1, &solutions), "cg_nsols");
+  for (int s = 1; s <= solutions; ++s) {
+    CGNS_ENUMT(GridLocation_t) location;
+    file.check(cg_sol_info(fn, 1, 1, s, name, &location), "cg_sol_info");
+    if (location != CGNS_ENUMV(Vertex)) continue;
+    const std::string where = "FlowSolution '" + std::string(name) + "'";
+    int fields = 0;
+    file.check(cg_nfields(fn, 1, 1, s, &fields), "cg_nfields");
+    for (int f = 1; f <= fields; ++f) {
+      CGNS_ENUMT(DataType_t) type;
+      char field_name[33] = {};
+      file.check(cg_field_info(fn, 1, 1, s, f, &type, field_name), "cg_field_info");
+      Field_data field{field_name, Field_kind::scalar, std::vector<double>(out.vertex_count)};
+      const cgsize_t lo = 1, hi = size[0];
+      if (out.vertex_count != 0)
+        file.check(cg_field_read(fn, 1, 1, s, field_name, CGNS_ENUMV(RealDouble), &lo, &hi, field.values.data()),
+                   "cg_field_read of " + where + " field '" + field_name + "'");
+      for (std::size_t v = 0; v < field.values.size(); ++v)
+        if (!std::isfinite(field.values[v]))
+          throw Error(path + ": " + where + ", field '" + field_name + "', vertex " + std::to_string(v + 1) +
+                      ": value is not a finite number (expected a finite real)");
+      out.fields.push_back(std::move(field));
+    }
+  }
+  if (out.fields.empty())
+    throw Error(path + ": no FlowSolution field at Vertex: expected vertex fields (cell-centered ones are not read)");
+  return out;
 }
 
 }  // namespace detail
@@ -397,8 +476,23 @@ inline void write_cgns(const std::string& path, const Mesh_data& mesh) {
   if (mesh.points.size() > 0x7fffffffu || mesh.tetrahedra.size() + mesh.triangles.size() > 0x7fffffffu)
     throw Error(path + ": cannot write the mesh: more than 2^31 - 1 entities for this CGNS library's 32-bit sizes");
   Atomic_output_file out(path);  // owns the temporary name; the library writes the file under it
-  detail::write_cgns_file(out.temporary_path(), path, mesh);
+  detail::write_cgns_file(out.temporary_path(), path, mesh, nullptr);
   out.commit();
+}
+
+/// The same with the vertex fields of `solution` in a FlowSolution.
+inline void write_cgns(const std::string& path, const Mesh_data& mesh, const Solution_data& solution) {
+  detail::check_writable(mesh, path);
+  Atomic_output_file out(path);
+  detail::write_cgns_file(out.temporary_path(), path, mesh, &solution);
+  out.commit();
+}
+
+/// The vertex fields (FlowSolution at Vertex) of a CGNS file, each a scalar field.
+inline Solution_data read_cgns_solution(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw Error(path + ": cannot open: No such file or directory");
+  return detail::read_cgns_solution_file(path);
 }
 
 }  // namespace Anisotropic_remeshing_3::io

@@ -12,7 +12,9 @@
 // Not carried (lost when going through Gmsh): ridges, required vertices,
 // edges and triangles, and the references of non-corner vertices.
 //
-// Reading: $MeshFormat (4.1 only), $PhysicalNames (names are ignored),
+// Reading: $MeshFormat (4.1 only), $PhysicalNames (surface names become
+// Mesh_data::patch_names, volume names subdomain_names; writing puts those
+// of the refs in use back, names holding a quote or a new line left out),
 // $Entities, $Nodes (node tags may be sparse and unordered: they are mapped
 // to 0-based indices in file order), $Elements (types 4 tetrahedron,
 // 2 triangle, 1 line, 15 point; other types are skipped). Any other section
@@ -36,6 +38,7 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <set>
 #include <string>
 #include <span>
 #include <string_view>
@@ -165,9 +168,9 @@ struct Gmsh_entities {
   }
 };
 
-inline void read_gmsh_physical_names(Gmsh_input& in) {
-  // Always ASCII, even in binary files. Names are not kept (Mesh_data has no
-  // place for them), but the section is checked.
+inline void read_gmsh_physical_names(Gmsh_input& in, Mesh_data& m) {
+  // Always ASCII, even in binary files. Surface names become patch names and
+  // volume names subdomain names (element refs are physical tags).
   std::int64_t count;
   if (!in.text.try_integer(count) || count < 0) in.text.fail_expected("the number of physical names");
   for (std::int64_t i = 1; i <= count; ++i) {
@@ -181,6 +184,10 @@ inline void read_gmsh_physical_names(Gmsh_input& in) {
     if (close == in.text.end()) in.text.fail("physical name " + number(i) + ": expected the closing quote of the name, found end of file");
     for (const char* q = p; q != close; ++q)
       if (*q == '\n') in.text.fail("physical name " + number(i) + ": expected the closing quote on the same line");
+    if (tag >= std::numeric_limits<int>::min() && tag <= std::numeric_limits<int>::max() && close != p + 1) {
+      if (dim == 2) m.patch_names[int(tag)] = std::string(p + 1, close);
+      if (dim == 3) m.subdomain_names[int(tag)] = std::string(p + 1, close);
+    }
     in.text.jump_to(close + 1);
   }
   in.expect_word("$EndPhysicalNames", " after the physical names");
@@ -490,7 +497,7 @@ inline Mesh_data read_gmsh_buffer(const std::string& path, std::span<const char>
       in.text.fail_expected("a section header such as $Nodes or $Elements");
     in.text.read_word();
     if (header == "$PhysicalNames") {
-      read_gmsh_physical_names(in);
+      read_gmsh_physical_names(in, m);
     } else if (header == "$Entities") {
       entities = read_gmsh_entities(in);
     } else if (header == "$Nodes") {
@@ -586,6 +593,34 @@ inline void write_gmsh_file(Atomic_output_file& file, const Mesh_data& m, bool b
     file.put('\n');
   }
   file.put("$EndMeshFormat\n");
+
+  // ---- physical names of the patches and subdomains that have one
+  std::vector<std::pair<int, const std::pair<const int, std::string>*>> named;
+  std::set<int> used_patches(m.triangle_refs.begin(), m.triangle_refs.end());
+  std::set<int> used_subdomains(m.tetrahedron_refs.begin(), m.tetrahedron_refs.end());
+  if (m.triangle_refs.empty() && !m.triangles.empty()) used_patches.insert(0);
+  if (m.tetrahedron_refs.empty() && !m.tetrahedra.empty()) used_subdomains.insert(0);
+  for (const auto& entry : m.patch_names)
+    if (used_patches.count(entry.first) && !entry.second.empty() && entry.second.find_first_of("\"\n") == std::string::npos)
+      named.push_back({2, &entry});
+  for (const auto& entry : m.subdomain_names)
+    if (used_subdomains.count(entry.first) && !entry.second.empty() &&
+        entry.second.find_first_of("\"\n") == std::string::npos)
+      named.push_back({3, &entry});
+  if (!named.empty()) {
+    file.put("$PhysicalNames\n");
+    file.put_integer(named.size());
+    file.put('\n');
+    for (const auto& [dim, entry] : named) {
+      file.put_integer(dim);
+      file.put(' ');
+      file.put_integer(entry->first);
+      file.put(" \"");
+      file.put(entry->second);
+      file.put("\"\n");
+    }
+    file.put("$EndPhysicalNames\n");
+  }
 
   // ---- entities
   std::vector<Gmsh_entity_out> points;

@@ -131,10 +131,13 @@ inline void write_mesh(const std::string& path, const Mesh_data& mesh, const Wri
   detail::unknown_extension(path, "write a mesh", detail::mesh_output_extensions);
 }
 
-/// Reads a solution (.sol .solb).
+/// Reads a solution (.sol .solb; .cgns: the vertex fields of the file).
 inline Solution_data read_solution(const std::string& path) {
   std::string ext = detail::lower_extension(path);
   if (ext == ".sol" || ext == ".solb") return read_medit_solution(path);
+#if defined(AR3_HAVE_CGNS)
+  if (ext == ".cgns") return read_cgns_solution(path);  // its FlowSolution vertex fields
+#endif
   detail::unknown_extension(path, "read a solution", ".sol or .solb");
 }
 
