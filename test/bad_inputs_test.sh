@@ -117,8 +117,8 @@ name=index.su2; sed 's/^10 0 1 2 3 0$/10 0 1 2 4 0/' in/tet.su2 > in/$name
 name=prism.su2; sed 's/^10 0 1 2 3 0$/13 0 1 2 3 0 1/' in/tet.su2 > in/$name
 name=no-points.su2; sed '/^NPOIN/,$d' in/tet.su2 > in/$name
 name=compressed.vtu; sed 's/<VTKFile /<VTKFile compressor="vtkZLibDataCompressor" /' in/tet-ascii.vtu > in/$name
-name=truncated.vtu; head -c 900 in/tet-raw.vtu > in/$name
-name=hexahedron.vtu; sed '/Name="types"/,/DataArray>/s/^10 *$/12 /' in/tet-ascii.vtu > in/$name
+name=truncated.vtu; head -c -60 in/tet-raw.vtu > in/$name
+name=hexahedron.vtu; sed '/Name="types"/,/DataArray>/s/^10 /12 /' in/tet-ascii.vtu > in/$name
 
 # Solutions at the 64 vertices of in/cube.mesh.
 sol() {  # sol NAME TYPE COUNT VALUE...: COUNT lines of the given values
@@ -240,12 +240,12 @@ bad in/swapped.b8.ugrid     'in/swapped\.b8\.ugrid: byte 0: .*not big-endian'   
 bad in/truncated.lb8.ugrid  'in/truncated\.lb8\.ugrid: byte 0: .*truncated'      -- stats in/truncated.lb8.ugrid
 bad in/named.mapbc          'in/named\.mapbc:[0-9]+: patch 2 of 2: expected its patch id' -- check in/named.ugrid
 bad in/x.r8.ugrid           'in/x\.r8\.ugrid: Fortran-record UGRID'              -- check in/x.r8.ugrid
-bad in/nan.su2              'in/nan\.su2:[0-9]+: point 1: the x coordinate is not a finite' -- check in/nan.su2
+bad in/nan.su2              'in/nan\.su2:[0-9]+: point 1: the y coordinate is not a finite' -- check in/nan.su2
 bad in/index.su2            'in/index\.su2:[0-9]+: in the section starting here: element 1: vertex index 4 is out of range' -- check in/index.su2
 bad in/prism.su2            'in/prism\.su2:[0-9]+: element 1 of 1: VTK type 13 \(prism\) is not supported' -- convert in/prism.su2 out/x.mesh
 bad in/no-points.su2        'in/no-points\.su2:[0-9]+: expected an NPOIN section' -- check in/no-points.su2
 bad in/compressed.vtu       'in/compressed\.vtu:[0-9]+: compressed data'          -- check in/compressed.vtu
-bad in/truncated.vtu        'in/truncated\.vtu: byte [0-9]+: .*truncated'         -- check in/truncated.vtu
+bad in/truncated.vtu        'in/truncated\.vtu:[0-9]+: .*offset [0-9]+ is past the end of the file .*truncated' -- check in/truncated.vtu
 bad in/hexahedron.vtu       'in/hexahedron\.vtu:[0-9]+: cell 1: VTK type 12 is not supported' -- check in/hexahedron.vtu
 # Solutions (metrics) for in/cube.mesh.
 bad in/wrong-count.sol      'in/wrong-count\.sol: the solution has values at 63 vertices but the mesh has 64' -- stats in/cube.mesh --metric in/wrong-count.sol

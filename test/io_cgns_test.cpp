@@ -132,7 +132,7 @@ TEST_F(Cgns_io, OtherLayouts) {
 TEST_F(Cgns_io, BadInput) {
   EXPECT_HAS(error_of([&] { io::read_mesh(path("none.cgns")); }), "none.cgns: cannot open: No such file");
   write_file("text.cgns", "not a CGNS file\n");
-  EXPECT_HAS(error_of([&] { io::read_mesh(path("text.cgns")); }), "text.cgns: cannot read as CGNS: ");
+  EXPECT_HAS(error_of([&] { io::read_mesh(path("text.cgns")); }), "text.cgns: cannot read as CGNS: not a CGNS file");
   auto tets = [](int fn, int base, int zone) {
     section(fn, base, zone, "GridElements", CGNS_ENUMV(TETRA_4), 1, 2, {1, 2, 3, 4, 2, 3, 4, 5});
   };
@@ -185,7 +185,7 @@ meshio.write("theirs.cgns", meshio.Mesh(points, [("tetra", np.array([[0, 1, 2, 3
   // meshio writes a bare HDF5 tree without the CGNS library's metadata: the
   // library refuses it, and so, clearly, does ar3.
   const std::string e = error_of([&] { io::read_cgns(path("theirs.cgns")); });
-  EXPECT_HAS(e, "theirs.cgns: ");
+  EXPECT_HAS(e, "theirs.cgns: cannot read as CGNS: not a CGNS file");
 }
 
 TEST_F(Cgns_io, FlowSolutionVertexFields) {

@@ -62,6 +62,11 @@ namespace detail {
 class Cgns_file {
  public:
   Cgns_file(const std::string& path, int mode, const std::string& what) : path_(path) {
+    // Asked first: cg_open() of libcgns 3.4 leaks on files it refuses (meshio's bare HDF5 trees).
+    int file_type = 0;
+    if (mode == CG_MODE_READ && cg_is_cgns(path.c_str(), &file_type) != CG_OK)
+      throw Error(path + ": cannot read as CGNS: not a CGNS file (the CGNS library finds no CGNS tree in it; "
+                         "meshio's CGNS files lack the library's nodes)");
     if (cg_open(path.c_str(), mode, &fn_) != CG_OK) {
       fn_ = -1;
       throw Error(path + ": cannot " + what + " as CGNS: " + cg_get_error());

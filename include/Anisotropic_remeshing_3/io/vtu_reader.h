@@ -334,7 +334,7 @@ class Vtu_reader {
     if (!have_appended_) fail(a.tag.begin, array_label(a) + ": format=\"appended\" but the file has no <AppendedData>");
     if (a.offset > s_.size() - appended_)
       fail(a.tag.begin, array_label(a) + ": offset " + std::to_string(a.offset) + " is past the end of the file (the "
-                        "appended data has " + std::to_string(s_.size() - appended_) + " bytes)");
+                        "appended data has " + std::to_string(s_.size() - appended_) + " bytes; truncated?)");
     std::size_t p = appended_ + static_cast<std::size_t>(a.offset);
     if (appended_base64_) {
       Base64_stream in{p, s_.size()};
