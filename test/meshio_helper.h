@@ -32,8 +32,8 @@ inline bool meshio_available() {
 #define AR3_SKIP_WITHOUT_MESHIO()                                                                        \
   do {                                                                                                   \
     if (!ar3_test::meshio_available())                                                                   \
-      GTEST_SKIP() << "meshio is not installed (apt-get install python3-meshio; scripts/install-deps.sh)" \
-                   << ": the independent round-trip check is skipped";                                   \
+      GTEST_SKIP() << "meshio cannot be imported by /usr/bin/python3 (apt-get install python3-meshio; "    \
+                      "scripts/install-deps.sh): the independent round-trip check is skipped";          \
   } while (0)
 
 /// Runs `script` under debian_python in `dir`; its standard output (and
