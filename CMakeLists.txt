@@ -97,7 +97,10 @@ install(FILES
 add_library(ar3_build_flags INTERFACE)
 target_compile_options(ar3_build_flags INTERFACE -Wall -Wextra -Wno-unused-parameter)
 if(AR3_SANITIZE)
-  target_compile_options(ar3_build_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -O1: the sanitizers' own advice, and the tests run several times faster
+  # than at -O0 (doc/building.md); it comes after the build type's flags, so
+  # a Debug build keeps its assertions and -g.
+  target_compile_options(ar3_build_flags INTERFACE -O1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(ar3_build_flags INTERFACE -fsanitize=address,undefined)
 endif()
 

@@ -1,48 +1,117 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Every test/<name>_test.cpp is one test program, named after the file it tests.
+# Every test/<name>_test.cpp tests one header, named after it. The sources are
+# built into a few test programs, one per part of the library (doc/building.md,
+# "The test programs"):
+#   ar3_core_tests           Metric_3, Tet_mesh_3, predicates, validity, statistics, ...
+#   ar3_io_tests             io_*_test.cpp
+#   ar3_operators_tests      operators_*_test.cpp
+#   ar3_metric_fields_tests  metric_fields_*_test.cpp
+#   ar3_geometry_tests       geometry_*_test.cpp
+#   ar3_cad_tests            the tests that need OpenCASCADE (*cad*_test.cpp)
+#   ar3_engine_tests         the whole driver: adapt, loops, backends, layers, stress, soak
+# With AR3_UNITY_TESTS (ON by default) the sources of a program are compiled
+# together in unity batches: each of them parses CGAL, Eigen and our headers
+# and instantiates the mesh, the metric algebra and the predicates once
+# instead of once per file (measured: 2.4 times less compile time for the
+# operators' tests, doc/building.md). The tests themselves, their names
+# (Suite.Name) and what they check do not change; ctest runs each one in its
+# own process as before.
+option(AR3_UNITY_TESTS "Compile the test sources of each test program together (unity batches)" ON)
+
 file(GLOB AR3_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-# The CAD geometry's tests need OpenCASCADE (AR3_WITH_OCCT).
-set(AR3_OCCT_TESTS geometry_cad_geometry_3_test metric_fields_cad_surface_metric_test)
-if(NOT AR3_HAVE_OCCT)
-  foreach(name ${AR3_OCCT_TESTS})
-    list(REMOVE_ITEM AR3_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
-  endforeach()
-endif()
-# The CGNS reader and writer's tests need the CGNS library (AR3_WITH_CGNS).
-set(AR3_CGNS_TESTS io_cgns_test)
-if(NOT AR3_HAVE_CGNS)
-  foreach(name ${AR3_CGNS_TESTS})
-    list(REMOVE_ITEM AR3_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
-  endforeach()
-endif()
+
+# The driver's tests: each instantiates the engine for its own fields, so they
+# share less and are batched two by two (the two cores build them side by side).
+set(AR3_ENGINE_TESTS adapt_test adaptive_loop_test backends_CGAL_triangulation_3_test boundary_layers_test
+    degenerate_input_test soak_test stress_test)
+
+function(ar3_test_group out name)
+  if(name MATCHES "cad")
+    set(${out} cad PARENT_SCOPE)
+  elseif(name MATCHES "^io_")
+    set(${out} io PARENT_SCOPE)
+  elseif(name MATCHES "^operators_")
+    set(${out} operators PARENT_SCOPE)
+  elseif(name MATCHES "^metric_fields_")
+    set(${out} metric_fields PARENT_SCOPE)
+  elseif(name MATCHES "^geometry_")
+    set(${out} geometry PARENT_SCOPE)
+  elseif(name IN_LIST AR3_ENGINE_TESTS)
+    set(${out} engine PARENT_SCOPE)
+  else()
+    set(${out} core PARENT_SCOPE)
+  endif()
+endfunction()
+
+set(AR3_TEST_GROUPS)
 foreach(src ${AR3_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE Anisotropic_remeshing_3::Anisotropic_remeshing_3 ar3_build_flags GTest::gtest GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE
+  ar3_test_group(group ${name})
+  # The CAD tests need OpenCASCADE (AR3_WITH_OCCT), the CGNS tests the CGNS library (AR3_WITH_CGNS).
+  if(group STREQUAL "cad" AND NOT AR3_HAVE_OCCT)
+    continue()
+  endif()
+  if(name MATCHES "cgns" AND NOT AR3_HAVE_CGNS)
+    continue()
+  endif()
+  list(APPEND AR3_TEST_SOURCES_${group} ${src})
+  list(APPEND AR3_TEST_GROUPS ${group})
+endforeach()
+list(REMOVE_DUPLICATES AR3_TEST_GROUPS)
+
+foreach(group ${AR3_TEST_GROUPS})
+  set(target ar3_${group}_tests)
+  add_executable(${target} ${AR3_TEST_SOURCES_${group}})
+  target_link_libraries(${target} PRIVATE Anisotropic_remeshing_3::Anisotropic_remeshing_3 ar3_build_flags
+                        GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${target} PRIVATE
     AR3_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     AR3_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     AR3_BINARY="$<$<TARGET_EXISTS:ar3>:$<TARGET_FILE:ar3>>")
-  if(name IN_LIST AR3_OCCT_TESTS)
-    target_link_libraries(${name} PRIVATE ar3_occt)
+  if(group STREQUAL "cad")
+    target_link_libraries(${target} PRIVATE ar3_occt)
   endif()
-  if(name IN_LIST AR3_CGNS_TESTS)
-    target_link_libraries(${name} PRIVATE ar3_cgns)
+  if(group STREQUAL "io" AND AR3_HAVE_CGNS)
+    target_link_libraries(${target} PRIVATE ar3_cgns)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200)
+  if(AR3_UNITY_TESTS)
+    if(group STREQUAL "engine")
+      set(batch 2)
+    else()
+      set(batch 0)  # the whole program in one unity source
+    endif()
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch})
+  endif()
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 1200 LABELS "unit;${group}")
 endforeach()
 
 # Scripted tests of the ar3 program and of the installed package.
 file(GLOB AR3_SCRIPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.sh)
 foreach(script ${AR3_SCRIPT_TESTS})
   get_filename_component(name ${script} NAME_WE)
-  add_test(NAME ${name} COMMAND bash ${script} "$<$<TARGET_EXISTS:ar3>:$<TARGET_FILE:ar3>>" ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${name}.work)
-  # Many ar3 runs each: under the sanitizers (30-45x slower) more than ctest's
-  # default 1500 s. A high cost makes `ctest -j` start these long serial runs
-  # first, beside the unit tests, rather than last.
-  set_tests_properties(${name} PROPERTIES TIMEOUT 3000 COST 10000)
+  set(parts all)
+  if(name STREQUAL "ar3_test")
+    # ar3_test.sh runs in independent parts (its PART argument), so ctest -j
+    # runs them side by side.
+    set(parts core surfaces cad layers)
+  endif()
+  foreach(part ${parts})
+    if(part STREQUAL "all")
+      set(test_name ${name})
+      set(part_argument)
+    else()
+      set(test_name ${name}.${part})
+      set(part_argument ${part})
+    endif()
+    add_test(NAME ${test_name}
+             COMMAND bash ${script} "$<$<TARGET_EXISTS:ar3>:$<TARGET_FILE:ar3>>" ${PROJECT_SOURCE_DIR}
+                     ${CMAKE_CURRENT_BINARY_DIR}/${test_name}.work ${part_argument})
+    # Many ar3 runs each. A high cost makes `ctest -j` start these long serial
+    # runs first, beside the unit tests, rather than last.
+    set_tests_properties(${test_name} PROPERTIES TIMEOUT 3000 COST 10000 LABELS "script")
+  endforeach()
 endforeach()
 
 # Compile-time concept check: a call of adapt() with a broken mesh type must
@@ -56,4 +125,4 @@ endforeach()
 add_test(NAME concepts_compile_fail
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/concepts_compile_fail.sh ${CMAKE_CXX_COMPILER} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/concepts_compile_fail.work ${AR3_COMPILE_FAIL_INCLUDES})
-set_tests_properties(concepts_compile_fail PROPERTIES TIMEOUT 300)
+set_tests_properties(concepts_compile_fail PROPERTIES TIMEOUT 300 LABELS "script")

@@ -4,13 +4,24 @@
 # .sol of the wrong size, a metric that is not positive definite, an
 # inverted tetrahedron). Stops at the first failure with a clear message.
 #
-# Usage: bash ar3_test.sh <path-to-ar3> <source-dir> <work-dir>
+# Usage: bash ar3_test.sh <path-to-ar3> <source-dir> <work-dir> [PART]
+# PART is one of core (help, stats, check, convert, plot, adapt, fields,
+# metric, loop), surfaces, cad, layers, or all (the default). The parts are
+# independent, so ctest runs them as four tests side by side
+# (ar3_test.core, ...; test/CMakeLists.txt).
 set -uo pipefail
 
-if [[ $# -ne 3 ]]; then
-  echo "usage: $0 <path-to-ar3> <source-dir> <work-dir>" >&2
+if [[ $# -ne 3 && $# -ne 4 ]]; then
+  echo "usage: $0 <path-to-ar3> <source-dir> <work-dir> [core|surfaces|cad|layers|all]" >&2
   exit 2
 fi
+part=${4:-all}
+case "$part" in
+  core | surfaces | cad | layers | all) ;;
+  *) echo "ar3_test: unknown part '$part' (expected core, surfaces, cad, layers or all)" >&2; exit 2 ;;
+esac
+# in_part NAME: whether this run includes part NAME.
+in_part() { [[ $part == all || $part == "$1" ]]; }
 ar3=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 source_dir=$(cd "$2" && pwd)
 work_dir=$3
@@ -85,6 +96,11 @@ write_sol() {
 
 start=$SECONDS
 
+# The surface and CAD parts start from the UGAWG cube-cylinder and its quarter cylinder.
+cp "$source_dir/data/cube-cylinder.mesh" cc.mesh
+printf '# the quarter cylinder of the UGAWG case\npatch 5 cylinder 0 0 0  0 0 1  0.5\n' > cc.geometry
+
+if in_part core; then
 section "help"
 run help 0 "$ar3" --help
 for cmd in stats check convert plot adapt metric interpolate loop error; do
@@ -303,9 +319,10 @@ cmp -s cube.mesh "$source_dir/data/cube-linear-00.mesh" || fail "loop changed it
 run error-wrong-size 1 "$ar3" error loop.mesh --field tanh-plane --solution u.sol
 expect_in error-wrong-size "u.sol"
 
+fi  # core
+
+if in_part surfaces; then
 section "surfaces: --geometry, --hausd, --nosurf, ar3 distance"
-cp "$source_dir/data/cube-cylinder.mesh" cc.mesh
-printf '# the quarter cylinder of the UGAWG case\npatch 5 cylinder 0 0 0  0 0 1  0.5\n' > cc.geometry
 # largest_vertex_distance LOG: the largest vertex distance on the "total" line of ar3 distance.
 largest_vertex_distance() { sed -n 's/^total.*max \/ mean: vertices \([^ ]*\) .*/\1/p' "$1"; }
 run cc-geometry 0 "$ar3" adapt cc.mesh --hmax 0.12 --max-passes 4 --geometry cc.geometry -o cc-geo.mesh
@@ -367,6 +384,9 @@ expect_in distance-no-geometry "missing --geometry FILE"
 [[ -e bad.mesh ]] && fail "a refused adapt run wrote bad.mesh"
 cmp -s cc.mesh "$source_dir/data/cube-cylinder.mesh" || fail "adapt changed its input cc.mesh"
 
+fi  # surfaces
+
+if in_part cad; then
 section "CAD models: --geometry MODEL.step (OpenCASCADE, doc/cad.md)"
 cp "$source_dir/data/cube-cylinder.step" "$source_dir/data/cone-cone.step" "$source_dir/data/cone-cone.meshb" .
 "$ar3" distance cc.mesh --geometry cube-cylinder.step >cad-probe.log 2>&1
@@ -407,6 +427,9 @@ else
   [[ -e bad.mesh ]] && fail "a refused CAD run wrote bad.mesh"
 fi
 
+fi  # cad
+
+if in_part layers; then
 section "boundary layers: ar3 layers, ar3 metric --boundary-layer"
 cp "$source_dir/data/sphere-in-box.mesh" sib.mesh
 # 10 layers, h0 = 1e-5, q = 1.2 on the sphere (patch 7): valid, every layer at every body vertex.
@@ -479,6 +502,7 @@ expect_in bl-missing "missing --h0"
 run bl-metric-no-field 2 "$ar3" metric sib.mesh --lp 2 --complexity 100 -o bad-bl.sol
 expect_in bl-metric-no-field "missing FIELD"
 [[ -e bad-bl.mesh || -e bad-bl.sol ]] && fail "a refused boundary-layer run wrote its output"
+fi  # layers
 
 echo
-echo "ar3_test: all passed in $((SECONDS - start)) s"
+echo "ar3_test ($part): all passed in $((SECONDS - start)) s"

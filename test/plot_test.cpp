@@ -23,7 +23,7 @@ using ar3::Vector_3;
 
 namespace {
 
-Mesh_data read_cube_linear_00() { return ar3::io::read_medit_mesh(AR3_DATA_DIR "/cube-linear-00.mesh"); }
+Mesh_data plot_cube_linear_00() { return ar3::io::read_medit_mesh(AR3_DATA_DIR "/cube-linear-00.mesh"); }
 
 std::vector<Metric_3> linear_metrics(const Mesh_data& mesh) {
   std::vector<Metric_3> m;
@@ -167,7 +167,7 @@ TEST(TetPlaneSection, QuadrilateralWhenTwoVerticesAreOnEachSide) {
 // ---- Cuts of a real mesh ------------------------------------------------------------
 
 TEST(CutSvg, OnePolygonPerCutTet) {
-  const Mesh_data mesh = read_cube_linear_00();
+  const Mesh_data mesh = plot_cube_linear_00();
   const std::vector<double> quality = ar3::ugawg_tet_qualities(mesh, linear_metrics(mesh));
   struct Case {
     Cut_axis axis;
@@ -202,7 +202,7 @@ TEST(CutSvg, OnePolygonPerCutTet) {
 }
 
 TEST(CutSvg, WidthAndAspectRatio) {
-  const Mesh_data mesh = read_cube_linear_00();
+  const Mesh_data mesh = plot_cube_linear_00();
   const std::vector<double> quality = ar3::ugawg_tet_qualities(mesh, linear_metrics(mesh));
   Cut_options options;
   options.width = 1000;
@@ -222,7 +222,7 @@ TEST(CutSvg, WidthAndAspectRatio) {
 }
 
 TEST(CutSvg, WindowZoomsAndClips) {
-  const Mesh_data mesh = read_cube_linear_00();
+  const Mesh_data mesh = plot_cube_linear_00();
   const std::vector<double> quality = ar3::ugawg_tet_qualities(mesh, linear_metrics(mesh));
   Cut_options options;
   options.value = 0.41;
@@ -248,7 +248,7 @@ TEST(CutSvg, WindowZoomsAndClips) {
 // A long title is squeezed into the picture (textLength no wider than it);
 // a short one is left as it is.
 TEST(CutSvg, LongTitlesFitThePicture) {
-  const Mesh_data mesh = read_cube_linear_00();
+  const Mesh_data mesh = plot_cube_linear_00();
   const std::vector<double> quality = ar3::ugawg_tet_qualities(mesh, linear_metrics(mesh));
   Cut_options options;
   options.title = "short";
@@ -271,7 +271,7 @@ TEST(CutSvg, LongTitlesFitThePicture) {
 }
 
 TEST(CutSvg, ColourBySubdomain) {
-  Mesh_data mesh = read_cube_linear_00();
+  Mesh_data mesh = plot_cube_linear_00();
   for (std::size_t k = 0; k < mesh.tetrahedra.size(); ++k) mesh.tetrahedron_refs[k] = k % 2 ? 7 : 3;
   Cut_options options;
   options.colour_by_subdomain = true;
@@ -284,7 +284,7 @@ TEST(CutSvg, ColourBySubdomain) {
 }
 
 TEST(CutSvg, MetricOverloadAndErrors) {
-  const Mesh_data mesh = read_cube_linear_00();
+  const Mesh_data mesh = plot_cube_linear_00();
   const std::vector<Metric_3> metrics = linear_metrics(mesh);
   const std::string svg = ar3::cut_svg(mesh, metrics, 1, 0.45, "title");
   expect_svg_document(svg);
@@ -331,7 +331,7 @@ TEST(ColourMap, EndsAndInterpolation) {
 // ---- Histograms -----------------------------------------------------------------------
 
 TEST(HistogramSvg, QualityAndLength) {
-  const Mesh_data mesh = read_cube_linear_00();
+  const Mesh_data mesh = plot_cube_linear_00();
   const ar3::Mesh_statistics s = ar3::compute_statistics(mesh, linear_metrics(mesh));
   const std::string quality = ar3::quality_histogram_svg(s, "cube-linear-00 (linear)");
   expect_svg_document(quality);
@@ -376,7 +376,7 @@ TEST(WriteTextFile, WritesAtomically) {
 
 TEST(WriteTextFile, RsvgRendersThePictures) {
   if (!rsvg_available()) GTEST_SKIP() << "rsvg-convert not installed (apt package librsvg2-bin)";
-  const Mesh_data mesh = read_cube_linear_00();
+  const Mesh_data mesh = plot_cube_linear_00();
   const std::vector<Metric_3> metrics = linear_metrics(mesh);
   const ar3::Mesh_statistics s = ar3::compute_statistics(mesh, metrics);
   const std::filesystem::path folder = std::filesystem::temp_directory_path() / "ar3_plot_rsvg_test";

@@ -177,7 +177,7 @@ Surface_distance_report surface_distance(const Mesh_data& mesh, const G& geometr
     r.patch = patch;
     r.triangles = triangles.size();
     std::size_t ambiguous = 0;
-    const auto distance = [&](const Vector_3& p) {
+    const auto distance = [&, patch = patch](const Vector_3& p) {  // a structured binding: clang 14 captures it by name only
       const Surface_projection q = geometry.project(patch, p);
       if (q.ambiguous) ++ambiguous;
       return (p - q.point).norm();
