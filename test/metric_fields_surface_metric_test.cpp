@@ -219,6 +219,55 @@ TEST(SurfaceMetric, FlatPatchesAndRidgesGetHmax) {
   EXPECT_EQ(ridge, n + 1);  // the shared edge's vertices are on both patches
 }
 
+TEST(SurfaceMetric, RidgeBoundsTheFit) {
+  // One patch folded along x = 0: two planar halves z = |x| tan(a) meeting at
+  // a sharp edge (a = 40°: 80° between the normals), as a trailing edge meshed
+  // as a single patch. Flat on both sides: every vertex must get hmax, the fit
+  // never reaching across the fold.
+  Mesh_data m;
+  const int n = 6;
+  const double slope = std::tan(40.0 * std::numbers::pi / 180.0);
+  for (int j = 0; j <= n; ++j)
+    for (int i = -n; i <= n; ++i) {
+      const double x = double(i) / n, y = double(j) / n;
+      m.points.push_back({x, y, std::abs(x) * slope});
+      m.point_refs.push_back(0);
+    }
+  auto id = [&](int i, int j) { return Index((i + n) + (2 * n + 1) * j); };
+  for (int j = 0; j < n; ++j)
+    for (int i = -n; i < n; ++i) {
+      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+      m.triangle_refs.insert(m.triangle_refs.end(), {1, 1});
+    }
+  const double hmax = 0.5;
+  Surface_metric_report report;
+  const std::vector<Metric_3> metric = surface_metric(m, {.hausdorff = 1e-3, .hmax = hmax}, &report);
+  const Boundary_geometry g = boundary_geometry(m);
+  EXPECT_EQ(g.ridge_edges, std::size_t(7 * n));  // the fold's n edges and the border's 6n (one triangle each)
+  for (Index v = 0; v < m.points.size(); ++v) {
+    EXPECT_LT((metric[v].matrix() - Metric_3::isotropic(hmax).matrix()).norm(), 1e-6 * metric[v].matrix().norm())
+        << "vertex " << v << " at x = " << m.points[v][0];
+    // Fold vertices: one star per side, each with its side's normal.
+    if (m.points[v][0] == 0.0 && m.points[v][1] > 0.0 && m.points[v][1] < 1.0) {
+      ASSERT_EQ(g.stars[v].size(), 2u) << v;
+      for (const auto& s : g.stars[v]) EXPECT_NEAR(std::abs(s.normal[0]), std::sin(40.0 * std::numbers::pi / 180.0), 1e-12);
+    }
+  }
+  // Without ridges inside patches (angle 180°) the fit reaches across the fold
+  // and the fold vertices get a size far below hmax: what the ridge prevents.
+  const std::vector<Metric_3> across = surface_metric(m, {.hausdorff = 1e-3, .hmax = hmax, .ridge_angle_degrees = 180.0});
+  const Index fold = id(0, n / 2);
+  EXPECT_GT(across[fold].eigen().values.maxCoeff(), 100.0 / (hmax * hmax));
+}
+
+TEST(SurfaceMetric, HminBoundsTheSurfaceSizes) {
+  // A small sphere and a tolerance it cannot meet above hmin: sizes stop at hmin.
+  const Mesh_data m = icosphere(2, 0.1);
+  const std::vector<Metric_3> metric = surface_metric(m, {.hausdorff = 1e-6, .hmin = 0.05, .hmax = 1.0});
+  for (Index v = 0; v < m.points.size(); ++v) EXPECT_LE(metric[v].eigen().values.maxCoeff(), 1.0 / (0.05 * 0.05) * (1 + 1e-9));
+}
+
 TEST(SurfaceMetric, OwnDeviationIsTheSagitta) {
   // Sagitta of a chord of length h on a circle of radius R: h²/(8R) (to O(h⁴)).
   const double radius = 1.0;

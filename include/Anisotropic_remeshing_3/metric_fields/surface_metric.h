@@ -36,6 +36,7 @@
 #include <algorithm>
 #include <cmath>
 #include <concepts>
+#include <cstdint>
 #include <map>
 #include <set>
 #include <string>
@@ -49,22 +50,40 @@ struct Surface_metric_parameters {
   double hausdorff = 0.0;  ///< ε > 0; 0: the input mesh's own deviation
   double hmin = 0.0;       ///< smallest size (0: none)
   double hmax = 0.0;       ///< largest size, and the normal size (> 0 required)
+  /// Ridges inside a patch: an edge whose two triangles' normals are more than
+  /// this apart (degrees; the engine's --angle), or a ridge edge of the mesh
+  /// file, or an edge with other than two triangles of the patch. The fit at
+  /// a vertex never uses points across a ridge: a vertex on one gets one star
+  /// per side (a sector), each fitted alone, and their metrics intersected,
+  /// as for a vertex on two patches. ≥ 180: no ridge inside patches.
+  double ridge_angle_degrees = 45.0;
 };
 
 /// The boundary as the surface metric sees it: per vertex and patch, a
-/// normal and the neighbours across that patch's triangles.
+/// normal and the neighbours across that patch's triangles; a vertex on a
+/// ridge inside a patch has one star per side of it (sector).
 struct Boundary_geometry {
   struct Patch_star {
     int patch = 0;
-    Vector_3 normal = Vector_3::Zero();  ///< unit, area-weighted mean of the patch's triangle normals
+    Vector_3 normal = Vector_3::Zero();  ///< unit, area-weighted mean of the star's triangle normals
     std::vector<Index> neighbours;       ///< sorted, distinct
+    std::vector<std::size_t> triangles;  ///< the star's boundary triangles (indices into Mesh_data::triangles), sorted
   };
   std::vector<std::vector<Patch_star>> stars;  ///< per vertex; empty for interior vertices
+  std::size_t ridge_edges = 0;                 ///< edges inside patches taken as ridges
 
+  /// The first star of v on `patch` (its only one away from ridges).
   const Patch_star* star(Index v, int patch) const {
     for (const Patch_star& s : stars[v])
       if (s.patch == patch) return &s;
     return nullptr;
+  }
+  /// The star of v on `patch` that holds boundary triangle t (the side of a
+  /// ridge a neighbour sees v from); else star(v, patch).
+  const Patch_star* star(Index v, int patch, std::size_t t) const {
+    for (const Patch_star& s : stars[v])
+      if (s.patch == patch && std::binary_search(s.triangles.begin(), s.triangles.end(), t)) return &s;
+    return star(v, patch);
   }
 };
 
@@ -87,32 +106,106 @@ inline Vector_3 hermite_midpoint(const Vector_3& x1, const Vector_3& n1, const V
 
 }  // namespace surface_detail
 
-/// Vertex normals per patch and patch neighbours, from the boundary triangles.
-/// Throws on a triangle index out of range or a degenerate (zero-area) triangle.
-inline Boundary_geometry boundary_geometry(const Mesh_data& mesh) {
+/// Vertex normals per patch (per side of a ridge) and patch neighbours, from
+/// the boundary triangles. Throws on a triangle index out of range or a
+/// degenerate (zero-area) triangle.
+inline Boundary_geometry boundary_geometry(const Mesh_data& mesh, double ridge_angle_degrees = 45.0) {
   using surface_detail::point;
   Boundary_geometry g;
   g.stars.resize(mesh.points.size());
-  auto star_of = [&](Index v, int patch) -> Boundary_geometry::Patch_star& {
-    for (auto& s : g.stars[v])
-      if (s.patch == patch) return s;
-    g.stars[v].push_back({patch, Vector_3::Zero(), {}});
-    return g.stars[v].back();
-  };
-  for (std::size_t k = 0; k < mesh.triangles.size(); ++k) {
+  const std::size_t nt = mesh.triangles.size();
+  std::vector<Vector_3> area_normals(nt);
+  auto patch_of = [&](std::size_t k) { return k < mesh.triangle_refs.size() ? mesh.triangle_refs[k] : 0; };
+  for (std::size_t k = 0; k < nt; ++k) {
     const auto& t = mesh.triangles[k];
     for (Index v : t)
       if (v >= mesh.points.size())
         throw Error("boundary triangle " + std::to_string(k + 1) + " has vertex " + std::to_string(v + 1) + " of " +
                     std::to_string(mesh.points.size()));
-    const int patch = k < mesh.triangle_refs.size() ? mesh.triangle_refs[k] : 0;
-    const Vector_3 area_normal = 0.5 * (point(mesh, t[1]) - point(mesh, t[0])).cross(point(mesh, t[2]) - point(mesh, t[0]));
-    if (!(area_normal.norm() > 0.0)) throw Error("boundary triangle " + std::to_string(k + 1) + " has no area");
-    for (int c = 0; c < 3; ++c) {
-      auto& s = star_of(t[c], patch);
-      s.normal += area_normal;
-      s.neighbours.push_back(t[(c + 1) % 3]);
-      s.neighbours.push_back(t[(c + 2) % 3]);
+    area_normals[k] = 0.5 * (point(mesh, t[1]) - point(mesh, t[0])).cross(point(mesh, t[2]) - point(mesh, t[0]));
+    if (!(area_normals[k].norm() > 0.0)) throw Error("boundary triangle " + std::to_string(k + 1) + " has no area");
+  }
+  // Ridge edges inside patches: (edge key, patch).
+  auto key_of = [](Index a, Index b) { return (std::uint64_t(std::min(a, b)) << 32) | std::uint64_t(std::max(a, b)); };
+  std::set<std::pair<std::uint64_t, int>> ridges;
+  {
+    struct Side {
+      std::uint64_t key;
+      int patch;
+      std::size_t triangle;
+      bool forward;  // the triangle runs the edge from its smaller vertex
+    };
+    std::vector<Side> sides;
+    sides.reserve(3 * nt);
+    for (std::size_t k = 0; k < nt; ++k)
+      for (int c = 0; c < 3; ++c) {
+        const Index a = mesh.triangles[k][c], b = mesh.triangles[k][(c + 1) % 3];
+        sides.push_back({key_of(a, b), patch_of(k), k, a < b});
+      }
+    std::sort(sides.begin(), sides.end(), [](const Side& x, const Side& y) {
+      return x.key != y.key ? x.key < y.key : x.patch < y.patch;
+    });
+    const bool by_angle = ridge_angle_degrees < 180.0;
+    const double cos_limit = std::cos(ridge_angle_degrees * 3.14159265358979323846 / 180.0);
+    for (std::size_t i = 0; i < sides.size();) {
+      std::size_t j = i + 1;
+      while (j < sides.size() && sides[j].key == sides[i].key && sides[j].patch == sides[i].patch) ++j;
+      bool ridge = j - i != 2;
+      if (!ridge && by_angle) {
+        Vector_3 na = area_normals[sides[i].triangle].normalized(), nb = area_normals[sides[i + 1].triangle].normalized();
+        if (sides[i].forward == sides[i + 1].forward) nb = -nb;  // one of them oriented the other way
+        ridge = na.dot(nb) < cos_limit;
+      }
+      if (ridge) ridges.insert({sides[i].key, sides[i].patch});
+      i = j;
+    }
+    for (Index r : mesh.ridges)
+      if (r < mesh.edges.size()) {
+        const auto& e = mesh.edges[r];
+        auto lo = std::lower_bound(sides.begin(), sides.end(), key_of(e[0], e[1]),
+                                   [](const Side& x, std::uint64_t k) { return x.key < k; });
+        for (; lo != sides.end() && lo->key == key_of(e[0], e[1]); ++lo) ridges.insert({lo->key, lo->patch});
+      }
+  }
+  g.ridge_edges = ridges.size();
+  // Per vertex: its triangles, grouped by patch, then into sectors joined
+  // across the edges through the vertex that are not ridges.
+  std::vector<std::vector<std::size_t>> incident(mesh.points.size());
+  for (std::size_t k = 0; k < nt; ++k)
+    for (Index v : mesh.triangles[k]) incident[v].push_back(k);
+  std::vector<std::size_t> parent;
+  for (Index v = 0; v < mesh.points.size(); ++v) {
+    const std::vector<std::size_t>& ts = incident[v];
+    if (ts.empty()) continue;
+    parent.resize(ts.size());
+    for (std::size_t i = 0; i < ts.size(); ++i) parent[i] = i;
+    auto find = [&](std::size_t x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    };
+    for (std::size_t i = 0; i < ts.size(); ++i)
+      for (std::size_t j = i + 1; j < ts.size(); ++j) {
+        if (patch_of(ts[i]) != patch_of(ts[j])) continue;
+        for (Index w : mesh.triangles[ts[i]]) {
+          if (w == v) continue;
+          const auto& tj = mesh.triangles[ts[j]];
+          if (tj[0] != w && tj[1] != w && tj[2] != w) continue;
+          if (!ridges.count({key_of(v, w), patch_of(ts[i])})) parent[find(i)] = find(j);
+        }
+      }
+    std::vector<std::size_t> root_star(ts.size(), std::size_t(-1));
+    for (std::size_t i = 0; i < ts.size(); ++i) {
+      const std::size_t r = find(i);
+      if (root_star[r] == std::size_t(-1)) {
+        root_star[r] = g.stars[v].size();
+        g.stars[v].push_back({patch_of(ts[i]), Vector_3::Zero(), {}, {}});
+      }
+      Boundary_geometry::Patch_star& s = g.stars[v][root_star[r]];
+      const auto& t = mesh.triangles[ts[i]];
+      s.normal += area_normals[ts[i]];
+      s.triangles.push_back(ts[i]);
+      for (Index w : t)
+        if (w != v) s.neighbours.push_back(w);
     }
   }
   for (auto& stars : g.stars)
@@ -122,9 +215,25 @@ inline Boundary_geometry boundary_geometry(const Mesh_data& mesh) {
       s.normal = n > 0.0 ? Vector_3(s.normal / n) : Vector_3::Zero();
       std::sort(s.neighbours.begin(), s.neighbours.end());
       s.neighbours.erase(std::unique(s.neighbours.begin(), s.neighbours.end()), s.neighbours.end());
+      std::sort(s.triangles.begin(), s.triangles.end());
     }
   return g;
 }
+
+namespace surface_detail {
+
+/// The star of neighbour w seen from star s of v: the one that holds a
+/// triangle of s through the edge v–w (the same side of any ridge).
+inline const Boundary_geometry::Patch_star* neighbour_star(const Mesh_data& mesh, const Boundary_geometry& g,
+                                                           const Boundary_geometry::Patch_star& s, Index w) {
+  for (std::size_t t : s.triangles) {
+    const auto& tr = mesh.triangles[t];
+    if (tr[0] == w || tr[1] == w || tr[2] == w) return g.star(w, s.patch, t);
+  }
+  return g.star(w, s.patch);
+}
+
+}  // namespace surface_detail
 
 /// The input surface's own deviation: the largest distance between a Hermite
 /// mid-edge point and its chord's midpoint, over the edges inside patches.
@@ -134,7 +243,7 @@ inline double surface_deviation(const Mesh_data& mesh, const Boundary_geometry& 
     for (const auto& s : g.stars[v])
       for (Index w : s.neighbours) {
         if (w < v) continue;
-        const auto* sw = g.star(w, s.patch);
+        const auto* sw = surface_detail::neighbour_star(mesh, g, s, w);
         if (!sw || s.normal.isZero() || sw->normal.isZero()) continue;
         const Vector_3 a = surface_detail::point(mesh, v), b = surface_detail::point(mesh, w);
         worst = std::max(worst, (surface_detail::hermite_midpoint(a, s.normal, b, sw->normal) - 0.5 * (a + b)).norm());
@@ -172,7 +281,7 @@ inline Local_quadric fit_local_quadric(const Mesh_data& mesh, const Boundary_geo
   for (Index w : s.neighbours) {
     const Vector_3 xw = point(mesh, w);
     add(xw);
-    const auto* sw = g.star(w, s.patch);
+    const auto* sw = surface_detail::neighbour_star(mesh, g, s, w);
     if (sw && !sw->normal.isZero()) add(surface_detail::hermite_midpoint(x0, q.n, xw, sw->normal));
   }
   // Well posed when the rows span all three unknowns (relative to their size).
@@ -240,7 +349,7 @@ std::vector<Metric_3> exact_surface_metric(const Mesh_data& mesh, const Surface_
   if (!(p.hmin >= 0.0 && p.hmin <= p.hmax)) throw Error("surface metric: need 0 <= hmin <= hmax");
   if (!(p.hausdorff >= 0.0) || !std::isfinite(p.hausdorff))
     throw Error("surface metric: the Hausdorff tolerance must be a positive number (or 0: the mesh's own deviation)");
-  const Boundary_geometry g = boundary_geometry(mesh);
+  const Boundary_geometry g = boundary_geometry(mesh, p.ridge_angle_degrees);
   Surface_metric_report r;
   r.input_deviation = surface_deviation(mesh, g);
   r.hausdorff = p.hausdorff > 0.0 ? p.hausdorff : r.input_deviation;
