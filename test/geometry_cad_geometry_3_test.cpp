@@ -2,6 +2,10 @@
 // projections onto faces (closed forms, the general search, trimming), edges,
 // the patch/ridge/corner association by distance and its refusals, the
 // association side file.
+#include <Anisotropic_remeshing_3/Tet_mesh_3.h>
+#include <Anisotropic_remeshing_3/adapt.h>
+#include <Anisotropic_remeshing_3/geometry/surface_distance.h>
+#include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
 #include <Anisotropic_remeshing_3/geometry/cad_geometry_3.h>
 #include <Anisotropic_remeshing_3/geometry/geometry_source.h>
 #include <Anisotropic_remeshing_3/io/read_write.h>
@@ -274,6 +278,105 @@ TEST(CadGeometry, RefusesAmbiguousPatches) {
   const ar3::Cad_geometry_3 one(
       std::make_shared<const ar3::Cad_model_3>(BRepBuilderAPI_MakeFace(plane, 0, 1, 0, 1).Face(), "square"), square);
   EXPECT_EQ(one.face_of(3), 1);
+}
+
+TEST(CadGeometry, PatchOverSeveralFaces) {
+  // The six planar sides of the cube-cylinder as one patch (a gmsh physical
+  // group over several faces): matched to the six faces, projected face by face.
+  ar3::Mesh_data mesh = cube_cylinder_mesh();
+  for (int& ref : mesh.triangle_refs)
+    if (ref != 5) ref = 9;
+  const ar3::Cad_geometry_3 g(cube_cylinder_model(), mesh);
+  EXPECT_EQ(g.faces_of(9), (std::vector<int>{1, 2, 3, 4, 6, 7}));
+  EXPECT_EQ(g.faces_of(5), (std::vector<int>{5}));
+  EXPECT_NE(g.association_text().find("patch 9 -> faces 1+2+3+4+6+7 (plane, plane, plane, plane, plane, plane)"),
+            std::string::npos)
+      << g.association_text();
+  // Every vertex of the patch is on one of its faces; a point off a side
+  // lands on that side, the nearest.
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    if (mesh.triangle_refs[t] != 9) continue;
+    for (ar3::Index v : mesh.triangles[t]) {
+      const Vector_3 x(mesh.points[v][0], mesh.points[v][1], mesh.points[v][2]);
+      EXPECT_LT((g.project(9, x).point - x).norm(), 1e-12) << v;
+    }
+  }
+  EXPECT_LT((g.project(9, Vector_3(-0.01, 0.7, 0.3)).point - Vector_3(0, 0.7, 0.3)).norm(), 1e-15);
+  EXPECT_LT((g.project(9, Vector_3(0.7, 0.3, 1.02)).point - Vector_3(0.7, 0.3, 1)).norm(), 1e-15);
+  // The ridge between the patch and the cylinder: the cylinder's four edges.
+  ASSERT_EQ(g.association().ridges.size(), 1u);
+  EXPECT_EQ(g.association().ridges[0].edges.size(), 4u);
+  EXPECT_EQ(g.association().ridges[0].off, 0u);
+  // The side file still gives every boundary vertex back.
+  for (const auto& r : ar3::cad_association_records(mesh, g)) {
+    const auto& x = mesh.points[r.vertex - 1];
+    Vector_3 q;
+    if (r.entity == ar3::Cad_location::Entity::face) q = g.model().face_point(r.id, r.u, r.v);
+    else if (r.entity == ar3::Cad_location::Entity::edge) q = g.model().edge_point(r.id, r.u);
+    else q = g.model().vertex_point(r.id);
+    EXPECT_LT((q - Vector_3(x[0], x[1], x[2])).norm(), 1e-12) << r.vertex;
+  }
+}
+
+TEST(CadGeometry, ToleratesAVertexLeftOffItsFaceAndNamesIt) {
+  // One cylinder vertex 3.67e-3 inside the cylinder (as a refused projection
+  // leaves it): matched, reported; 0.1 off (beyond 1e-2 x the diagonal): refused, named.
+  ar3::Mesh_data mesh = cube_cylinder_mesh();
+  const ar3::Cad_geometry_3 exact(cube_cylinder_model(), mesh);
+  ar3::Index moved = 0;
+  for (std::size_t t = 0; t < mesh.triangles.size() && !moved; ++t)
+    if (mesh.triangle_refs[t] == 5)
+      for (ar3::Index v : mesh.triangles[t]) {
+        const auto& x = mesh.points[v];
+        if (x[2] > 0.2 && x[2] < 0.8 && std::hypot(x[0], x[1]) > 0.49) moved = v;
+      }
+  ASSERT_NE(moved, 0u);
+  auto shifted = [&](double d) {
+    ar3::Mesh_data m = mesh;
+    const double r = std::hypot(m.points[moved][0], m.points[moved][1]);
+    m.points[moved][0] *= (r - d) / r, m.points[moved][1] *= (r - d) / r;
+    return m;
+  };
+  const ar3::Mesh_data off = shifted(3.67e-3);
+  const ar3::Cad_geometry_3 g(cube_cylinder_model(), off);
+  const ar3::Cad_association::Patch* p5 = nullptr;
+  for (const auto& p : g.association().patches)
+    if (p.patch == 5) p5 = &p;
+  ASSERT_TRUE(p5);
+  EXPECT_EQ(p5->face, 5);
+  EXPECT_EQ(p5->off, 1u);
+  EXPECT_NEAR(p5->off_distance, 3.67e-3, 1e-12);
+  EXPECT_EQ(p5->worst_vertex, moved);
+  EXPECT_LT(p5->max_distance, 1e-12);
+  EXPECT_NE(g.association_text().find("1 vertex off by up to 0.00367"), std::string::npos) << g.association_text();
+  const std::string e = error_of([&] { ar3::Cad_geometry_3 far(cube_cylinder_model(), shifted(0.1)); });
+  EXPECT_NE(e.find("patch 5 ("), std::string::npos) << e;
+  EXPECT_NE(e.find("found no CAD face within 1.73e-06"), std::string::npos) << e;
+}
+
+TEST(CadGeometry, ReadsBackItsOwnOutputWithTheModel) {
+  // Adapt the cube-cylinder on its STEP model (a short run: sizes 0.12, two
+  // size passes), write it, read it back and match it to the same model: every
+  // boundary vertex on its face, nothing left off (issue 17).
+  const ar3::Cad_geometry_3 g(cube_cylinder_model(), cube_cylinder_mesh());
+  const ar3::Boundary_projector projector(g);
+  ar3::Tet_mesh_3 mesh(cube_cylinder_mesh());
+  ar3::Adapt_parameters p;
+  p.max_passes = 2, p.optimization_passes = 1, p.geometry = &projector;
+  const ar3::Adapt_report r =
+      ar3::adapt(mesh, ar3::Analytic_metric_field([](const Vector_3&) { return ar3::Metric_3::isotropic(0.12); }), p);
+  EXPECT_GT(r.total.splits, 0u);
+  const std::string path = temp_path("own-output.mesh");
+  ar3::io::write_mesh(path, mesh.to_mesh_data());
+  const ar3::Mesh_data back = ar3::io::read_mesh(path);
+  std::filesystem::remove(path);
+  const ar3::Cad_geometry_3 again(cube_cylinder_model(), back);
+  for (const auto& q : again.association().patches) {
+    EXPECT_EQ(q.face, q.patch);
+    EXPECT_EQ(q.off, 0u) << "patch " << q.patch;
+    EXPECT_LT(q.max_distance, 1e-12) << "patch " << q.patch;
+  }
+  EXPECT_TRUE(ar3::vertices_off_geometry(back, ar3::Boundary_projector(again), 1e-12).empty());
 }
 
 TEST(CadGeometry, AssociationSideFileLocatesEveryBoundaryVertex) {

@@ -71,6 +71,7 @@
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepClass_FaceClassifier.hxx>
+#include <BRepTopAdaptor_FClass2d.hxx>
 #include <BRepLProp_SLProps.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Builder.hxx>
@@ -116,6 +117,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -304,6 +306,11 @@ class Cad_model_3 {
   /// The diagonal of the model's bounding box, and the largest tolerance of its faces, edges, vertices.
   double diagonal() const { return diagonal_; }
   double tolerance() const { return tolerance_; }
+  /// A lower bound of the distance from p to face f (its bounding box).
+  double face_box_distance(int f, const Vector_3& p) const {
+    const Face_data& d = face_data(f);
+    return (p - p.cwiseMax(d.box_min).cwiseMin(d.box_max)).norm();
+  }
 
   /// The closest point of face f to p, inside the face's trimmed region.
   /// `uv_guess`: a starting (u, v) for surfaces without a closed form (e.g.
@@ -392,6 +399,11 @@ class Cad_model_3 {
     std::vector<int> edges;
     std::vector<Boundary_curve> boundary;
     std::vector<std::pair<std::array<double, 2>, Vector_3>> samples;  // (u, v) and point, inside the face
+    Vector_3 box_min = Vector_3::Constant(-1e300), box_max = Vector_3::Constant(1e300);  // bounding box
+    std::shared_ptr<BRepTopAdaptor_FClass2d> classifier;  // built once per face (not per projection)
+    // Warm start of the general search: the last projection onto this face
+    // (the engine projects points near each other one after the other).
+    mutable std::optional<std::pair<std::array<double, 2>, Vector_3>> last;
   };
   struct Edge_data {
     TopoDS_Edge edge;
@@ -482,6 +494,13 @@ class Cad_model_3 {
       d.surface = new BRepAdaptor_Surface(d.face, Standard_True);
       d.kind = surface_kind(d.surface->GetType());
       BRepTools::UVBounds(d.face, d.umin, d.umax, d.vmin, d.vmax);
+      Bnd_Box face_box;
+      BRepBndLib::Add(d.face, face_box);
+      if (!face_box.IsVoid()) {
+        double x0, y0, z0, x1, y1, z1;
+        face_box.Get(x0, y0, z0, x1, y1, z1);
+        d.box_min = Vector_3(x0, y0, z0), d.box_max = Vector_3(x1, y1, z1);
+      }
       for (TopExp_Explorer x(d.face, TopAbs_EDGE); x.More(); x.Next()) {
         const TopoDS_Edge& e = TopoDS::Edge(x.Current());
         const int id = edges.FindIndex(e);
@@ -508,6 +527,7 @@ class Cad_model_3 {
       d.uv_tolerance = std::max(d.surface->UResolution(tol3), d.surface->VResolution(tol3));
       set_analytic(d);
       d.rectangle = is_rectangle(d);
+      if (!d.rectangle) d.classifier = std::make_shared<BRepTopAdaptor_FClass2d>(d.face, d.uv_tolerance);
       const int n = 9;
       for (int a = 0; a < n; ++a)
         for (int b = 0; b < n; ++b) {
@@ -620,6 +640,7 @@ class Cad_model_3 {
         double best = std::numeric_limits<double>::infinity();
         for (const auto& [uv, x] : d.samples)
           if (const double dd = (x - p).squaredNorm(); dd < best) best = dd, guess = uv;
+        if (d.last && (d.last->second - p).squaredNorm() < best) guess = d.last->first;
       }
       const gp_Pnt P = cad_detail::pnt(p);
       Extrema_GenLocateExtPS local(*d.surface, 1e-13, 1e-13);
@@ -646,6 +667,7 @@ class Cad_model_3 {
       polish(d, p, u, v);
       r.u = u, r.v = v;
       r.point = cad_detail::vec(d.surface->Value(u, v));
+      d.last.emplace(std::array<double, 2>{u, v}, r.point);
       BRepLProp_SLProps props(*d.surface, u, v, 1, 1e-12 * diagonal_);
       if (props.IsNormalDefined()) r.normal = (d.reversed ? -1.0 : 1.0) * cad_detail::vec(props.Normal());
       else r.ambiguous = true;
@@ -705,6 +727,10 @@ class Cad_model_3 {
       const double t = d.uv_tolerance;
       return u >= d.umin - t && u <= d.umax + t && v >= d.vmin - t && v <= d.vmax + t;
     }
+    if (d.classifier) {
+      const TopAbs_State s = d.classifier->Perform(gp_Pnt2d(u, v));
+      return s == TopAbs_IN || s == TopAbs_ON;
+    }
     BRepClass_FaceClassifier c(d.face, gp_Pnt2d(u, v), d.uv_tolerance);
     const TopAbs_State s = c.State();
     return s == TopAbs_IN || s == TopAbs_ON;
@@ -762,15 +788,21 @@ class Cad_model_3 {
 /// How a mesh's boundary was matched to the CAD model.
 struct Cad_association {
   struct Patch {
-    int patch = 0, face = 0;
+    int patch = 0, face = 0;    ///< face: the first (or only) face of `faces`
+    std::vector<int> faces;     ///< the CAD faces the patch lies on (several: a patch over several faces)
     std::size_t vertices = 0;
-    double max_distance = 0.0;  ///< of the patch's vertices to the face
+    double max_distance = 0.0;  ///< of the patch's vertices within the tolerance, to the nearest of its faces
+    std::size_t off = 0;        ///< vertices farther than the tolerance (within the off tolerance)
+    double off_distance = 0.0;  ///< the largest of their distances
+    Index worst_vertex = 0;     ///< 0-based mesh vertex at off_distance (when off > 0)
   };
   struct Ridge {
     int patch_a = 0, patch_b = 0;
     std::vector<int> edges;     ///< the CAD edges the two faces share
     std::size_t vertices = 0;
-    double max_distance = 0.0;  ///< of the ridge's vertices to the nearest of those edges
+    double max_distance = 0.0;  ///< of the ridge's vertices within the tolerance, to the nearest of those edges
+    std::size_t off = 0;        ///< vertices farther than the tolerance (within the off tolerance)
+    double off_distance = 0.0;
   };
   struct Corner {
     Index vertex = 0;  ///< 0-based mesh vertex
@@ -778,6 +810,8 @@ struct Cad_association {
     double distance = 0.0;
   };
   double tolerance = 0.0;
+  double off_tolerance = 0.0;
+  std::size_t free_corners = 0;  ///< corners of the mesh file on no CAD vertex (inside a face or an edge)
   std::vector<Patch> patches;
   std::vector<Ridge> ridges;
   std::vector<Corner> corners;
@@ -787,6 +821,12 @@ struct Cad_match_parameters {
   /// Largest distance of a patch's vertices to its face; ≤ 0: 1e-6 × the
   /// model's diagonal, at least 10 × the model's tolerance.
   double tolerance = 0.0;
+  /// A few vertices of a patch (at most `off_share` of them, at least one)
+  /// may be farther than `tolerance` from the patch's faces, up to this: a
+  /// mesh written by a run whose projection was refused at a vertex (the
+  /// projection puts them back). ≤ 0: 1e-2 × the model's diagonal.
+  double off_tolerance = 0.0;
+  double off_share = 0.05;
 };
 
 namespace cad_detail {
@@ -796,6 +836,7 @@ struct Boundary_topology {
   std::vector<std::vector<int>> patches;  // per mesh vertex
   std::map<std::pair<int, int>, std::set<Index>> ridge_vertices;
   std::vector<Index> corners;  // sorted
+  std::set<Index> given_only;  // corners of the mesh file that the patches and ridges do not make corners
 };
 
 inline Boundary_topology boundary_topology(const Mesh_data& mesh) {
@@ -825,9 +866,11 @@ inline Boundary_topology boundary_topology(const Mesh_data& mesh) {
     t.ridge_vertices[key].insert(e.first);
     t.ridge_vertices[key].insert(e.second);
   }
-  std::set<Index> corners(mesh.corners.begin(), mesh.corners.end());
+  std::set<Index> corners;
   for (Index v = 0; v < mesh.points.size(); ++v)
     if (t.patches[v].size() >= 3 || (ridge_degree[v] > 0 && ridge_degree[v] != 2)) corners.insert(v);
+  for (Index v : mesh.corners)
+    if (v < mesh.points.size() && corners.insert(v).second) t.given_only.insert(v);
   t.corners.assign(corners.begin(), corners.end());
   return t;
 }
@@ -849,17 +892,30 @@ class Cad_geometry_3 {
   Cad_geometry_3(const std::string& path, const Mesh_data& mesh, const Cad_match_parameters& p = {})
       : Cad_geometry_3(std::make_shared<const Cad_model_3>(Cad_model_3::read(path)), mesh, p) {}
 
-  bool has_patch(int patch) const { return face_of_.count(patch) != 0; }
-  /// The closest point of the patch's CAD face to p (trimmed), and its normal.
+  bool has_patch(int patch) const { return faces_of_.count(patch) != 0; }
+  /// The closest point of the patch's CAD faces to p (trimmed), and its normal.
   Surface_projection project(int patch, const Vector_3& p) const {
-    const Cad_location r = model_->project_on_face(face_of(patch), p);
+    const Cad_location r = project_on_patch(patch, p);
     return {r.point, r.normal, r.ambiguous};
+  }
+  /// The closest point of the patch's faces to p: its face's projection, or
+  /// for a patch over several faces the nearest of theirs (face by face).
+  Cad_location project_on_patch(int patch, const Vector_3& p) const {
+    const std::vector<int>& faces = faces_of(patch);
+    if (faces.size() == 1) return model_->project_on_face(faces[0], p);
+    Cad_location best;
+    best.distance = std::numeric_limits<double>::infinity();
+    for (int f : faces) {
+      if (std::isfinite(best.distance) && model_->face_box_distance(f, p) >= best.distance) continue;
+      const Cad_location r = model_->project_on_face(f, p);
+      if (r.distance < best.distance) best = r;
+    }
+    return best;
   }
   /// The principal curvatures of the patch's face at its closest point to p.
   Surface_curvature curvature(int patch, const Vector_3& p) const {
-    const int face = face_of(patch);
-    const Cad_location l = model_->project_on_face(face, p);
-    return model_->curvature(face, l.u, l.v);
+    const Cad_location l = project_on_patch(patch, p);
+    return model_->curvature(l.id, l.u, l.v);
   }
   /// The closest point to p on the CAD edges the faces of patches a and b
   /// share (the ridge between them); nullopt when they share none.
@@ -877,9 +933,12 @@ class Cad_geometry_3 {
     }
     return std::nullopt;
   }
-  int face_of(int patch) const {
-    auto it = face_of_.find(patch);
-    if (it == face_of_.end()) throw Error(model_->source() + ": patch " + std::to_string(patch) + " has no CAD face");
+  /// The (first) CAD face of the patch.
+  int face_of(int patch) const { return faces_of(patch).front(); }
+  /// Every CAD face of the patch.
+  const std::vector<int>& faces_of(int patch) const {
+    auto it = faces_of_.find(patch);
+    if (it == faces_of_.end()) throw Error(model_->source() + ": patch " + std::to_string(patch) + " has no CAD face");
     return it->second;
   }
   const Cad_model_3& model() const { return *model_; }
@@ -891,8 +950,12 @@ class Cad_geometry_3 {
   Cad_location locate(const Vector_3& x, const std::vector<int>& patches) const {
     const double tol = association_.tolerance;
     std::set<int> faces;
+    Cad_location on_face;
     for (int patch : patches)
-      if (has_patch(patch)) faces.insert(face_of(patch));
+      if (has_patch(patch)) {
+        on_face = project_on_patch(patch, x);
+        faces.insert(on_face.id);
+      }
     if (faces.empty()) throw Error("locate: no CAD face for the vertex's patches");
     if (faces.size() >= 2) {
       // The edges all its faces share, or bounding any two of them.
@@ -912,7 +975,7 @@ class Cad_geometry_3 {
         return best;
       }
     }
-    return model_->project_on_face(*faces.begin(), x);
+    return on_face;
   }
 
   /// The association, one line per patch, ridge group and corner.
@@ -921,19 +984,34 @@ class Cad_geometry_3 {
     const Cad_model_3& m = *model_;
     o << "CAD model " << m.source() << ": " << m.face_count() << " faces, " << m.edge_count() << " edges, "
       << m.vertex_count() << " vertices; matched within " << cad_detail::format_number(association_.tolerance) << "\n";
-    for (const auto& p : association_.patches)
-      o << "  patch " << p.patch << " -> face " << p.face << " (" << m.face_kind(p.face) << "), " << p.vertices
-        << " vertices within " << cad_detail::format_number(p.max_distance) << "\n";
+    auto off_text = [&](std::size_t off, double distance) {
+      if (off == 0) return std::string();
+      return "; " + std::to_string(off) + (off == 1 ? " vertex" : " vertices") + " off by up to " +
+             cad_detail::format_number(distance) + " (within " + cad_detail::format_number(association_.off_tolerance) +
+             ": put back on the CAD by the projection)";
+    };
+    for (const auto& p : association_.patches) {
+      o << "  patch " << p.patch << " -> face" << (p.faces.size() > 1 ? "s " : " ");
+      for (std::size_t k = 0; k < p.faces.size(); ++k) o << (k ? "+" : "") << p.faces[k];
+      o << " (";
+      for (std::size_t k = 0; k < p.faces.size(); ++k) o << (k ? ", " : "") << m.face_kind(p.faces[k]);
+      o << "), " << p.vertices << " vertices within " << cad_detail::format_number(p.max_distance)
+        << off_text(p.off, p.off_distance) << "\n";
+    }
     for (const auto& r : association_.ridges) {
       o << "  ridge " << r.patch_a << "|" << r.patch_b << " -> edge";
       for (int e : r.edges) o << " " << e << " (" << m.edge_kind(e) << ")";
-      o << ", " << r.vertices << " vertices within " << cad_detail::format_number(r.max_distance) << "\n";
+      o << ", " << r.vertices << " vertices within " << cad_detail::format_number(r.max_distance)
+        << off_text(r.off, r.off_distance) << "\n";
     }
     double worst = 0.0;
     for (const auto& c : association_.corners) worst = std::max(worst, c.distance);
     o << "  " << association_.corners.size() << " corners -> CAD vertices";
     for (const auto& c : association_.corners) o << " " << c.cad_vertex;
     o << ", within " << cad_detail::format_number(worst) << "\n";
+    if (association_.free_corners)
+      o << "  " << association_.free_corners
+        << " corners of the mesh file on no CAD vertex (inside a face or on an edge; kept where they are)\n";
     return o.str();
   }
 
@@ -964,49 +1042,122 @@ class Cad_geometry_3 {
     if (patch_triangles.empty()) throw Error(m.source() + ": the mesh has no boundary triangles to match with the CAD faces");
 
     std::vector<std::string> problems;
+    const double off_tol = params.off_tolerance > 0.0 ? params.off_tolerance : 1e-2 * m.diagonal();
+    association_.off_tolerance = std::max(off_tol, tol);
     for (const auto& [patch, vertices] : patch_vertices) {
-      // Faces every vertex is near, and the nearest faces for the message.
-      std::vector<std::pair<double, int>> max_distance;  // (max vertex distance, face)
+      const std::size_t n = vertices.size();
+      const std::size_t allowed_off = std::max<std::size_t>(1, std::size_t(params.off_share * double(n)));
+      // Distances of every vertex to every face (faces whose box is farther
+      // than the off tolerance: infinite, not projected).
+      std::vector<std::vector<double>> distance(m.face_count() + 1);
+      std::vector<std::pair<double, int>> max_distance;  // (max vertex distance, face), for the message
       for (int f = 1; f <= m.face_count(); ++f) {
+        distance[f].assign(n, std::numeric_limits<double>::infinity());
         double worst = 0.0;
-        for (Index v : vertices) {
-          worst = std::max(worst, m.project_on_face(f, cad_detail::point(mesh, v)).distance);
-          if (worst > tol && worst > 1e3 * tol) break;  // far: enough for the message
+        for (std::size_t i = 0; i < n; ++i) {
+          const Vector_3 x = cad_detail::point(mesh, vertices[i]);
+          const double box = m.face_box_distance(f, x);
+          if (box > association_.off_tolerance) {
+            worst = std::max(worst, box);
+            continue;
+          }
+          distance[f][i] = m.project_on_face(f, x).distance;
+          worst = std::max(worst, distance[f][i]);
         }
         max_distance.push_back({worst, f});
       }
       std::sort(max_distance.begin(), max_distance.end());
-      std::vector<std::pair<double, int>> candidates;  // (mean centroid distance, face)
-      for (const auto& [d, f] : max_distance) {
-        if (d > tol) break;
+      // A set of faces holds the patch when every vertex is within tol of one
+      // of them, but for at most `allowed_off` within the off tolerance.
+      struct Fit {
+        std::size_t off = 0;
+        double within = 0.0, off_distance = 0.0;
+        Index worst_vertex = 0;
+        bool holds = false;
+      };
+      auto fit = [&](const std::vector<int>& faces) {
+        Fit r;
+        for (std::size_t i = 0; i < n; ++i) {
+          double d = std::numeric_limits<double>::infinity();
+          for (int f : faces) d = std::min(d, distance[f][i]);
+          if (d <= tol) {
+            r.within = std::max(r.within, d);
+          } else {
+            ++r.off;
+            if (!(d <= r.off_distance)) r.off_distance = d, r.worst_vertex = vertices[i];
+          }
+        }
+        r.holds = r.off == 0 || (r.off <= allowed_off && r.off_distance <= association_.off_tolerance);
+        return r;
+      };
+      // One face: those that hold it, fewest off vertices first, then the
+      // nearest to the triangles' centroids.
+      std::vector<std::tuple<std::size_t, double, int>> candidates;  // (off, mean centroid distance, face)
+      for (int f = 1; f <= m.face_count(); ++f) {
+        const Fit r = fit({f});
+        if (!r.holds) continue;
         double sum = 0.0;
         for (std::size_t t : patch_triangles[patch]) {
           const auto& tr = mesh.triangles[t];
           const Vector_3 c = (cad_detail::point(mesh, tr[0]) + cad_detail::point(mesh, tr[1]) + cad_detail::point(mesh, tr[2])) / 3.0;
           sum += m.project_on_face(f, c).distance;
         }
-        candidates.push_back({sum / double(patch_triangles[patch].size()), f});
+        candidates.push_back({r.off, sum / double(patch_triangles[patch].size()), f});
       }
       std::sort(candidates.begin(), candidates.end());
-      const std::string name = "patch " + std::to_string(patch) + " (" + std::to_string(vertices.size()) + " vertices)";
-      if (candidates.empty()) {
+      const std::string name = "patch " + std::to_string(patch) + " (" + std::to_string(n) + " vertices)";
+      // Several faces (a patch over several CAD faces): greedily the face
+      // holding most of the vertices no chosen face holds yet.
+      std::vector<int> several;
+      {
+        std::vector<bool> held(n, false);
+        while (true) {
+          int best = 0;
+          std::size_t best_count = 0;
+          for (int f = 1; f <= m.face_count(); ++f) {
+            if (std::find(several.begin(), several.end(), f) != several.end()) continue;
+            std::size_t count = 0;
+            for (std::size_t i = 0; i < n; ++i) count += !held[i] && distance[f][i] <= tol;
+            if (count > best_count) best_count = count, best = f;
+          }
+          if (best_count == 0) break;
+          several.push_back(best);
+          for (std::size_t i = 0; i < n; ++i) held[i] = held[i] || distance[best][i] <= tol;
+        }
+        std::sort(several.begin(), several.end());
+      }
+      const Fit several_fit = fit(several);
+      // In this order: one face holding every vertex; several faces holding
+      // every vertex; one face with a few vertices off; several with a few off.
+      std::vector<int> faces;
+      const bool one_exact = !candidates.empty() && std::get<0>(candidates[0]) == 0;
+      if (one_exact || (!candidates.empty() && !(several.size() >= 2 && several_fit.off == 0))) {
+        if (candidates.size() >= 2 && std::get<0>(candidates[1]) == std::get<0>(candidates[0]) &&
+            std::get<1>(candidates[1]) <= std::get<1>(candidates[0]) + tol) {
+          problems.push_back(name + " is ambiguous: it lies on CAD faces " + std::to_string(std::get<2>(candidates[0])) +
+                             " and " + std::to_string(std::get<2>(candidates[1])) + " alike");
+          continue;
+        }
+        faces = {std::get<2>(candidates[0])};
+      } else if (several.size() >= 2 && several_fit.holds) {
+        faces = several;
+      } else {
         std::string nearest;
         for (std::size_t k = 0; k < std::min<std::size_t>(2, max_distance.size()); ++k)
           nearest += (k ? ", face " : "face ") + std::to_string(max_distance[k].second) + " at " + format_number(max_distance[k].first);
-        problems.push_back(name + " found no CAD face within " + format_number(tol) + " (nearest: " + nearest + ")");
+        std::string together;
+        if (several.size() >= 2) {
+          together = "; faces ";
+          for (std::size_t k = 0; k < several.size(); ++k) together += (k ? "+" : "") + std::to_string(several[k]);
+          together += " together leave " + std::to_string(several_fit.off) + " vertices farther (vertex " +
+                      std::to_string(several_fit.worst_vertex + 1) + " at " + format_number(several_fit.off_distance) + ")";
+        }
+        problems.push_back(name + " found no CAD face within " + format_number(tol) + " (nearest: " + nearest + together + ")");
         continue;
       }
-      if (candidates.size() >= 2 && candidates[1].first <= candidates[0].first + tol) {
-        problems.push_back(name + " is ambiguous: it lies on CAD faces " + std::to_string(candidates[0].second) + " and " +
-                           std::to_string(candidates[1].second) + " alike");
-        continue;
-      }
-      const int f = candidates[0].second;
-      face_of_[patch] = f;
-      double worst = 0.0;
-      for (const auto& [d, g] : max_distance)
-        if (g == f) worst = d;
-      association_.patches.push_back({patch, f, vertices.size(), worst});
+      const Fit r = fit(faces);
+      faces_of_[patch] = faces;
+      association_.patches.push_back({patch, faces.front(), faces, n, r.within, r.off, r.off_distance, r.worst_vertex});
     }
     if (!problems.empty()) {
       std::string text = m.source() + ": the CAD model does not match the mesh's boundary:";
@@ -1019,23 +1170,38 @@ class Cad_geometry_3 {
       Cad_association::Ridge r;
       r.patch_a = key.first, r.patch_b = key.second;
       r.vertices = vertices.size();
-      const int fa = face_of(key.first), fb = face_of(key.second);
-      for (int e : m.face_edges(fa)) {
-        const auto& ef = m.edge_faces(e);
-        if (std::find(ef.begin(), ef.end(), fb) != ef.end()) r.edges.push_back(e);
-      }
+      const std::vector<int>& fa = faces_of(key.first);
+      const std::vector<int>& fb = faces_of(key.second);
+      for (int a : fa)
+        for (int e : m.face_edges(a)) {
+          const auto& ef = m.edge_faces(e);
+          bool shared = false;
+          for (int b : fb) shared = shared || (b != a && std::find(ef.begin(), ef.end(), b) != ef.end());
+          if (shared && std::find(r.edges.begin(), r.edges.end(), e) == r.edges.end()) r.edges.push_back(e);
+        }
+      std::sort(r.edges.begin(), r.edges.end());
       const std::string name = "ridge between patches " + std::to_string(key.first) + " and " + std::to_string(key.second);
       if (r.edges.empty()) {
-        problems.push_back(name + ": CAD faces " + std::to_string(fa) + " and " + std::to_string(fb) + " share no edge");
+        problems.push_back(name + ": CAD faces " + std::to_string(fa.front()) + " and " + std::to_string(fb.front()) +
+                           " share no edge");
         continue;
       }
+      Index worst = 0;
       for (Index v : vertices) {
         double d = std::numeric_limits<double>::infinity();
         for (int e : r.edges) d = std::min(d, m.project_on_edge(e, cad_detail::point(mesh, v)).distance);
-        r.max_distance = std::max(r.max_distance, d);
+        if (d <= tol) {
+          r.max_distance = std::max(r.max_distance, d);
+        } else {
+          ++r.off;
+          if (!(d <= r.off_distance)) r.off_distance = d, worst = v;
+        }
       }
-      if (r.max_distance > tol)
-        problems.push_back(name + ": a vertex is " + format_number(r.max_distance) + " from the CAD edges the faces share");
+      const std::size_t allowed_off = std::max<std::size_t>(1, std::size_t(params.off_share * double(vertices.size())));
+      if (r.off > 0 && (r.off > allowed_off || r.off_distance > association_.off_tolerance))
+        problems.push_back(name + ": " + std::to_string(r.off) + " vertices farther than " + format_number(tol) +
+                           " from the CAD edges the faces share (vertex " + std::to_string(worst + 1) + " at " +
+                           format_number(r.off_distance) + ")");
       association_.ridges.push_back(std::move(r));
     }
     // Corners: the nearest CAD vertex of the corner's faces.
@@ -1046,6 +1212,12 @@ class Cad_geometry_3 {
       c.distance = std::numeric_limits<double>::infinity();
       for (int k = 1; k <= m.vertex_count(); ++k)
         if (const double d = (m.vertex_point(k) - x).norm(); d < c.distance) c.distance = d, c.cad_vertex = k;
+      if (!(c.distance <= tol) && topo.given_only.count(v)) {
+        // A corner the file gives (e.g. where a run found a sharp angle
+        // inside a face) but the patches do not make: not a CAD vertex; kept.
+        ++association_.free_corners;
+        continue;
+      }
       if (!(c.distance <= tol))
         problems.push_back("corner at mesh vertex " + std::to_string(v + 1) + " is " + format_number(c.distance) +
                            " from the nearest CAD vertex (" + std::to_string(c.cad_vertex) + ")");
@@ -1059,7 +1231,7 @@ class Cad_geometry_3 {
   }
 
   std::shared_ptr<const Cad_model_3> model_;
-  std::map<int, int> face_of_;
+  std::map<int, std::vector<int>> faces_of_;
   Cad_association association_;
 };
 static_assert(Surface_geometry_3<Cad_geometry_3>);

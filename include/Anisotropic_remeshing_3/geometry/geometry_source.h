@@ -80,8 +80,12 @@ class Geometry_file {
     } else if (cad_) {
 #ifdef AR3_HAVE_OCCT
       d += "CAD model";
-      for (const auto& p : cad_->association().patches)
-        d += ", patch " + std::to_string(p.patch) + " face " + std::to_string(p.face) + " " + cad_->model().face_kind(p.face);
+      for (const auto& p : cad_->association().patches) {
+        std::string ids, kinds;
+        for (std::size_t k = 0; k < p.faces.size(); ++k)
+          ids += (k ? "+" : "") + std::to_string(p.faces[k]), kinds += (k ? "+" : "") + cad_->model().face_kind(p.faces[k]);
+        d += ", patch " + std::to_string(p.patch) + (p.faces.size() > 1 ? " faces " : " face ") + ids + " " + kinds;
+      }
 #endif
     } else {
       d += "reference triangulation";
