@@ -16,6 +16,7 @@
 #include <Anisotropic_remeshing_3/concepts.h>
 #include <Anisotropic_remeshing_3/metric_fields/gradation.h>
 #include <Anisotropic_remeshing_3/metric_fields/vertex_metric_field.h>
+#include <Anisotropic_remeshing_3/operators/boundary_repair.h>
 #include <Anisotropic_remeshing_3/operators/cavity.h>
 #include <Anisotropic_remeshing_3/operators/collapse_edge.h>
 #include <Anisotropic_remeshing_3/operators/remeshing_context.h>
@@ -64,6 +65,11 @@ struct Adapt_parameters {
   const Boundary_projector* initial_surface = nullptr;
   bool keep_boundary = false;  ///< leave boundary vertices, edges and faces untouched (--nosurf)
   double convergence_ratio = 1e-3;  ///< stop size passes when splits + collapses ≤ this × vertices
+  /// Growth guard: stop growing (no more size passes, no splits after) once
+  /// the mesh has more than this × the vertices its metric's complexity
+  /// predicts on the current mesh (2 per unit of ∫ √det M) and more than 1000.
+  /// 0: never (ar3 adapt: 4).
+  double max_vertex_ratio = 0.0;
 };
 
 /// What one pass did and how the mesh stands after it.
@@ -83,6 +89,7 @@ struct Adapt_report {
   double seconds = 0.0;
   bool converged = false;
   std::size_t gradation_sweeps = 0;
+  std::string stopped;  ///< why the growth guard stopped the size passes (empty: it did not)
 };
 
 /// Hooks: a line of progress per pass, and an optional validity check.
@@ -255,7 +262,7 @@ void project_boundary_vertices(Context& ctx) {
     const int np = vertex_patches(mesh, v, ctx.ball, patches);
     const Vector_3 x = mesh.point(v);
     std::optional<Vector_3> target;
-    if (cls == Vertex_class::surface && np == 1) {
+    if (np == 1) {  // (a ridge inside one patch too: its face is the geometry)
       if (!g->has_patch(patches[0])) continue;
       target = project_on(Local_surface{Local_surface::Kind::geometry, patches[0]}, g, x);
     } else if (cls == Vertex_class::ridge && np == 2) {
@@ -274,6 +281,11 @@ void project_boundary_vertices(Context& ctx) {
     if (!target || *target == x) continue;
     bool moved = false;
     for (double fraction : {1.0, 0.5, 0.25}) {
+      if (fraction == 0.5 && repair_off_surface_vertex(ctx, v, *target) != Boundary_repair::none) {  // boundary_repair.h
+        ++ctx.counts().projections;
+        moved = true;
+        break;
+      }
       const Vector_3 p = fraction == 1.0 ? *target : Vector_3(x + fraction * (*target - x));
       bool positive = true;
       for (Index t : ctx.ball)
@@ -292,6 +304,25 @@ void project_boundary_vertices(Context& ctx) {
     }
     if (!moved) ++ctx.counts().projections_refused;
   }
+}
+
+/// The growth guard (Adapt_parameters::max_vertex_ratio): the reason to stop, or "".
+template <class Context>
+std::string growth_guard(Context& ctx, double ratio) {
+  auto& mesh = ctx.mesh();
+  if (!(ratio > 0.0) || mesh.number_of_vertices() <= 1000) return "";
+  double complexity = 0.0;
+  for (Index t = 0; t < mesh.tet_capacity(); ++t)
+    if (mesh.is_tet_alive(t)) {
+      const auto tv = mesh.tet_vertices(t);
+      complexity += metric_volume({mesh.point(tv[0]), mesh.point(tv[1]), mesh.point(tv[2]), mesh.point(tv[3])},
+                                  {ctx.metric(tv[0]), ctx.metric(tv[1]), ctx.metric(tv[2]), ctx.metric(tv[3])});
+    }
+  if (double(mesh.number_of_vertices()) <= ratio * 2.0 * complexity) return "";
+  return std::to_string(mesh.number_of_vertices()) + " vertices, more than " + std::to_string(ratio).substr(0, 4) +
+         " x the " + std::to_string(std::size_t(2.0 * complexity)) +
+         " the metric's complexity predicts: stopped growing (a metric the mesh cannot follow, e.g. a surface metric "
+         "without hmin)";
 }
 
 template <class Mesh, class Field>
@@ -346,6 +377,10 @@ Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
     // Renumber along the space-filling curve now and then: locality of memory.
     if ((pass % 4) == 3) ctx.renumber(mesh.compact());
     const Pass_report r = finish_pass(pass + 1, false, before);
+    if (report.stopped = growth_guard(ctx, p.max_vertex_ratio); !report.stopped.empty()) {
+      ++pass;
+      break;
+    }
     // Converged when size operations touch fewer than 1 vertex in 1000.
     if (double(r.counts.splits + r.counts.collapses) <= p.convergence_ratio * double(r.vertices)) {
       report.converged = true;
@@ -363,9 +398,10 @@ Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
     collect_edges(ctx, edges, unit_share);
     collapse_short_edges(ctx, cavity, edges);
     collect_edges(ctx, edges, unit_share);
-    split_long_edges(ctx, cavity, edges);
+    if (report.stopped.empty()) split_long_edges(ctx, cavity, edges);
     swap_bad_tets(ctx, cavity, p.swap_quality, p.boundary_swaps);
     smooth_vertices(ctx, p.smoothing_sweeps);
+    project_boundary_vertices(ctx);  // what the pass's splits left off the geometry
     finish_pass(pass + k + 1, true, before);
   }
   ctx.renumber(mesh.compact());
