@@ -303,6 +303,11 @@ cmp -s cube.mesh "$source_dir/data/cube-linear-00.mesh" || fail "loop changed it
 run error-wrong-size 1 "$ar3" error loop.mesh --field tanh-plane --solution u.sol
 expect_in error-wrong-size "u.sol"
 
+section "sizes that cannot fit: refused before any work"
+run too-many-elements 1 "$ar3" adapt cube.mesh --hmax 1e-4 -o bad.mesh
+expect_in too-many-elements "more than --max-elements"
+[[ -e bad.mesh ]] && fail "a refused run wrote bad.mesh"
+
 section "surfaces: --geometry, --hausd, --nosurf, ar3 distance"
 cp "$source_dir/data/cube-cylinder.mesh" cc.mesh
 printf '# the quarter cylinder of the UGAWG case\npatch 5 cylinder 0 0 0  0 0 1  0.5\n' > cc.geometry
@@ -326,7 +331,7 @@ run cc-discrete-distance 0 "$ar3" distance cc-disc.mesh --geometry cc.geometry
 d=$(largest_vertex_distance cc-discrete-distance.log)
 awk -v d="$d" 'BEGIN { exit !(d != "" && d + 0 <= 2e-2) }' || fail "discrete surface: a patch-5 vertex is $d from the cylinder"
 # The surface metric alone (as mmg3d -hausd): the deviation falls below the input's.
-run cc-hausd 0 "$ar3" adapt cc.mesh --hausd 0.002 --max-passes 4 --geometry cc.geometry -o cc-hausd.mesh
+run cc-hausd 0 "$ar3" adapt cc.mesh --hausd 0.002 --max-passes 4 --geometry cc.geometry --quadric-fit -o cc-hausd.mesh
 expect_in cc-hausd "surface metric: Hausdorff tolerance 0.002"
 run cc-hausd-distance 0 "$ar3" distance cc-hausd.mesh --geometry cc.geometry
 c_in=$(sed -n 's/^total.*centroids \([^ ]*\) .*/\1/p' cc-geometry-distance.log)
@@ -405,6 +410,11 @@ else
   run cad-curvature-needs-hausd 2 "$ar3" adapt cc.mesh --hmax 0.2 --geometry cube-cylinder.step --cad-curvature -o bad.mesh
   run cad-association-needs-cad 2 "$ar3" adapt cc.mesh --hmax 0.2 --geometry cc.geometry --cad-association x.cad -o bad.mesh
   [[ -e bad.mesh ]] && fail "a refused CAD run wrote bad.mesh"
+  # A patch over several CAD faces (the six planar sides as patch 9): accepted.
+  awk 'BEGIN { t = 0 } /^Triangles/ { t = 1; print; next } t == 1 { print; t = 2; next }
+       t == 2 && NF == 4 { if ($4 != 5) $4 = 9; print; next } { t = 0; print }' cc.mesh > cc-merged.mesh
+  run cad-multi-face 0 "$ar3" distance cc-merged.mesh --geometry cube-cylinder.step
+  expect_in cad-multi-face "patch 9 -> faces 1+2+3+4+6+7"
 fi
 
 section "boundary layers: ar3 layers, ar3 metric --boundary-layer"

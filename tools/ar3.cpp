@@ -690,7 +690,11 @@ int run_adapt(const Arguments& a) {
   const std::string cad_out = a.get("--cad-association");
   if (a.has("--cad-association") && cad_out.empty()) throw Usage_error{"--cad-association needs a file name"};
   // --exact-curvature: the geometry's own curvatures (analytic or CAD) for the surface metric.
-  const bool exact_curvature = cad_curvature || a.has("--exact-curvature");
+  const bool quadric_fit = a.has("--quadric-fit");
+  if (quadric_fit && (cad_curvature || a.has("--exact-curvature")))
+    throw Usage_error{"--quadric-fit and --exact-curvature (--cad-curvature): give one of them"};
+  if (quadric_fit && !hausd) throw Usage_error{"--quadric-fit is the curvature of the surface metric: it needs --hausd"};
+  bool exact_curvature = cad_curvature || a.has("--exact-curvature");
   if (exact_curvature && !hausd) throw Usage_error{"--exact-curvature is the curvature of the surface metric: it needs --hausd"};
   if (exact_curvature && geometry_path.empty())
     throw Usage_error{"--exact-curvature needs a --geometry of analytic surfaces (.geometry) or a CAD model"};
@@ -756,14 +760,30 @@ int run_adapt(const Arguments& a) {
   // (default: a tenth of the bounding-box diagonal) graded from the surface.
   std::optional<ar3::Background_metric_field> surface_field;
   ar3::Surface_metric_report surface_report;
+  double surface_hmin = 0.0;
   if (hausd) {
+    // The geometric sizes' default bounds, relative to the model's size
+    // (doc/surfaces.md): hmax = diagonal / 10, hmin = diagonal / 1000 (as
+    // mmg3d's defaults); --hmin/--hmax override them. They bound the surface
+    // metric only: a --metric or --ugawg metric is bounded by --hmin/--hmax alone.
+    const double diagonal = ar3::detail::bounding_box_diagonal(input);
     double hmax = p.hmax;
     if (!std::isfinite(hmax)) {
-      hmax = 0.1 * ar3::detail::bounding_box_diagonal(input);
+      hmax = 0.1 * diagonal;
       if (source.solution_path.empty() && source.ugawg_case.empty()) p.hmax = hmax;
     }
-    const ar3::Surface_metric_parameters sp{.hausdorff = hausd_eps, .hmin = p.hmin, .hmax = hmax};
+    surface_hmin = a.has("--hmin") ? p.hmin : std::min(1e-3 * diagonal, hmax);
+    const ar3::Surface_metric_parameters sp{.hausdorff = hausd_eps, .hmin = surface_hmin, .hmax = hmax,
+                                            .ridge_angle_degrees = classification.ridge_angle_degrees};
     std::vector<ar3::Metric_3> sm;
+    // A geometry that knows its curvatures (analytic surfaces, a CAD model)
+    // gives them by default: the metric then follows the geometry, not the
+    // facets of the current mesh, and repeating a run is nearly a fixed point.
+    bool curvature_known = geometry && geometry->analytic();
+#ifdef AR3_HAVE_OCCT
+    curvature_known = curvature_known || (geometry && geometry->cad());
+#endif
+    if (!quadric_fit && curvature_known) exact_curvature = true;
     if (exact_curvature && !geometry->analytic() && !ar3::is_cad_model_path(geometry_path))
       throw Usage_error{"--exact-curvature needs a --geometry of analytic surfaces (.geometry) or a CAD model, not " +
                         geometry_path};
@@ -814,15 +834,15 @@ int run_adapt(const Arguments& a) {
     if (hausd)
       std::cout << "surface metric: Hausdorff tolerance " << surface_report.hausdorff
                 << " (input surface deviation " << surface_report.input_deviation << "), "
-                << surface_report.surface_vertices << " boundary vertices, hmax " << (std::isfinite(p.hmax) ? p.hmax : 0.1 * ar3::detail::bounding_box_diagonal(input))
-                << ", hgrad " << p.hgrad << "\n";
+                << surface_report.surface_vertices << " boundary vertices, hmin " << surface_hmin << ", hmax "
+                << (std::isfinite(p.hmax) ? p.hmax : 0.1 * ar3::detail::bounding_box_diagonal(input)) << ", hgrad "
+                << p.hgrad << "\n";
     if (geometry) std::cout << "geometry: " << geometry->description() << "\n";
 #ifdef AR3_HAVE_OCCT
     if (geometry && geometry->cad()) std::cout << geometry->cad()->association_text();
 #endif
     if (exact_curvature) std::cout << "surface metric: principal curvatures of the geometry (not the quadric fit)\n";
     if (p.keep_boundary) std::cout << "boundary kept as it is (--nosurf)\n";
-    std::cout << ar3::pass_line_header(cycles > 1) << "\n";
   }
   ar3::Cycle_callbacks cb;
   if (!quiet)
@@ -853,25 +873,52 @@ int run_adapt(const Arguments& a) {
 
   std::vector<ar3::Metric_3> final_metrics;
   std::vector<ar3::Adapt_report> reports;
+  // The size the metric asks for, before any work (its complexity at the
+  // input's vertices, sizes bounded as adapt() bounds them): refused above
+  // --max-elements; and the growth guard of adapt() at 4 x that.
+  const double max_elements = a.real("--max-elements", 5e7);
+  if (!(max_elements > 0.0)) throw Usage_error{"--max-elements: expected a positive number, got " + a.get("--max-elements")};
+  p.max_vertex_ratio = a.real("--max-vertex-ratio", 4.0);
+  if (!(p.max_vertex_ratio >= 0.0)) throw Usage_error{"--max-vertex-ratio: expected a number >= 0 (0: no guard)"};
+  auto run = [&](const auto& field, int n) {
+    const ar3::Bounded_metric_field bounded(field, p.hmin, p.hmax, p.max_anisotropy);
+    std::vector<ar3::Metric_3> m(input.points.size());
+    for (ar3::Index v = 0; v < m.size(); ++v)
+      m[v] = bounded.vertex_metric(v, ar3::Vector_3(input.points[v][0], input.points[v][1], input.points[v][2]));
+    const double complexity = ar3::metric_complexity(input, m);
+    const double tets = complexity / 0.11785113019775792;  // the regular unit tet's volume
+    if (!quiet) std::cout << "predicted size: ~" << std::llround(tets) << " tets (complexity " << complexity << ")\n";
+    if (!(tets <= max_elements)) {
+      char text[400];
+      std::snprintf(text, sizeof text,
+                    "%s: the metric asks for about %.3g tetrahedra (complexity %.3g; about %.3g GB at ~400 bytes per "
+                    "tet), more than --max-elements %.3g: coarsen the metric (--hmin, --hmax, --metric-scale) or raise "
+                    "--max-elements",
+                    in.c_str(), tets, complexity, tets * 400.0 / 1e9, max_elements);
+      throw ar3::Error(text);
+    }
+    if (!quiet) std::cout << ar3::pass_line_header(cycles > 1) << "\n";
+    reports = ar3::adapt_cycles(mesh, field, p, n, cb, &final_metrics, fields);
+  };
   if (bl_field && solution_field) {
-    reports = ar3::adapt_cycles(mesh, ar3::Intersection_metric_field(*bl_field, *solution_field), p, 1, cb,
-                                &final_metrics, fields);
+    run(ar3::Intersection_metric_field(*bl_field, *solution_field), 1);
   } else if (bl_field) {
-    reports = ar3::adapt_cycles(mesh, *bl_field, p, cycles, cb, &final_metrics, fields);
+    run(*bl_field, cycles);
   } else if (solution_field) {
-    reports = ar3::adapt_cycles(mesh, *solution_field, p, 1, cb, &final_metrics, fields);
+    run(*solution_field, 1);
   } else if (!source.ugawg_case.empty() && surface_field) {
     const auto volume = analytic_metric(source);
-    reports = ar3::adapt_cycles(mesh, ar3::Intersection_metric_field(volume, *surface_field), p, cycles, cb,
-                                &final_metrics, fields);
+    run(ar3::Intersection_metric_field(volume, *surface_field), cycles);
   } else if (!source.ugawg_case.empty()) {
-    reports = ar3::adapt_cycles(mesh, analytic_metric(source), p, cycles, cb, &final_metrics, fields);
+    run(analytic_metric(source), cycles);
   } else if (surface_field) {
-    reports = ar3::adapt_cycles(mesh, *surface_field, p, cycles, cb, &final_metrics, fields);
+    run(*surface_field, cycles);
   } else {
-    reports = ar3::adapt_cycles(mesh, ar3::Analytic_metric_field([](const ar3::Vector_3&) { return ar3::Metric_3(); }),
-                                p, cycles, cb, &final_metrics, fields);
+    run(ar3::Analytic_metric_field([](const ar3::Vector_3&) { return ar3::Metric_3(); }), cycles);
   }
+  for (std::size_t c = 0; c < reports.size(); ++c)
+    if (!reports[c].stopped.empty())
+      std::cout << "growth guard (cycle " << c + 1 << "): " << reports[c].stopped << "\n";
 
   std::vector<ar3::Index> old_to_new;
   const ar3::Mesh_data result = mesh.to_mesh_data(&old_to_new);
@@ -916,9 +963,20 @@ int run_adapt(const Arguments& a) {
   double seconds = 0.0;
   ar3::Operation_counts total;
   for (const auto& r : reports) seconds += r.seconds, total += r.total;
-  if (geometry)
+  if (geometry) {
     std::cout << "projection onto the geometry: " << total.projections << " vertices moved onto it, "
               << total.projections_refused << " refused (a tet would have been inverted; the point stayed nearer the straight one)\n";
+    const auto off = ar3::vertices_off_geometry(result, geometry->projector(),
+                                                1e-9 * ar3::detail::bounding_box_diagonal(result));
+    if (!off.empty()) {
+      std::cout << "  " << off.size() << " boundary vertices left off the geometry (written where they are; a later "
+                << "run with the same --geometry puts them back):";
+      for (std::size_t k = 0; k < off.size() && k < 10; ++k)
+        std::cout << (k ? "," : "") << " vertex " << off[k].vertex + 1 << " (patch " << off[k].patch << ") at "
+                  << off[k].distance;
+      std::cout << (off.size() > 10 ? ", ...\n" : "\n");
+    }
+  }
   std::cout << "wrote " << out << (solution_out.empty() ? "" : " and " + solution_out)
             << (json_out.empty() ? "" : " and " + json_out) << " (" << seconds << " s)\n"
             << out << " (metric: " << metric_name << ")\n"
@@ -1184,6 +1242,12 @@ std::vector<Command> commands() {
            {{"--hmin", "-hmin"}, Arity::value, "H", "smallest size allowed (default: none)"},
            {{"--hmax", "-hmax"}, Arity::value, "H", "largest size allowed (default: none)"},
            {{"--max-passes"}, Arity::value, "N", "size passes per cycle at most (default 10)"},
+           {{"--max-elements"}, Arity::value, "N",
+            "refuse, before any work, a metric whose complexity asks for more than N tets\n"
+            "(default 5e7, about 20 GB at ~400 bytes per tet)"},
+           {{"--max-vertex-ratio"}, Arity::value, "R",
+            "growth guard: stop growing when the mesh has more than R x the vertices its metric's\n"
+            "complexity predicts (2 per unit; default 4; 0: no guard)"},
            {{"--cycles"},
             Arity::value,
             "N",
@@ -1205,12 +1269,17 @@ std::vector<Command> commands() {
            {{"--hausd", "-hausd"},
             Arity::value,
             "EPS",
-            "surface metric (quadric fit, eqs. 8-10) for a distance EPS between the mesh and the surface,\n"
+            "surface metric (eqs. 8-10; the geometry's curvatures, else a quadric fit) for a distance\n"
+            "EPS between the mesh and the surface,\n"
             "intersected with the volume metric; 'input': the input surface's own deviation. Without\n"
             "a volume metric, sizes away from the surface are hmax (default: bounding-box diagonal / 10)\n"
-            "and --hgrad defaults to 1.3"},
+            "and --hgrad defaults to 1.3. The surface metric's sizes are at least hmin (default:\n"
+            "bounding-box diagonal / 1000; --hmin overrides it) and never fitted across a ridge (--angle)"},
            {{"--exact-curvature"}, Arity::flag, "", "with --hausd and a --geometry of analytic surfaces or a CAD model: the surface\n"
-                                                    "metric from the geometry's principal curvatures instead of the quadric fit"},
+                                                    "metric from the geometry's principal curvatures instead of the quadric fit\n"
+                                                    "(the default with such a geometry)"},
+           {{"--quadric-fit"}, Arity::flag, "", "with --hausd: the surface metric from the quadric fit of the mesh's own surface\n"
+                                                "even when the --geometry gives curvatures"},
            {{"--cad-curvature"}, Arity::flag, "", "with --hausd and a CAD --geometry: the CAD faces' principal curvatures\n"
             "instead of the quadric fit"},
            {{"--cad-association"}, Arity::value, "FILE", "with a CAD --geometry: write per boundary vertex its CAD face (u, v),\n"

@@ -253,6 +253,39 @@ inline std::string surface_distance_json(const Surface_distance_report& r) {
   return j;
 }
 
+/// A boundary vertex off its patch's geometry (vertices_off_geometry()).
+struct Vertex_off_geometry {
+  Index vertex = 0;  ///< 0-based
+  int patch = 0;
+  double distance = 0.0;
+};
+
+/// The boundary vertices of `mesh` farther than `tolerance` from the geometry
+/// of one of their patches, farthest first (a vertex once, at its largest
+/// distance): what a run could not put back on the geometry.
+template <Surface_geometry_3 G>
+std::vector<Vertex_off_geometry> vertices_off_geometry(const Mesh_data& mesh, const G& g, double tolerance) {
+  std::vector<Vertex_off_geometry> off;
+  std::set<std::pair<Index, int>> seen;
+  std::map<Index, std::size_t> slot;
+  for (std::size_t k = 0; k < mesh.triangles.size(); ++k) {
+    const int patch = k < mesh.triangle_refs.size() ? mesh.triangle_refs[k] : 0;
+    if (!g.has_patch(patch)) continue;
+    for (Index v : mesh.triangles[k]) {
+      if (v >= mesh.points.size() || !seen.insert({v, patch}).second) continue;
+      const Vector_3 x(mesh.points[v][0], mesh.points[v][1], mesh.points[v][2]);
+      const Surface_projection q = g.project(patch, x);
+      const double d = (q.point - x).norm();
+      if (!(d > tolerance)) continue;
+      auto it = slot.find(v);
+      if (it == slot.end()) slot[v] = off.size(), off.push_back({v, patch, d});
+      else if (d > off[it->second].distance) off[it->second] = {v, patch, d};
+    }
+  }
+  std::sort(off.begin(), off.end(), [](const auto& x, const auto& y) { return x.distance > y.distance; });
+  return off;
+}
+
 }  // namespace Anisotropic_remeshing_3
 
 #endif
