@@ -912,10 +912,24 @@ class Cad_geometry_3 {
     }
     return best;
   }
-  /// The principal curvatures of the patch's face at its closest point to p.
+  /// The principal curvatures of the patch's face at its closest point to p;
+  /// for a patch over several faces, at a point on two of them (within the
+  /// matching tolerance: an edge between them, e.g. a wing's tip edge), the
+  /// most curved of those faces.
   Surface_curvature curvature(int patch, const Vector_3& p) const {
+    const std::vector<int>& faces = faces_of(patch);
     const Cad_location l = project_on_patch(patch, p);
-    return model_->curvature(l.id, l.u, l.v);
+    Surface_curvature best = model_->curvature(l.id, l.u, l.v);
+    if (faces.size() == 1) return best;
+    auto size = [](const Surface_curvature& c) { return c.defined ? std::max(std::abs(c.k_max), std::abs(c.k_min)) : -1.0; };
+    for (int f : faces) {
+      if (f == l.id || model_->face_box_distance(f, p) > l.distance + association_.tolerance) continue;
+      const Cad_location o = model_->project_on_face(f, p);
+      if (!(o.distance <= l.distance + association_.tolerance)) continue;
+      const Surface_curvature c = model_->curvature(f, o.u, o.v);
+      if (size(c) > size(best)) best = c;
+    }
+    return best;
   }
   /// The closest point to p on the CAD edges the faces of patches a and b
   /// share (the ridge between them); nullopt when they share none.

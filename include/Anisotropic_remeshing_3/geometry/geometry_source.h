@@ -81,10 +81,19 @@ class Geometry_file {
 #ifdef AR3_HAVE_OCCT
       d += "CAD model";
       for (const auto& p : cad_->association().patches) {
+        // Appended piece by piece (GCC 12 warns, -Wrestrict, on "literal" + string temporaries).
         std::string ids, kinds;
-        for (std::size_t k = 0; k < p.faces.size(); ++k)
-          ids += (k ? "+" : "") + std::to_string(p.faces[k]), kinds += (k ? "+" : "") + cad_->model().face_kind(p.faces[k]);
-        d += ", patch " + std::to_string(p.patch) + (p.faces.size() > 1 ? " faces " : " face ") + ids + " " + kinds;
+        for (std::size_t k = 0; k < p.faces.size(); ++k) {
+          if (k) ids += '+', kinds += '+';
+          ids += std::to_string(p.faces[k]);
+          kinds += cad_->model().face_kind(p.faces[k]);
+        }
+        d += ", patch ";
+        d += std::to_string(p.patch);
+        d += p.faces.size() > 1 ? " faces " : " face ";
+        d += ids;
+        d += ' ';
+        d += kinds;
       }
 #endif
     } else {
