@@ -204,4 +204,22 @@ TEST(Adapt, SmallRunWithGradationAndBounds) {
   EXPECT_TRUE(on_patch_planes(after, o));
 }
 
+TEST(Adapt, GrowthGuardStopsARunPastItsPredictedSize) {
+  // A uniform size 0.1 on the unit cube: ~2 x 1000 vertices predicted. With
+  // the guard at 0.3 x that (a run pretending its metric cannot be followed),
+  // the size passes stop once past 1000 vertices, and say why; without it the
+  // run goes on to its size.
+  const Grid_options o{.n = 3};
+  const Analytic_metric_field uniform([](const Vector_3&) { return Metric_3::isotropic(0.1); });
+  Tet_mesh_3 free_run(make_grid(o));
+  const Adapt_report full = adapt(free_run, uniform, {.max_passes = 4, .optimization_passes = 1});
+  EXPECT_TRUE(full.stopped.empty());
+  Tet_mesh_3 guarded(make_grid(o));
+  const Adapt_report r = adapt(guarded, uniform, {.max_passes = 4, .optimization_passes = 1, .max_vertex_ratio = 0.3});
+  EXPECT_NE(r.stopped.find("stopped growing"), std::string::npos) << r.stopped;
+  EXPECT_GT(guarded.number_of_vertices(), 1000u);
+  EXPECT_LT(guarded.number_of_vertices(), free_run.number_of_vertices());
+  EXPECT_TRUE(valid_by_oracle(guarded.to_mesh_data()));
+}
+
 }  // namespace
