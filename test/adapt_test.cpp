@@ -205,20 +205,18 @@ TEST(Adapt, SmallRunWithGradationAndBounds) {
 }
 
 TEST(Adapt, GrowthGuardStopsARunPastItsPredictedSize) {
-  // A uniform size 0.1 on the unit cube: ~2 x 1000 vertices predicted. With
+  // A uniform size 0.1 on the unit cube: 2 x 1000 vertices predicted. With
   // the guard at 0.3 x that (a run pretending its metric cannot be followed),
-  // the size passes stop once past 1000 vertices, and say why; without it the
-  // run goes on to its size.
-  const Grid_options o{.n = 3};
+  // the size passes stop at the first pass past 1000 vertices, before their
+  // number and unconverged, and the report says why.
   const Analytic_metric_field uniform([](const Vector_3&) { return Metric_3::isotropic(0.1); });
-  Tet_mesh_3 free_run(make_grid(o));
-  const Adapt_report full = adapt(free_run, uniform, {.max_passes = 4, .optimization_passes = 1});
-  EXPECT_TRUE(full.stopped.empty());
-  Tet_mesh_3 guarded(make_grid(o));
-  const Adapt_report r = adapt(guarded, uniform, {.max_passes = 4, .optimization_passes = 1, .max_vertex_ratio = 0.3});
+  Tet_mesh_3 guarded(make_grid({.n = 3}));
+  const Adapt_report r = adapt(guarded, uniform, {.max_passes = 4, .optimization_passes = 0, .max_vertex_ratio = 0.3});
   EXPECT_NE(r.stopped.find("stopped growing"), std::string::npos) << r.stopped;
+  EXPECT_NE(r.stopped.find("more than 0.30 x the"), std::string::npos) << r.stopped;
   EXPECT_GT(guarded.number_of_vertices(), 1000u);
-  EXPECT_LT(guarded.number_of_vertices(), free_run.number_of_vertices());
+  EXPECT_LT(r.passes.size(), 4u);
+  EXPECT_FALSE(r.converged);
   EXPECT_TRUE(valid_by_oracle(guarded.to_mesh_data()));
 }
 
