@@ -34,9 +34,9 @@ mkdir -p "$out"
 for name in $runs; do
   case $name in
     cc-linear) args=(data/cube-cylinder.mesh --ugawg linear --cycles 6 --geometry data/cube-cylinder.step); geo=data/cube-cylinder.step ;;
-    cc-linear-hausd) args=(data/cube-cylinder.mesh --ugawg linear --cycles 6 --geometry data/cube-cylinder.step --hausd 0.001); geo=data/cube-cylinder.step ;;
+    cc-linear-hausd) args=(data/cube-cylinder.mesh --ugawg linear --cycles 6 --geometry data/cube-cylinder.step --hausd 0.001 --quadric-fit); geo=data/cube-cylinder.step ;;
     cc-linear-hausd-k) args=(data/cube-cylinder.mesh --ugawg linear --cycles 6 --geometry data/cube-cylinder.step --hausd 0.001 --cad-curvature); geo=data/cube-cylinder.step ;;
-    cc-linear-hausd-a) args=(data/cube-cylinder.mesh --ugawg linear --cycles 6 --geometry data/cube-cylinder.geometry --hausd 0.001); geo=data/cube-cylinder.step ;;
+    cc-linear-hausd-a) args=(data/cube-cylinder.mesh --ugawg linear --cycles 6 --geometry data/cube-cylinder.geometry --hausd 0.001 --quadric-fit); geo=data/cube-cylinder.step ;;
     cone-uniform) args=(data/cone-cone.meshb --hmax 0.1 --cycles 6 --geometry data/cone-cone.step); geo=data/cone-cone.step ;;
     *) echo "cad_geometry: unknown run '$name'" >&2; exit 2 ;;
   esac
