@@ -2,7 +2,7 @@
 # Fuzzes every file reader with libFuzzer (clang, AddressSanitizer, UBSan).
 #   scripts/fuzz.sh [SECONDS_PER_TARGET]     default 25
 # Configures build-fuzz/ with clang++ and -DAR3_BUILD_FUZZERS=ON, builds the
-# targets of fuzz/ (JOBS=<n>, default 2), then runs each one for the given
+# targets of fuzz/ (JOBS=<n>, default 2), then runs them JOBS at a time, each for the given
 # time on its committed seeds (fuzz/corpus/<target>/, read only) plus a
 # working corpus in build-fuzz/corpus/<target>/ that grows from run to run.
 # Prints the executions of each target. Fails on any crash, sanitizer report,
@@ -30,33 +30,60 @@ cmake --build "$build_dir" -j "$jobs" --target "${targets[@]/#/fuzz_}"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:symbolize=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 
-summary=()
-failed=0
-for t in "${targets[@]}"; do
-  corpus="$build_dir/corpus/$t"
-  artifacts="$build_dir/artifacts/$t"
-  log="$build_dir/fuzz-$t.log"
+# fuzz_one TARGET: fuzzes one target; its report goes to $build_dir/fuzz-TARGET.report
+# (the summary line, then the failure's details) and its status to .status.
+fuzz_one() {
+  local t=$1
+  local corpus="$build_dir/corpus/$t" artifacts="$build_dir/artifacts/$t" log="$build_dir/fuzz-$t.log"
+  local report="$build_dir/fuzz-$t.report" status=0
   mkdir -p "$corpus" "$artifacts"
-  echo "==== fuzz_$t: ${seconds} s ===="
-  status=0
   "$build_dir/fuzz/fuzz_$t" "$corpus" "fuzz/corpus/$t" -max_total_time="$seconds" -timeout=10 \
     -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts/" >"$log" 2>&1 || status=$?
+  local execs units crashes
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
   units=$(find "$corpus" -type f | wc -l)
   crashes=$(find "$artifacts" -type f | wc -l)
-  tail -n 3 "$log"
-  if [[ $status -ne 0 || $crashes -ne 0 ]]; then
-    failed=1
-    echo "fuzz_$t FAILED (exit $status): see $log and $artifacts/" >&2
-    grep -m 5 -E 'ERROR|SUMMARY|runtime error|unexpected|does not start|abort' "$log" >&2 || true
-    # The failing inputs themselves, so that a CI log alone reproduces them
-    # (base64 -d > FILE; build-fuzz/fuzz/fuzz_<target> FILE).
-    for a in $(find "$artifacts" -type f | head -n 3); do
-      echo "---- $(basename "$a") ($(stat -c %s "$a") bytes), base64:" >&2
-      head -c 4096 "$a" | base64 >&2
-    done
+  {
+    printf '%-12s %12s executions  %5s corpus files  %d crash(es)  exit %d\n' "$t" "${execs:-?}" "$units" "$crashes" "$status"
+    if [[ $status -ne 0 || $crashes -ne 0 ]]; then
+      echo "fuzz_$t FAILED (exit $status): see $log and $artifacts/"
+      grep -m 5 -E 'ERROR|SUMMARY|runtime error|unexpected|does not start|abort' "$log" || true
+      # The failing inputs themselves, so that a CI log alone reproduces them
+      # (base64 -d > FILE; build-fuzz/fuzz/fuzz_<target> FILE).
+      for a in $(find "$artifacts" -type f | head -n 3); do
+        echo "---- $(basename "$a") ($(stat -c %s "$a") bytes), base64:"
+        head -c 4096 "$a" | base64
+      done
+    fi
+  } >"$report"
+  [[ $status -eq 0 && $crashes -eq 0 ]] && echo 0 >"$build_dir/fuzz-$t.status" || echo 1 >"$build_dir/fuzz-$t.status"
+}
+
+# The targets run $jobs at a time (one per core): each still gets its full
+# time, the whole run takes 1/$jobs of it.
+echo "==== fuzzing ${#targets[@]} targets, ${seconds} s each, $jobs at a time ===="
+running=0
+for t in "${targets[@]}"; do
+  rm -f "$build_dir/fuzz-$t.status" "$build_dir/fuzz-$t.report"
+  fuzz_one "$t" &
+  running=$((running + 1))
+  if [[ $running -ge $jobs ]]; then
+    wait -n || true
+    running=$((running - 1))
   fi
-  summary+=("$(printf '%-12s %12s executions  %5s corpus files  %d crash(es)  exit %d' "$t" "${execs:-?}" "$units" "$crashes" "$status")")
+done
+wait || true
+
+summary=()
+failed=0
+for t in "${targets[@]}"; do
+  report="$build_dir/fuzz-$t.report"
+  [[ -f $report ]] || { echo "fuzz_$t: no report" >&2; failed=1; continue; }
+  summary+=("$(head -n 1 "$report")")
+  if [[ "$(cat "$build_dir/fuzz-$t.status" 2>/dev/null)" != 0 ]]; then
+    failed=1
+    tail -n +2 "$report" >&2
+  fi
 done
 
 echo

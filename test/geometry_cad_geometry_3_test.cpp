@@ -34,6 +34,7 @@ namespace ar3 = Anisotropic_remeshing_3;
 // Under AddressSanitizer (CI): OpenCASCADE's STEP/IGES controllers keep static
 // tables it never frees, allocated through its own allocator (its libraries
 // have no frame pointers, so the stacks stop there). Read by LeakSanitizer at start.
+// For the whole test program ar3_cad_tests (the CAD surface metric's tests too).
 extern "C" const char* __lsan_default_suppressions() { return "leak:Standard_MMgrRaw\nleak:IFSelect_Editor\n"; }
 using ar3::Vector_3;
 

@@ -22,7 +22,6 @@ using namespace Anisotropic_remeshing_3;
 
 namespace {
 
-constexpr double pi = std::numbers::pi;
 
 Index add_point(Mesh_data& m, double x, double y, double z) {
   m.points.push_back({x, y, z});
@@ -39,8 +38,8 @@ void add_triangle(Mesh_data& m, Index a, Index b, Index c, int ref) {
 // one triangle sharing the edge at angle 0) and a patch 3 the geometry lacks.
 Mesh_data cylinder_quarter() {
   Mesh_data m;
-  const Index a = add_point(m, 1, 0, 0), b = add_point(m, std::cos(pi / 2), 1, 0);
-  const Index c = add_point(m, std::cos(pi / 2), 1, 1), d = add_point(m, 1, 0, 1);
+  const Index a = add_point(m, 1, 0, 0), b = add_point(m, std::cos(std::numbers::pi / 2), 1, 0);
+  const Index c = add_point(m, std::cos(std::numbers::pi / 2), 1, 1), d = add_point(m, 1, 0, 1);
   const Index e = add_point(m, 2, 0, 0);
   const Index f = add_point(m, 5, 5, 5), g = add_point(m, 6, 5, 5), h = add_point(m, 5, 6, 5);
   add_triangle(m, a, b, c, 1);

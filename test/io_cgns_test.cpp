@@ -27,7 +27,7 @@ class Cgns_io : public ar3_test::Temp_dir_test {};
 
 using ar3_test::error_of;
 
-Mesh_data two_tets() {
+Mesh_data cgns_two_tets() {
   Mesh_data m;
   m.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1.0 / 3.0}};
   m.tetrahedra = {{0, 1, 2, 3}, {1, 2, 3, 4}};
@@ -49,7 +49,7 @@ void write_raw(const std::string& path, const std::function<void(int, int, int)>
   for (int z = 1; z <= zones; ++z) {
     cgsize_t size[3] = {5, 2, 0};
     ASSERT_EQ(cg_zone_write(fn, base, ("Z" + std::to_string(z)).c_str(), size, CGNS_ENUMV(Unstructured), &zone), CG_OK);
-    const Mesh_data m = two_tets();
+    const Mesh_data m = cgns_two_tets();
     static const char* names[3] = {"CoordinateX", "CoordinateY", "CoordinateZ"};
     for (int k = 0; k < 3; ++k) {
       std::vector<double> x;
@@ -71,7 +71,7 @@ void section(int fn, int base, int zone, const char* name, CGNS_ENUMT(ElementTyp
 }  // namespace
 
 TEST_F(Cgns_io, RoundTripKeepsPatchNames) {
-  const Mesh_data m = two_tets();
+  const Mesh_data m = cgns_two_tets();
   io::write_mesh(path("a.cgns"), m);
   EXPECT_EQ(files(), (std::set<std::string>{"a.cgns"}));
   const Mesh_data r = io::read_mesh(path("a.cgns"));
@@ -85,7 +85,7 @@ TEST_F(Cgns_io, RoundTripKeepsPatchNames) {
 }
 
 TEST_F(Cgns_io, SubdomainsAreSections) {
-  Mesh_data m = two_tets();
+  Mesh_data m = cgns_two_tets();
   m.tetrahedron_refs = {3, 5};
   m.subdomain_names = {{5, "solid"}};
   io::write_cgns(path("a.cgns"), m);
@@ -157,11 +157,11 @@ TEST_F(Cgns_io, BadInput) {
 }
 
 TEST_F(Cgns_io, WriteRefusesBadNamesAndLeavesNothing) {
-  Mesh_data m = two_tets();
+  Mesh_data m = cgns_two_tets();
   m.patch_names[1] = std::string(33, 'x');
   EXPECT_HAS(error_of([&] { io::write_cgns(path("x.cgns"), m); }),
              "x.cgns: cannot write the mesh: the name of patch 1 ('xxxxxxxxx");
-  m = two_tets();
+  m = cgns_two_tets();
   m.tetrahedra[0][0] = 7;
   EXPECT_HAS(error_of([&] { io::write_cgns(path("x.cgns"), m); }), "x.cgns: cannot write the mesh: tetrahedron 1");
   EXPECT_TRUE(files().empty());
@@ -169,7 +169,7 @@ TEST_F(Cgns_io, WriteRefusesBadNamesAndLeavesNothing) {
 
 TEST_F(Cgns_io, MeshioReadsWhatWeWrite) {
   AR3_SKIP_WITHOUT_MESHIO();
-  io::write_cgns(path("ours.cgns"), two_tets());
+  io::write_cgns(path("ours.cgns"), cgns_two_tets());
   int status = 0;
   const std::string out = ar3_test::run_python(dir_, R"PY(
 import meshio, numpy as np
@@ -189,7 +189,7 @@ meshio.write("theirs.cgns", meshio.Mesh(points, [("tetra", np.array([[0, 1, 2, 3
 }
 
 TEST_F(Cgns_io, FlowSolutionVertexFields) {
-  const Mesh_data m = two_tets();
+  const Mesh_data m = cgns_two_tets();
   Solution_data s;
   s.vertex_count = 5;
   s.fields = {{"Density", Field_kind::scalar, {1, 2, 3, 4, 5}},

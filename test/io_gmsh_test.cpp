@@ -316,7 +316,7 @@ std::string tiny_msh(const std::string& nodes_block = "1\n2\n3\n4\n0 0 0\n1 0 0\
          "$EndElements\n";  // 20
 }
 
-Mesh_data rich_mesh() {
+Mesh_data rich_gmsh_mesh() {
   Mesh_data m;
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -434,7 +434,7 @@ TEST_F(Gmsh_io, WithoutEntitiesTheReferenceIsTheEntityTag) {
 // ------------------------------------------------------------- round trips ----
 
 TEST_F(Gmsh_io, RoundTripAscii) {
-  Mesh_data m = rich_mesh();
+  Mesh_data m = rich_gmsh_mesh();
   io::write_gmsh(path("rich.msh"), m, false);
   Mesh_data back = io::read_gmsh(path("rich.msh"));
   expect_same_as_gmsh_carries(m, back);
@@ -446,7 +446,7 @@ TEST_F(Gmsh_io, RoundTripAscii) {
 }
 
 TEST_F(Gmsh_io, RoundTripBinary) {
-  Mesh_data m = rich_mesh();
+  Mesh_data m = rich_gmsh_mesh();
   io::write_gmsh(path("rich.msh"), m, true);
   std::vector<char> bytes = io::detail::read_file_bytes(path("rich.msh"));
   EXPECT_EQ(std::string(bytes.data(), 20), "$MeshFormat\n4.1 1 8\n");
@@ -463,7 +463,7 @@ TEST_F(Gmsh_io, RoundTripOfTheGmshFile) {
 }
 
 TEST_F(Gmsh_io, WritesOneEntityPerReference) {
-  Mesh_data m = rich_mesh();
+  Mesh_data m = rich_gmsh_mesh();
   io::write_gmsh(path("rich.msh"), m, false);
   std::vector<char> bytes = io::detail::read_file_bytes(path("rich.msh"));
   std::string text(bytes.begin(), bytes.end());
@@ -587,7 +587,7 @@ TEST_F(Gmsh_io, RejectsSecondOrderOnlyMesh) {
 }
 
 TEST_F(Gmsh_io, RejectsTruncatedBinary) {
-  io::write_gmsh(path("whole.msh"), rich_mesh(), true);
+  io::write_gmsh(path("whole.msh"), rich_gmsh_mesh(), true);
   std::vector<char> bytes = io::detail::read_file_bytes(path("whole.msh"));
   std::string text(bytes.begin(), bytes.end());
   std::size_t cut = text.find("$Elements\n") + 10 + 40;  // inside the first element block

@@ -24,7 +24,7 @@ class Read_write : public ar3_test::Temp_dir_test {};
 
 using ar3_test::error_of;
 
-const std::string data_dir = AR3_DATA_DIR;
+const std::string read_write_data_dir = AR3_DATA_DIR;
 
 /// What every format of the chain carries (Gmsh is the narrowest): points
 /// bit-exact, elements, their references, corners and corner references.
@@ -47,10 +47,10 @@ void expect_same_geometry(const Mesh_data& a, const Mesh_data& b) {
 }  // namespace
 
 TEST_F(Read_write, ReadsEveryMeshFormatByExtension) {
-  Mesh_data m = io::read_mesh(data_dir + "/cube-linear-00.mesh");
+  Mesh_data m = io::read_mesh(read_write_data_dir + "/cube-linear-00.mesh");
   EXPECT_EQ(m.points.size(), 64u);
   EXPECT_EQ(m.tetrahedra.size(), 162u);
-  EXPECT_EQ(io::read_mesh(data_dir + "/cone-cone.meshb").points.size(), 17u);
+  EXPECT_EQ(io::read_mesh(read_write_data_dir + "/cone-cone.meshb").points.size(), 17u);
   io::write_mesh(path("c.msh"), m);
   EXPECT_EQ(io::read_mesh(path("c.msh")).tetrahedra.size(), 162u);
   io::write_mesh(path("UPPER.MESH"), m);
@@ -72,7 +72,7 @@ TEST_F(Read_write, UnknownExtensionNamesFileAndAcceptedOnes) {
 TEST_F(Read_write, RoundTripThroughEveryFormat) {
   // Start from the real cube-cylinder mesh plus the entities its file does
   // not hold, so that every section is exercised.
-  Mesh_data original = io::read_mesh(data_dir + "/cube-cylinder.mesh");
+  Mesh_data original = io::read_mesh(read_write_data_dir + "/cube-cylinder.mesh");
   original.edges = {{0, 1}, {1, 2}, {2, 3}};
   original.edge_refs = {4, 4, 9};
   original.corners = {0, 3};
@@ -119,7 +119,7 @@ TEST_F(Read_write, RoundTripThroughEveryFormat) {
 }
 
 TEST_F(Read_write, WritesVtu) {
-  Mesh_data m = io::read_mesh(data_dir + "/cube-linear-00.mesh");
+  Mesh_data m = io::read_mesh(read_write_data_dir + "/cube-linear-00.mesh");
   io::write_mesh(path("m.vtu"), m);
   io::write_mesh(path("a.vtu"), m, {.vtu_binary = false, .vtu_boundary_triangles = true});
   std::ifstream in(path("a.vtu"));
@@ -137,7 +137,7 @@ TEST_F(Read_write, WritesVtu) {
 std::set<int> patch_ids(const Mesh_data& d) { return {d.triangle_refs.begin(), d.triangle_refs.end()}; }
 
 TEST_F(Read_write, EveryFormatRoundTripsTheMeshAndItsPatches) {
-  Mesh_data m = io::read_mesh(data_dir + "/cube-linear-00.mesh");
+  Mesh_data m = io::read_mesh(read_write_data_dir + "/cube-linear-00.mesh");
   m.patch_names = {{1, "bottom"}};
   for (const char* name : {"c.mesh", "c.meshb", "c.msh", "c.ugrid", "c.b8.ugrid", "c.lb8.ugrid", "c.su2", "c.vtu"}) {
     SCOPED_TRACE(name);
@@ -177,7 +177,7 @@ TEST_F(Read_write, CorruptFilesOnlyEverThrowError) {
   // Truncations and random byte changes of valid files of every format must
   // either read or throw Error: never crash, never another exception (such
   // as bad_alloc from a corrupt count).
-  Mesh_data m = io::read_mesh(data_dir + "/cone-cone.meshb");
+  Mesh_data m = io::read_mesh(read_write_data_dir + "/cone-cone.meshb");
   m.corners = {0, 4};
   m.ridges = {1};
   m.required_triangles = {2};
@@ -233,7 +233,7 @@ std::vector<char> file_bytes(const std::string& p) {
 }  // namespace
 
 TEST_F(Read_write, FromMemoryReadsWhatTheFileReadersRead) {
-  const Mesh_data m = io::read_mesh(data_dir + "/cube-cylinder.mesh");
+  const Mesh_data m = io::read_mesh(read_write_data_dir + "/cube-cylinder.mesh");
   for (const char* name : {"m.mesh", "m.meshb", "m.msh"}) {
     SCOPED_TRACE(name);
     io::write_mesh(path(name), m);
@@ -268,7 +268,7 @@ TEST_F(Read_write, FromMemoryErrorsNameTheGivenName) {
   EXPECT_HAS(e, "empty.solb: byte 0: expected the endianness code 1");
   // A buffer cut anywhere gives an Error, never a read past its end (the
   // fuzzers check the same under AddressSanitizer).
-  io::write_mesh(path("c.meshb"), io::read_mesh(data_dir + "/cube-linear-00.mesh"));
+  io::write_mesh(path("c.meshb"), io::read_mesh(read_write_data_dir + "/cube-linear-00.mesh"));
   const std::vector<char> bytes = file_bytes(path("c.meshb"));
   for (std::size_t n = 0; n < bytes.size(); n += 97) {
     const std::vector<char> cut(bytes.begin(), bytes.begin() + std::ptrdiff_t(n));

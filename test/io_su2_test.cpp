@@ -22,7 +22,7 @@ class Su2_io : public ar3_test::Temp_dir_test {};
 using ar3_test::error_of;
 using ar3_test::slurp;
 
-Mesh_data two_tets() {
+Mesh_data su2_two_tets() {
   Mesh_data m;
   m.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1.0 / 3.0}};
   m.tetrahedra = {{0, 1, 2, 3}, {1, 2, 3, 4}};
@@ -80,13 +80,13 @@ TEST_F(Su2_io, ReadsNamedMarkers) {
 }
 
 TEST_F(Su2_io, RoundTripKeepsNamesAndNumbers) {
-  io::write_su2(path("a.su2"), two_tets());
+  io::write_su2(path("a.su2"), su2_two_tets());
   const std::string text = slurp(path("a.su2"));
   EXPECT_HAS(text, "NDIME= 3\nNELEM= 2\n10 0 1 2 3 0\n");
   EXPECT_HAS(text, "NMARK= 3\nMARKER_TAG= wall\nMARKER_ELEMS= 2\n5 0 2 1\n");
   EXPECT_HAS(text, "MARKER_TAG= 7\n");
   const Mesh_data r = io::read_su2(path("a.su2"));
-  const Mesh_data m = two_tets();
+  const Mesh_data m = su2_two_tets();
   EXPECT_EQ(r.points, m.points);
   EXPECT_EQ(r.tetrahedra, m.tetrahedra);
   EXPECT_EQ(r.triangles, m.triangles);
@@ -145,11 +145,11 @@ TEST_F(Su2_io, IgnoresFfdBoxes) {
 }
 
 TEST_F(Su2_io, WriteRefusesBadNamesAndLeavesNothing) {
-  Mesh_data m = two_tets();
+  Mesh_data m = su2_two_tets();
   m.patch_names[1] = "two words";
   EXPECT_HAS(error_of([&] { io::write_su2(path("x.su2"), m); }),
              "x.su2: cannot write the mesh: the name of patch 1 ('two words') holds a blank");
-  m = two_tets();
+  m = su2_two_tets();
   m.triangles[0][0] = 5;
   EXPECT_HAS(error_of([&] { io::write_su2(path("x.su2"), m); }), "x.su2: cannot write the mesh: triangle 1");
   EXPECT_TRUE(files().empty());
@@ -157,7 +157,7 @@ TEST_F(Su2_io, WriteRefusesBadNamesAndLeavesNothing) {
 
 TEST_F(Su2_io, MeshioReadsWhatWeWriteAndWeReadWhatMeshioWrites) {
   AR3_SKIP_WITHOUT_MESHIO();
-  Mesh_data ours = two_tets();
+  Mesh_data ours = su2_two_tets();
   ours.patch_names.clear();  // meshio reads number tags only
   io::write_su2(path("ours.su2"), ours);
   int status = 0;

@@ -25,7 +25,7 @@ using ar3_test::slurp;
 
 /// Two tetrahedra sharing a face, their 6 boundary triangles on patches 1,
 /// 2, 7 (7 unnamed), coordinates exact in float32 too.
-Mesh_data two_tets() {
+Mesh_data ugrid_two_tets() {
   Mesh_data m;
   m.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}};
   m.point_refs.assign(5, 0);
@@ -38,7 +38,7 @@ Mesh_data two_tets() {
   return m;
 }
 
-void expect_same_mesh(const Mesh_data& a, const Mesh_data& b) {
+void expect_same_ugrid_mesh(const Mesh_data& a, const Mesh_data& b) {
   EXPECT_EQ(a.points, b.points);
   EXPECT_EQ(a.tetrahedra, b.tetrahedra);
   EXPECT_EQ(a.triangles, b.triangles);
@@ -48,12 +48,12 @@ void expect_same_mesh(const Mesh_data& a, const Mesh_data& b) {
 }  // namespace
 
 TEST_F(Ugrid_io, RoundTripsInEveryEncoding) {
-  const Mesh_data m = two_tets();
+  const Mesh_data m = ugrid_two_tets();
   for (const char* name : {"a.ugrid", "a.b8.ugrid", "a.lb8.ugrid", "a.b4.ugrid", "a.lb4.ugrid", "A.LB8.UGRID"}) {
     SCOPED_TRACE(name);
     io::write_ugrid(path(name), m);
     const Mesh_data r = io::read_ugrid(path(name));
-    expect_same_mesh(m, r);
+    expect_same_ugrid_mesh(m, r);
     EXPECT_EQ(r.tetrahedron_refs, (std::vector<int>{0, 0}));
     EXPECT_EQ(r.point_refs.size(), 5u);
     EXPECT_EQ(r.patch_names, (std::map<int, std::string>{{1, "wall"}, {2, "farfield"}, {7, "7"}}));
@@ -64,11 +64,11 @@ TEST_F(Ugrid_io, RoundTripsInEveryEncoding) {
 }
 
 TEST_F(Ugrid_io, LayoutAndByteOrder) {
-  io::write_ugrid(path("a.ugrid"), two_tets());
+  io::write_ugrid(path("a.ugrid"), ugrid_two_tets());
   EXPECT_EQ(slurp(path("a.ugrid")).substr(0, 14), "5 6 0 2 0 0 0 ");
   EXPECT_EQ(slurp(path("a.mapbc")), "3\n1 4000 wall\n2 5000 farfield\n7 0 7\n");
-  io::write_ugrid(path("b.b8.ugrid"), two_tets());
-  io::write_ugrid(path("l.lb8.ugrid"), two_tets());
+  io::write_ugrid(path("b.b8.ugrid"), ugrid_two_tets());
+  io::write_ugrid(path("l.lb8.ugrid"), ugrid_two_tets());
   const std::string b = slurp(path("b.b8.ugrid")), l = slurp(path("l.lb8.ugrid"));
   EXPECT_EQ(b.substr(0, 8), std::string("\0\0\0\5\0\0\0\6", 8));
   EXPECT_EQ(l.substr(0, 8), std::string("\5\0\0\0\6\0\0\0", 8));
@@ -118,7 +118,7 @@ TEST_F(Ugrid_io, BadAsciiInput) {
 }
 
 TEST_F(Ugrid_io, BadBinaryInput) {
-  io::write_ugrid(path("a.lb8.ugrid"), two_tets());
+  io::write_ugrid(path("a.lb8.ugrid"), ugrid_two_tets());
   const std::string good = slurp(path("a.lb8.ugrid"));
   // The same bytes read as big-endian: the counts do not fit the file.
   write_file("swapped.b8.ugrid", good);
@@ -145,7 +145,7 @@ TEST_F(Ugrid_io, BadBinaryInput) {
 }
 
 TEST_F(Ugrid_io, BadMapbc) {
-  io::write_ugrid(path("a.ugrid"), two_tets());
+  io::write_ugrid(path("a.ugrid"), ugrid_two_tets());
   auto read = [&](const std::string& mapbc) {
     write_file("a.mapbc", mapbc);
     return error_of([&] { io::read_ugrid(path("a.ugrid")); });
@@ -158,21 +158,21 @@ TEST_F(Ugrid_io, BadMapbc) {
 }
 
 TEST_F(Ugrid_io, WriteRefusesBadMeshesAndLeavesNothing) {
-  Mesh_data m = two_tets();
+  Mesh_data m = ugrid_two_tets();
   m.tetrahedra[1][3] = 9;
   EXPECT_HAS(error_of([&] { io::write_ugrid(path("x.lb8.ugrid"), m); }), "x.lb8.ugrid: cannot write the mesh: tetrahedron 2");
-  m = two_tets();
+  m = ugrid_two_tets();
   m.patch_names[1] = "two\nlines";
   EXPECT_HAS(error_of([&] { io::write_ugrid(path("x.ugrid"), m); }), "the name of patch 1 holds a new line");
-  EXPECT_HAS(error_of([&] { io::write_ugrid(path("x.lr8.ugrid"), two_tets()); }), "not supported");
+  EXPECT_HAS(error_of([&] { io::write_ugrid(path("x.lr8.ugrid"), ugrid_two_tets()); }), "not supported");
   EXPECT_TRUE(files().empty());
 }
 
 TEST_F(Ugrid_io, MeshioReadsWhatWeWriteAndWeReadWhatMeshioWrites) {
   AR3_SKIP_WITHOUT_MESHIO();
-  io::write_ugrid(path("ours.ugrid"), two_tets());
-  io::write_ugrid(path("ours.b8.ugrid"), two_tets());
-  io::write_ugrid(path("ours.lb8.ugrid"), two_tets());
+  io::write_ugrid(path("ours.ugrid"), ugrid_two_tets());
+  io::write_ugrid(path("ours.b8.ugrid"), ugrid_two_tets());
+  io::write_ugrid(path("ours.lb8.ugrid"), ugrid_two_tets());
   int status = 0;
   const std::string out = ar3_test::run_python(dir_, R"PY(
 import meshio, numpy as np

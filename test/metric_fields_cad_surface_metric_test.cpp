@@ -13,15 +13,13 @@
 
 namespace ar3 = Anisotropic_remeshing_3;
 
-// Under AddressSanitizer (CI): OpenCASCADE's STEP/IGES controllers keep static
-// tables it never frees, allocated through its own allocator (its libraries
-// have no frame pointers, so the stacks stop there). Read by LeakSanitizer at start.
-extern "C" const char* __lsan_default_suppressions() { return "leak:Standard_MMgrRaw\nleak:IFSelect_Editor\n"; }
+// The LeakSanitizer suppressions for OpenCASCADE's static tables are defined
+// once for the test program (ar3_cad_tests), in geometry_cad_geometry_3_test.cpp.
 using ar3::Vector_3;
 
 namespace {
 
-const std::string data = AR3_DATA_DIR;
+const std::string cad_data = AR3_DATA_DIR;
 
 struct Case {
   ar3::Mesh_data mesh;
@@ -30,8 +28,8 @@ struct Case {
 const Case& cube_cylinder() {
   static const Case c = [] {
     Case k;
-    k.mesh = ar3::io::read_mesh(data + "/cube-cylinder.mesh");
-    k.geometry = std::make_unique<ar3::Cad_geometry_3>(data + "/cube-cylinder.step", k.mesh);
+    k.mesh = ar3::io::read_mesh(cad_data + "/cube-cylinder.mesh");
+    k.geometry = std::make_unique<ar3::Cad_geometry_3>(cad_data + "/cube-cylinder.step", k.mesh);
     return k;
   }();
   return c;
@@ -94,8 +92,8 @@ TEST(CadSurfaceMetric, EigenvaluesFromTheCurvatures) {
 }
 
 TEST(CadSurfaceMetric, ConeApexHasNoCurvature) {
-  const ar3::Mesh_data mesh = ar3::io::read_mesh(data + "/cone-cone.meshb");
-  const ar3::Cad_geometry_3 g(data + "/cone-cone.step", mesh);
+  const ar3::Mesh_data mesh = ar3::io::read_mesh(cad_data + "/cone-cone.meshb");
+  const ar3::Cad_geometry_3 g(cad_data + "/cone-cone.step", mesh);
   ar3::Surface_metric_report r;
   const std::vector<ar3::Metric_3> metrics = ar3::cad_surface_metric(mesh, g, {.hausdorff = 1e-3, .hmax = 0.1}, &r);
   // The two apexes (1, 1, 0) and (1, 1, 0.2), each on one cone face.

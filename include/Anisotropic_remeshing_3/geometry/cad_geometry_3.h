@@ -1089,7 +1089,7 @@ class Cad_geometry_3 {
         Index worst_vertex = 0;
         bool holds = false;
       };
-      auto fit = [&](const std::vector<int>& faces) {
+      auto fit = [&, &vertices = vertices](const std::vector<int>& faces) {  // a structured binding: clang 14 captures it by name only
         Fit r;
         for (std::size_t i = 0; i < n; ++i) {
           double d = std::numeric_limits<double>::infinity();
