@@ -68,6 +68,26 @@ else()
   message(STATUS "CGNS not used: .cgns meshes disabled (AR3_WITH_CGNS=OFF)")
 endif()
 
+# zlib (Debian's zlib1g-dev): zlib-compressed .vtu input (io/vtu_reader.h,
+# compressor="vtkZLibDataCompressor"). Optional: ON when found; without it
+# such files are refused with a message.
+find_package(ZLIB)
+option(AR3_WITH_ZLIB "Read zlib-compressed VTU files through zlib" ${ZLIB_FOUND})
+set(AR3_HAVE_ZLIB OFF)
+add_library(ar3_zlib INTERFACE)  # empty without zlib, so targets link it either way
+if(AR3_WITH_ZLIB)
+  if(NOT ZLIB_FOUND)
+    message(FATAL_ERROR "AR3_WITH_ZLIB is ON but zlib was not found: install zlib1g-dev "
+                        "(scripts/install-deps.sh) or configure with -DAR3_WITH_ZLIB=OFF")
+  endif()
+  set(AR3_HAVE_ZLIB ON)
+  target_link_libraries(ar3_zlib INTERFACE ZLIB::ZLIB)
+  target_compile_definitions(ar3_zlib INTERFACE AR3_HAVE_ZLIB)
+  message(STATUS "zlib ${ZLIB_VERSION_STRING}: compressed .vtu input enabled")
+else()
+  message(STATUS "zlib not used: compressed .vtu input disabled (AR3_WITH_ZLIB=OFF)")
+endif()
+
 # ---- the header-only library -------------------------------------------------
 add_library(Anisotropic_remeshing_3 INTERFACE)
 add_library(Anisotropic_remeshing_3::Anisotropic_remeshing_3 ALIAS Anisotropic_remeshing_3)
@@ -112,6 +132,7 @@ if(AR3_BUILD_TOOLS)
   if(AR3_HAVE_CGNS)
     target_link_libraries(ar3 PRIVATE ar3_cgns)
   endif()
+  target_link_libraries(ar3 PRIVATE ar3_zlib)
 endif()
 if(AR3_BUILD_EXAMPLES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/examples/CMakeLists.txt)
   add_subdirectory(examples)

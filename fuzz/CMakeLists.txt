@@ -20,7 +20,7 @@ set(AR3_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=und
 
 foreach(name ${AR3_FUZZ_TARGETS})
   add_executable(fuzz_${name} fuzz_${name}.cpp)
-  target_link_libraries(fuzz_${name} PRIVATE Anisotropic_remeshing_3::Anisotropic_remeshing_3)
+  target_link_libraries(fuzz_${name} PRIVATE Anisotropic_remeshing_3::Anisotropic_remeshing_3 ar3_zlib)
   target_compile_options(fuzz_${name} PRIVATE ${AR3_FUZZ_FLAGS} -Wall -Wextra -Wno-unused-parameter)
   target_link_options(fuzz_${name} PRIVATE ${AR3_FUZZ_FLAGS})
 endforeach()

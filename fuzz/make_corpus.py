@@ -135,8 +135,12 @@ FFD_NBOX= 0
 open('su2/tet.su2','w').write(su2)
 open('su2/tet-truncated.su2','w').write(su2[:len(su2)//2])
 open('su2/late-points.su2','w').write('NDIME=3\nNMARK=1\nMARKER_TAG= w\nMARKER_ELEMS= 1\n5 0 1 2\nNELEM=1\n10 0 1 2 3\nNPOIN=4\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n')
-import base64
-def vtu(encoding):
+import base64, zlib
+def zlib_blocks(data, block=32):
+    # VTK's compressed layout: [blocks, block size, last block's size, compressed sizes] then the streams
+    parts=[zlib.compress(data[i:i+block]) for i in range(0,len(data),block)]
+    return struct.pack('<%dI'%(3+len(parts)),len(parts),block,len(data)%block,*map(len,parts)), b''.join(parts)
+def vtu(encoding, compressed=False):
     arrays=[('CellData','Int32','ref',1,'i',[1,5]),('PointData','Int32','ref',1,'i',[0,0,0,0]),
             ('Points','Float64','Points',3,'d',[c for p in pts for c in p]),
             ('Cells','Int64','connectivity',1,'q',[0,1,2,3,0,2,1]),('Cells','Int64','offsets',1,'q',[4,7]),
@@ -145,13 +149,14 @@ def vtu(encoding):
     appended=b''
     for sec,t,name,nc,f,v in arrays:
         data=struct.pack('<%d%s'%(len(v),f),*v); head=struct.pack('<I',len(data))
+        if compressed: head,data=zlib_blocks(data)
         if encoding=='ascii': x='<DataArray type="%s" Name="%s" NumberOfComponents="%d" format="ascii">%s</DataArray>\n'%(t,name,nc,' '.join(map(str,v)))
         elif encoding=='binary': x='<DataArray type="%s" Name="%s" NumberOfComponents="%d" format="binary">%s%s</DataArray>\n'%(t,name,nc,base64.b64encode(head).decode(),base64.b64encode(data).decode())
         else:
             x='<DataArray type="%s" Name="%s" NumberOfComponents="%d" format="appended" offset="%d"/>\n'%(t,name,nc,len(appended)); appended+=head+data
         sections.setdefault(sec,'')
         sections[sec]+=x
-    s='<?xml version="1.0"?>\n<VTKFile type="UnstructuredGrid" version="1.0" byte_order="LittleEndian" header_type="UInt32">\n<UnstructuredGrid>\n<Piece NumberOfPoints="4" NumberOfCells="2">\n'
+    s='<?xml version="1.0"?>\n<VTKFile type="UnstructuredGrid" version="1.0" byte_order="LittleEndian" header_type="UInt32"%s>\n<UnstructuredGrid>\n<Piece NumberOfPoints="4" NumberOfCells="2">\n'%(' compressor="vtkZLibDataCompressor"' if compressed else '')
     for sec in ['PointData','CellData','Points','Cells']: s+='<%s>\n%s</%s>\n'%(sec,sections[sec],sec)
     s+='</Piece>\n</UnstructuredGrid>\n'
     out=s.encode()
@@ -159,3 +164,4 @@ def vtu(encoding):
     return out+b'</VTKFile>\n'
 for e in ['ascii','binary','appended']: open('vtu/tet-%s.vtu'%e,'wb').write(vtu(e))
 v=vtu('appended'); open('vtu/tet-truncated.vtu','wb').write(v[:len(v)-40])
+for e in ['binary','appended']: open('vtu/tet-zlib-%s.vtu'%e,'wb').write(vtu(e, compressed=True))

@@ -20,7 +20,7 @@ endif()
 foreach(src ${AR3_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE Anisotropic_remeshing_3::Anisotropic_remeshing_3 ar3_build_flags GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE Anisotropic_remeshing_3::Anisotropic_remeshing_3 ar3_build_flags ar3_zlib GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     AR3_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     AR3_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -116,7 +116,7 @@ name=nan.su2; sed 's/^1 0 0 1$/1 nan 0 1/' in/tet.su2 > in/$name
 name=index.su2; sed 's/^10 0 1 2 3 0$/10 0 1 2 4 0/' in/tet.su2 > in/$name
 name=prism.su2; sed 's/^10 0 1 2 3 0$/13 0 1 2 3 0 1/' in/tet.su2 > in/$name
 name=no-points.su2; sed '/^NPOIN/,$d' in/tet.su2 > in/$name
-name=compressed.vtu; sed 's/<VTKFile /<VTKFile compressor="vtkZLibDataCompressor" /' in/tet-ascii.vtu > in/$name
+name=compressed.vtu; sed 's/<VTKFile /<VTKFile compressor="vtkLZ4DataCompressor" /' in/tet-ascii.vtu > in/$name
 name=truncated.vtu; head -c -60 in/tet-raw.vtu > in/$name
 name=hexahedron.vtu; sed '/Name="types"/,/DataArray>/s/^10 /12 /' in/tet-ascii.vtu > in/$name
 

@@ -19,6 +19,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -295,6 +296,29 @@ struct Hand_made {
   bool big_endian = false;
   bool header64 = false;
   std::string appended;
+  std::size_t zlib_block = 0;  // > 0: compressor="vtkZLibDataCompressor", blocks of this many bytes
+
+  template <class W>
+  std::string words(const std::vector<std::uint64_t>& v) const {
+    std::vector<W> w(v.begin(), v.end());
+    return bytes_of(w, big_endian);
+  }
+#ifdef AR3_HAVE_ZLIB
+  /// VTK's compressed layout: the blocks header, then the blocks' zlib streams.
+  std::pair<std::string, std::string> compressed(const std::string& data) const {
+    std::vector<std::uint64_t> header{(data.size() + zlib_block - 1) / zlib_block, zlib_block, data.size() % zlib_block};
+    std::string blocks;
+    for (std::size_t at = 0; at < data.size(); at += zlib_block) {
+      const std::size_t n = std::min(zlib_block, data.size() - at);
+      std::vector<unsigned char> z(compressBound(uLong(n)));
+      uLongf length = uLongf(z.size());
+      EXPECT_EQ(compress(z.data(), &length, reinterpret_cast<const Bytef*>(data.data() + at), uLong(n)), Z_OK);
+      blocks.append(reinterpret_cast<const char*>(z.data()), length);
+      header.push_back(length);
+    }
+    return {header64 ? words<std::uint64_t>(header) : words<std::uint32_t>(header), blocks};
+  }
+#endif
 
   template <class T>
   std::string array(const std::string& type, const std::string& name, int components, const std::vector<T>& v) {
@@ -303,6 +327,9 @@ struct Hand_made {
     std::string data = bytes_of(v, big_endian);
     std::string size = header64 ? bytes_of(std::vector<std::uint64_t>{data.size()}, big_endian)
                                 : bytes_of(std::vector<std::uint32_t>{std::uint32_t(data.size())}, big_endian);
+#ifdef AR3_HAVE_ZLIB
+    if (zlib_block > 0 && encoding != "ascii") std::tie(size, data) = compressed(data);
+#endif
     if (encoding == "ascii") {
       std::ostringstream text;
       for (T x : v) text << +x << ' ';
@@ -328,7 +355,9 @@ struct Hand_made {
     std::string out = std::string("<?xml version=\"1.0\"?>\n<!-- hand made -->\n<VTKFile type='UnstructuredGrid' "
                                   "version=\"1.0\" byte_order=\"") +
                       (big_endian ? "BigEndian" : "LittleEndian") + "\" header_type=\"" +
-                      (header64 ? "UInt64" : "UInt32") + "\">\n<UnstructuredGrid>\n" + body + "</UnstructuredGrid>\n";
+                      (header64 ? "UInt64" : "UInt32") + "\"" +
+                      (zlib_block > 0 ? " compressor=\"vtkZLibDataCompressor\"" : "") + ">\n<UnstructuredGrid>\n" +
+                      body + "</UnstructuredGrid>\n";
     if (!appended.empty())
       out += std::string("<AppendedData encoding=\"") + (encoding == "appended-raw" ? "raw" : "base64") + "\">\n _" +
              appended + "\n</AppendedData>\n";
@@ -353,6 +382,64 @@ TEST_F(Vtu_io, ReadsEveryEncoding) {
         EXPECT_EQ(m.point_refs, (std::vector<int>{5, 6, 7, 8}));
       }
 }
+
+#ifdef AR3_HAVE_ZLIB
+TEST_F(Vtu_io, ReadsZlibCompressedData) {
+  // Blocks of 16 bytes: several blocks per array, a partial last block or a
+  // full one (the header's last size 0), and a one-block array (types).
+  for (const char* encoding : {"binary", "binary-apart", "appended-raw", "appended-base64"})
+    for (bool big : {false, true})
+      for (bool h64 : {false, true})
+        for (std::size_t block : {16, 32768}) {
+          SCOPED_TRACE(std::string(encoding) + (big ? " big-endian" : " little-endian") + (h64 ? " UInt64" : " UInt32") +
+                       " blocks of " + std::to_string(block));
+          Hand_made h{encoding, big, h64};
+          h.zlib_block = block;
+          const std::string text = h.file();
+          ASSERT_NE(text.find("compressor=\"vtkZLibDataCompressor\""), std::string::npos);
+          const Mesh_data m = io::read_vtu(write_file("z.vtu", text));
+          EXPECT_EQ(m.points, (std::vector<std::array<double, 3>>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}));
+          EXPECT_EQ(m.tetrahedra, (std::vector<std::array<Index, 4>>{{0, 1, 2, 3}}));
+          EXPECT_EQ(m.tetrahedron_refs, (std::vector<int>{3}));
+          EXPECT_EQ(m.triangles, (std::vector<std::array<Index, 3>>{{0, 2, 1}}));
+          EXPECT_EQ(m.triangle_refs, (std::vector<int>{11}));
+          EXPECT_EQ(m.point_refs, (std::vector<int>{5, 6, 7, 8}));
+        }
+}
+
+TEST_F(Vtu_io, RefusesBadCompressedData) {
+  auto read = [&](const std::string& text) { return error_of([&] { io::read_vtu(write_file("bad.vtu", text)); }); };
+  Hand_made h{"appended-raw"};
+  h.zlib_block = 16;
+  const std::string good = h.file();
+  // The array 'types' (2 bytes of UInt8); its header: 1 block of 16 bytes, last 2, compressed
+  // size c; then the stream.
+  const std::size_t tag = good.find("Name=\"types\"");
+  const std::size_t offset = std::stoul(good.substr(good.find("offset=\"", tag) + 8));
+  const std::size_t data = good.find('_', good.find("<AppendedData")) + 1 + offset;
+  std::uint32_t c;
+  std::memcpy(&c, good.data() + data + 12, 4);
+  std::string s = good;
+  s[data + 16 + 2] ^= 0x55;  // inside the zlib stream
+  EXPECT_HAS(read(s), "bad.vtu:15: DataArray 'types': compressed block 1 of 1: bad zlib stream");
+  s = good;
+  s[data + 8] = 3;  // the last block's size: 3 bytes, not 2
+  EXPECT_HAS(read(s), "its compressed-blocks header says 3 bytes uncompressed, expected 2 (2 values of UInt8)");
+  s = good;
+  s[data + 3] = 1;  // 16M + 1 blocks
+  EXPECT_HAS(read(s), "compressed-blocks header of 16777217 blocks of 16 bytes (last 2): expected 2 bytes");
+  s = good;
+  s[data + 12] = char(c - 3);  // the stream cut short
+  EXPECT_HAS(read(s), "DataArray 'types': compressed block 1 of 1: inflates to more than 2 bytes, or its zlib stream is truncated");
+  s = good;
+  s[data + 14] = 1;  // the compressed size + 65536: more than the file has
+  EXPECT_HAS(read(s), "bad.vtu: byte " + std::to_string(data + 16) + ": DataArray 'types': expected " +
+                          std::to_string(c + 65536) + " bytes of compressed block 1 of 1, found");
+  std::string lz4 = good;
+  lz4.replace(lz4.find("vtkZLibDataCompressor"), 21, "vtkLZ4DataCompressor");
+  EXPECT_HAS(read(lz4), "compressed data (compressor=\"vtkLZ4DataCompressor\") is not supported: expected vtkZLibDataCompressor");
+}
+#endif
 
 TEST_F(Vtu_io, ReadsWhatItWrites) {
   Mesh_data m = two_tets();
@@ -389,8 +476,12 @@ TEST_F(Vtu_io, BadInput) {
   EXPECT_HAS(read(""), "bad.vtu:1: the file is empty");
   EXPECT_HAS(read("hello"), "bad.vtu:1: expected <VTKFile ...> at the start");
   EXPECT_HAS(read("<VTKFile type=\"PolyData\">"), "bad.vtu:1: VTKFile type=\"PolyData\": expected type=\"UnstructuredGrid\"");
+#ifndef AR3_HAVE_ZLIB
   EXPECT_HAS(read("<VTKFile type=\"UnstructuredGrid\" compressor=\"vtkZLibDataCompressor\">"),
-             "compressed data (compressor=\"vtkZLibDataCompressor\") is not supported");
+             "compressed data (compressor=\"vtkZLibDataCompressor\") is not supported (this program is built without zlib)");
+#endif
+  EXPECT_HAS(read("<VTKFile type=\"UnstructuredGrid\" compressor=\"vtkLZMADataCompressor\">"),
+             "compressed data (compressor=\"vtkLZMADataCompressor\") is not supported");
   EXPECT_HAS(read("<VTKFile type=\"UnstructuredGrid\" byte_order=\"Middle\">"), "byte_order=\"Middle\": expected");
   EXPECT_HAS(read("<VTKFile type=\"UnstructuredGrid\" header_type=\"UInt16\">"), "header_type=\"UInt16\": expected");
   EXPECT_HAS(read("<VTKFile type=\"UnstructuredGrid\">"), "expected a <Piece NumberOfPoints=... NumberOfCells=...>, found end of file");
@@ -462,7 +553,12 @@ meshio.write("theirs-zlib.vtu", m)
   ASSERT_EQ(status, 0) << out;
   for (const char* name : {"ours.vtu", "ours-ascii.vtu"})
     EXPECT_HAS(out, std::string(name) + " 5 2 3 [7, 8] [11, 12, 13] (5, 9)");
-  for (const char* name : {"theirs-ascii.vtu", "theirs-binary.vtu"}) {
+  std::vector<std::string> theirs{"theirs-ascii.vtu", "theirs-binary.vtu"};
+#ifdef AR3_HAVE_ZLIB
+  theirs.push_back("theirs-zlib.vtu");  // meshio's default: binary, zlib-compressed
+  EXPECT_NE(slurp(path("theirs-zlib.vtu")).find("vtkZLibDataCompressor"), std::string::npos);
+#endif
+  for (const std::string& name : theirs) {
     SCOPED_TRACE(name);
     const Mesh_data m = io::read_vtu(path(name));
     EXPECT_EQ(m.points.size(), 4u);
@@ -470,5 +566,7 @@ meshio.write("theirs-zlib.vtu", m)
     EXPECT_EQ(m.tetrahedron_refs, (std::vector<int>{4}));
     EXPECT_EQ(m.triangle_refs, (std::vector<int>{7, 9}));
   }
+#ifndef AR3_HAVE_ZLIB
   EXPECT_HAS(error_of([&] { io::read_vtu(path("theirs-zlib.vtu")); }), "compressed data (compressor=\"vtkZLibDataCompressor\")");
+#endif
 }

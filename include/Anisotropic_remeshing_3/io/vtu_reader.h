@@ -5,9 +5,15 @@
 // with the header and the data encoded apart, as meshio does) and
 // format="appended" (AppendedData encoding="raw" or "base64"); byte_order
 // LittleEndian or BigEndian; header_type UInt32 or UInt64; every scalar type
-// (Int8 ... UInt64, Float32, Float64). Compressed files (compressor="...")
-// are refused with a message: write them uncompressed (ParaView: Data Mode
-// binary or ascii, no compressor; meshio: compression=None).
+// (Int8 ... UInt64, Float32, Float64). zlib-compressed files
+// (compressor="vtkZLibDataCompressor", the default of ParaView and meshio)
+// are read when the program is built with zlib (AR3_HAVE_ZLIB, CMake's
+// ar3_zlib target): each binary or appended array is then a blocks header
+// (number of blocks, block size, last block's size, the compressed size of
+// each block, in header_type words) and the zlib streams of the blocks.
+// Without zlib, and for the other compressors (LZ4, LZMA), the file is
+// refused with a message: write it uncompressed (ParaView: Data Mode binary
+// or ascii, no compressor; meshio: compression=None).
 //
 // What Mesh_data takes from it (one Piece): the points; the cells of VTK type
 // 10 (tetrahedron), 5 (triangle) and 3 (line, as edges); VTK_VERTEX (1) cells
@@ -27,6 +33,10 @@
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/io/medit.h>  // read_file_bytes, number, quote_token
 #include <Anisotropic_remeshing_3/mesh_data.h>
+
+#ifdef AR3_HAVE_ZLIB
+#include <zlib.h>
+#endif
 
 #include <algorithm>
 #include <array>
@@ -189,10 +199,19 @@ class Vtu_reader {
     if (type == nullptr || *type != "UnstructuredGrid")
       fail(tag.begin, "VTKFile type=\"" + (type ? *type : std::string()) +
                           "\": expected type=\"UnstructuredGrid\" (a .vtu file)");
-    if (const std::string* c = tag.get("compressor"); c != nullptr && !c->empty())
+    if (const std::string* c = tag.get("compressor"); c != nullptr && !c->empty()) {
+#ifdef AR3_HAVE_ZLIB
+      if (*c != "vtkZLibDataCompressor")
+        fail(tag.begin, "compressed data (compressor=\"" + *c +
+                            "\") is not supported: expected vtkZLibDataCompressor or an uncompressed file "
+                            "(ParaView: no compressor; meshio: compression=None)");
+      compressed_ = true;
+#else
       fail(tag.begin, "compressed data (compressor=\"" + *c +
-                          "\") is not supported: expected an uncompressed file (ParaView: no compressor; "
-                          "meshio: compression=None)");
+                          "\") is not supported (this program is built without zlib): expected an uncompressed "
+                          "file (ParaView: no compressor; meshio: compression=None)");
+#endif
+    }
     if (const std::string* b = tag.get("byte_order")) {
       if (*b == "BigEndian") swap_ = std::endian::native != std::endian::big;
       else if (*b == "LittleEndian") swap_ = std::endian::native != std::endian::little;
@@ -324,6 +343,7 @@ class Vtu_reader {
 
   /// The raw bytes of an array (binary or appended).
   std::vector<unsigned char> raw_bytes(const Vtu_data_array& a, std::uint64_t expected) {
+    if (compressed_) return compressed_bytes(a, expected);
     if (a.format == "binary") {
       Base64_stream in{a.content_begin, a.content_end};
       std::vector<unsigned char> h = base64(in, header_bytes_, a, "header");
@@ -353,6 +373,85 @@ class Vtu_reader {
       fail_bytes(p, array_label(a) + ": expected " + std::to_string(n) + " bytes of data, found " +
                         std::to_string(s_.size() - p) + " (truncated?)");
     return {reinterpret_cast<const unsigned char*>(s_.data() + p), reinterpret_cast<const unsigned char*>(s_.data() + p + n)};
+  }
+
+  /// The bytes of a compressed array: its blocks header, then each block's
+  /// zlib stream inflated. A source of bytes reads the three encodings alike.
+  std::vector<unsigned char> compressed_bytes(const Vtu_data_array& a, std::uint64_t expected) {
+    if (a.format == "binary") {
+      Base64_stream in{a.content_begin, a.content_end};
+      return inflate_blocks(a, expected, a.tag.begin, [&](std::uint64_t n, const char* what) { return base64(in, n, a, what); });
+    }
+    if (!have_appended_) fail(a.tag.begin, array_label(a) + ": format=\"appended\" but the file has no <AppendedData>");
+    if (a.offset > s_.size() - appended_)
+      fail(a.tag.begin, array_label(a) + ": offset " + std::to_string(a.offset) + " is past the end of the file (the "
+                        "appended data has " + std::to_string(s_.size() - appended_) + " bytes; truncated?)");
+    std::size_t p = appended_ + static_cast<std::size_t>(a.offset);
+    if (appended_base64_) {
+      Base64_stream in{p, s_.size()};
+      return inflate_blocks(a, expected, a.tag.begin, [&](std::uint64_t n, const char* what) { return base64(in, n, a, what); });
+    }
+    return inflate_blocks(a, expected, a.tag.begin, [&](std::uint64_t n, const char* what) {
+      if (n > s_.size() - p)
+        fail_bytes(p, array_label(a) + ": expected " + std::to_string(n) + " bytes of " + what + ", found " +
+                          std::to_string(s_.size() - p) + " (truncated?)");
+      std::vector<unsigned char> out(reinterpret_cast<const unsigned char*>(s_.data() + p),
+                                     reinterpret_cast<const unsigned char*>(s_.data() + p + n));
+      p += static_cast<std::size_t>(n);
+      return out;
+    });
+  }
+
+  template <class Take>
+  std::vector<unsigned char> inflate_blocks(const Vtu_data_array& a, std::uint64_t expected, std::size_t at, Take take) {
+    const std::vector<unsigned char> h = take(3 * header_bytes_, "compressed-blocks header");
+    const std::uint64_t blocks = header_value(h.data()), block_size = header_value(h.data() + header_bytes_),
+                        last_size = header_value(h.data() + 2 * header_bytes_);
+    const std::uint64_t bytes = expected * value_bytes(a.type);
+    // The uncompressed size the header declares, without overflow.
+    std::uint64_t total = 0;
+    if (blocks > 0) {
+      if (block_size == 0 || last_size > block_size || blocks - 1 > bytes / block_size)
+        fail(at, array_label(a) + ": compressed-blocks header of " + std::to_string(blocks) + " blocks of " +
+                     std::to_string(block_size) + " bytes (last " + std::to_string(last_size) + "): expected " +
+                     std::to_string(bytes) + " bytes (" + std::to_string(expected) + " values of " + a.type + ")");
+      total = (blocks - 1) * block_size + (last_size == 0 ? block_size : last_size);
+    }
+    if (total != bytes)
+      fail(at, array_label(a) + ": its compressed-blocks header says " + std::to_string(total) +
+                   " bytes uncompressed, expected " + std::to_string(bytes) + " (" + std::to_string(expected) +
+                   " values of " + a.type + ")");
+    if (blocks > s_.size() / header_bytes_)
+      fail(at, array_label(a) + ": its compressed-blocks header declares " + std::to_string(blocks) +
+                   " blocks, more than the file can hold (" + std::to_string(s_.size()) + " bytes; truncated?)");
+    const std::vector<unsigned char> sizes = take(blocks * header_bytes_, "compressed block sizes");
+    std::vector<unsigned char> out;
+    for (std::uint64_t b = 0; b < blocks; ++b) {
+      const std::uint64_t c = header_value(sizes.data() + b * header_bytes_);
+      const std::uint64_t u = b + 1 == blocks && last_size != 0 ? last_size : block_size;
+      const std::string block = "compressed block " + std::to_string(b + 1) + " of " + std::to_string(blocks);
+      // zlib expands at most ~1032:1: a larger claim is not a zlib stream
+      // (and would allocate for nothing).
+      if (u / 1032 > c + 64)
+        fail(at, array_label(a) + ": " + block + " of " + std::to_string(c) + " bytes cannot hold " +
+                     std::to_string(u) + " bytes: expected a zlib stream (bad blocks header?)");
+      const std::vector<unsigned char> z = take(c, block.c_str());
+#ifdef AR3_HAVE_ZLIB
+      const std::size_t before = out.size();
+      out.resize(before + static_cast<std::size_t>(u));
+      uLongf length = static_cast<uLongf>(u);
+      const int r = uncompress(out.data() + before, &length, z.data(), static_cast<uLong>(z.size()));
+      if (r != Z_OK || length != u)
+        fail(at, array_label(a) + ": " + block + ": " +
+                     (r == Z_OK ? "inflates to " + std::to_string(length) + " bytes, expected " + std::to_string(u)
+                      : r == Z_BUF_ERROR ? std::string("inflates to more than ") + std::to_string(u) +
+                                               " bytes, or its zlib stream is truncated"
+                                         : std::string("bad zlib stream (") + (zError(r) ? zError(r) : "?") + ")"));
+#else
+      (void)z;
+#endif
+    }
+    return out;
   }
 
   void check_size(const Vtu_data_array& a, std::uint64_t n, std::uint64_t expected, std::size_t at) const {
@@ -547,7 +646,7 @@ class Vtu_reader {
   std::int64_t points_ = 0, cells_ = 0;
   std::size_t piece_at_ = 0;
   std::map<std::string, std::vector<Vtu_data_array>> arrays_;
-  bool have_appended_ = false, appended_base64_ = false;
+  bool have_appended_ = false, appended_base64_ = false, compressed_ = false;
   std::size_t appended_ = 0;
 };
 
