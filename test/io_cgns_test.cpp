@@ -217,3 +217,26 @@ TEST_F(Cgns_io, FlowSolutionVertexFields) {
   io::write_cgns(path("none.cgns"), m);
   EXPECT_HAS(error_of([&] { io::read_solution(path("none.cgns")); }), "none.cgns: no FlowSolution field at Vertex");
 }
+
+TEST_F(Cgns_io, MeshWithSolutionKeepsNamesAndFields) {
+  // What `ar3 interpolate OLD.cgns OLD.cgns NEW.cgns -o OUT.cgns` writes:
+  // the new mesh, its patch names, and the fields as FlowSolution.
+  Mesh_data m = two_tets();
+  m.patch_names[7] = "symmetry";
+  Solution_data s;
+  s.vertex_count = m.points.size();
+  s.fields = {{"Pressure", Field_kind::scalar, {}}};
+  for (std::size_t v = 0; v < m.points.size(); ++v) s.fields[0].values.push_back(0.5 * double(v));
+  io::write_mesh_with_solution(path("out.cgns"), m, s);
+  const Mesh_data r = io::read_mesh(path("out.cgns"));
+  EXPECT_EQ(r.points, m.points);
+  ASSERT_EQ(r.triangle_refs.size(), m.triangle_refs.size());
+  for (std::size_t t = 0; t < m.triangle_refs.size(); ++t)  // named patches: ids by the name rule, same names
+    EXPECT_EQ(r.patch_names.at(r.triangle_refs[t]), m.patch_names.at(m.triangle_refs[t])) << t;
+  const Solution_data f = io::read_solution(path("out.cgns"));
+  ASSERT_EQ(f.fields.size(), 1u);
+  EXPECT_EQ(f.fields[0].name, "Pressure");
+  EXPECT_EQ(f.fields[0].values, s.fields[0].values);
+  EXPECT_HAS(error_of([&] { io::write_mesh_with_solution(path("out.sol"), m, s); }), "out.sol");
+  EXPECT_FALSE(fs::exists(path("out.sol")));
+}

@@ -6,7 +6,7 @@
 //   ar3 plot    MESH [--metric SOL | --ugawg CASE] [--cut x|y|z=VALUE] -o PREFIX
 //   ar3 adapt   IN [--metric SOL | --ugawg CASE] -o OUT [options]   (also mmg3d's -in -sol -out -hmin -hmax -hgrad)
 //   ar3 metric  MESH FIELD.sol --lp P (--complexity N | --error E) -o METRIC.sol
-//   ar3 interpolate OLD.mesh OLD.sol NEW.mesh -o NEW.sol
+//   ar3 interpolate OLD.mesh OLD.sol NEW.mesh -o NEW.sol   (-o NEW.cgns: NEW with the fields)
 //   ar3 loop    MESH --field NAME (--complexity N | --error E) [--cycles K] -o OUT
 //   ar3 error   MESH --field NAME [--solution SOL]
 //
@@ -635,7 +635,8 @@ int run_interpolate(const Arguments& a) {
   io::check_solution_size(old_sol, old_mesh.points.size(), old_sol_path);
   ar3::Interpolation_stats stats;
   const ar3::Solution_data new_sol = ar3::interpolate_solution(old_mesh, old_sol, new_mesh, stats);
-  io::write_solution(out, new_sol, write_options(a));
+  if (io::detail::lower_extension(out) == ".cgns") io::write_mesh_with_solution(out, new_mesh, new_sol);  // NEW + fields
+  else io::write_solution(out, new_sol, write_options(a));
   std::cout << old_sol_path << " -> " << out << ": " << new_sol.fields.size() << " field(s) at " << stats.points
             << " points (" << stats.fallback_calls << " located by the AABB fallback, " << stats.outside
             << " outside the old mesh)\n";
@@ -1310,7 +1311,7 @@ std::vector<Command> commands() {
       .summary = "Locates every vertex of NEW.mesh in OLD.mesh (walk along the adjacency, AABB tree for points\n"
                  "outside) and interpolates every field of OLD.sol there (linear; tensors Log-Euclidean).",
       .positionals = {"OLD", "SOL", "NEW"},
-      .options = {{{"-o", "--output"}, Arity::value, "NEW.sol", "the interpolated fields (.sol/.solb, required)"},
+      .options = {{{"-o", "--output"}, Arity::value, "NEW.sol", "the interpolated fields (.sol/.solb; .cgns: NEW with them as FlowSolution; required)"},
                   {{"--overwrite"}, Arity::flag, "", "allow the output to be an input"},
                   help_option},
       .run = run_interpolate,

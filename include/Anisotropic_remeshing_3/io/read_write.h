@@ -157,6 +157,18 @@ inline void write_solution(const std::string& path, const Solution_data& solutio
   detail::unknown_extension(path, "write a solution", ".sol or .solb");
 }
 
+/// Writes a mesh with its vertex fields, where one file holds both (.cgns:
+/// the fields as a FlowSolution at Vertex).
+inline void write_mesh_with_solution(const std::string& path, const Mesh_data& mesh, const Solution_data& solution) {
+  std::string ext = detail::lower_extension(path);
+#if defined(AR3_HAVE_CGNS)
+  if (ext == ".cgns") return write_cgns(path, mesh, solution);
+#else
+  if (ext == ".cgns") detail::no_cgns(path);
+#endif
+  detail::unknown_extension(path, "write a mesh with its solution fields", ".cgns");
+}
+
 }  // namespace Anisotropic_remeshing_3::io
 
 #endif
