@@ -64,7 +64,7 @@ list(REMOVE_DUPLICATES AR3_TEST_GROUPS)
 foreach(group ${AR3_TEST_GROUPS})
   set(target ar3_${group}_tests)
   add_executable(${target} ${AR3_TEST_SOURCES_${group}})
-  target_link_libraries(${target} PRIVATE Anisotropic_remeshing_3::Anisotropic_remeshing_3 ar3_build_flags
+  target_link_libraries(${target} PRIVATE Anisotropic_remeshing_3::Anisotropic_remeshing_3 ar3_build_flags ar3_zlib
                         GTest::gtest GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE
     AR3_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
