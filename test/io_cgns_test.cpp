@@ -221,7 +221,7 @@ TEST_F(Cgns_io, FlowSolutionVertexFields) {
 TEST_F(Cgns_io, MeshWithSolutionKeepsNamesAndFields) {
   // What `ar3 interpolate OLD.cgns OLD.cgns NEW.cgns -o OUT.cgns` writes:
   // the new mesh, its patch names, and the fields as FlowSolution.
-  Mesh_data m = two_tets();
+  Mesh_data m = cgns_two_tets();
   m.patch_names[7] = "symmetry";
   Solution_data s;
   s.vertex_count = m.points.size();
