@@ -205,3 +205,65 @@ TEST(Adapt, SmallRunWithGradationAndBounds) {
 }
 
 }  // namespace
+
+namespace {
+
+// Re-adapting an adapted mesh: the driver starts at q_r = 1 (the mesh is near
+// unit, Adapt_parameters::adaptive_relaxation), the work lists hold only what
+// changed, and the passes stop when there is nothing left: a second adapt()
+// to the same field does almost nothing and ends after its first size pass.
+Metric_3 mild_metric(const Vector_3& p) { return Metric_3::diagonal(0.25, 0.25, 0.12 + 0.1 * p[2]); }
+
+TEST(Adapt, ReadaptingAnAdaptedMeshIsNearlyFree) {
+  Tet_mesh_3 mesh(make_grid({.n = 3}));
+  const Analytic_metric_field field(mild_metric);
+  // A mesh this small reaches about 97 % unit edges: count it as adapted from
+  // 95 % (the defaults, 99 % and 96 %, suit meshes of thousands of vertices).
+  const Adapt_parameters p{.near_unit_share = 0.95, .far_unit_share = 0.9};
+  const Adapt_report first = adapt(mesh, field, p);
+  ASSERT_GT(first.total.splits, 0u);
+  EXPECT_EQ(first.first_relaxation, p.relative_tolerance) << "a coarse mesh gets the full relaxation";
+  const Adapt_report again = adapt(mesh, field, p);
+  const Adapt_report third = adapt(mesh, field, p);
+  for (const Adapt_report* r : {&again, &third}) {
+    const std::size_t vertices = r->passes.back().vertices;
+    std::cout << "re-adapt: unit share " << r->passes.front().unit_share << ", q_r " << r->first_relaxation << ", "
+              << r->total.splits << " splits, " << r->total.collapses << " collapses, " << r->total.moves
+              << " moves, " << r->passes.size() << " passes, " << vertices << " vertices\n";
+    EXPECT_EQ(r->first_relaxation, 1.0) << "an adapted mesh is not made worse first";
+    EXPECT_LE(double(r->total.splits + r->total.collapses), 0.01 * double(vertices));
+    EXPECT_TRUE(r->converged);
+    EXPECT_LT(r->passes.size(), first.passes.size());
+  }
+  // The third call: the size pass finds nothing to do, so it is the only one.
+  EXPECT_EQ(third.passes.front().counts.splits + third.passes.front().counts.collapses, 0u);
+  EXPECT_TRUE(valid_by_oracle(mesh.to_mesh_data()));
+  EXPECT_TRUE(consistent(mesh));
+}
+
+// Work lists by time stamps: a phase revisits only vertices changed since it
+// last started, and with nothing changed it has nothing to do.
+TEST(Adapt, ChangeClockRevisitsOnlyWhatChanged) {
+  internal::Change_clock clock;
+  clock.reset(4);
+  const auto s0 = clock.start(internal::Change_clock::smooth);
+  for (Index v = 0; v < 4; ++v) EXPECT_TRUE(clock.changed_since(v, s0)) << "everything is new at first";
+  const auto s1 = clock.start(internal::Change_clock::smooth);
+  for (Index v = 0; v < 4; ++v) EXPECT_FALSE(clock.changed_since(v, s1)) << "nothing changed since";
+  clock.touch(2, false);
+  clock.touch(7, true);  // a new vertex
+  const auto s2 = clock.start(internal::Change_clock::smooth);
+  EXPECT_TRUE(clock.changed_since(2, s1));
+  EXPECT_FALSE(clock.rebuilt_since(2, s1)) << "a move reshapes, it does not rebuild";
+  EXPECT_TRUE(clock.rebuilt_since(7, s1));
+  EXPECT_FALSE(clock.changed_since(1, s1));
+  EXPECT_EQ(clock.count_changed(8, s1), 2u);
+  EXPECT_EQ(clock.count_changed(8, s2 + 1), 0u);
+  // Renumbering keeps each vertex's stamp.
+  clock.renumber({3, 2, 1, 0, invalid_index, invalid_index, invalid_index, 4});
+  EXPECT_TRUE(clock.changed_since(1, s1));   // was 2
+  EXPECT_TRUE(clock.rebuilt_since(4, s1));   // was 7
+  EXPECT_FALSE(clock.changed_since(2, s1));  // was 1
+}
+
+}  // namespace

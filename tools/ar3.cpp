@@ -667,6 +667,7 @@ int run_adapt(const Arguments& a) {
     throw Usage_error{"--hmin and --hmax: need 0 <= hmin <= hmax and hmax > 0, got hmin = " + a.get("--hmin", "0") +
                       ", hmax = " + a.get("--hmax", "inf")};
   p.validate_each_pass = a.has("--validate-each-pass");
+  p.profile = a.has("--profile");
   p.keep_boundary = a.has("--nosurf");
   const std::string geometry_path = a.get("--geometry");
   if (a.has("--geometry") && geometry_path.empty()) throw Usage_error{"--geometry needs a file name"};
@@ -922,7 +923,7 @@ int run_adapt(const Arguments& a) {
   std::cout << "wrote " << out << (solution_out.empty() ? "" : " and " + solution_out)
             << (json_out.empty() ? "" : " and " + json_out) << " (" << seconds << " s)\n"
             << out << " (metric: " << metric_name << ")\n"
-            << ar3::format_statistics(stats);
+            << ar3::format_statistics(stats) << ar3::format_phase_times(reports);
   return 0;
 }
 
@@ -1195,6 +1196,7 @@ std::vector<Command> commands() {
            {{"--quiet", "-q"}, Arity::flag, "", "no progress lines (the final statistics are still printed)"},
            {{"--overwrite"}, Arity::flag, "", "allow an output to be the same file as an input"},
            {{"--validate-each-pass"}, Arity::flag, "", "run the full validity check after every pass (slow)"},
+           {{"--profile"}, Arity::flag, "", "time per phase (metric, collapse, split, swap, smooth, gradation, projection, validity), printed and in --json"},
            {{"--geometry"},
             Arity::value,
             "FILE",

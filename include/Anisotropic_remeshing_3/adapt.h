@@ -10,6 +10,13 @@
 // operation keeps a valid mesh (exact orientation, conformity, boundary).
 // After the size passes, optimisation passes raise q_a to the worst quality of
 // the mesh, so swaps and moves can only improve it.
+//
+// Work lists (Change_clock): each phase revisits only the edges, tets and
+// vertices whose neighbourhood changed since it last ran; the size passes end
+// when splits and collapses touch fewer than convergence_ratio × vertices,
+// the optimisation passes when they gain nothing measurable. The relaxation
+// q_r of the first pass follows how far the input is from unit
+// (adaptive_relaxation): re-adapting an adapted mesh is nearly free.
 #ifndef ANISOTROPIC_REMESHING_3_ADAPT_H
 #define ANISOTROPIC_REMESHING_3_ADAPT_H
 
@@ -28,6 +35,8 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -42,7 +51,7 @@ struct Adapt_parameters {
   double hmin = 0.0;              ///< smallest size allowed (0: none)
   double hmax = std::numeric_limits<double>::infinity();  ///< largest size allowed
   double max_anisotropy = 0.0;    ///< largest size ratio in one metric (0: none)
-  double relative_tolerance = 1e6;  ///< q_r of the first pass (≥ 1), decreasing geometrically to 1 at the last size pass: coarse anisotropic meshes must get worse in metric before they get better
+  double relative_tolerance = 1e6;  ///< q_r of the first pass (≥ 1; scaled down for inputs near unit, see adaptive_relaxation), decreasing geometrically to 1 at the last size pass: coarse anisotropic meshes must get worse in metric before they get better
   double absolute_tolerance = 0.0;  ///< q_a during the size passes
   int smoothing_sweeps = 2;       ///< smoothing sweeps per pass
   double swap_quality = 0.6;      ///< tets below this quality are worked on by swaps
@@ -64,6 +73,41 @@ struct Adapt_parameters {
   const Boundary_projector* initial_surface = nullptr;
   bool keep_boundary = false;  ///< leave boundary vertices, edges and faces untouched (--nosurf)
   double convergence_ratio = 1e-3;  ///< stop size passes when splits + collapses ≤ this × vertices
+  /// Scale q_r of the first pass by how far the input is from a unit mesh:
+  /// q_r0 = relative_tolerance ^ t, t = 0 when at least `near_unit_share` of
+  /// the edges are unit, 1 when at most `far_unit_share` are, linear between.
+  /// A coarse mesh gets the full relaxation; a mesh already near unit
+  /// (re-adaptation) starts at q_r = 1 and is not made worse first.
+  bool adaptive_relaxation = true;
+  double near_unit_share = 0.99;
+  double far_unit_share = 0.96;
+  double far_length = 2.0 * 1.4142135623730951;  ///< an edge needing more than one split
+  /// Split and collapse must not undo each other: a collapse that would leave
+  /// an edge longer than this is refused (√2: it would be split again) ...
+  double collapse_max_length = 1.6;
+  /// ... and a split that would leave an edge shorter than this is refused
+  /// (1/√2: it would be collapsed again), unless the split edge is longer than
+  /// `far_length` (a coarse edge must be cut whatever it leaves).
+  double split_min_length = 0.0;
+  /// Smoothing revisits a vertex whose ball was only reshaped by moves when
+  /// the ball holds a tet below this quality (1: always).
+  double smooth_poor_quality = 1.0;
+  /// Optimisation passes stop when one raises the worst quality by no more
+  /// than this and the mean by no more than a tenth of it.
+  double optimization_gain = 1e-3;
+  double smooth_min_gain = 0.0;  ///< a move must raise the worst quality of its ball by more than this
+  bool profile = false;  ///< time the phases (Adapt_report::phases); a little overhead on metric evaluations
+};
+
+/// Wall time per phase of adapt() (seconds), when Adapt_parameters::profile is set.
+struct Phase_times {
+  double metric = 0.0;      ///< metric evaluation: vertex metrics at the start, the field at new and moved points (inside the other phases too)
+  double gradation = 0.0;   ///< grading the vertex metrics (hgrad > 1)
+  double collapse = 0.0, split = 0.0, swap = 0.0, smooth = 0.0;
+  double projection = 0.0;  ///< boundary vertices onto the true geometry
+  double validity = 0.0;    ///< the validator callback
+  double report = 0.0;      ///< edge lists, quality summaries, progress lines
+  double renumber = 0.0;    ///< Morton renumbering
 };
 
 /// What one pass did and how the mesh stands after it.
@@ -83,6 +127,10 @@ struct Adapt_report {
   double seconds = 0.0;
   bool converged = false;
   std::size_t gradation_sweeps = 0;
+  double first_relaxation = 0.0;  ///< q_r of the first size pass
+  bool profiled = false;          ///< `phases` was measured
+  Phase_times phases;
+  std::size_t metric_evaluations = 0;  ///< field evaluations at new and moved points (when profiled)
 };
 
 /// Hooks: a line of progress per pass, and an optional validity check.
@@ -92,23 +140,37 @@ struct Adapt_callbacks {
 };
 
 /// A field with sizes bounded to [hmin, hmax] and anisotropy to max_ratio.
+/// Time spent evaluating a field at new and moved points, and the number of evaluations.
+struct Metric_field_timer {
+  double seconds = 0.0;
+  std::size_t calls = 0;
+};
+
+/// When `timer` is given, the time spent in the field is added to it (profiling).
 template <Metric_field_3 Field>
 class Bounded_metric_field {
  public:
-  Bounded_metric_field(const Field& f, double hmin, double hmax, double ratio)
-      : f_(f), hmin_(hmin), hmax_(hmax), ratio_(ratio) {}
+  using Timer = Metric_field_timer;
+  Bounded_metric_field(const Field& f, double hmin, double hmax, double ratio, Timer* timer = nullptr)
+      : f_(f), hmin_(hmin), hmax_(hmax), ratio_(ratio), timer_(timer) {}
   Metric_3 bound(const Metric_3& m) const {
     if (hmin_ <= 0.0 && !std::isfinite(hmax_) && ratio_ <= 0.0) return m;
     return m.bounded(hmin_ > 0.0 ? hmin_ : 1e-300, std::isfinite(hmax_) ? hmax_ : 1e300, ratio_);
   }
   Metric_3 vertex_metric(Index v, const Vector_3& p) const { return bound(f_.vertex_metric(v, p)); }
   Metric_3 interpolate(const Vector_3& p, std::span<const Metric_3> c, std::span<const double> w) const {
-    return bound(f_.interpolate(p, c, w));
+    if (!timer_) return bound(f_.interpolate(p, c, w));
+    const auto t0 = std::chrono::steady_clock::now();
+    const Metric_3 m = bound(f_.interpolate(p, c, w));
+    timer_->seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++timer_->calls;
+    return m;
   }
 
  private:
   const Field& f_;
   double hmin_, hmax_, ratio_;
+  Timer* timer_;
 };
 
 namespace internal {
@@ -119,30 +181,53 @@ struct Edge_work {
   Index tet;  // a tet that held the edge when it was listed
 };
 
+/// Scratch of collect_edges(): the tets around each vertex (compressed rows)
+/// and a mark per vertex; kept between calls so they are not reallocated.
+struct Edge_scratch {
+  std::vector<Index> offsets, tets, mark;
+};
+
+/// Every edge once with its eq. 1 length and a tet holding it (a hint for the
+/// shell walk), in increasing order of its first then second vertex; and the
+/// share of unit edges. Linear in the mesh size: the tets around each vertex
+/// by a counting pass, then each vertex's neighbours of higher index, marked
+/// once (no sort of the 6 T edge keys).
 template <class Context>
-void collect_edges(Context& ctx, std::vector<Edge_work>& out, double& unit_share) {
+void collect_edges(Context& ctx, std::vector<Edge_work>& out, double& unit_share, Edge_scratch& scratch) {
   auto& mesh = ctx.mesh();
-  // Each edge once, from the tet of smallest index holding it (kept as a hint
-  // for the shell walk).
-  static thread_local std::vector<std::pair<std::uint64_t, Index>> keys;
-  keys.clear();
-  for (Index t = 0; t < mesh.tet_capacity(); ++t) {
-    if (!mesh.is_tet_alive(t)) continue;
-    const auto tv = mesh.tet_vertices(t);
-    for (const auto& ev : tet_edge_vertices) keys.push_back({edge_key(tv[ev[0]], tv[ev[1]]), t});
-  }
-  std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end(), [](const auto& x, const auto& y) { return x.first == y.first; }),
-             keys.end());
+  const std::size_t nv = mesh.vertex_capacity(), nt = mesh.tet_capacity();
+  auto& offsets = scratch.offsets;
+  auto& around = scratch.tets;
+  auto& mark = scratch.mark;
+  offsets.assign(nv + 1, 0);
+  for (Index t = 0; t < nt; ++t)
+    if (mesh.is_tet_alive(t))
+      for (Index v : mesh.tet_vertices(t)) ++offsets[v + 1];
+  for (std::size_t v = 0; v < nv; ++v) offsets[v + 1] += offsets[v];
+  around.resize(offsets[nv]);
+  // Fill each row from its end, tets in decreasing order: every row ends up
+  // in increasing tet order, and offsets[v + 1] at the start of row v.
+  for (Index t = Index(nt); t-- > 0;)
+    if (mesh.is_tet_alive(t))
+      for (Index v : mesh.tet_vertices(t)) around[--offsets[v + 1]] = t;
+  for (std::size_t v = 0; v < nv; ++v) offsets[v] = offsets[v + 1];  // row v: [offsets[v], offsets[v + 1])
+  offsets[nv] = Index(around.size());
   out.clear();
   std::size_t unit = 0;
-  for (const auto& [k, t] : keys) {
-    const Index a = Index(k >> 32), b = Index(k & 0xffffffffu);
-    const double l = ctx.edge_length(a, b);
-    if (l >= unit_length_min && l <= unit_length_max) ++unit;
-    out.push_back({l, a, b, t});
+  mark.assign(nv, invalid_index);
+  for (Index a = 0; a < nv; ++a) {
+    for (Index k = offsets[a]; k < offsets[a + 1]; ++k) {
+      const Index t = around[k];
+      for (Index b : mesh.tet_vertices(t)) {
+        if (b <= a || mark[b] == a) continue;
+        mark[b] = a;
+        const double l = ctx.edge_length(a, b);
+        if (l >= unit_length_min && l <= unit_length_max) ++unit;
+        out.push_back({l, a, b, t});
+      }
+    }
   }
-  unit_share = keys.empty() ? 0.0 : double(unit) / double(keys.size());
+  unit_share = out.empty() ? 0.0 : double(unit) / double(out.size());
 }
 
 template <class Context>
@@ -160,14 +245,89 @@ void quality_summary(Context& ctx, double& worst, double& mean) {
   if (!n) worst = 0.0;
 }
 
+/// Work lists by time stamps: every vertex carries the time its ball last
+/// changed (a tet through it created, or a vertex of its ball moved); each
+/// phase remembers when it last started, and revisits only the edges, tets
+/// and vertices with a vertex changed since then. An unchanged neighbourhood
+/// under rules that only get stricter (q_r decreasing, q_a rising) would give
+/// the same refusal again, so nothing is lost; a pass with no changed vertex
+/// has no work. One object per adapt() call (no hidden global state).
+class Change_clock {
+ public:
+  enum Phase { collapse, split, swap, smooth, phases };
+  void reset(std::size_t vertices) {
+    changed_.assign(vertices, 0);
+    rebuilt_.assign(vertices, 0);
+    now_ = 1;
+    last_.fill(0);
+  }
+  /// Starts a phase; returns the time since which its items are revisited.
+  std::uint32_t start(Phase p) {
+    const std::uint32_t since = last_[p];
+    last_[p] = ++now_;
+    return since;
+  }
+  bool changed_since(Index v, std::uint32_t since) const { return v >= changed_.size() || changed_[v] >= since; }
+  /// Changed by a split, collapse or swap (not only by moves) since `since`.
+  bool rebuilt_since(Index v, std::uint32_t since) const { return v >= rebuilt_.size() || rebuilt_[v] >= since; }
+  void touch(Index v, bool rebuilt) {
+    if (v >= changed_.size()) {
+      const std::size_t n = std::max<std::size_t>(v + 1, changed_.size() * 3 / 2 + 16);
+      changed_.resize(n, 0), rebuilt_.resize(n, 0);  // slots not yet used; v is stamped below
+    }
+    changed_[v] = now_;
+    if (rebuilt) rebuilt_[v] = now_;
+  }
+  /// The vertices of these tets: rebuilt (new tets) or only reshaped (a move).
+  template <class Mesh>
+  void touch_tets(const Mesh& mesh, std::span<const Index> tets, bool rebuilt = true) {
+    for (Index t : tets)
+      for (Index v : mesh.tet_vertices(t)) touch(v, rebuilt);
+  }
+  /// After Mesh::compact(): the stamps follow their vertices.
+  void renumber(const std::vector<Index>& old_to_new) {
+    for (auto* stamps : {&changed_, &rebuilt_}) {
+      std::vector<std::uint32_t> c(stamps->size(), 0);
+      for (Index v = 0; v < old_to_new.size(); ++v)
+        if (old_to_new[v] != invalid_index && v < stamps->size()) {
+          if (old_to_new[v] >= c.size()) c.resize(old_to_new[v] + 1, 0);
+          c[old_to_new[v]] = (*stamps)[v];
+        }
+      *stamps = std::move(c);
+    }
+  }
+  /// Vertices changed since `since`, among the first n.
+  std::size_t count_changed(std::size_t n, std::uint32_t since) const {
+    std::size_t k = 0;
+    for (Index v = 0; v < n; ++v) k += changed_since(v, since);
+    return k;
+  }
+
+ private:
+  std::vector<std::uint32_t> changed_, rebuilt_;
+  std::array<std::uint32_t, phases> last_{};
+  std::uint32_t now_ = 1;
+};
+
+/// Options of the size phases, from Adapt_parameters.
+struct Size_options {
+  double collapse_max_length = 1.6;
+  double split_min_length = 0.0;
+  double far_length = 1e300;
+};
+
 template <class Context>
-std::size_t collapse_short_edges(Context& ctx, Cavity& cavity, std::vector<Edge_work>& edges) {
+std::size_t collapse_short_edges(Context& ctx, Cavity& cavity, std::vector<Edge_work>& edges, Change_clock& clock,
+                                 const Size_options& o = {}) {
+  const std::uint32_t since = clock.start(Change_clock::collapse);
   std::vector<Edge_work> work;
   for (const Edge_work& e : edges)
-    if (e.length < unit_length_min) work.push_back(e);
+    if (e.length < unit_length_min && (clock.changed_since(e.a, since) || clock.changed_since(e.b, since)))
+      work.push_back(e);
   std::sort(work.begin(), work.end(), [](const Edge_work& x, const Edge_work& y) { return x.length < y.length; });
   auto& mesh = ctx.mesh();
   std::size_t done = 0;
+  const Collapse_options opt{.max_new_length = o.collapse_max_length};
   for (const Edge_work& e : work) {
     if (!mesh.is_vertex_alive(e.a) || !mesh.is_vertex_alive(e.b)) continue;
     // Re-check: the edge may have changed since it was listed.
@@ -175,36 +335,53 @@ std::size_t collapse_short_edges(Context& ctx, Cavity& cavity, std::vector<Edge_
     // Remove the vertex of lower rank first; both directions are tried.
     Index a = e.a, b = e.b;
     if (int(mesh.vertex_class(a)) > int(mesh.vertex_class(b))) std::swap(a, b);
-    if (collapse_edge(ctx, cavity, a, b) || collapse_edge(ctx, cavity, b, a)) ++done;
+    if (collapse_edge(ctx, cavity, a, b, opt) || collapse_edge(ctx, cavity, b, a, opt)) {
+      clock.touch_tets(mesh, cavity.created());
+      ++done;
+    }
   }
   return done;
 }
 
 template <class Context>
-std::size_t split_long_edges(Context& ctx, Cavity& cavity, std::vector<Edge_work>& edges) {
+std::size_t split_long_edges(Context& ctx, Cavity& cavity, std::vector<Edge_work>& edges, Change_clock& clock,
+                             const Size_options& o = {}) {
+  const std::uint32_t since = clock.start(Change_clock::split);
   std::vector<Edge_work> work;
   for (const Edge_work& e : edges)
-    if (e.length > unit_length_max) work.push_back(e);
+    if (e.length > unit_length_max && (clock.changed_since(e.a, since) || clock.changed_since(e.b, since)))
+      work.push_back(e);
   std::sort(work.begin(), work.end(), [](const Edge_work& x, const Edge_work& y) { return x.length > y.length; });
   std::size_t done = 0;
   auto& mesh = ctx.mesh();
   for (const Edge_work& e : work) {
     if (!mesh.is_vertex_alive(e.a) || !mesh.is_vertex_alive(e.b)) continue;
-    if (split_edge(ctx, cavity, e.a, e.b, e.tet) != invalid_index) ++done;
+    const Split_options opt{.min_new_length = e.length > o.far_length ? 0.0 : o.split_min_length};
+    const Index v = split_edge(ctx, cavity, e.a, e.b, e.tet, opt);
+    if (v != invalid_index) {
+      clock.touch_tets(mesh, cavity.created());
+      ++done;
+    }
   }
   return done;
 }
 
 template <class Context>
-void swap_bad_tets(Context& ctx, Cavity& cavity, double threshold, bool boundary_swaps = true) {
+void swap_bad_tets(Context& ctx, Cavity& cavity, double threshold, Change_clock& clock, bool boundary_swaps = true) {
+  const std::uint32_t since = clock.start(Change_clock::swap);
   auto& mesh = ctx.mesh();
   std::vector<std::pair<double, Index>> bad;
   for (Index t = 0; t < mesh.tet_capacity(); ++t)
     if (mesh.is_tet_alive(t)) {
+      const auto tv = mesh.tet_vertices(t);
+      if (!clock.changed_since(tv[0], since) && !clock.changed_since(tv[1], since) &&
+          !clock.changed_since(tv[2], since) && !clock.changed_since(tv[3], since))
+        continue;
       const double q = ctx.tet_quality(t);
       if (q < threshold) bad.push_back({q, t});
     }
   std::sort(bad.begin(), bad.end());
+  auto touched = [&] { clock.touch_tets(mesh, cavity.created()); return true; };
   for (const auto& [q0, t] : bad) {
     if (!mesh.is_tet_alive(t)) continue;
     const auto tv = mesh.tet_vertices(t);
@@ -212,29 +389,49 @@ void swap_bad_tets(Context& ctx, Cavity& cavity, double threshold, bool boundary
     bool done = false;
     for (const auto& ev : tet_edge_vertices) {
       if (remove_edge(ctx, cavity, tv[ev[0]], tv[ev[1]], t)) {
-        done = true;
+        done = touched();
         break;
       }
     }
     if (done || !mesh.is_tet_alive(t)) continue;
-    for (int i = 0; i < 4 && !done; ++i) done = swap_face(ctx, cavity, t, i);
+    for (int i = 0; i < 4 && !done; ++i)
+      if (swap_face(ctx, cavity, t, i)) done = touched();
     if (done || !mesh.is_tet_alive(t) || !boundary_swaps) continue;
     // Edges of the boundary: the tets of a curved patch often have two faces
     // or three vertices on it, which only a swap of the surface edge mends.
     for (const auto& ev : tet_edge_vertices)
       if (mesh.vertex_class(tv[ev[0]]) != Vertex_class::interior &&
           mesh.vertex_class(tv[ev[1]]) != Vertex_class::interior &&
-          swap_boundary_edge(ctx, cavity, tv[ev[0]], tv[ev[1]], t))
+          swap_boundary_edge(ctx, cavity, tv[ev[0]], tv[ev[1]], t)) {
+        touched();
         break;
+      }
   }
 }
 
+/// A move changes the shape of every tet of the ball: all their vertices are touched.
 template <class Context>
-void smooth_vertices(Context& ctx, int sweeps) {
+void touch_ball(Context& ctx, Change_clock& clock) {
+  clock.touch_tets(ctx.mesh(), std::span<const Index>(ctx.ball), false);
+}
+
+/// Smoothing sweeps over the vertices changed since the last sweep: all of
+/// them when a split, collapse or swap rebuilt their ball, only those whose
+/// ball holds a tet below `poor` when the change was a neighbour's move (so
+/// moves do not ripple on through a mesh that is good already).
+template <class Context>
+void smooth_vertices(Context& ctx, int sweeps, Change_clock& clock, double poor = 1.0, double min_gain = 0.0) {
   auto& mesh = ctx.mesh();
-  for (int s = 0; s < sweeps; ++s)
-    for (Index v = 0; v < mesh.vertex_capacity(); ++v)
-      if (mesh.is_vertex_alive(v)) smooth_vertex(ctx, v);
+  for (int s = 0; s < sweeps; ++s) {
+    const std::uint32_t since = clock.start(Change_clock::smooth);
+    for (Index v = 0; v < mesh.vertex_capacity(); ++v) {
+      if (!mesh.is_vertex_alive(v) || !clock.changed_since(v, since)) continue;
+      const Smooth_options opt{
+          .only_below = clock.rebuilt_since(v, since) ? std::numeric_limits<double>::infinity() : poor,
+          .min_gain = min_gain};
+      if (smooth_vertex(ctx, v, opt)) touch_ball(ctx, clock);
+    }
+  }
 }
 
 /// Moves boundary vertices that are off their patch's true geometry onto it
@@ -242,7 +439,7 @@ void smooth_vertices(Context& ctx, int sweeps) {
 /// tet of the ball stays positive; otherwise as far as half or a quarter of
 /// the way, counted as refused. Corners stay.
 template <class Context>
-void project_boundary_vertices(Context& ctx) {
+void project_boundary_vertices(Context& ctx, Change_clock* clock = nullptr) {
   auto& mesh = ctx.mesh();
   const Boundary_projector* g = ctx.geometry();
   if (!g || ctx.keep_boundary()) return;
@@ -285,6 +482,7 @@ void project_boundary_vertices(Context& ctx) {
       if constexpr (requires { mesh.accepts_move(v, p); })
         if (!mesh.accepts_move(v, p)) continue;
       mesh.set_point(v, p);
+      if (clock) touch_ball(ctx, *clock);
       if (fraction == 1.0) ++ctx.counts().projections;
       else ++ctx.counts().projections_refused;
       moved = true;
@@ -294,11 +492,48 @@ void project_boundary_vertices(Context& ctx) {
   }
 }
 
+/// Accumulates wall time into a Phase_times member when profiling.
+class Phase_timer {
+ public:
+  Phase_timer(bool on, double& into) : on_(on), into_(into) {
+    if (on_) t0_ = std::chrono::steady_clock::now();
+  }
+  ~Phase_timer() {
+    if (on_) into_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  }
+  Phase_timer(const Phase_timer&) = delete;
+  Phase_timer& operator=(const Phase_timer&) = delete;
+
+ private:
+  bool on_;
+  double& into_;
+  std::chrono::steady_clock::time_point t0_;
+};
+
+/// q_r of the first size pass: the full relative_tolerance for a mesh far from
+/// unit, about 1 for a mesh already near unit (Adapt_parameters::adaptive_relaxation).
+inline double first_relaxation(const Adapt_parameters& p, double unit_share) {
+  if (!p.adaptive_relaxation) return p.relative_tolerance;
+  const double span = p.near_unit_share - p.far_unit_share;
+  const double t = span > 0.0 ? std::clamp((p.near_unit_share - unit_share) / span, 0.0, 1.0)
+                              : (unit_share >= p.near_unit_share ? 0.0 : 1.0);
+  return std::pow(p.relative_tolerance, t);
+}
+
 template <class Mesh, class Field>
 Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& p, const Adapt_callbacks& cb,
                         std::chrono::steady_clock::time_point start, Adapt_report report,
-                        std::vector<Metric_3>* final_metrics, std::vector<Vertex_field>* vertex_fields) {
-  Remeshing_context<Mesh, Field> ctx(mesh, field);
+                        std::vector<Metric_3>* final_metrics, std::vector<Vertex_field>* vertex_fields,
+                        Metric_field_timer* field_timer = nullptr) {
+  const bool prof = p.profile;
+  Phase_times& times = report.phases;
+  report.profiled = prof;
+  std::optional<Remeshing_context<Mesh, Field>> context;
+  {
+    Phase_timer timer(prof, times.metric);
+    context.emplace(mesh, field);
+  }
+  auto& ctx = *context;
   if (vertex_fields) {
     for (const Vertex_field& f : *vertex_fields)
       if (f.components < 1 || f.values.size() < mesh.vertex_capacity() * std::size_t(f.components))
@@ -309,10 +544,20 @@ Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
   ctx.set_geometry(p.geometry);
   ctx.set_initial_surface(p.initial_surface);
   ctx.set_keep_boundary(p.keep_boundary);
-  project_boundary_vertices(ctx);
+  Change_clock clock;
+  clock.reset(mesh.vertex_capacity());
+  {
+    Phase_timer timer(prof, times.projection);
+    project_boundary_vertices(ctx, &clock);
+  }
   Cavity cavity;
   std::vector<Edge_work> edges;
+  Edge_scratch edge_scratch;
   double unit_share = 0.0;
+  auto list_edges = [&] {
+    Phase_timer timer(prof, times.report);
+    collect_edges(ctx, edges, unit_share, edge_scratch);
+  };
   auto finish_pass = [&](int pass, bool optimization, const Operation_counts& before) {
     Pass_report r;
     r.pass = pass;
@@ -320,31 +565,66 @@ Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
     r.counts = ctx.counts();
     r.counts -= before;
     r.vertices = mesh.number_of_vertices(), r.tets = mesh.number_of_tets();
-    collect_edges(ctx, edges, unit_share);
+    list_edges();
     r.unit_share = unit_share;
-    quality_summary(ctx, r.worst_quality, r.mean_quality);
+    {
+      Phase_timer timer(prof, times.report);
+      quality_summary(ctx, r.worst_quality, r.mean_quality);
+    }
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     report.passes.push_back(r);
     if (cb.on_pass) cb.on_pass(r);
-    if (p.validate_each_pass && cb.validator) cb.validator(pass);
+    if (p.validate_each_pass && cb.validator) {
+      Phase_timer timer(prof, times.validity);
+      cb.validator(pass);
+    }
     return r;
   };
+  auto renumber = [&] {
+    Phase_timer timer(prof, times.renumber);
+    const std::vector<Index> map = mesh.compact();
+    ctx.renumber(map);
+    clock.renumber(map);
+  };
 
-  collect_edges(ctx, edges, unit_share);
+  list_edges();
+  const double q_r0 = first_relaxation(p, unit_share);
+  report.first_relaxation = p.max_passes > 1 ? q_r0 : 1.0;
+  const Size_options size{.collapse_max_length = p.collapse_max_length,
+                          .split_min_length = p.split_min_length,
+                          .far_length = p.far_length};
   int pass = 0;
   for (; pass < p.max_passes; ++pass) {
     const Operation_counts before = ctx.counts();
-    ctx.acceptance().relative = Quality_acceptance::relaxation_schedule(p.relative_tolerance, pass, p.max_passes);
+    ctx.acceptance().relative = Quality_acceptance::relaxation_schedule(q_r0, pass, p.max_passes);
     ctx.acceptance().absolute = p.absolute_tolerance;
-    collapse_short_edges(ctx, cavity, edges);
-    collect_edges(ctx, edges, unit_share);
-    split_long_edges(ctx, cavity, edges);
-    swap_bad_tets(ctx, cavity, p.swap_quality, p.boundary_swaps);
-    smooth_vertices(ctx, p.smoothing_sweeps);
-    swap_bad_tets(ctx, cavity, p.swap_quality, p.boundary_swaps);
-    project_boundary_vertices(ctx);
+    {
+      Phase_timer timer(prof, times.collapse);
+      collapse_short_edges(ctx, cavity, edges, clock, size);
+    }
+    list_edges();
+    {
+      Phase_timer timer(prof, times.split);
+      split_long_edges(ctx, cavity, edges, clock, size);
+    }
+    {
+      Phase_timer timer(prof, times.swap);
+      swap_bad_tets(ctx, cavity, p.swap_quality, clock, p.boundary_swaps);
+    }
+    {
+      Phase_timer timer(prof, times.smooth);
+      smooth_vertices(ctx, p.smoothing_sweeps, clock, p.smooth_poor_quality, p.smooth_min_gain);
+    }
+    {
+      Phase_timer timer(prof, times.swap);
+      swap_bad_tets(ctx, cavity, p.swap_quality, clock, p.boundary_swaps);
+    }
+    {
+      Phase_timer timer(prof, times.projection);
+      project_boundary_vertices(ctx, &clock);
+    }
     // Renumber along the space-filling curve now and then: locality of memory.
-    if ((pass % 4) == 3) ctx.renumber(mesh.compact());
+    if ((pass % 4) == 3) renumber();
     const Pass_report r = finish_pass(pass + 1, false, before);
     // Converged when size operations touch fewer than 1 vertex in 1000.
     if (double(r.counts.splits + r.counts.collapses) <= p.convergence_ratio * double(r.vertices)) {
@@ -355,22 +635,52 @@ Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
   }
   for (int k = 0; k < p.optimization_passes; ++k) {
     const Operation_counts before = ctx.counts();
-    double worst, mean;
-    quality_summary(ctx, worst, mean);
+    // The worst quality and the edge list of the last pass's report (the mesh
+    // has not changed since).
+    double worst = report.passes.empty() ? 0.0 : report.passes.back().worst_quality;
+    const double worst_before = worst;
+    const double mean_before = report.passes.empty() ? 0.0 : report.passes.back().mean_quality;
+    if (report.passes.empty()) {
+      double mean;
+      Phase_timer timer(prof, times.report);
+      quality_summary(ctx, worst, mean);
+    }
     ctx.acceptance().relative = 1.0;
     ctx.acceptance().absolute = worst;
     // A last chance for short and long edges without hurting the worst tet.
-    collect_edges(ctx, edges, unit_share);
-    collapse_short_edges(ctx, cavity, edges);
-    collect_edges(ctx, edges, unit_share);
-    split_long_edges(ctx, cavity, edges);
-    swap_bad_tets(ctx, cavity, p.swap_quality, p.boundary_swaps);
-    smooth_vertices(ctx, p.smoothing_sweeps);
-    finish_pass(pass + k + 1, true, before);
+    {
+      Phase_timer timer(prof, times.collapse);
+      collapse_short_edges(ctx, cavity, edges, clock, size);
+    }
+    list_edges();
+    {
+      Phase_timer timer(prof, times.split);
+      split_long_edges(ctx, cavity, edges, clock, size);
+    }
+    {
+      Phase_timer timer(prof, times.swap);
+      swap_bad_tets(ctx, cavity, p.swap_quality, clock, p.boundary_swaps);
+    }
+    {
+      Phase_timer timer(prof, times.smooth);
+      smooth_vertices(ctx, p.smoothing_sweeps, clock, p.smooth_poor_quality, p.smooth_min_gain);
+    }
+    const Pass_report r = finish_pass(pass + k + 1, true, before);
+    // Little done (nothing: the next pass would find no changed vertex), or
+    // no measurable gain: the moves left only polish what is already there.
+    const Operation_counts& c = r.counts;
+    if (double(c.splits + c.collapses + c.swaps() + c.moves) <= p.convergence_ratio * double(r.vertices)) break;
+    if (c.splits + c.collapses == 0 && r.worst_quality <= worst_before + p.optimization_gain &&
+        r.mean_quality <= mean_before + 0.1 * p.optimization_gain)
+      break;
   }
-  ctx.renumber(mesh.compact());
+  renumber();
   report.total = ctx.counts();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (field_timer) {
+    times.metric += field_timer->seconds;
+    report.metric_evaluations = field_timer->calls;
+  }
   if (final_metrics) {
     final_metrics->assign(ctx.metrics().begin(), ctx.metrics().begin() + mesh.vertex_capacity());
   }
@@ -401,22 +711,32 @@ Adapt_report adapt(Mesh& mesh, const Field& field, const Adapt_parameters& p = {
                 ", hmax = " + std::to_string(p.hmax));
   const auto start = std::chrono::steady_clock::now();
   Adapt_report report;
-  Bounded_metric_field<Field> bounded(field, p.hmin, p.hmax, p.max_anisotropy);
+  Metric_field_timer field_timer;
+  Metric_field_timer* timer = p.profile ? &field_timer : nullptr;
+  Bounded_metric_field<Field> bounded(field, p.hmin, p.hmax, p.max_anisotropy, timer);
   if (p.hgrad > 1.0) {
     // Grade the vertex metrics, then carry them as a discrete field.
     std::vector<Metric_3> metrics(mesh.vertex_capacity());
     std::vector<Vector_3> points(mesh.vertex_capacity(), Vector_3::Zero());
-    for (Index v = 0; v < mesh.vertex_capacity(); ++v)
-      if (mesh.is_vertex_alive(v)) metrics[v] = bounded.vertex_metric(v, mesh.point(v)), points[v] = mesh.point(v);
-    std::vector<std::array<Index, 4>> tets;
-    for (Index t = 0; t < mesh.tet_capacity(); ++t)
-      if (mesh.is_tet_alive(t)) tets.push_back(mesh.tet_vertices(t));
-    report.gradation_sweeps =
-        gradate(metrics, points, unique_edges(tets), {.beta = p.hgrad, .law = p.gradation_law});
+    {
+      internal::Phase_timer t(p.profile, report.phases.metric);
+      for (Index v = 0; v < mesh.vertex_capacity(); ++v)
+        if (mesh.is_vertex_alive(v)) metrics[v] = bounded.vertex_metric(v, mesh.point(v)), points[v] = mesh.point(v);
+    }
+    {
+      internal::Phase_timer t(p.profile, report.phases.gradation);
+      std::vector<std::array<Index, 4>> tets;
+      for (Index t = 0; t < mesh.tet_capacity(); ++t)
+        if (mesh.is_tet_alive(t)) tets.push_back(mesh.tet_vertices(t));
+      report.gradation_sweeps =
+          gradate(metrics, points, unique_edges(tets), {.beta = p.hgrad, .law = p.gradation_law});
+    }
     Vertex_metric_field graded(std::move(metrics));
-    return internal::run_passes(mesh, graded, p, cb, start, std::move(report), final_metrics, vertex_fields);
+    // Unbounded (the graded metrics are bounded already); the wrapper only times.
+    Bounded_metric_field<Vertex_metric_field> timed(graded, 0.0, std::numeric_limits<double>::infinity(), 0.0, timer);
+    return internal::run_passes(mesh, timed, p, cb, start, std::move(report), final_metrics, vertex_fields, timer);
   }
-  return internal::run_passes(mesh, bounded, p, cb, start, std::move(report), final_metrics, vertex_fields);
+  return internal::run_passes(mesh, bounded, p, cb, start, std::move(report), final_metrics, vertex_fields, timer);
 }
 
 /// Any other argument types: a compile error whose first line names the

@@ -71,7 +71,55 @@ inline std::string json_counts(const Operation_counts& c) {
          ", \"projections_refused\": " + std::to_string(c.projections_refused) + "}";
 }
 
+inline std::string json_phases(const Phase_times& t, std::size_t metric_evaluations) {
+  return "{\"metric\": " + json_number(t.metric) + ", \"gradation\": " + json_number(t.gradation) +
+         ", \"collapse\": " + json_number(t.collapse) + ", \"split\": " + json_number(t.split) +
+         ", \"swap\": " + json_number(t.swap) + ", \"smooth\": " + json_number(t.smooth) +
+         ", \"projection\": " + json_number(t.projection) + ", \"validity\": " + json_number(t.validity) +
+         ", \"report\": " + json_number(t.report) + ", \"renumber\": " + json_number(t.renumber) +
+         ", \"metric_evaluations\": " + std::to_string(metric_evaluations) + "}";
+}
+
 }  // namespace internal::progress
+
+/// Time per phase of the profiled reports (Adapt_parameters::profile), summed
+/// over them, as a small table; empty when none was profiled. The metric time
+/// (evaluations at new and moved points) is also inside the phases that
+/// asked for it (split, smooth).
+inline std::string format_phase_times(std::span<const Adapt_report> reports) {
+  using internal::progress::format;
+  Phase_times t;
+  double total = 0.0;
+  std::size_t evaluations = 0;
+  bool any = false;
+  for (const Adapt_report& r : reports) {
+    if (!r.profiled) continue;
+    any = true;
+    const Phase_times& x = r.phases;
+    t.metric += x.metric, t.gradation += x.gradation, t.collapse += x.collapse, t.split += x.split;
+    t.swap += x.swap, t.smooth += x.smooth, t.projection += x.projection, t.validity += x.validity;
+    t.report += x.report, t.renumber += x.renumber;
+    total += r.seconds, evaluations += r.metric_evaluations;
+  }
+  if (!any) return {};
+  std::string s = "time per phase (s):\n";
+  auto row = [&](const char* name, double v) {
+    s += format("  %-11s %9.3f  %5.1f %%\n", name, v, total > 0.0 ? 100.0 * v / total : 0.0);
+  };
+  row("metric", t.metric);
+  s += format("  (%zu evaluations at new and moved points, inside split and smooth)\n", evaluations);
+  row("gradation", t.gradation);
+  row("collapse", t.collapse);
+  row("split", t.split);
+  row("swap", t.swap);
+  row("smooth", t.smooth);
+  row("projection", t.projection);
+  row("validity", t.validity);
+  row("report", t.report);
+  row("renumber", t.renumber);
+  row("total", total);
+  return s;
+}
 
 /// Column titles matching pass_line() (with the cycle column when `cycles`).
 inline std::string pass_line_header(bool cycles = false) {
@@ -101,6 +149,8 @@ inline std::string adapt_report_json(const Adapt_report& r, const std::string& i
   s += in + "\"seconds\": " + json_number(r.seconds) + ",\n";
   s += in + "\"converged\": " + (r.converged ? "true" : "false") + ",\n";
   s += in + "\"gradation_sweeps\": " + std::to_string(r.gradation_sweeps) + ",\n";
+  s += in + "\"first_relaxation\": " + json_number(r.first_relaxation) + ",\n";
+  if (r.profiled) s += in + "\"phases\": " + internal::progress::json_phases(r.phases, r.metric_evaluations) + ",\n";
   s += in + "\"total\": " + json_counts(r.total) + ",\n";
   s += in + "\"passes\": [";
   for (std::size_t i = 0; i < r.passes.size(); ++i) {

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace Anisotropic_remeshing_3 {
 
@@ -206,13 +207,24 @@ std::optional<Vector_3> project_move(const Context& ctx, const Curved_move& c, c
   return project_on(c.surfaces[0], g, p);
 }
 
-/// Smooths v; returns true when it moved.
+struct Smooth_options {
+  /// Leave v when the worst tet of its ball is at least this good.
+  double only_below = std::numeric_limits<double>::infinity();
+  /// A move must raise the worst quality of the ball by more than this.
+  double min_gain = 0.0;
+};
+
+/// Smooths v; returns true when it moved (ctx.ball then holds its ball).
 template <class Context>
-bool smooth_vertex(Context& ctx, Index v) {
+bool smooth_vertex(Context& ctx, Index v, const Smooth_options& opt = {}) {
   auto& mesh = ctx.mesh();
   if (mesh.vertex_class(v) == Vertex_class::corner) return false;
   mesh.ball(v, ctx.ball);
   if (ctx.ball.empty()) return false;
+  double q_old = 1e300;
+  for (Index t : ctx.ball) q_old = std::min(q_old, ctx.tet_quality(t));
+  if (q_old >= opt.only_below) return false;
+  const double q_beat = q_old + opt.min_gain;  // a move must do better than this
   auto& link = ctx.link;
   link.clear();
   for (Index t : ctx.ball)
@@ -241,8 +253,6 @@ bool smooth_vertex(Context& ctx, Index v) {
   const Vector_3 d = curved.dimension ? curved.tangent_part(target - x) : constraint.project(target - x);
   if (!(d.squaredNorm() > 0.0)) return false;
 
-  double q_old = 1e300;
-  for (Index t : ctx.ball) q_old = std::min(q_old, ctx.tet_quality(t));
   for (double omega : {1.0, 0.5, 0.25}) {
     Vector_3 p = x + omega * d;
     for (int k = 0; k < 3; ++k)
@@ -282,13 +292,13 @@ bool smooth_vertex(Context& ctx, Index v) {
     for (Index t : ctx.ball) {
       const auto tv = mesh.tet_vertices(t);
       const double q = ctx.quality_with(tv, v, p, m, sqrt_det);
-      if (!(q > q_old)) {  // the worst of the ball would not improve: stop early
+      if (!(q > q_beat)) {  // the worst of the ball would not improve: stop early
         positive = false;
         break;
       }
       q_new = std::min(q_new, q);
     }
-    if (!positive || !(q_new > q_old) || !ctx.acceptance().accepts(q_old, q_new)) continue;
+    if (!positive || !(q_new > q_beat) || !ctx.acceptance().accepts(q_old, q_new)) continue;
     for (Index t : ctx.ball)
       if (!ctx.is_positive_with(mesh.tet_vertices(t), v, p)) {
         positive = false;

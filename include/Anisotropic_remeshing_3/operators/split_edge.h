@@ -87,10 +87,18 @@ Vector_3 boundary_edge_point(Context& ctx, Index a, Index b, double s, const Vec
   return hermite(xa, ta, xb, tb, s);
 }
 
+struct Split_options {
+  /// Refuse when an edge from the new point to the shell's ring would be
+  /// shorter than this (0: no bound); 1/√2 keeps split and collapse from
+  /// undoing each other.
+  double min_new_length = 0.0;
+};
+
 /// Splits edge (a, b) if the result passes the orientation and quality checks.
 /// Returns the new vertex or invalid_index.
 template <class Context>
-Index split_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = invalid_index) {
+Index split_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = invalid_index,
+                 const Split_options& opt = {}) {
   auto& mesh = ctx.mesh();
   mesh.shell(a, b, ctx.shell, hint);
   if (ctx.shell.empty()) return invalid_index;
@@ -124,6 +132,13 @@ Index split_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = in
     const double w[2] = {1.0 - s, s};
     return ctx.field().interpolate(curved, ends, w);
   }();
+
+  // New edges too short: the collapse pass would take them out again.
+  if (opt.min_new_length > 0.0)
+    for (Index t : ctx.shell)
+      for (Index w : mesh.tet_vertices(t))
+        if (w != a && w != b && ctx.edge_length(curved, ms, w) < opt.min_new_length)
+          return ++ctx.counts().rejected, invalid_index;
 
   // Build the two halves of every shell tet; check them before touching the mesh.
   static thread_local std::vector<New_tet> halves;
