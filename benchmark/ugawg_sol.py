@@ -1,39 +1,20 @@
 #!/usr/bin/env python3
-"""The UGAWG linear metric at the vertices of an ASCII Medit mesh, as a .sol
-(what a solver would hand to `ar3 adapt --metric` in a one-process-per-cycle loop).
-
-    python3 benchmark/ugawg_sol.py MESH.mesh OUT.sol
-"""
+"""ugawg_sol.py MESH SOL [SCALE]: the UGAWG cube/linear metric (times SCALE) at
+the vertices of an ASCII Medit mesh, as a Medit .sol of symmetric tensors
+(order xx, xy, yy, xz, yz, zz): M = diag(hx^-2, hy^-2, hz^-2), hx = hy = 0.1,
+hz = h0 + 2 (0.1 - h0) |z - 0.5|, h0 = 0.001 (as metric_fields/analytic_metric_field.h)."""
 import sys
 
-
-def vertices(path):
-    words = open(path).read().split()
-    i = 0
-    while i < len(words):
-        if words[i] == "Vertices":
-            n = int(words[i + 1])
-            j = i + 2
-            return [tuple(float(w) for w in words[j + 4 * k:j + 4 * k + 3]) for k in range(n)]
-        i += 1
-    raise SystemExit(f"{path}: no Vertices section (an ASCII .mesh was expected)")
-
-
-def linear(p):
-    h0 = 0.001
-    hz = h0 + 2.0 * (0.1 - h0) * abs(p[2] - 0.5)
-    return (1 / 0.01, 0.0, 1 / 0.01, 0.0, 0.0, 1 / (hz * hz))  # xx xy yy xz yz zz
-
-
-def main():
-    if len(sys.argv) != 3:
-        raise SystemExit(__doc__)
-    pts = vertices(sys.argv[1])
-    with open(sys.argv[2], "w") as f:
-        f.write(f"MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n{len(pts)}\n1 3\n")
-        for p in pts:
-            f.write(" ".join(repr(x) for x in linear(p)) + "\n")
-        f.write("End\n")
-
-
-main()
+mesh, sol = sys.argv[1], sys.argv[2]
+scale = float(sys.argv[3]) if len(sys.argv) > 3 else 1.0
+tokens = open(mesh).read().split()
+i = tokens.index("Vertices")
+n = int(tokens[i + 1])
+h0 = 0.001
+with open(sol, "w") as f:
+    f.write(f"MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n{n}\n1 3\n")
+    for k in range(n):
+        z = float(tokens[i + 2 + 4 * k + 2])
+        hz = h0 + 2.0 * (0.1 - h0) * abs(z - 0.5)
+        f.write(f"{scale / 0.01!r} 0 {scale / 0.01!r} 0 0 {scale / (hz * hz)!r}\n")
+    f.write("End\n")
