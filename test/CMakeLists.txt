@@ -83,6 +83,11 @@ foreach(group ${AR3_TEST_GROUPS})
       set(batch 0)  # the whole program in one unity source
     endif()
     set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch})
+    # GCC sees the second file of a batch as a header and warns that a test
+    # fixture in its anonymous namespace has internal linkage: true, and meant.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
+    endif()
   endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 1200 LABELS "unit;${group}")
 endforeach()

@@ -43,14 +43,14 @@ using C3t3_triangulation = CGAL::Mesh_triangulation_3<Mesh_domain, CGAL::Default
 using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<C3t3_triangulation>;
 static_assert(Remeshable_mesh_3<Mesh_complex_3_mesh<C3t3>>);
 
-const std::string cube_linear = std::string(AR3_DATA_DIR) + "/cube-linear-00.mesh";
+const std::string backend_cube_linear = std::string(AR3_DATA_DIR) + "/cube-linear-00.mesh";
 
 #ifdef __OPTIMIZE__
 const Adapt_parameters cube_parameters{.max_passes = 8};
-constexpr bool full_cycle = true;
+constexpr bool backend_full_cycle = true;
 #else
 const Adapt_parameters cube_parameters{.max_passes = 3, .optimization_passes = 1};
-constexpr bool full_cycle = false;
+constexpr bool backend_full_cycle = false;
 #endif
 
 template <class T>
@@ -94,7 +94,7 @@ template <class T>
 }
 
 TEST(CGAL_triangulation_3, BuildsTheCubeAndReadsItsDomain) {
-  const Mesh_data input = io::read_mesh(cube_linear);
+  const Mesh_data input = io::read_mesh(backend_cube_linear);
   Tr tr;
   build_triangulation(input, tr);
   EXPECT_TRUE(valid_triangulation(tr));
@@ -133,7 +133,7 @@ TEST(CGAL_triangulation_3, BuildsTheCubeAndReadsItsDomain) {
 // order: the same operations, the same result; and the result is in the
 // user's triangulation.
 TEST(CGAL_triangulation_3, SameTemplatesSameResultAsTetMesh3InPlace) {
-  const Mesh_data input = io::read_mesh(cube_linear);
+  const Mesh_data input = io::read_mesh(backend_cube_linear);
   Tr tr;
   build_triangulation(input, tr);
   Mesh mesh(tr);
@@ -172,7 +172,7 @@ TEST(CGAL_triangulation_3, SameTemplatesSameResultAsTetMesh3InPlace) {
   EXPECT_EQ(after.volumes.size(), 1u);  // one subdomain (index 1: the file's reference 0 is CGAL's outside)
   EXPECT_TRUE(patches_on_planes(from_tr));
   EXPECT_EQ(from_tr.tetrahedra.size(), d.tetrahedra.size());
-  if (full_cycle) {
+  if (backend_full_cycle) {
     const Mesh_statistics s = compute_statistics(d, metrics);
     EXPECT_GT(s.unit_share, 0.94);
     EXPECT_GT(s.quality_min, 0.25);

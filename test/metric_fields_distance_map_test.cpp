@@ -13,7 +13,7 @@ using namespace Anisotropic_remeshing_3;
 
 namespace {
 
-const Tet_mesh_3& sphere_in_box() {
+const Tet_mesh_3& distance_sphere_in_box() {
   static const Tet_mesh_3 mesh(io::read_mesh(std::string(AR3_DATA_DIR) + "/sphere-in-box.mesh"));
   return mesh;
 }
@@ -30,7 +30,7 @@ Vector_3 at(const Body_surface& body, const Body_closest_point& c) {
 // the faces lie inside the ball, at most δ = 0.5 − (distance from the centre to
 // the polyhedron) from the sphere, so |x| − 0.5 ≤ Φ ≤ |x| − 0.5 + δ.
 TEST(DistanceMap, SphereWithinTheSurfaceDiscretizationError) {
-  const Tet_mesh_3& mesh = sphere_in_box();
+  const Tet_mesh_3& mesh = distance_sphere_in_box();
   const int body_id[] = {7};
   const Body_surface body(mesh, body_id);
   EXPECT_EQ(body.size(), 314u);
@@ -58,7 +58,7 @@ TEST(DistanceMap, SphereWithinTheSurfaceDiscretizationError) {
 // domain boundary (the body, the box) the lumped projection is one-sided:
 // within 10 % there (measured: 8.0 % worst on the body, 8.9 % on the box).
 TEST(DistanceMap, GradientHasUnitLengthAwayFromTheMedialAxis) {
-  const Tet_mesh_3& mesh = sphere_in_box();
+  const Tet_mesh_3& mesh = distance_sphere_in_box();
   const int body_id[] = {7};
   const Body_surface body(mesh, body_id);
   const Distance_map d = distance_map(mesh, body);
@@ -79,7 +79,7 @@ TEST(DistanceMap, GradientHasUnitLengthAwayFromTheMedialAxis) {
 // A planar body (a box face): Φ is linear, its P1 interpolant exact, ∇Φ the
 // face's normal at every vertex.
 TEST(DistanceMap, PlaneIsExact) {
-  const Tet_mesh_3& mesh = sphere_in_box();
+  const Tet_mesh_3& mesh = distance_sphere_in_box();
   const int body_id[] = {1};
   const Body_surface body(mesh, body_id);
   // The constant coordinate of the face, and its side.
@@ -106,7 +106,7 @@ TEST(DistanceMap, PlaneIsExact) {
 // In a band, the vertices near the body get the same Φ, the far ones +∞, and
 // fewer queries are made.
 TEST(DistanceMap, BandComputesOnlyNearTheBody) {
-  const Tet_mesh_3& mesh = sphere_in_box();
+  const Tet_mesh_3& mesh = distance_sphere_in_box();
   const int body_id[] = {7};
   const Body_surface body(mesh, body_id);
   const Distance_map full = distance_map(mesh, body);
@@ -127,7 +127,7 @@ TEST(DistanceMap, BandComputesOnlyNearTheBody) {
 }
 
 TEST(DistanceMap, BadBodyIdsAreRefused) {
-  const Tet_mesh_3& mesh = sphere_in_box();
+  const Tet_mesh_3& mesh = distance_sphere_in_box();
   const int unknown[] = {7, 9};
   try {
     Body_surface b(mesh, unknown);

@@ -19,16 +19,16 @@ namespace {
 using ar3_test::cube_mesh;
 
 
-Vector_3 point(const Mesh_data& m, Index v) { return {m.points[v][0], m.points[v][1], m.points[v][2]}; }
+Vector_3 lp_point(const Mesh_data& m, Index v) { return {m.points[v][0], m.points[v][1], m.points[v][2]}; }
 
 template <class F>
 std::vector<double> sample(const Mesh_data& m, F f) {
   std::vector<double> u;
-  for (Index v = 0; v < m.points.size(); ++v) u.push_back(f(point(m, v)));
+  for (Index v = 0; v < m.points.size(); ++v) u.push_back(f(lp_point(m, v)));
   return u;
 }
 
-double smooth_field(const Vector_3& x) { return std::sin(2 * x[0]) * std::cos(3 * x[1]) * std::exp(x[2]); }
+double lp_smooth_field(const Vector_3& x) { return std::sin(2 * x[0]) * std::cos(3 * x[1]) * std::exp(x[2]); }
 
 Lp_parameters by_complexity(double n, double p = 2) {
   Lp_parameters q;
@@ -67,7 +67,7 @@ TEST(LpMetric, Equation6ByHand) {
 
 TEST(LpMetric, ComplexityEqualsTheTargetBeforeBounds) {
   const Mesh_data m = cube_mesh(8, 0.2);
-  const std::vector<double> u = sample(m, smooth_field);
+  const std::vector<double> u = sample(m, lp_smooth_field);
   for (Hessian_method method : {Hessian_method::least_squares, Hessian_method::double_l2_projection})
     for (double p : {1.0, 2.0, 4.0, infinity}) {
       const std::vector<Symmetric_3> h = recover_hessian(m, u, method);
@@ -201,7 +201,7 @@ TEST(LpMetric, GradationOnlyRefines) {
 
 TEST(LpMetric, IntersectionOfTwoFieldsContainsEach) {
   const Mesh_data m = cube_mesh(5, 0.2);
-  const std::vector<double> a = sample(m, smooth_field);
+  const std::vector<double> a = sample(m, lp_smooth_field);
   const std::vector<double> b = sample(m, [](const Vector_3& x) { return std::exp(2 * x[0] - x[2]) + x[1] * x[1]; });
   Lp_parameters q;
   q.error = 1e-3;  // no rescaling of the intersection in error mode
@@ -234,7 +234,7 @@ TEST(LpMetric, ConstantFieldGivesHmax) {
 
 TEST(LpMetric, BadInputIsAnError) {
   const Mesh_data m = cube_mesh(2, 0.0);
-  std::vector<double> u = sample(m, smooth_field);
+  std::vector<double> u = sample(m, lp_smooth_field);
   auto message = [&](const Lp_parameters& q, std::span<const double> f) -> std::string {
     try {
       lp_metric(m, f, q);

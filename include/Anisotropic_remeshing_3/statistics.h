@@ -345,9 +345,13 @@ inline std::string bar(std::size_t count, std::size_t largest, int width = 40) {
 
 /// "[0.3, 0.6)", "[0.9, 1]", "[3, inf)".
 inline std::string range_label(double lo, double hi, bool closed_right) {
-  std::string s = "[" + general(lo, 3) + ", ";
-  if (std::isinf(hi)) return s + "inf)";
-  return s + general(hi, 3) + (closed_right ? "]" : ")");
+  // Appended piece by piece: "[" + string makes GCC 12 warn (-Wrestrict, a false positive).
+  std::string s = "[";
+  s += general(lo, 3);
+  s += ", ";
+  s += std::isinf(hi) ? std::string("inf") : general(hi, 3);
+  s += std::isinf(hi) || !closed_right ? ")" : "]";
+  return s;
 }
 
 }  // namespace statistics_detail
