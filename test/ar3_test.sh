@@ -96,6 +96,9 @@ write_sol() {
 
 start=$SECONDS
 
+# largest_vertex_distance LOG: the largest vertex distance on the "total" line of ar3 distance.
+largest_vertex_distance() { sed -n 's/^total.*max \/ mean: vertices \([^ ]*\) .*/\1/p' "$1"; }
+
 # The surface and CAD parts start from the UGAWG cube-cylinder and its quarter cylinder.
 cp "$source_dir/data/cube-cylinder.mesh" cc.mesh
 printf '# the quarter cylinder of the UGAWG case\npatch 5 cylinder 0 0 0  0 0 1  0.5\n' > cc.geometry
@@ -328,8 +331,6 @@ fi  # core
 
 if in_part surfaces; then
 section "surfaces: --geometry, --hausd, --nosurf, ar3 distance"
-# largest_vertex_distance LOG: the largest vertex distance on the "total" line of ar3 distance.
-largest_vertex_distance() { sed -n 's/^total.*max \/ mean: vertices \([^ ]*\) .*/\1/p' "$1"; }
 run cc-geometry 0 "$ar3" adapt cc.mesh --hmax 0.12 --max-passes 4 --geometry cc.geometry -o cc-geo.mesh
 expect_in cc-geometry "geometry: cc.geometry (patch 5 cylinder)"
 expect_in cc-geometry "vertices moved onto it"

@@ -58,10 +58,15 @@ TEST_F(Read_write, ReadsEveryMeshFormatByExtension) {
 }
 
 TEST_F(Read_write, UnknownExtensionNamesFileAndAcceptedOnes) {
+#ifdef AR3_HAVE_CGNS
+  const std::string accepted = "expected .mesh, .meshb, .msh, .ugrid (.b8.ugrid, .lb8.ugrid), .su2, .vtu or .cgns";
+#else
+  const std::string accepted = "expected .mesh, .meshb, .msh, .ugrid (.b8.ugrid, .lb8.ugrid), .su2 or .vtu";
+#endif
   std::string e = error_of([&] { io::read_mesh(path("mesh.stl")); });
-  EXPECT_HAS(e, "mesh.stl: cannot read a mesh: unknown file extension '.stl': expected .mesh, .meshb, .msh, .ugrid (.b8.ugrid, .lb8.ugrid), .su2 or .vtu");
+  EXPECT_HAS(e, "mesh.stl: cannot read a mesh: unknown file extension '.stl': " + accepted);
   e = error_of([&] { io::write_mesh(path("noext"), Mesh_data{}); });
-  EXPECT_HAS(e, "noext: cannot write a mesh: unknown file extension (none): expected .mesh, .meshb, .msh, .ugrid (.b8.ugrid, .lb8.ugrid), .su2 or .vtu");
+  EXPECT_HAS(e, "noext: cannot write a mesh: unknown file extension (none): " + accepted);
   e = error_of([&] { io::read_solution(path("m.txt")); });
   EXPECT_HAS(e, "expected .sol or .solb");
   e = error_of([&] { io::write_solution(path("m.mesh"), Solution_data{}); });
