@@ -70,6 +70,11 @@ foreach(group ${AR3_TEST_GROUPS})
     AR3_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     AR3_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     AR3_BINARY="$<$<TARGET_EXISTS:ar3>:$<TARGET_FILE:ar3>>")
+  if(AR3_SANITIZE)
+    # The sanitizer pass is built at -O1 (__OPTIMIZE__ is defined): the long
+    # randomized tests (stress, soak, full cycles) take their small size by this.
+    target_compile_definitions(${target} PRIVATE AR3_TEST_SANITIZED)
+  endif()
   if(group STREQUAL "cad")
     target_link_libraries(${target} PRIVATE ar3_occt)
   endif()

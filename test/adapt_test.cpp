@@ -35,7 +35,7 @@ const std::string cube_linear = std::string(AR3_DATA_DIR) + "/cube-linear-00.mes
 // in Release but ~10 min unoptimized with ASan+UBSan (the CI's Debug build):
 // there the same case runs 3 size passes and 1 optimisation pass, every
 // check but the unit-edge share (which needs the full cycle) still applies.
-#ifdef __OPTIMIZE__
+#if defined(__OPTIMIZE__) && !defined(AR3_TEST_SANITIZED)  // the sanitizer pass (-O1) runs the small size
 constexpr bool full_cycle = true;
 const Adapt_parameters cube_linear_parameters{.max_passes = 8};
 #else

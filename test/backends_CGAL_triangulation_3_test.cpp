@@ -45,7 +45,7 @@ static_assert(Remeshable_mesh_3<Mesh_complex_3_mesh<C3t3>>);
 
 const std::string backend_cube_linear = std::string(AR3_DATA_DIR) + "/cube-linear-00.mesh";
 
-#ifdef __OPTIMIZE__
+#if defined(__OPTIMIZE__) && !defined(AR3_TEST_SANITIZED)  // the sanitizer pass (-O1) runs the small size
 const Adapt_parameters cube_parameters{.max_passes = 8};
 constexpr bool backend_full_cycle = true;
 #else

@@ -60,7 +60,7 @@ namespace {
 
 using namespace ar3_test;
 
-#ifdef __OPTIMIZE__
+#if defined(__OPTIMIZE__) && !defined(AR3_TEST_SANITIZED)  // the sanitizer pass (-O1) runs the small size
 constexpr int default_runs = 1000;
 #else
 constexpr int default_runs = 50;  // unoptimized (Debug, sanitizers): ~3 s of CPU per run

@@ -47,7 +47,7 @@ namespace {
 
 using namespace ar3_test;
 
-#ifdef __OPTIMIZE__
+#if defined(__OPTIMIZE__) && !defined(AR3_TEST_SANITIZED)  // the sanitizer pass (-O1) runs the small size
 constexpr int run_count = 100;
 #else
 constexpr int run_count = 4;  // unoptimized (Debug, sanitizers): about 100× slower per run
