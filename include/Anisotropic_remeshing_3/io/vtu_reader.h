@@ -351,11 +351,7 @@ class Vtu_reader {
       check_size(a, n, expected, a.tag.begin);
       return base64(in, n, a, "data");
     }
-    if (!have_appended_) fail(a.tag.begin, array_label(a) + ": format=\"appended\" but the file has no <AppendedData>");
-    if (a.offset > s_.size() - appended_)
-      fail(a.tag.begin, array_label(a) + ": offset " + std::to_string(a.offset) + " is past the end of the file (the "
-                        "appended data has " + std::to_string(s_.size() - appended_) + " bytes; truncated?)");
-    std::size_t p = appended_ + static_cast<std::size_t>(a.offset);
+    std::size_t p = appended_start(a);
     if (appended_base64_) {
       Base64_stream in{p, s_.size()};
       std::vector<unsigned char> h = base64(in, header_bytes_, a, "header");
@@ -375,6 +371,15 @@ class Vtu_reader {
     return {reinterpret_cast<const unsigned char*>(s_.data() + p), reinterpret_cast<const unsigned char*>(s_.data() + p + n)};
   }
 
+  /// Where an appended array's bytes start, after checking the file has them.
+  std::size_t appended_start(const Vtu_data_array& a) {
+    if (!have_appended_) fail(a.tag.begin, array_label(a) + ": format=\"appended\" but the file has no <AppendedData>");
+    if (a.offset > s_.size() - appended_)
+      fail(a.tag.begin, array_label(a) + ": offset " + std::to_string(a.offset) + " is past the end of the file (the "
+                        "appended data has " + std::to_string(s_.size() - appended_) + " bytes; truncated?)");
+    return appended_ + static_cast<std::size_t>(a.offset);
+  }
+
   /// The bytes of a compressed array: its blocks header, then each block's
   /// zlib stream inflated. A source of bytes reads the three encodings alike.
   std::vector<unsigned char> compressed_bytes(const Vtu_data_array& a, std::uint64_t expected) {
@@ -382,11 +387,7 @@ class Vtu_reader {
       Base64_stream in{a.content_begin, a.content_end};
       return inflate_blocks(a, expected, a.tag.begin, [&](std::uint64_t n, const char* what) { return base64(in, n, a, what); });
     }
-    if (!have_appended_) fail(a.tag.begin, array_label(a) + ": format=\"appended\" but the file has no <AppendedData>");
-    if (a.offset > s_.size() - appended_)
-      fail(a.tag.begin, array_label(a) + ": offset " + std::to_string(a.offset) + " is past the end of the file (the "
-                        "appended data has " + std::to_string(s_.size() - appended_) + " bytes; truncated?)");
-    std::size_t p = appended_ + static_cast<std::size_t>(a.offset);
+    std::size_t p = appended_start(a);
     if (appended_base64_) {
       Base64_stream in{p, s_.size()};
       return inflate_blocks(a, expected, a.tag.begin, [&](std::uint64_t n, const char* what) { return base64(in, n, a, what); });
