@@ -149,3 +149,14 @@ endif()
 if(AR3_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmark/CMakeLists.txt)
   add_subdirectory(benchmark)
 endif()
+
+# The reference manual (doc/Doxyfile; scripts/doc.sh does the same without CMake):
+# `cmake --build build --target doc` -> build/doc/html/index.html; any Doxygen warning fails it.
+find_program(AR3_DOXYGEN doxygen)
+if(AR3_DOXYGEN)
+  add_custom_target(doc
+    COMMAND ${CMAKE_COMMAND} -E env AR3_DOC_OUTPUT=${CMAKE_CURRENT_BINARY_DIR}/doc ${AR3_DOXYGEN} doc/Doxyfile
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+    COMMENT "Reference manual (Doxygen) in ${CMAKE_CURRENT_BINARY_DIR}/doc/html"
+    VERBATIM)
+endif()

@@ -18,6 +18,7 @@ packages=(
   libbenchmark-dev              # benchmark/
   libocct-modeling-algorithms-dev libocct-data-exchange-dev  # OpenCASCADE 7.6: STEP/IGES/BRep CAD geometry (optional, AR3_WITH_OCCT)
   librsvg2-bin                  # rsvg-convert: SVG plots to PNG in the docs and benchmarks
+  doxygen                       # the reference manual (scripts/doc.sh, doc/Doxyfile; CI builds it)
   zlib1g-dev                    # zlib-compressed .vtu input (optional, AR3_WITH_ZLIB; io/vtu_reader.h)
   libcgns-dev                   # CGNS meshes (optional, AR3_WITH_CGNS; io/cgns.h)
   python3-meshio python3-h5py   # the independent check of the format tests (meshio; h5py for its CGNS); skipped when absent
