@@ -2,7 +2,7 @@
 //
 // A metric M is a 3x3 symmetric positive definite matrix, M = R diag(λ) Rᵀ;
 // the sizes it prescribes are h_i = λ_i^(-1/2) along the eigenvectors.
-// See DESIGN.md "Metric algebra". Components are stored in Medit order
+// See doc/design.md "Metric algebra". Components are stored in Medit order
 // (xx, xy, yy, xz, yz, zz), the order of .sol files.
 #ifndef ANISOTROPIC_REMESHING_3_METRIC_3_H
 #define ANISOTROPIC_REMESHING_3_METRIC_3_H

@@ -1,5 +1,5 @@
 // Anisotropic_remeshing_3 — boundary layers, layer by layer (paper Section
-// 4.2; DESIGN.md "Boundary layers, layer by layer").
+// 4.2; doc/design.md "Boundary layers, layer by layer").
 //
 // From the body patches the user names, the distance map Φ (with ∇Φ by L2
 // projection) and the boundary-layer metric M_bl of eq. 11 are built

@@ -6,7 +6,7 @@
 //   auto reports = adapt_cycles(mesh, Analytic_metric_field(ugawg::linear), {.max_passes = 10}, 2, cb);
 //   std::ofstream("report.json") << adapt_reports_json(reports);
 //
-// A progress line holds what DESIGN.md asks every long run to report: per
+// A progress line holds what doc/design.md asks every long run to report: per
 // pass the splits, collapses, swaps and moves, the worst and mean quality,
 // the share of edges of unit length and the elapsed time, plus the size of
 // the mesh. Columns are fixed-width so a log reads as a table.

@@ -1,7 +1,7 @@
 // Anisotropic_remeshing_3 — full validity check of a tetrahedral mesh.
 //
 // check_validity() takes a Mesh_data as the readers produce it and checks
-// what the remesher relies on, and must hand back at the end (DESIGN.md,
+// what the remesher relies on, and must hand back at the end (doc/design.md,
 // "Non-negotiables"):
 //   1. well-formed records: indices in range, no tetrahedron (triangle, edge)
 //      with a repeated vertex, finite coordinates, reference arrays of the

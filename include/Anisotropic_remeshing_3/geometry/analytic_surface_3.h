@@ -1,7 +1,7 @@
 // Anisotropic_remeshing_3 — analytic surfaces: plane, sphere, cylinder, cone,
 // torus, each with its closest point and unit normal, and a geometry that
 // assigns them to boundary patch ids (the true geometry new boundary points
-// are projected to; issue "Surfaces", DESIGN.md "The engine").
+// are projected to; issue "Surfaces", doc/design.md "The engine").
 //
 // Closest points, with a = the axis (unit), c = the centre / a point of the
 // axis / the apex:

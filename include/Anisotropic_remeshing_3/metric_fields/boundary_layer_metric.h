@@ -1,5 +1,5 @@
 // Anisotropic_remeshing_3 — the boundary-layer metric (paper Section 3.4,
-// eq. 11; DESIGN.md "Metric fields — Boundary layer").
+// eq. 11; doc/design.md "Metric fields — Boundary layer").
 //
 // Step 2, the surface metric at body vertices. For a body triangle K with
 // edges e1, e2, e3 written in an orthonormal frame (u, v) of its plane, the

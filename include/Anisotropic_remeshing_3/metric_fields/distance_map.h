@@ -1,5 +1,5 @@
 // Anisotropic_remeshing_3 — the distance map Φ to a body (paper Section 3.4,
-// step 1; DESIGN.md "Metric fields — Boundary layer").
+// step 1; doc/design.md "Metric fields — Boundary layer").
 //
 // The body is a set of boundary patches of the mesh, named by the user. Its
 // triangles go into a CGAL AABB tree; Φ(x) is the exact distance from x to

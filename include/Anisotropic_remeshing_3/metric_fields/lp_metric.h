@@ -1,5 +1,5 @@
 // Anisotropic_remeshing_3 — the Lp interpolation-error metric of a solution
-// field (eq. 6 of the paper; DESIGN.md "Metric fields — Lp"):
+// field (eq. 6 of the paper; doc/design.md "Metric fields — Lp"):
 //
 //   M = D · det(|H|)^(−1/(2p+3)) · |H|,
 //

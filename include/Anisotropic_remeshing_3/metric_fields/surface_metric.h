@@ -1,6 +1,6 @@
 // Anisotropic_remeshing_3 — the discrete surface geometry of the boundary
 // (vertex normals per patch, the mesh's own deviation) and the surface metric
-// of eqs. 8–10 (DESIGN.md "Metric fields — Surface").
+// of eqs. 8–10 (doc/design.md "Metric fields — Surface").
 //
 // At a boundary vertex x_i of patch P with unit normal n_i (the area-weighted
 // mean of the normals of P's triangles at x_i), every neighbour x_j across a
