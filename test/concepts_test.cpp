@@ -1,6 +1,7 @@
 // Tests of concepts.h: which types model Remeshable_mesh_3 and Metric_field_3.
 // A type missing one requirement is rejected (the compile-time error it gets
 // at a call of adapt() is tested by concepts_compile_fail.sh).
+#include <Anisotropic_remeshing_3/Tet_mesh_3.h>
 #include <Anisotropic_remeshing_3/adapt.h>
 #include <Anisotropic_remeshing_3/backends/CGAL_triangulation_3.h>
 #include <Anisotropic_remeshing_3/concepts.h>

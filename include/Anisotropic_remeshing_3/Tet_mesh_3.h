@@ -13,8 +13,10 @@
 #define ANISOTROPIC_REMESHING_3_TET_MESH_3_H
 
 #include <Anisotropic_remeshing_3/Metric_3.h>
+#include <Anisotropic_remeshing_3/concepts.h>
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
+#include <Anisotropic_remeshing_3/mesh_vocabulary.h>
 
 #include <algorithm>
 #include <array>
@@ -29,30 +31,6 @@
 #include <vector>
 
 namespace Anisotropic_remeshing_3 {
-
-/// Rank of a vertex for the collapse rule: a vertex may only move onto one
-/// of equal or higher rank.
-enum class Vertex_class : std::uint8_t { interior = 0, surface = 1, ridge = 2, corner = 3 };
-
-inline constexpr int no_patch = INT_MIN;
-
-/// Local vertex numbers of face i (opposite vertex i), ordered so that the
-/// face normal points out of a positive tet.
-inline constexpr int tet_face_vertices[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
-
-inline std::uint64_t edge_key(Index a, Index b) {
-  if (a > b) std::swap(a, b);
-  return (std::uint64_t(a) << 32) | b;
-}
-
-/// Sorted vertex triple identifying a face.
-using Face_key = std::array<Index, 3>;
-inline Face_key face_key(Index a, Index b, Index c) {
-  if (a > b) std::swap(a, b);
-  if (b > c) std::swap(b, c);
-  if (a > b) std::swap(a, b);
-  return {a, b, c};
-}
 
 /// Options of the boundary classification.
 struct Classification_options {
@@ -723,6 +701,8 @@ class Tet_mesh_3 : public internal::Mesh_tables_3 {
 
   std::vector<int> vertex_ref_;
 };
+
+static_assert(Remeshable_mesh_3<Tet_mesh_3>);
 
 }  // namespace Anisotropic_remeshing_3
 

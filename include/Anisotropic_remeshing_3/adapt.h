@@ -20,6 +20,7 @@
 #ifndef ANISOTROPIC_REMESHING_3_ADAPT_H
 #define ANISOTROPIC_REMESHING_3_ADAPT_H
 
+#include <Anisotropic_remeshing_3/Tet_mesh_3.h>
 #include <Anisotropic_remeshing_3/concepts.h>
 #include <Anisotropic_remeshing_3/metric_fields/gradation.h>
 #include <Anisotropic_remeshing_3/metric_fields/vertex_metric_field.h>

@@ -1,12 +1,14 @@
 // Anisotropic_remeshing_3 — the C++20 concepts the algorithms are written against.
 //
 // A wrong type fails at the call with the concept's name in the first error
-// line. doc/concepts.md documents every requirement one by one.
+// line. doc/concepts.md documents every requirement one by one. No model is
+// included here: the models (Tet_mesh_3.h, backends/) include this file and
+// check themselves against it.
 #ifndef ANISOTROPIC_REMESHING_3_CONCEPTS_H
 #define ANISOTROPIC_REMESHING_3_CONCEPTS_H
 
 #include <Anisotropic_remeshing_3/Metric_3.h>
-#include <Anisotropic_remeshing_3/Tet_mesh_3.h>
+#include <Anisotropic_remeshing_3/mesh_vocabulary.h>
 
 #include <array>
 #include <concepts>
@@ -74,8 +76,6 @@ concept Metric_field_3 = requires(const F& f, Index v, const Vector_3& p, std::s
   { f.vertex_metric(v, p) } -> std::convertible_to<Metric_3>;
   { f.interpolate(p, corners, weights) } -> std::convertible_to<Metric_3>;
 };
-
-static_assert(Remeshable_mesh_3<Tet_mesh_3>);
 
 }  // namespace Anisotropic_remeshing_3
 
