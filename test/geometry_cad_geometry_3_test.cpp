@@ -11,7 +11,10 @@
 #include <Anisotropic_remeshing_3/io/read_write.h>
 #include <Anisotropic_remeshing_3/operators/boundary_projection.h>
 
+#include <BRepAlgoAPI_Cut.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepPrimAPI_MakeBox.hxx>
+#include <BRepPrimAPI_MakeSphere.hxx>
 #include <BRepBuilderAPI_NurbsConvert.hxx>
 #include <BRep_Builder.hxx>
 #include <IGESControl_Controller.hxx>
@@ -150,6 +153,52 @@ TEST(CadModel, GeneralSurfaceSearchMatchesTheClosedForm) {
     const ar3::Cad_location g = m.project_on_face(1, p, std::array<double, 2>{r.u, r.v});
     EXPECT_LT((g.point - expected).norm(), 1e-12);
   }
+}
+
+TEST(CadModel, TrimPolygonClassifiesAsOpenCascadeDoes) {
+  // Every face of the repository's models and of a sphere cut by a plane (a
+  // seam, a pole, a trimming circle): (u, v) on a grid over the face's box and
+  // a margin, and on its trimming curves (ON), classified by the trim polygon
+  // as by OpenCASCADE's BRepClass_FaceClassifier.
+  std::vector<std::shared_ptr<const ar3::Cad_model_3>> models = {
+      cube_cylinder_model(), std::make_shared<const ar3::Cad_model_3>(ar3::Cad_model_3::read(data + "/wing-in-box.step")),
+      std::make_shared<const ar3::Cad_model_3>(ar3::Cad_model_3::read(data + "/cone-cone.step"))};
+  {
+    const TopoDS_Shape sphere = BRepPrimAPI_MakeSphere(gp_Pnt(0, 0, 0), 1.0).Shape();
+    const TopoDS_Shape half = BRepAlgoAPI_Cut(sphere, BRepPrimAPI_MakeBox(gp_Pnt(-2, -2, 0.3), 4, 4, 4).Shape()).Shape();
+    models.push_back(std::make_shared<const ar3::Cad_model_3>(half, "cut sphere"));
+  }
+  std::size_t checked = 0, in = 0, out = 0;
+  for (const auto& m : models)
+    for (int f = 1; f <= m->face_count(); ++f) {
+      const auto b = m->face_uv_bounds(f);
+      const double mu = 0.05 * (b[1] - b[0]), mv = 0.05 * (b[3] - b[2]);
+      const int n = 23;
+      for (int i = 0; i <= n; ++i)
+        for (int j = 0; j <= n; ++j) {
+          const double u = b[0] - mu + (b[1] - b[0] + 2 * mu) * (i + 0.37) / (n + 1);
+          const double v = b[2] - mv + (b[3] - b[2] + 2 * mv) * (j + 0.61) / (n + 1);
+          const bool occt = m->in_face_by_occt(f, u, v);
+          EXPECT_EQ(m->in_face(f, u, v), occt) << m->source() << " face " << f << " (" << m->face_kind(f) << ") at " << u
+                                               << ", " << v;
+          ++checked, occt ? ++in : ++out;
+        }
+      // Points of the face's boundary edges (their pcurves): ON, inside.
+      for (int e : m->face_edges(f)) {
+        TopoDS_Face face = m->face(f);
+        double t0 = 0, t1 = 0;
+        const Handle(Geom2d_Curve) c = BRep_Tool::CurveOnSurface(m->edge(e), face, t0, t1);
+        if (c.IsNull()) continue;
+        for (double s : {0.1, 0.5, 0.9}) {
+          const gp_Pnt2d q = c->Value(t0 + s * (t1 - t0));
+          EXPECT_TRUE(m->in_face(f, q.X(), q.Y())) << m->source() << " face " << f << " edge " << e;
+          ++checked;
+        }
+      }
+    }
+  EXPECT_GT(in, 1000u);
+  EXPECT_GT(out, 1000u);
+  EXPECT_GT(checked, 5000u);
 }
 
 TEST(CadModel, BrepAndIgesFiles) {

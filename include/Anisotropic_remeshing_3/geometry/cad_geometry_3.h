@@ -82,6 +82,8 @@
 #include <Extrema_GenLocateExtPS.hxx>
 #include <GeomAPI_ProjectPointOnSurf.hxx>
 #include <Geom2dAdaptor_Curve.hxx>
+#include <gp_Pnt2d.hxx>
+#include <gp_Vec2d.hxx>
 #include <IFSelect_ReturnStatus.hxx>
 #include <IGESControl_Reader.hxx>
 #include <Message.hxx>
@@ -347,6 +349,34 @@ class Cad_model_3 {
     return r;
   }
 
+  /// Whether (u, v) is inside face f's trimmed region (IN, or ON within the
+  /// model's tolerance): a comparison for faces that are their (u, v) box,
+  /// else the trim polygon (with OpenCASCADE's classifier near the trim).
+  bool in_face(int f, double u, double v) const {
+    const Face_data& d = face_data(f);
+    try {
+      OCC_CATCH_SIGNALS
+      return inside(d, u, v);
+    } catch (const Standard_Failure& e) {
+      throw Error(source_ + ": OpenCASCADE failed classifying a point of face " + std::to_string(f) + ": " +
+                  cad_detail::failure_text(e));
+    }
+  }
+  /// OpenCASCADE's own classification of (u, v) on face f (for checks).
+  bool in_face_by_occt(int f, double u, double v) const {
+    const Face_data& d = face_data(f);
+    BRepClass_FaceClassifier c(d.face, gp_Pnt2d(u, v), d.uv_tolerance);
+    return c.State() == TopAbs_IN || c.State() == TopAbs_ON;
+  }
+  /// Classifications the trim polygon left to OpenCASCADE's classifier (near the trim, off it).
+  std::size_t classifier_fallbacks() const { return classifier_fallbacks_; }
+  /// The face's (u, v) bounds and its model tolerance in (u, v).
+  std::array<double, 4> face_uv_bounds(int f) const {
+    const Face_data& d = face_data(f);
+    return {d.umin, d.umax, d.vmin, d.vmax};
+  }
+  double face_uv_tolerance(int f) const { return face_data(f).uv_tolerance; }
+
   /// The point of face f at (u, v).
   Vector_3 face_point(int f, double u, double v) const { return cad_detail::vec(face_data(f).surface->Value(u, v)); }
   Vector_3 edge_point(int e, double t) const { return cad_detail::vec(edge_data(e).curve->Value(t)); }
@@ -386,6 +416,12 @@ class Cad_model_3 {
     Handle(Adaptor3d_CurveOnSurface) curve;  // the pcurve on this face's surface
     double first = 0.0, last = 0.0;
   };
+  struct Trim_segment {
+    double u0 = 0, v0 = 0, u1 = 0, v1 = 0;
+    double slack = 0.0;      // the pcurve between t0 and t1 is within this of the chord
+    int curve = 0;           // index into Face_data::boundary
+    double t0 = 0, t1 = 0;   // the pcurve's parameters at the ends
+  };
   struct Face_data {
     TopoDS_Face face;
     Handle(BRepAdaptor_Surface) surface;
@@ -401,6 +437,13 @@ class Cad_model_3 {
     std::vector<std::pair<std::array<double, 2>, Vector_3>> samples;  // (u, v) and point, inside the face
     Vector_3 box_min = Vector_3::Constant(-1e300), box_max = Vector_3::Constant(1e300);  // bounding box
     std::shared_ptr<BRepTopAdaptor_FClass2d> classifier;  // built once per face (not per projection)
+    // The trim polygon: every pcurve of the face sampled in (u, v), each
+    // segment with a bound of the curve's distance to its chord (`slack`).
+    // A (u, v) farther from every segment than its slack is classified by
+    // the parity of the crossings; a nearer one by the distance to the
+    // curve itself (ON within uv_tolerance), else by `classifier`.
+    std::vector<Trim_segment> trim;
+    double trim_extent = 0.0;  // of the (u, v) box, for the near test
     // Warm start of the general search: the last projection onto this face
     // (the engine projects points near each other one after the other).
     mutable std::optional<std::pair<std::array<double, 2>, Vector_3>> last;
@@ -527,7 +570,10 @@ class Cad_model_3 {
       d.uv_tolerance = std::max(d.surface->UResolution(tol3), d.surface->VResolution(tol3));
       set_analytic(d);
       d.rectangle = is_rectangle(d);
-      if (!d.rectangle) d.classifier = std::make_shared<BRepTopAdaptor_FClass2d>(d.face, d.uv_tolerance);
+      if (!d.rectangle) {
+        d.classifier = std::make_shared<BRepTopAdaptor_FClass2d>(d.face, d.uv_tolerance);
+        build_trim_polygon(d);
+      }
       const int n = 9;
       for (int a = 0; a < n; ++a)
         for (int b = 0; b < n; ++b) {
@@ -722,11 +768,128 @@ class Cad_model_3 {
     return true;
   }
 
+  /// Samples every pcurve of the face: segments halved until the curve is
+  /// within 1e-3 of the (u, v) box's extent of each chord (at a quarter, half
+  /// and three quarters of it), at most 4096 per curve; lines: one segment.
+  static void build_trim_polygon(Face_data& d) {
+    d.trim.clear();
+    d.trim_extent = std::max({d.umax - d.umin, d.vmax - d.vmin, 1e-300});
+    const double target = 1e-3 * d.trim_extent;
+    for (std::size_t k = 0; k < d.boundary.size(); ++k) {
+      const Boundary_curve& b = d.boundary[k];
+      const Adaptor2d_Curve2d& c = *b.curve->GetCurve();
+      auto at = [&](double t) { const gp_Pnt2d q = c.Value(t); return std::array<double, 2>{q.X(), q.Y()}; };
+      // The largest distance of the curve to the chord over [t0, t1], at three inner points.
+      auto deviation = [&](double t0, double t1) {
+        const auto a = at(t0), e = at(t1);
+        const double du = e[0] - a[0], dv = e[1] - a[1], l2 = du * du + dv * dv;
+        double worst = 0.0;
+        for (double s : {0.25, 0.5, 0.75}) {
+          const auto q = at(t0 + s * (t1 - t0));
+          double x = q[0] - a[0], y = q[1] - a[1];
+          if (l2 > 0.0) {
+            const double w = std::clamp((x * du + y * dv) / l2, 0.0, 1.0);
+            x -= w * du, y -= w * dv;
+          }
+          worst = std::max(worst, std::hypot(x, y));
+        }
+        return worst;
+      };
+      const int n_max = c.GetType() == GeomAbs_Line ? 1 : 4096;
+      int n = c.GetType() == GeomAbs_Line ? 1 : 8;
+      for (; n < n_max; n *= 2) {
+        double worst = 0.0;
+        for (int i = 0; i < n && worst <= target; ++i)
+          worst = std::max(worst, deviation(b.first + (b.last - b.first) * i / n, b.first + (b.last - b.first) * (i + 1) / n));
+        if (worst <= target) break;
+      }
+      for (int i = 0; i < n; ++i) {
+        Trim_segment sg;
+        sg.t0 = b.first + (b.last - b.first) * i / n, sg.t1 = i + 1 == n ? b.last : b.first + (b.last - b.first) * (i + 1) / n;
+        const auto a = at(sg.t0), e = at(sg.t1);
+        sg.u0 = a[0], sg.v0 = a[1], sg.u1 = e[0], sg.v1 = e[1];
+        sg.curve = int(k);
+        // Twice the deviation seen at three inner points, and the rounding.
+        sg.slack = c.GetType() == GeomAbs_Line ? 1e-12 * d.trim_extent : 2.0 * deviation(sg.t0, sg.t1) + 1e-12 * d.trim_extent;
+        d.trim.push_back(sg);
+      }
+    }
+  }
+
+  /// The distance in (u, v) from (u, v) to the pcurve of segment sg (Newton
+  /// steps on (c(t) − p)·c'(t) = 0 from the segment's closest point, in the
+  /// segment's range widened by one segment length, within the curve's).
+  static double trim_curve_distance(const Face_data& d, const Trim_segment& sg, double u, double v) {
+    const Boundary_curve& b = d.boundary[std::size_t(sg.curve)];
+    const Adaptor2d_Curve2d& c = *b.curve->GetCurve();
+    const double du = sg.u1 - sg.u0, dv = sg.v1 - sg.v0, l2 = du * du + dv * dv;
+    const double w = l2 > 0.0 ? std::clamp(((u - sg.u0) * du + (v - sg.v0) * dv) / l2, 0.0, 1.0) : 0.5;
+    const double lo_range = std::min(b.first, b.last), hi_range = std::max(b.first, b.last);
+    const double span = std::abs(sg.t1 - sg.t0);
+    const double lo = std::max(lo_range, std::min(sg.t0, sg.t1) - span), hi = std::min(hi_range, std::max(sg.t0, sg.t1) + span);
+    double t = sg.t0 + w * (sg.t1 - sg.t0);
+    gp_Pnt2d q;
+    gp_Vec2d d1, d2;
+    c.D0(t, q);
+    double best = std::hypot(q.X() - u, q.Y() - v);
+    for (int it = 0; it < 8; ++it) {
+      c.D2(t, q, d1, d2);
+      const double rx = q.X() - u, ry = q.Y() - v;
+      const double f = rx * d1.X() + ry * d1.Y(), fp = d1.X() * d1.X() + d1.Y() * d1.Y() + rx * d2.X() + ry * d2.Y();
+      if (!(fp > 0.0)) break;
+      const double nt = std::clamp(t - f / fp, lo, hi);
+      c.D0(nt, q);
+      const double e = std::hypot(q.X() - u, q.Y() - v);
+      if (!(e < best)) break;
+      best = e, t = nt;
+    }
+    return best;
+  }
+
+  /// (u, v) inside the face (IN or ON within uv_tolerance), by the trim polygon.
+  bool inside_by_polygon(const Face_data& d, double u, double v) const {
+    const BRepAdaptor_Surface& s = *d.surface;
+    const double tol = d.uv_tolerance;
+    // Into the face's period (the pcurves are there).
+    if (s.IsUPeriodic() && (u < d.umin - tol || u > d.umax + tol)) {
+      const double period = s.UPeriod();
+      u -= period * std::floor((u - d.umin + tol) / period);
+    }
+    if (s.IsVPeriodic() && (v < d.vmin - tol || v > d.vmax + tol)) {
+      const double period = s.VPeriod();
+      v -= period * std::floor((v - d.vmin + tol) / period);
+    }
+    if (u < d.umin - tol || u > d.umax + tol || v < d.vmin - tol || v > d.vmax + tol) return false;
+    bool parity = false;
+    double clearance = std::numeric_limits<double>::infinity();
+    for (const Trim_segment& sg : d.trim) {
+      if ((sg.v0 > v) != (sg.v1 > v)) {
+        const double x = sg.u0 + (v - sg.v0) * (sg.u1 - sg.u0) / (sg.v1 - sg.v0);
+        if (x > u) parity = !parity;
+      }
+      const double du = sg.u1 - sg.u0, dv = sg.v1 - sg.v0, l2 = du * du + dv * dv;
+      const double w = l2 > 0.0 ? std::clamp(((u - sg.u0) * du + (v - sg.v0) * dv) / l2, 0.0, 1.0) : 0.0;
+      clearance = std::min(clearance, std::hypot(u - sg.u0 - w * du, v - sg.v0 - w * dv) - sg.slack);
+    }
+    if (clearance > tol) return parity;
+    // Near the trim: ON when within tol of a pcurve; else the exact classifier.
+    for (const Trim_segment& sg : d.trim) {
+      const double du = sg.u1 - sg.u0, dv = sg.v1 - sg.v0, l2 = du * du + dv * dv;
+      const double w = l2 > 0.0 ? std::clamp(((u - sg.u0) * du + (v - sg.v0) * dv) / l2, 0.0, 1.0) : 0.0;
+      if (std::hypot(u - sg.u0 - w * du, v - sg.v0 - w * dv) - sg.slack > tol) continue;
+      if (trim_curve_distance(d, sg, u, v) <= tol) return true;
+    }
+    ++classifier_fallbacks_;
+    const TopAbs_State st = d.classifier->Perform(gp_Pnt2d(u, v));
+    return st == TopAbs_IN || st == TopAbs_ON;
+  }
+
   bool inside(const Face_data& d, double u, double v) const {
     if (d.rectangle) {
       const double t = d.uv_tolerance;
       return u >= d.umin - t && u <= d.umax + t && v >= d.vmin - t && v <= d.vmax + t;
     }
+    if (!d.trim.empty() && d.classifier) return inside_by_polygon(d, u, v);
     if (d.classifier) {
       const TopAbs_State s = d.classifier->Perform(gp_Pnt2d(u, v));
       return s == TopAbs_IN || s == TopAbs_ON;
@@ -783,6 +946,7 @@ class Cad_model_3 {
   std::vector<Edge_data> edges_;
   std::vector<Vector_3> vertices_;
   double diagonal_ = 1.0, tolerance_ = 0.0;
+  mutable std::size_t classifier_fallbacks_ = 0;
 };
 
 /// How a mesh's boundary was matched to the CAD model.
