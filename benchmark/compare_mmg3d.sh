@@ -2,7 +2,7 @@
 # ar3 beside mmg3d (and, optionally, another ar3 build) on the same inputs, in one run.
 #
 #   MMG3D=/path/to/mmg3d [AR3=build/tools/ar3] [AR3_BASE=/path/to/other/ar3] \
-#     benchmark/compare_mmg3d.sh [--repeat N] [--out DIR] [--skip-scale-4]
+#     benchmark/compare_mmg3d.sh [--repeat N] [--out DIR] [--skip-scale-4] [--skip-cad] [--cad-only]
 #
 # Runs (each timed by /usr/bin/time -v, N repetitions, medians):
 #  - cube/linear: six cycles from data/cube-linear-00.mesh, one process per
@@ -11,7 +11,16 @@
 #    `ar3 adapt --metric` and by `mmg3d -sol ... -hgrad -1` (neither grades);
 #    each code goes on from its own previous cycle;
 #  - the x4 step: the cycle-6 cube of ar3's chain, the linear metric times 4
-#    (complexity x8) as a .sol, one adaptation by each code.
+#    (complexity x8) as a .sol, one adaptation by each code;
+#  - CAD rows (--skip-cad: not run): hemisphere-cylinder (HSC=folder with
+#    hsc-gmsh-26.msh and hemisph-cyl.stp, default ../shared/data/ugawg/hemisphere-cylinder;
+#    skipped when missing) `ar3 adapt --geometry hemisph-cyl.stp --hausd 0.05`
+#    against `mmg3d -hausd 0.05`, and the torus in a box `ar3 adapt
+#    data/torus-in-box.mesh --geometry data/torus-in-box.geometry --hausd 1e-3`
+#    against `mmg3d -hausd 1e-3 -A`; both codes grade at their default 1.3;
+#    the quality by `ar3 stats` (Euclidean), the distance of each result to the
+#    true surfaces by `ar3 distance` (per patch, centroids; null when ar3
+#    cannot match the result to the model), the curved patch's vertex count.
 # The quality of every result is `ar3 stats --ugawg linear` (UGAWG measures,
 # the analytic metric), for both codes alike; every ar3 result is checked by
 # `ar3 check`. One JSON per run in DIR, DIR/summary.json with the medians and
@@ -23,12 +32,16 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 repeat=3
 out=benchmark/results/compare-mmg3d
 skip4=0
+skipcad=0
+cadonly=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
+    --skip-cad) skipcad=1; shift ;;
+    --cad-only) cadonly=1; shift ;;
     --repeat) repeat=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --skip-scale-4) skip4=1; shift ;;
-    *) echo "usage: $0 [--repeat N] [--out DIR] [--skip-scale-4]" >&2; exit 2 ;;
+    *) echo "usage: $0 [--repeat N] [--out DIR] [--skip-scale-4] [--skip-cad] [--cad-only]" >&2; exit 2 ;;
   esac
 done
 
@@ -85,6 +98,7 @@ print(f'{name:>8} {code:>6}: {r["tets"]:>8} tets {wall:8.2f} s {r["peak_rss_mb"]
 PY
 }
 
+if [[ $cadonly == 0 ]]; then
 for code in "${codes[@]}"; do cp data/cube-linear-00.mesh "$work/$code-cycle-0.mesh"; done
 for c in 1 2 3 4 5 6; do
   for code in "${codes[@]}"; do run "cycle-$c" "$code" "$work/$code-cycle-$((c - 1)).mesh" 1 "$work/$code-cycle-$c.mesh"; done
@@ -95,6 +109,71 @@ for code in "${codes[@]}"; do
 done
 if [[ $skip4 == 0 ]]; then
   for code in "${codes[@]}"; do run "scale-4" "$code" "$work/ar3-cycle-6.mesh" 4 "$work/$code-scale-4.mesh"; done
+fi
+fi  # cadonly
+
+# cad_run NAME CODE IN.mesh MODEL HAUSD PATCH: N repetitions of the hausd
+# adaptation, one JSON (quality, distance to the model, curved patch's vertices).
+cad_run() {
+  local name=$1 code=$2 in=$3 model=$4 hausd=$5 patch=$6 o=$work/$1-$2.mesh k
+  for ((k = 1; k <= repeat; ++k)); do
+    case $code in
+      mmg3d) local extra=(); [[ $name == torus ]] && extra=(-A)
+             /usr/bin/time -v -o "$work/$name-$code.time.$k" "${binary[mmg3d]}" -in "$in" -out "$o" -hausd "$hausd" \
+               "${extra[@]}" -v 0 >/dev/null ;;
+      *) /usr/bin/time -v -o "$work/$name-$code.time.$k" "${binary[$code]}" adapt "$in" --geometry "$model" \
+           --hausd "$hausd" -o "$o" --quiet --overwrite >/dev/null ;;
+    esac
+  done
+  "$ar3" stats "$o" --json "$work/$name-$code.stats.json" >/dev/null
+  rm -f "$work/$name-$code.distance.json"
+  "$ar3" distance "$o" --geometry "$model" --json "$work/$name-$code.distance.json" >/dev/null 2>&1 || true
+  local valid=true
+  "$ar3" check "$o" >/dev/null 2>&1 || valid=false
+  python3 - "$name" "$code" "$work" "$repeat" "$in" "$model" "$hausd" "$patch" "$valid" "$out/$name-$code.json" <<'PY'
+import json, os, re, statistics, sys
+name, code, work, repeat, input_mesh, model, hausd, patch, valid, dest = sys.argv[1:]
+walls, users, rss = [], [], []
+for k in range(1, int(repeat) + 1):
+    text = open(f"{work}/{name}-{code}.time.{k}").read()
+    h, m, s = (["0"] + re.search(r"Elapsed \(wall clock\) time.*?: ([\d:.]+)", text).group(1).split(":"))[-3:]
+    walls.append(float(h) * 3600 + float(m) * 60 + float(s))
+    users.append(float(re.search(r"User time \(seconds\): ([\d.]+)", text).group(1)))
+    rss.append(int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", text).group(1)))
+st = json.load(open(f"{work}/{name}-{code}.stats.json"))
+dist = None
+df = f"{work}/{name}-{code}.distance.json"
+if os.path.exists(df):
+    dist = json.load(open(df))
+curved = None
+if dist:
+    for p in dist.get("patches", []):
+        if str(p.get("patch")) == patch: curved = p
+wall = statistics.median(walls)
+r = {"run": name, "code": code, "input": input_mesh, "model": model, "hausd": float(hausd), "repeats": int(repeat),
+     "wall_seconds_median": wall, "wall_seconds": walls, "user_seconds_median": statistics.median(users),
+     "peak_rss_mb": max(rss) / 1024.0, "tets": st.get("tets") or st.get("tetrahedra"),
+     "valid_by_ar3_check": valid == "true", "unit_share": st["edge_length"]["unit_share"],
+     "quality_min": st["quality"]["min"], "quality_mean": st["quality"]["mean"],
+     "curved_patch": int(patch), "curved_patch_distance": curved, "distance": dist}
+json.dump(r, open(dest, "w"), indent=1)
+cv = curved["vertices"]["count"] if curved else None
+cent = (f'max {curved["centroids"]["max"]:.3g} mean {curved["centroids"]["mean"]:.3g}') if curved else "(not matched)"
+r["curved_patch_vertices"] = cv
+json.dump(r, open(dest, "w"), indent=1)
+print(f'{name:>8} {code:>6}: {r["tets"]:>8} tets {wall:8.2f} s (user {r["user_seconds_median"]:.2f}) '
+      f'qmin {r["quality_min"]:.3f} patch {patch}: {cv} vertices, centroids {cent}')
+PY
+}
+if [[ $skipcad == 0 ]]; then
+  hsc=${HSC:-../shared/data/ugawg/hemisphere-cylinder}
+  if [[ -f $hsc/hsc-gmsh-26.msh ]]; then
+    "$ar3" convert "$hsc/hsc-gmsh-26.msh" "$work/hsc.mesh" >/dev/null
+    for code in "${codes[@]}"; do cad_run hsc "$code" "$work/hsc.mesh" "$hsc/hemisph-cyl.stp" 0.05 4; done
+  else
+    echo "compare_mmg3d: $hsc/hsc-gmsh-26.msh is missing: the hemisphere-cylinder row is skipped" >&2
+  fi
+  for code in "${codes[@]}"; do cad_run torus "$code" data/torus-in-box.mesh data/torus-in-box.geometry 1e-3 7; done
 fi
 
 python3 - "$out" "${codes[@]}" <<'PY'
@@ -116,11 +195,13 @@ def row(label, names):
                 "quality_mean": last["quality_mean"], "valid": all(r["valid_by_ar3_check"] for r in rs)}
     for c in codes[1:]:
         if c in d and "ar3" in d: d[f"ratio_ar3_to_{c}"] = d["ar3"]["wall_seconds"] / d[c]["wall_seconds"]
-    summary["rows"].append(d)
+    if any(c in d for c in codes): summary["rows"].append(d)  # rows not run (--cad-only, --skip-cad) left out
 row("cube/linear, 6 cycles", [f"cycle-{c}" for c in range(1, 7)])
 row("cycle 1", ["cycle-1"])
 row("cycle 7 (re-adapting the cycle-6 mesh)", ["cycle-7"])
 row("x4 step (cycle-6 cube, metric x4)", ["scale-4"])
+row("hemisphere-cylinder, STEP, --hausd 0.05", ["hsc"])
+row("torus in a box, --hausd 1e-3 (mmg3d -A)", ["torus"])
 if ("cycle-7", "ar3") in runs and ("cycle-1", "ar3") in runs:
     summary["ar3_cycle_7_over_cycle_1"] = runs[("cycle-7", "ar3")]["wall_seconds_median"] / runs[("cycle-1", "ar3")]["wall_seconds_median"]
 json.dump(summary, open(os.path.join(out, "summary.json"), "w"), indent=1)

@@ -13,6 +13,13 @@
 #               data/wing-in-box.step, the wing one patch over 3 faces):
 #               `ar3 adapt mI --geometry data/wing-in-box.step --hausd 0.0025 -o mJ.mesh` (0.25 % of the chord)
 #
+#   cc-linear, cc-polar-1, cc-polar-2
+#               cube-cylinder without a model (the discrete surface), the UGAWG
+#               metric evaluated at the current vertices by each process:
+#               `ar3 adapt mI.mesh --ugawg CASE -o mJ.mesh` (the distance to
+#               data/cube-cylinder.geometry measured after each cycle);
+#               not in the default --runs (6 cycles each: --cycles 6)
+#
 #   benchmark/solver_loop.sh [--out DIR] [--runs "cc-metric hsc-hausd wing-hausd"] [--cycles N]
 #
 # Per cycle DIR/NAME-cI.json: the adapt report (--json), wall time and peak
@@ -46,23 +53,26 @@ for name in $runs; do
     hsc-hausd) input=$hsc/hsc-gmsh-26.msh; model=$hsc/hemisph-cyl.stp
                [[ -f $input ]] || { echo "solver_loop: $input is missing: hsc-hausd skipped" >&2; continue; } ;;
     wing-hausd) input=data/wing-in-box.mesh; model=data/wing-in-box.step ;;
+    cc-linear|cc-polar-1|cc-polar-2) input=data/cube-cylinder.mesh; model= ;;
     *) echo "solver_loop: unknown run '$name'" >&2; exit 2 ;;
   esac
   current=$input
   for ((c = 1; c <= cycles; ++c)); do
     next=$work/$name-$c.mesh
-    args=("$current" --geometry "$model" -o "$next" --json "$work/$name-$c-report.json" --overwrite)
+    args=("$current" -o "$next" --json "$work/$name-$c-report.json" --overwrite)
+    [[ -n $model ]] && args+=(--geometry "$model")
     case $name in
       cc-metric) python3 benchmark/ugawg_sol.py "$current" "$work/$name-$((c - 1)).sol" &&
                    args+=(--metric "$work/$name-$((c - 1)).sol") ;;
       hsc-hausd) args+=(--hausd 0.05) ;;
       wing-hausd) args+=(--hausd 0.0025) ;;
+      cc-*) args+=(--ugawg "${name#cc-}") ;;
     esac
     /usr/bin/time -f '%e %M' -o "$work/$name-$c.time" "$ar3" adapt "${args[@]}" >"$out/$name-c$c.log" 2>&1
     status=$?
     read -r seconds rss < <(tail -n 1 "$work/$name-$c.time") || true
     if [[ $status == 0 ]]; then
-      "$ar3" distance "$next" --geometry "$model" --json "$work/$name-$c-distance.json" >/dev/null 2>&1 || true
+      "$ar3" distance "$next" --geometry "${model:-data/cube-cylinder.geometry}" --json "$work/$name-$c-distance.json" >/dev/null 2>&1 || true
     fi
     python3 - "$out/$name-c$c.json" "$name" "$c" "$status" "${seconds:-0}" "${rss:-0}" "$work/$name-$c-report.json" \
       "$work/$name-$c-distance.json" "$out/$name-c$c.log" <<'PY'

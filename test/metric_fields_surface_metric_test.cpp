@@ -75,6 +75,25 @@ Mesh_data tube(double r, double height, int n, int k) {
 
 Vector_3 at(const Mesh_data& m, Index v) { return {m.points[v][0], m.points[v][1], m.points[v][2]}; }
 
+// The torus of major radius R, minor r about the z axis: n around the axis, k around the tube (patch 3).
+Mesh_data torus_grid(double R, double r, int n, int k) {
+  Mesh_data m;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < k; ++j) {
+      const double a = 2 * std::numbers::pi * i / n, b = 2 * std::numbers::pi * j / k;
+      m.points.push_back({(R + r * std::cos(b)) * std::cos(a), (R + r * std::cos(b)) * std::sin(a), r * std::sin(b)});
+      m.point_refs.push_back(0);
+    }
+  auto id = [n, k](int i, int j) { return Index((i % n) * k + (j % k)); };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < k; ++j) {
+      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  m.triangle_refs.assign(m.triangles.size(), 3);
+  return m;
+}
+
 }  // namespace
 
 TEST(SurfaceMetric, HermiteMidpointByHand) {
@@ -180,6 +199,28 @@ TEST(SurfaceMetric, ExactCurvatureOfAnAnalyticSurface) {
   const std::vector<Metric_3> fitted = analytic_surface_metric(m, none, {.hausdorff = eps, .hmax = hmax});
   const std::vector<Metric_3> reference = surface_metric(m, {.hausdorff = eps, .hmax = hmax});
   for (Index v = 0; v < m.points.size(); ++v) EXPECT_EQ(fitted[v].matrix(), reference[v].matrix()) << v;
+}
+
+TEST(SurfaceMetric, ExactCurvatureMetricFollowsTheGeometryNotTheMesh) {
+  // A second cycle sees a finer mesh of the same surface: at the points both
+  // meshes share, the metric from the geometry's curvatures is the same (the
+  // quadric fit of the facets is not: its curvatures improve with the mesh).
+  const double R = 1.0, r = 0.3, eps = 1e-3, hmax = 0.5;
+  Analytic_geometry_3 g;
+  g.assign(3, Analytic_surface_3::torus(Vector_3(0, 0, 0), Vector_3(0, 0, 1), R, r));
+  const Mesh_data coarse = torus_grid(R, r, 24, 12), fine = torus_grid(R, r, 48, 24);
+  const Surface_metric_parameters sp{.hausdorff = eps, .hmax = hmax};
+  const std::vector<Metric_3> c = analytic_surface_metric(coarse, g, sp), f = analytic_surface_metric(fine, g, sp);
+  const std::vector<Metric_3> cq = surface_metric(coarse, sp), fq = surface_metric(fine, sp);
+  double fit_change = 0.0;
+  for (int i = 0; i < 24; ++i)
+    for (int j = 0; j < 12; ++j) {
+      const Index vc = Index(i * 12 + j), vf = Index(2 * i * 24 + 2 * j);
+      ASSERT_LT((at(coarse, vc) - at(fine, vf)).norm(), 1e-12);
+      EXPECT_LT((c[vc].matrix() - f[vf].matrix()).norm(), 1e-9 * f[vf].matrix().norm()) << vc;
+      fit_change = std::max(fit_change, (cq[vc].matrix() - fq[vf].matrix()).norm() / fq[vf].matrix().norm());
+    }
+  EXPECT_GT(fit_change, 1e-3);  // the fit does follow the mesh: the comparison is not vacuous
 }
 
 TEST(SurfaceMetric, FlatPatchesAndRidgesGetHmax) {

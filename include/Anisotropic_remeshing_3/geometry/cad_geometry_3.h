@@ -14,8 +14,12 @@
 //     a grid of samples of the face, polished by Newton steps (OpenCASCADE's
 //     searches stop near 1e-8) — then kept inside the face's trimmed region:
 //     when the (u, v) is outside the face (farther than the model's
-//     tolerance; a comparison for faces that are their (u, v) box, else
-//     BRepClass_FaceClassifier), the point goes to the closest point
+//     tolerance; a comparison for faces that are their (u, v) box, else the
+//     face's trim polygon, built once: its pcurves sampled in (u, v), each
+//     segment with a bound of the curve's distance to it; the parity of the
+//     crossings decides away from the trim, the distance to the pcurve itself
+//     (Newton) near it, and OpenCASCADE's classifier only for a point near
+//     the trim but off it), the point goes to the closest point
 //     of the face's boundary, searched on the edges' curves *on this face's
 //     surface* (pcurves), so the result is on the surface to rounding;
 //   - on an edge: the closest point of the edge's 3D curve in its range;
