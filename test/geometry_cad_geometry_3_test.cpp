@@ -199,6 +199,11 @@ TEST(CadModel, TrimPolygonClassifiesAsOpenCascadeDoes) {
   EXPECT_GT(in, 1000u);
   EXPECT_GT(out, 1000u);
   EXPECT_GT(checked, 5000u);
+  // The polygon decides almost everything: OpenCASCADE's classifier is left
+  // only points near a trim but off it.
+  std::size_t fallbacks = 0;
+  for (const auto& m : models) fallbacks += m->classifier_fallbacks();
+  EXPECT_LT(fallbacks, checked / 50);
 }
 
 TEST(CadModel, BrepAndIgesFiles) {
