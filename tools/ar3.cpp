@@ -22,6 +22,7 @@
 #include <Anisotropic_remeshing_3/geometry/surface_distance.h>
 #include <Anisotropic_remeshing_3/interpolation_error.h>
 #include <Anisotropic_remeshing_3/io/atomic_file.h>
+#include <Anisotropic_remeshing_3/io/local_parameters.h>
 #include <Anisotropic_remeshing_3/io/read_write.h>
 #include <Anisotropic_remeshing_3/io/vtu.h>
 #include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
@@ -29,6 +30,7 @@
 #include <Anisotropic_remeshing_3/metric_fields/boundary_layer_metric.h>
 #include <Anisotropic_remeshing_3/metric_fields/gradation.h>
 #include <Anisotropic_remeshing_3/metric_fields/intersection_metric_field.h>
+#include <Anisotropic_remeshing_3/metric_fields/local_parameters.h>
 #include <Anisotropic_remeshing_3/metric_fields/lp_metric.h>
 #include <Anisotropic_remeshing_3/metric_fields/surface_metric.h>
 #ifdef AR3_HAVE_OCCT
@@ -735,6 +737,7 @@ int run_adapt(const Arguments& a) {
     std::vector<std::string> inputs = {in};
     if (!source.solution_path.empty()) inputs.push_back(source.solution_path);
     if (!field_in.empty()) inputs.push_back(field_in);
+    if (!a.get("--local-parameters").empty()) inputs.push_back(a.get("--local-parameters"));
     for (const std::string& o : {out, solution_out, json_out, field_out})
       if (!o.empty())
         for (const std::string& i : inputs) io::check_not_same_file(i, o);
@@ -749,9 +752,24 @@ int run_adapt(const Arguments& a) {
         throw Usage_error{"--cad-association " + cad_out + ": would overwrite another file of this run"};
   }
 
+  // --local-parameters FILE: parsed before the mesh is read (a bad file fails fast).
+  const std::string local_path = a.get("--local-parameters");
+  if (a.has("--local-parameters") && local_path.empty()) throw Usage_error{"--local-parameters needs a file name"};
+  std::optional<io::Local_parameter_file> local_file;
+  if (!local_path.empty()) local_file = io::read_local_parameters(local_path);
+
   // Input: read and validated before anything else.
   const ar3::Mesh_data input = io::read_mesh(in);
   ar3::throw_if_invalid(input, in);
+  // The local parameters' ids in the input; the global bounds move into them
+  // (a patch's hmin/hmax replace --hmin/--hmax there), so adapt() gets none.
+  std::optional<ar3::Local_parameters> local;
+  if (local_file) {
+    local = io::resolve_local_parameters(*local_file, input, in, {p.hmin, p.hmax});
+    if (!local->patch_hausdorff().empty() && !hausd)
+      throw Usage_error{local_path + ": hausd is given for some patches: it needs --hausd EPS (the surface metric; EPS "
+                        "for the other patches)"};
+  }
   // A .sol metric is known at the input vertices: new and moved points take it
   // located in the input mesh (not from their changing neighbours).
   std::optional<ar3::Background_metric_field> solution_field;
@@ -781,7 +799,8 @@ int run_adapt(const Arguments& a) {
     }
     surface_hmin = a.has("--hmin") ? p.hmin : std::min(1e-3 * diagonal, hmax);
     const ar3::Surface_metric_parameters sp{.hausdorff = hausd_eps, .hmin = surface_hmin, .hmax = hmax,
-                                            .ridge_angle_degrees = classification.ridge_angle_degrees};
+                                            .ridge_angle_degrees = classification.ridge_angle_degrees,
+                                            .patch_hausdorff = local ? local->patch_hausdorff() : std::map<int, double>{}};
     std::vector<ar3::Metric_3> sm;
     // A geometry that knows its curvatures (analytic surfaces, a CAD model)
     // gives them by default: the metric then follows the geometry, not the
@@ -850,6 +869,7 @@ int run_adapt(const Arguments& a) {
 #endif
     if (exact_curvature) std::cout << "surface metric: principal curvatures of the geometry (not the quadric fit)\n";
     if (p.keep_boundary) std::cout << "boundary kept as it is (--nosurf)\n";
+    if (local) std::cout << "local parameters (" << local_path << "): " << io::local_parameters_summary(*local, input) << "\n";
   }
   ar3::Cycle_callbacks cb;
   if (!quiet)
@@ -887,7 +907,7 @@ int run_adapt(const Arguments& a) {
   if (!(max_elements > 0.0)) throw Usage_error{"--max-elements: expected a positive number, got " + a.get("--max-elements")};
   p.max_vertex_ratio = a.real("--max-vertex-ratio", 4.0);
   if (!(p.max_vertex_ratio >= 0.0)) throw Usage_error{"--max-vertex-ratio: expected a number >= 0 (0: no guard)"};
-  auto run = [&](const auto& field, int n) {
+  auto run_field = [&](const auto& field, int n, const ar3::Adapt_parameters& p) {
     const ar3::Bounded_metric_field bounded(field, p.hmin, p.hmax, p.max_anisotropy);
     std::vector<ar3::Metric_3> m(input.points.size());
     for (ar3::Index v = 0; v < m.size(); ++v)
@@ -906,6 +926,12 @@ int run_adapt(const Arguments& a) {
     }
     if (!quiet) std::cout << ar3::pass_line_header(cycles > 1) << "\n";
     reports = ar3::adapt_cycles(mesh, field, p, n, cb, &final_metrics, fields);
+  };
+  auto run = [&](const auto& field, int n) {
+    if (!local) return run_field(field, n, p);
+    ar3::Adapt_parameters unbounded = p;  // the global bounds are in *local
+    unbounded.hmin = 0.0, unbounded.hmax = std::numeric_limits<double>::infinity();
+    run_field(ar3::Local_size_field(field, mesh, *local), n, unbounded);
   };
   if (bl_field && solution_field) {
     run(ar3::Intersection_metric_field(*bl_field, *solution_field), 1);
@@ -1277,6 +1303,14 @@ std::vector<Command> commands() {
             "FILE: the text format (lines 'patch ID plane|sphere|cylinder|cone|torus ...', doc/surfaces.md),\n"
             "or a surface mesh (.stl: patch 1; .mesh/.meshb triangles, refs = patch ids),\n"
             "or a CAD model (.step/.stp, .iges/.igs, .brep; OpenCASCADE): patches matched to faces (doc/cad.md)"},
+           {{"--local-parameters"},
+            Arity::value,
+            "FILE",
+            "hmin, hmax and hausd per boundary patch, hmin and hmax per subdomain (as mmg3d's local\n"
+            "parameters), by number or by the name the mesh's format carries: lines such as\n"
+            "'patch wall hmax=0.01 hausd=0.001', 'subdomain 2 hmin=0.1' (doc/formats.md). A patch's\n"
+            "sizes bound the metric at its vertices, a subdomain's in its tets, in place of --hmin/--hmax;\n"
+            "a patch's hausd replaces --hausd EPS there (hausd entries need --hausd)"},
            {{"--hausd", "-hausd"},
             Arity::value,
             "EPS",

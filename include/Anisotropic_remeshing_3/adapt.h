@@ -173,6 +173,19 @@ class Bounded_metric_field {
     ++timer_->calls;
     return m;
   }
+  /// Forwarded to a field that wants the new vertex's place (metric_fields/local_parameters.h).
+  template <class M, class... A>
+  Metric_3 metric_at_split(const M& mesh, A&&... a) const
+    requires requires(const Field& f) { f.metric_at_split(mesh, std::forward<A>(a)...); }
+  {
+    return bound(f_.metric_at_split(mesh, std::forward<A>(a)...));
+  }
+  template <class M, class... A>
+  Metric_3 metric_at_move(const M& mesh, A&&... a) const
+    requires requires(const Field& f) { f.metric_at_move(mesh, std::forward<A>(a)...); }
+  {
+    return bound(f_.metric_at_move(mesh, std::forward<A>(a)...));
+  }
 
  private:
   const Field& f_;
@@ -771,6 +784,11 @@ Adapt_report adapt(Mesh& mesh, const Field& field, const Adapt_parameters& p = {
           gradate(metrics, points, unique_edges(tets), {.beta = p.hgrad, .law = p.gradation_law});
     }
     Vertex_metric_field graded(std::move(metrics));
+    if constexpr (requires { field.with_field(graded); }) {  // local parameters: clamped again after gradation
+      const auto local = field.with_field(graded);
+      Bounded_metric_field<std::decay_t<decltype(local)>> timed(local, 0.0, std::numeric_limits<double>::infinity(), 0.0, timer);
+      return internal::run_passes(mesh, timed, p, cb, start, std::move(report), final_metrics, vertex_fields, timer);
+    }
     // Unbounded (the graded metrics are bounded already); the wrapper only times.
     Bounded_metric_field<Vertex_metric_field> timed(graded, 0.0, std::numeric_limits<double>::infinity(), 0.0, timer);
     return internal::run_passes(mesh, timed, p, cb, start, std::move(report), final_metrics, vertex_fields, timer);

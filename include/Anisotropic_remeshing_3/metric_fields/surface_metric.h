@@ -57,6 +57,10 @@ struct Surface_metric_parameters {
   /// per side (a sector), each fitted alone, and their metrics intersected,
   /// as for a vertex on two patches. ≥ 180: no ridge inside patches.
   double ridge_angle_degrees = 45.0;
+  /// ε of some patches (patch id -> ε > 0), in place of `hausdorff` there
+  /// (local parameters: a patch's hausd). A vertex on several patches gets
+  /// the intersection of its patches' metrics, each with its own ε.
+  std::map<int, double> patch_hausdorff{};
 };
 
 /// The boundary as the surface metric sees it: per vertex and patch, a
@@ -349,6 +353,9 @@ std::vector<Metric_3> exact_surface_metric(const Mesh_data& mesh, const Surface_
   if (!(p.hmin >= 0.0 && p.hmin <= p.hmax)) throw Error("surface metric: need 0 <= hmin <= hmax");
   if (!(p.hausdorff >= 0.0) || !std::isfinite(p.hausdorff))
     throw Error("surface metric: the Hausdorff tolerance must be a positive number (or 0: the mesh's own deviation)");
+  for (const auto& [patch, eps] : p.patch_hausdorff)
+    if (!(eps > 0.0) || !std::isfinite(eps))
+      throw Error("surface metric: patch " + std::to_string(patch) + ": the Hausdorff tolerance must be a positive number");
   const Boundary_geometry g = boundary_geometry(mesh, p.ridge_angle_degrees);
   Surface_metric_report r;
   r.input_deviation = surface_deviation(mesh, g);
@@ -362,7 +369,9 @@ std::vector<Metric_3> exact_surface_metric(const Mesh_data& mesh, const Surface_
       const std::optional<Surface_curvature> c = curvature(v, s.patch);
       const Local_quadric q = c ? curvature_quadric(*c) : fit_local_quadric(mesh, g, v, s);
       if (!q.fitted) ++r.unfitted;
-      const Metric_3 m = quadric_metric(q, r.hausdorff, p.hmin, p.hmax);
+      const auto local = p.patch_hausdorff.find(s.patch);
+      const double eps = local != p.patch_hausdorff.end() ? local->second : r.hausdorff;
+      const Metric_3 m = quadric_metric(q, eps, p.hmin, p.hmax);
       metrics[v] = first ? m : intersection(metrics[v], m);
       first = false;
     }

@@ -285,7 +285,13 @@ bool smooth_vertex(Context& ctx, Index v, const Smooth_options& opt = {}) {
     const auto hv = mesh.tet_vertices(host);
     const std::array<Metric_3, 4> corners = {ctx.metric(hv[0]), ctx.metric(hv[1]), ctx.metric(hv[2]),
                                              ctx.metric(hv[3])};
-    const Metric_3 m = ctx.field().interpolate(p, corners, w);
+    // A field that wants the vertex's place (local parameters: metric_fields/local_parameters.h).
+    const Metric_3 m = [&] {
+      if constexpr (requires { ctx.field().metric_at_move(mesh, v, std::span<const Index>(ctx.ball), p, corners, w); })
+        return ctx.field().metric_at_move(mesh, v, std::span<const Index>(ctx.ball), p, corners, w);
+      else
+        return ctx.field().interpolate(p, corners, w);
+    }();
     const double sqrt_det = std::sqrt(std::max(0.0, m.determinant()));
     double q_new = 1e300;
     bool positive = true;

@@ -130,6 +130,9 @@ Index split_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = in
   const Metric_3 ms = [&] {
     const Metric_3 ends[2] = {ctx.metric(a), ctx.metric(b)};
     const double w[2] = {1.0 - s, s};
+    // A field that wants the new vertex's place (local parameters: metric_fields/local_parameters.h).
+    if constexpr (requires { ctx.field().metric_at_split(mesh, a, b, std::span<const Index>(ctx.shell), curved, ends, w); })
+      return ctx.field().metric_at_split(mesh, a, b, std::span<const Index>(ctx.shell), curved, ends, w);
     return ctx.field().interpolate(curved, ends, w);
   }();
 
