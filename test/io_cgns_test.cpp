@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <iostream>
 #include <limits>
 #include <map>
 #include <string>
@@ -165,6 +166,66 @@ TEST_F(Cgns_io, WriteRefusesBadNamesAndLeavesNothing) {
   m.tetrahedra[0][0] = 7;
   EXPECT_HAS(error_of([&] { io::write_cgns(path("x.cgns"), m); }), "x.cgns: cannot write the mesh: tetrahedron 1");
   EXPECT_TRUE(files().empty());
+}
+
+TEST_F(Cgns_io, UnnamedPatchAndSubdomainOfOneIdGetUniqueSectionNames) {
+  // Subdomain 1 and patch 1, both unnamed, would both be section "1" of the
+  // zone (the CGNS library: "Duplicate child name"): the triangle section is
+  // renamed, its BC and Family keep the patch's name, so everything reads back.
+  Mesh_data m = cgns_two_tets();
+  m.tetrahedron_refs = {1, 1};
+  m.triangle_refs = {1, 1, 2, 2, 1, 2};
+  m.patch_names.clear();
+  io::write_cgns(path("a.cgns"), m);
+  const Mesh_data r = io::read_cgns(path("a.cgns"));
+  EXPECT_EQ(r.points, m.points);
+  EXPECT_EQ(r.tetrahedra, m.tetrahedra);
+  EXPECT_EQ(r.tetrahedron_refs, m.tetrahedron_refs);
+  EXPECT_EQ(r.triangle_refs, (std::vector<int>{1, 1, 1, 2, 2, 2}));  // grouped by patch
+  EXPECT_TRUE(r.patch_names.empty());
+  EXPECT_TRUE(r.subdomain_names.empty());
+  // Two subdomains 1 and 2 and patches 1, 2, 3: "1_faces", "2_faces", "3".
+  m.tetrahedron_refs = {1, 2};
+  m.triangle_refs = {1, 1, 2, 2, 3, 3};
+  io::write_cgns(path("b.cgns"), m);
+  const Mesh_data b = io::read_cgns(path("b.cgns"));
+  EXPECT_EQ(b.tetrahedron_refs, m.tetrahedron_refs);
+  EXPECT_EQ(b.triangle_refs, m.triangle_refs);
+  // A named patch whose name a subdomain has: the same.
+  m.patch_names = {{3, "fluid"}};
+  m.subdomain_names = {{2, "fluid"}};
+  io::write_cgns(path("c.cgns"), m);
+  const Mesh_data c = io::read_cgns(path("c.cgns"));
+  EXPECT_EQ(c.patch_names.size(), 1u);
+  EXPECT_EQ(c.patch_names.begin()->second, "fluid");
+  EXPECT_EQ(c.subdomain_names.begin()->second, "fluid");
+  // A subdomain named as a node CGNS puts in the zone is refused, nothing written.
+  m.subdomain_names = {{2, "ZoneBC"}};
+  EXPECT_HAS(error_of([&] { io::write_cgns(path("d.cgns"), m); }),
+             "d.cgns: cannot write the mesh: the name of subdomain 2 ('ZoneBC') is a name CGNS gives another child");
+  EXPECT_FALSE(fs::exists(path("d.cgns")));
+  // The tree as an independent HDF5 reader (h5py, which meshio reads CGNS
+  // with) sees it: unique children, the BCs and families under the patch
+  // names. meshio 5.0 itself reads only a tetrahedra section named
+  // "GridElements" (subdomain 0), so it cannot read a mesh of subdomain 1 at
+  // all; MeshioReadsWhatWeWrite checks it on subdomain 0.
+  if (!ar3_test::meshio_available()) {
+    std::cout << "meshio (and its h5py) cannot be imported by /usr/bin/python3: the h5py check of a.cgns is skipped\n";
+    return;
+  }
+  int status = 0;
+  const std::string out = ar3_test::run_python(dir_, R"PY(
+import h5py
+f = h5py.File("a.cgns", "r")
+zone = f["Base"]["Zone1"]
+children = sorted(k for k in zone.keys() if not k.startswith(" "))
+bcs = sorted(k for k in zone["ZoneBC"].keys() if not k.startswith(" "))
+families = sorted(k for k in f["Base"].keys() if not k.startswith(" ") and k != "Zone1")
+print("children", children, "bcs", bcs, "families", families)
+)PY",
+                                               status);
+  ASSERT_EQ(status, 0) << out;
+  EXPECT_HAS(out, "children ['1', '1_faces', '2', 'GridCoordinates', 'ZoneBC', 'ZoneType'] bcs ['1', '2'] families ['1', '2']");
 }
 
 TEST_F(Cgns_io, MeshioReadsWhatWeWrite) {

@@ -51,6 +51,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 #include <unordered_set>
 #include <vector>
@@ -380,6 +381,13 @@ inline void write_cgns_file(const std::string& file_path, const std::string& pat
                   "') is not 1 to 32 characters (CGNS names are at most 32)");
     return label;
   };
+  // Section names must be unique among the zone's children ("Duplicate child
+  // name" otherwise): an unnamed subdomain 1 and an unnamed patch 1 would both
+  // be "1". The tetrahedra's sections carry the subdomain ids (read back by
+  // name); a triangle section carries nothing (its BC and Family name the
+  // patch), so a triangle section whose name is taken gets another one.
+  std::set<std::string> used = {"GridCoordinates", "ZoneBC", "ZoneType", "FlowSolution", "ZoneGridConnectivity",
+                                "FamilyName", "Ordinal", "ReferenceState", "DataClass", "DimensionalUnits"};
   // Tetrahedra, one section per subdomain.
   std::map<int, std::vector<std::size_t>> by_subdomain;
   for (std::size_t t = 0; t < m.tetrahedra.size(); ++t) by_subdomain[ref_or_zero(m.tetrahedron_refs, t)].push_back(t);
@@ -389,6 +397,9 @@ inline void write_cgns_file(const std::string& file_path, const std::string& pat
     const std::string label =
         by_subdomain.size() == 1 && !m.subdomain_names.count(id) && id == 0 ? std::string("GridElements")
                                                                              : label_ok(patch_label(m.subdomain_names, id), "subdomain", id);
+    if (!used.insert(label).second)
+      throw Error(path + ": cannot write the mesh: the name of subdomain " + std::to_string(id) + " ('" + label +
+                  "') is a name CGNS gives another child of the zone, or the name of another subdomain");
     nodes.clear();
     for (std::size_t t : list)
       for (Index v : m.tetrahedra[t]) nodes.push_back(cgsize_t(v) + 1);
@@ -402,11 +413,15 @@ inline void write_cgns_file(const std::string& file_path, const std::string& pat
   for (std::size_t t = 0; t < m.triangles.size(); ++t) by_patch[ref_or_zero(m.triangle_refs, t)].push_back(t);
   for (const auto& [id, list] : by_patch) {
     const std::string label = label_ok(patch_label(m.patch_names, id), "patch", id);
+    std::string section = label;
+    if (used.count(section)) section = label.substr(0, 32 - 6) + "_faces";
+    for (int k = 1; used.count(section); ++k) section = "faces_" + std::to_string(k);
+    used.insert(section);
     nodes.clear();
     for (std::size_t t : list)
       for (Index v : m.triangles[t]) nodes.push_back(cgsize_t(v) + 1);
     const cgsize_t last = next + cgsize_t(list.size()) - 1;
-    file.check(cg_section_write(fn, base, zone, label.c_str(), CGNS_ENUMV(TRI_3), next, last, 0, nodes.data(), &index),
+    file.check(cg_section_write(fn, base, zone, section.c_str(), CGNS_ENUMV(TRI_3), next, last, 0, nodes.data(), &index),
                "cg_section_write");
     const cgsize_t range[2] = {next, last};
     int bc = 0, family = 0;
