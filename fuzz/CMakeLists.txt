@@ -15,7 +15,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 set(AR3_FUZZ_TARGETS medit_mesh medit_meshb medit_sol medit_solb gmsh_ascii gmsh_binary geometry
-                     ugrid_ascii ugrid_binary mapbc su2 vtu)
+                     ugrid_ascii ugrid_binary mapbc su2 vtu local_parameters)
 set(AR3_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
 
 foreach(name ${AR3_FUZZ_TARGETS})

@@ -165,3 +165,8 @@ def vtu(encoding, compressed=False):
 for e in ['ascii','binary','appended']: open('vtu/tet-%s.vtu'%e,'wb').write(vtu(e))
 v=vtu('appended'); open('vtu/tet-truncated.vtu','wb').write(v[:len(v)-40])
 for e in ['binary','appended']: open('vtu/tet-zlib-%s.vtu'%e,'wb').write(vtu(e, compressed=True))
+# local parameter files (issue 22: ar3 adapt --local-parameters)
+os.makedirs('local_parameters', exist_ok=True)
+open('local_parameters/case.par','w').write('# fine on the body, coarse on the farfield\npatch wall hmax=0.02 hausd=0.001\n'
+    'patch "far field" hmin=0.5 hausd=0.1\npatch 5 hmin=1e-3 hmax=2\nsubdomain fluid hmax=0.25\nsubdomain 2 hmin=0.125\n')
+open('local_parameters/bad.par','w').write('patch wall hmax=1\npatch 1 hmin=0.1\nsubdomain 1 hausd=0.1\n')

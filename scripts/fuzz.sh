@@ -16,7 +16,7 @@ seconds=${1:-25}
 [[ "$seconds" =~ ^[0-9]+$ && "$seconds" -gt 0 ]] || { echo "usage: $0 [SECONDS_PER_TARGET]" >&2; exit 2; }
 jobs=${JOBS:-2}
 build_dir=build-fuzz
-targets=(${TARGETS:-medit_mesh medit_meshb medit_sol medit_solb gmsh_ascii gmsh_binary geometry ugrid_ascii ugrid_binary mapbc su2 vtu})
+targets=(${TARGETS:-medit_mesh medit_meshb medit_sol medit_solb gmsh_ascii gmsh_binary geometry ugrid_ascii ugrid_binary mapbc su2 vtu local_parameters})
 
 command -v clang++ >/dev/null || { echo "fuzz: clang++ not found (scripts/install-deps.sh installs clang)" >&2; exit 1; }
 
