@@ -119,6 +119,16 @@ name=no-points.su2; sed '/^NPOIN/,$d' in/tet.su2 > in/$name
 name=compressed.vtu; sed 's/<VTKFile /<VTKFile compressor="vtkLZ4DataCompressor" /' in/tet-ascii.vtu > in/$name
 name=truncated.vtu; head -c -60 in/tet-raw.vtu > in/$name
 name=hexahedron.vtu; sed '/Name="types"/,/DataArray>/s/^10 /12 /' in/tet-ascii.vtu > in/$name
+# CGNS (when ar3 is built with it), local parameter files for in/tet.mesh (patches 1-4, no names).
+have_cgns=0
+if "$ar3" convert in/tet.mesh out/probe.cgns > /dev/null 2>&1; then have_cgns=1; fi
+rm -f out/probe.cgns
+printf 'hello\n' > in/garbage.cgns
+printf '# per patch\nface 1 hmax=0.1\n' > in/keyword.par
+printf 'patch 1 hmax=-0.1\n' > in/value.par
+printf 'patch wall hmax=0.1\n' > in/unknown-patch.par
+printf 'patch 1 hmax=0.5\npatch 1 hmin=0.1\n' > in/twice.par
+printf 'patch 2 hausd=0.01\n' > in/hausd.par
 
 # Solutions at the 64 vertices of in/cube.mesh.
 sol() {  # sol NAME TYPE COUNT VALUE...: COUNT lines of the given values
@@ -247,6 +257,16 @@ bad in/no-points.su2        'in/no-points\.su2:[0-9]+: expected an NPOIN section
 bad in/compressed.vtu       'in/compressed\.vtu:[0-9]+: compressed data'          -- check in/compressed.vtu
 bad in/truncated.vtu        'in/truncated\.vtu:[0-9]+: .*offset [0-9]+ is past the end of the file .*truncated' -- check in/truncated.vtu
 bad in/hexahedron.vtu       'in/hexahedron\.vtu:[0-9]+: cell 1: VTK type 12 is not supported' -- check in/hexahedron.vtu
+if [[ $have_cgns == 1 ]]; then
+bad in/garbage.cgns         'in/garbage\.cgns: cannot read as CGNS: not a CGNS file' -- check in/garbage.cgns
+fi
+# Local parameter files (ar3 adapt --local-parameters).
+bad in/keyword.par          "in/keyword\.par: line 2: expected 'patch' or 'subdomain'" -- adapt in/tet.mesh --local-parameters in/keyword.par -o out/x.mesh
+bad in/value.par            'in/value\.par: line 1: hmax: expected a positive number, got .-0\.1.' -- adapt in/tet.mesh --local-parameters in/value.par -o out/x.mesh
+bad in/unknown-patch.par    "in/unknown-patch\.par: line 1: no patch named 'wall' in in/tet\.mesh; its patches: 1, 2, 3, 4" -- adapt in/tet.mesh --local-parameters in/unknown-patch.par -o out/x.mesh
+bad in/twice.par            "in/twice\.par: line 2: patch '1' is already given on line 1" -- adapt in/tet.mesh --local-parameters in/twice.par -o out/x.mesh
+bad in/hausd.par            'in/hausd\.par: hausd is given for some patches: it needs --hausd' -- adapt in/tet.mesh --local-parameters in/hausd.par -o out/x.mesh
+bad in/missing.par          'in/missing\.par: cannot open the local parameter file' -- adapt in/tet.mesh --local-parameters in/missing.par -o out/x.mesh
 # Solutions (metrics) for in/cube.mesh.
 bad in/wrong-count.sol      'in/wrong-count\.sol: the solution has values at 63 vertices but the mesh has 64' -- stats in/cube.mesh --metric in/wrong-count.sol
 bad in/negative-size.sol    'in/negative-size\.sol.*vertex 1'                 -- adapt in/cube.mesh --metric in/negative-size.sol -o out/x.mesh
