@@ -220,6 +220,17 @@ expect_in adapt-sol-cycles "single cycle"
 # Without a metric: the identity, bounded by --hmax: a uniform mesh.
 run adapt-uniform 0 "$ar3" adapt cube.mesh --hmax 0.5 --max-passes 2 -q -o uniform.mesh
 run check-uniform 0 "$ar3" check uniform.mesh
+# Local parameters: patch 1 with hmax 0.15 ends up finer than the opposite patch 2.
+printf '# finer on patch 1\npatch 1 hmax=0.15\n' > local.par
+run adapt-local 0 "$ar3" adapt cube.mesh --hmax 0.5 --max-passes 4 --local-parameters local.par -o local.mesh
+expect_in adapt-local "local parameters (local.par): patch 1 hmax 0.15"
+run check-local 0 "$ar3" check local.mesh
+patch_vertices() {  # patch_vertices MESH REF: the vertices of the triangles of patch REF
+  awk -v ref="$2" '/^Triangles/ { getline n; for (i = 0; i < n; i++) { getline; if ($4 == ref) { v[$1]; v[$2]; v[$3] } } }
+                   END { print length(v) }' "$1"
+}
+(( $(patch_vertices local.mesh 1) > 2 * $(patch_vertices local.mesh 2) )) ||
+  fail "adapt-local: patch 1 has $(patch_vertices local.mesh 1) vertices, not more than twice patch 2's $(patch_vertices local.mesh 2)"
 
 # Refusals.
 run adapt-same 1 "$ar3" adapt cube.mesh --ugawg linear -o cube.mesh
