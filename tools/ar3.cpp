@@ -762,7 +762,7 @@ int run_adapt(const Arguments& a) {
   const ar3::Mesh_data input = io::read_mesh(in);
   ar3::throw_if_invalid(input, in);
   // The local parameters' ids in the input; the global bounds move into them
-  // (a patch's hmin/hmax replace --hmin/--hmax there), so adapt() gets none.
+  // when adapt() runs (a patch's hmin/hmax replace --hmin/--hmax there), so adapt() gets none.
   std::optional<ar3::Local_parameters> local;
   if (local_file) {
     local = io::resolve_local_parameters(*local_file, input, in, {p.hmin, p.hmax});
@@ -929,6 +929,7 @@ int run_adapt(const Arguments& a) {
   };
   auto run = [&](const auto& field, int n) {
     if (!local) return run_field(field, n, p);
+    local->hmin = p.hmin, local->hmax = p.hmax;  // as set by now (--hausd gives hmax a default)
     ar3::Adapt_parameters unbounded = p;  // the global bounds are in *local
     unbounded.hmin = 0.0, unbounded.hmax = std::numeric_limits<double>::infinity();
     run_field(ar3::Local_size_field(field, mesh, *local), n, unbounded);
