@@ -6,7 +6,7 @@
 #      faces ($PhysicalNames: farfield symmetry outflow body_cylinder body_nose),
 #      converted to CGNS (ZoneBC/Family names) as cgns_hemisphere_cylinder.sh does;
 #   2. uniform: ar3 adapt in.cgns --geometry hemisph-cyl.stp --hausd D --hmin H -o uniform.cgns
-#      (H = 0.01: the default hmin, diagonal / 1000 = 0.3, is more than half
+#      (H = 0.01: the default hmin, diagonal / 1000 = 0.24, is about half
 #      the body's radius 0.5 and would bound the body's sizes in both runs)
 #   3. local:   the same with --local-parameters local.par:
 #        patch body_nose     hausd=D/10
