@@ -88,6 +88,26 @@ else()
   message(STATUS "zlib not used: compressed .vtu input disabled (AR3_WITH_ZLIB=OFF)")
 endif()
 
+# TBB (Debian's libtbb-dev): the threads of the partitioned driver
+# (parallel/partitioned_adapt.h). Optional: ON when found; without it the
+# parts run on std::thread workers (the same parts, the same mesh).
+find_package(TBB QUIET)
+option(AR3_WITH_TBB "Run the parts of the partitioned driver as TBB tasks" ${TBB_FOUND})
+set(AR3_HAVE_TBB OFF)
+add_library(ar3_tbb INTERFACE)  # empty without TBB, so targets link it either way
+if(AR3_WITH_TBB)
+  if(NOT TBB_FOUND)
+    message(FATAL_ERROR "AR3_WITH_TBB is ON but TBB was not found: install libtbb-dev "
+                        "(scripts/install-deps.sh) or configure with -DAR3_WITH_TBB=OFF")
+  endif()
+  set(AR3_HAVE_TBB ON)
+  target_link_libraries(ar3_tbb INTERFACE TBB::tbb)
+  target_compile_definitions(ar3_tbb INTERFACE AR3_HAVE_TBB)
+  message(STATUS "TBB ${TBB_VERSION}: the partitioned driver runs its parts as TBB tasks")
+else()
+  message(STATUS "TBB not used: the partitioned driver runs its parts on std::thread (AR3_WITH_TBB=OFF)")
+endif()
+
 # ---- the header-only library -------------------------------------------------
 add_library(Anisotropic_remeshing_3 INTERFACE)
 add_library(Anisotropic_remeshing_3::Anisotropic_remeshing_3 ALIAS Anisotropic_remeshing_3)
@@ -135,7 +155,7 @@ if(AR3_BUILD_TOOLS)
   if(AR3_HAVE_CGNS)
     target_link_libraries(ar3 PRIVATE ar3_cgns)
   endif()
-  target_link_libraries(ar3 PRIVATE ar3_zlib)
+  target_link_libraries(ar3 PRIVATE ar3_zlib ar3_tbb)
 endif()
 if(AR3_BUILD_EXAMPLES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/examples/CMakeLists.txt)
   add_subdirectory(examples)

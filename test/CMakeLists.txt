@@ -11,6 +11,7 @@ include(GoogleTest)
 #   ar3_geometry_tests       geometry_*_test.cpp
 #   ar3_cad_tests            the tests that need OpenCASCADE (*cad*_test.cpp)
 #   ar3_engine_tests         the whole driver: adapt, loops, backends, layers, stress, soak
+#   ar3_parallel_tests       parallel_*_test.cpp: frozen patches, parts (extract, merge), the partitioned driver
 # With AR3_UNITY_TESTS (ON by default) the sources of a program are compiled
 # together in unity batches: each of them parses CGAL, Eigen and our headers
 # and instantiates the mesh, the metric algebra and the predicates once
@@ -38,6 +39,8 @@ function(ar3_test_group out name)
     set(${out} metric_fields PARENT_SCOPE)
   elseif(name MATCHES "^geometry_")
     set(${out} geometry PARENT_SCOPE)
+  elseif(name MATCHES "^parallel_")
+    set(${out} parallel PARENT_SCOPE)
   elseif(name IN_LIST AR3_ENGINE_TESTS)
     set(${out} engine PARENT_SCOPE)
   else()
@@ -64,7 +67,7 @@ list(REMOVE_DUPLICATES AR3_TEST_GROUPS)
 foreach(group ${AR3_TEST_GROUPS})
   set(target ar3_${group}_tests)
   add_executable(${target} ${AR3_TEST_SOURCES_${group}})
-  target_link_libraries(${target} PRIVATE Anisotropic_remeshing_3::Anisotropic_remeshing_3 ar3_build_flags ar3_zlib
+  target_link_libraries(${target} PRIVATE Anisotropic_remeshing_3::Anisotropic_remeshing_3 ar3_build_flags ar3_zlib ar3_tbb
                         GTest::gtest GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE
     AR3_DATA_DIR="${PROJECT_SOURCE_DIR}/data"

@@ -674,6 +674,8 @@ int run_adapt(const Arguments& a) {
                       ", hmax = " + a.get("--hmax", "inf")};
   p.validate_each_pass = a.has("--validate-each-pass");
   p.profile = a.has("--profile");
+  p.threads = a.integer("--threads", 0, 0);  // 0: all cores
+  p.parts = a.integer("--parts", 0, 0);      // 0: from the mesh and metric size; 1: one part (the serial engine)
   p.keep_boundary = a.has("--nosurf");
   const std::string geometry_path = a.get("--geometry");
   if (a.has("--geometry") && geometry_path.empty()) throw Usage_error{"--geometry needs a file name"};
@@ -923,6 +925,13 @@ int run_adapt(const Arguments& a) {
   } else {
     run(ar3::Analytic_metric_field([](const ar3::Vector_3&) { return ar3::Metric_3(); }), cycles);
   }
+  if (!quiet)
+    for (const auto& r : reports)
+      for (const auto& x : r.rounds)
+        std::cout << "round " << x.round << ": " << x.parts << " parts (" << x.adapted_tets << " tets, " << x.cut_faces
+                  << " cut faces) on " << r.threads << " threads: " << x.seconds << " s (extract " << x.extract_seconds
+                  << ", adapt " << x.adapt_seconds << " [parts: sum " << x.part_seconds_sum << ", longest "
+                  << x.part_seconds_max << "], merge " << x.merge_seconds << ")\n";
   for (std::size_t c = 0; c < reports.size(); ++c)
     if (!reports[c].stopped.empty())
       std::cout << "growth guard (cycle " << c + 1 << "): " << reports[c].stopped << "\n";
@@ -1267,6 +1276,10 @@ std::vector<Command> commands() {
            {{"--field"}, Arity::value, "SOL", "solution fields at the input vertices to carry along (linear interpolation)"},
            {{"--field-output"}, Arity::value, "FILE", "where the carried fields go (.sol/.solb), at the output vertices"},
            {{"--quiet", "-q"}, Arity::flag, "", "no progress lines (the final statistics are still printed)"},
+           {{"--threads"}, Arity::value, "N", "threads (default 0: all cores). A large mesh is adapted by parts, chosen from\n"
+                                              "the mesh and the metric only: N changes the time, never the mesh (doc/parallel.md)"},
+           {{"--parts"}, Arity::value, "K", "parts of the first round (default 0: from the mesh and metric size only; 1: no parts,\n"
+                                            "the serial engine)"},
            {{"--overwrite"}, Arity::flag, "", "allow an output to be the same file as an input"},
            {{"--validate-each-pass"}, Arity::flag, "", "run the full validity check after every pass (slow)"},
            {{"--profile"}, Arity::flag, "", "time per phase (metric, collapse, split, swap, smooth, gradation, projection, validity), printed and in --json"},

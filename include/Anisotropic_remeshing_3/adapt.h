@@ -39,6 +39,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace Anisotropic_remeshing_3 {
@@ -73,6 +74,19 @@ struct Adapt_parameters {
   /// Null: such vertices do not move. Must outlive adapt().
   const Boundary_projector* initial_surface = nullptr;
   bool keep_boundary = false;  ///< leave boundary vertices, edges and faces untouched (--nosurf)
+  /// Frozen boundary patches (sorted ids): their faces and the faces' vertices
+  /// come out bit-identical (never moved, removed, split, collapsed or swapped;
+  /// no projection). Interior edges between frozen vertices may still be split
+  /// or swapped. The parallel driver freezes part interfaces this way
+  /// (parallel/partition.h), boundary layers their layers.
+  std::vector<int> frozen_patches;
+  /// Threads of the partitioned driver (parallel/partitioned_adapt.h; 0: all
+  /// cores). adapt() itself is serial. The parts depend on the mesh only, so
+  /// the result does not depend on this number.
+  int threads = 0;
+  /// Parts of the partitioned driver: 0 from the mesh and metric size only
+  /// (never from `threads`), 1 serial.
+  int parts = 0;
   double convergence_ratio = 1e-3;  ///< stop size passes when splits + collapses ≤ this × vertices
   /// Growth guard: stop growing (no more size passes, no splits after) once
   /// the mesh has more than this × the vertices its metric's complexity
@@ -120,6 +134,7 @@ struct Phase_times {
 struct Pass_report {
   int pass = 0;
   bool optimization = false;
+  int parts = 0;  ///< a round of the partitioned driver: the parts it adapted (0: a pass of adapt())
   Operation_counts counts;
   std::size_t vertices = 0, tets = 0;
   double worst_quality = 0.0, mean_quality = 0.0;
@@ -127,8 +142,22 @@ struct Pass_report {
   double seconds = 0.0;     ///< elapsed since the start of adapt()
 };
 
+/// One round of the partitioned driver (parallel/partitioned_adapt.h).
+struct Round_report {
+  int round = 0;
+  int parts = 0;                   ///< parts adapted in this round
+  std::size_t adapted_tets = 0;    ///< tets in those parts (at the start of the round)
+  std::size_t cut_faces = 0;       ///< frozen cut faces, counted from each side
+  Operation_counts counts;
+  double seconds = 0.0;            ///< the whole round (wall)
+  double extract_seconds = 0.0, adapt_seconds = 0.0, merge_seconds = 0.0;  ///< its steps (wall)
+  double part_seconds_sum = 0.0, part_seconds_max = 0.0;  ///< adapt() of the parts: their sum and the longest
+};
+
 struct Adapt_report {
   std::vector<Pass_report> passes;
+  std::vector<Round_report> rounds;  ///< partitioned driver: one per round (then `passes` has one per round too)
+  int threads = 1;                   ///< threads the parts ran on
   Operation_counts total;
   double seconds = 0.0;
   bool converged = false;
@@ -454,6 +483,7 @@ void project_boundary_vertices(Context& ctx, Change_clock* clock = nullptr) {
     if (!mesh.is_vertex_alive(v)) continue;
     const Vertex_class cls = mesh.vertex_class(v);
     if (cls != Vertex_class::surface && cls != Vertex_class::ridge) continue;
+    if (ctx.frozen(v)) continue;
     mesh.ball(v, ctx.ball);
     std::array<int, 3> patches{};
     const int np = vertex_patches(mesh, v, ctx.ball, patches);
@@ -575,6 +605,9 @@ Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
   ctx.set_geometry(p.geometry);
   ctx.set_initial_surface(p.initial_surface);
   ctx.set_keep_boundary(p.keep_boundary);
+  if (!std::is_sorted(p.frozen_patches.begin(), p.frozen_patches.end()))
+    throw Error("adapt: frozen_patches must be sorted");
+  ctx.freeze_patches(p.frozen_patches);
   Change_clock clock;
   clock.reset(mesh.vertex_capacity());
   {
@@ -748,6 +781,11 @@ Adapt_report adapt(Mesh& mesh, const Field& field, const Adapt_parameters& p = {
   if (p.hmin < 0.0 || !(p.hmax > 0.0) || p.hmin > p.hmax)
     throw Error("adapt: sizes must satisfy 0 <= hmin <= hmax, got hmin = " + std::to_string(p.hmin) +
                 ", hmax = " + std::to_string(p.hmax));
+  if constexpr (!std::is_same_v<Mesh, Tet_mesh_3>)
+    if (p.threads > 1)
+      throw Error("adapt: this mesh backend (e.g. the CGAL Triangulation_3 adapter) adapts on one thread, threads = " +
+                  std::to_string(p.threads) + " asks for more: only Tet_mesh_3 is adapted by parts on threads "
+                  "(parallel/partitioned_adapt.h); give threads = 1 (or 0)");
   const auto start = std::chrono::steady_clock::now();
   Adapt_report report;
   Metric_field_timer field_timer;

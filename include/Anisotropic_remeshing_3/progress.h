@@ -23,11 +23,13 @@
 #include <Anisotropic_remeshing_3/concepts.h>
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
+#include <Anisotropic_remeshing_3/parallel/partitioned_adapt.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <type_traits>
 #include <span>
 #include <string>
 #include <vector>
@@ -133,9 +135,10 @@ inline std::string pass_line_header(bool cycles = false) {
 /// "opt" passes only improve quality). `cycle` > 0 adds the cycle column.
 inline std::string pass_line(const Pass_report& r, int cycle = 0) {
   using internal::progress::format;
+  const std::string kind = r.parts > 0 ? "P" + std::to_string(r.parts) : (r.optimization ? "opt" : "size");
   return (cycle > 0 ? format("%5d ", cycle) : std::string()) +
          format("%5d %4s %9zu %9zu %9zu %9zu %8.4f %8.4f %6.2f %10zu %10zu %9.2f", r.pass,
-                r.optimization ? "opt" : "size", r.counts.splits, r.counts.collapses, r.counts.swaps(), r.counts.moves,
+                kind.c_str(), r.counts.splits, r.counts.collapses, r.counts.swaps(), r.counts.moves,
                 r.worst_quality, r.mean_quality, 100.0 * r.unit_share, r.vertices, r.tets, r.seconds);
 }
 
@@ -152,6 +155,19 @@ inline std::string adapt_report_json(const Adapt_report& r, const std::string& i
   s += in + "\"first_relaxation\": " + json_number(r.first_relaxation) + ",\n";
   if (r.profiled) s += in + "\"phases\": " + internal::progress::json_phases(r.phases, r.metric_evaluations) + ",\n";
   s += in + "\"total\": " + json_counts(r.total) + ",\n";
+  if (!r.rounds.empty()) {
+    s += in + "\"threads\": " + std::to_string(r.threads) + ",\n" + in + "\"rounds\": [";
+    for (std::size_t i = 0; i < r.rounds.size(); ++i) {
+      const Round_report& x = r.rounds[i];
+      s += (i ? ",\n" : "\n") + in + "  {\"round\": " + std::to_string(x.round) + ", \"parts\": " + std::to_string(x.parts) +
+           ", \"adapted_tets\": " + std::to_string(x.adapted_tets) + ", \"cut_faces\": " + std::to_string(x.cut_faces) +
+           ", \"counts\": " + json_counts(x.counts) + ", \"seconds\": " + json_number(x.seconds) +
+           ", \"extract_seconds\": " + json_number(x.extract_seconds) + ", \"adapt_seconds\": " + json_number(x.adapt_seconds) +
+           ", \"merge_seconds\": " + json_number(x.merge_seconds) + ", \"part_seconds_sum\": " + json_number(x.part_seconds_sum) +
+           ", \"part_seconds_max\": " + json_number(x.part_seconds_max) + "}";
+    }
+    s += "\n" + in + "],\n";
+  }
   s += in + "\"passes\": [";
   for (std::size_t i = 0; i < r.passes.size(); ++i) {
     const Pass_report& p = r.passes[i];
@@ -196,7 +212,10 @@ std::vector<Adapt_report> adapt_cycles(Mesh& mesh, const Field& field, const Ada
     Adapt_callbacks acb;
     if (cb.on_pass) acb.on_pass = [&](const Pass_report& r) { cb.on_pass(c, r); };
     if (cb.validator) acb.validator = [&](int pass) { cb.validator(c, pass); };
-    reports.push_back(adapt(mesh, field, p, acb, c == cycles ? final_metrics : nullptr, vertex_fields));
+    if constexpr (std::is_same_v<Mesh, Tet_mesh_3>)  // parts on threads when the mesh is large (parts = 1: serial)
+      reports.push_back(adapt_partitioned(mesh, field, p, acb, c == cycles ? final_metrics : nullptr, vertex_fields));
+    else
+      reports.push_back(adapt(mesh, field, p, acb, c == cycles ? final_metrics : nullptr, vertex_fields));
     if (cb.on_cycle_end) cb.on_cycle_end(c, reports.back());
   }
   return reports;

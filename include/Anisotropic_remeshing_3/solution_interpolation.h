@@ -35,6 +35,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
@@ -206,7 +207,11 @@ class Point_locator {
     return false;
   }
 
+  /// Built at the first fallback; under a lock, so locators shared by
+  /// threads (a Background_metric_field's copies) build it once.
   void build_tree() const {
+    static std::mutex build_mutex;
+    const std::lock_guard<std::mutex> lock(build_mutex);
     if (tree_) return;
     triangles_.reserve(boundary_sides_.size());
     for (const auto& s : boundary_sides_) {
@@ -215,8 +220,11 @@ class Point_locator {
       const int f = int(s[1]);
       triangles_.emplace_back(cp(t[(f + 1) % 4]), cp(t[(f + 2) % 4]), cp(t[(f + 3) % 4]));
     }
-    tree_ = std::make_unique<Tree>(triangles_.begin(), triangles_.end());
-    tree_->accelerate_distance_queries();
+    auto tree = std::make_unique<Tree>(triangles_.begin(), triangles_.end());
+    tree->build();
+    tree->accelerate_distance_queries();
+    if (!triangles_.empty()) (void)tree->closest_point(triangles_.front().vertex(0));  // every lazy structure built now
+    tree_ = std::move(tree);
   }
 
   const Mesh_data& mesh_;

@@ -49,16 +49,19 @@ class Background_metric_field {
 
   /// The metric at p, from the background mesh (the corners are not used).
   Metric_3 interpolate(const Vector_3& p, std::span<const Metric_3>, std::span<const double>) const {
-    State& s = *state_;
-    const Point_location where = s.locator.locate(p, s.hint, s.stats);
-    s.hint = where.tet;
+    const State& s = *state_;
+    const Point_location where = s.locator.locate(p, hint_, stats_);
+    hint_ = where.tet;
     const auto& t = s.mesh.tetrahedra[where.tet];
     Symmetric_3 sum;
     for (int c = 0; c < 4; ++c) sum += where.weights[c] * s.logs[t[c]];
     return Metric_3::exp(sum);
   }
 
-  const Interpolation_stats& stats() const { return state_->stats; }
+  /// Points located by this copy (each copy has its own walk hint and
+  /// counts: copies may interpolate on different threads at once, and a copy
+  /// per part gives the same answers whatever the thread count).
+  const Interpolation_stats& stats() const { return stats_; }
   const std::vector<Metric_3>& metrics() const { return state_->metrics; }
 
  private:
@@ -77,10 +80,10 @@ class Background_metric_field {
     std::vector<Metric_3> metrics;
     std::vector<Symmetric_3> logs;
     Point_locator locator;  // refers to `mesh`: State is never moved (held by shared_ptr)
-    Index hint = 0;
-    Interpolation_stats stats;
   };
-  std::shared_ptr<State> state_;
+  std::shared_ptr<const State> state_;
+  mutable Index hint_ = 0;  // where the last located point was: this copy's own
+  mutable Interpolation_stats stats_;
   bool located_ = false;
 };
 

@@ -101,6 +101,7 @@ bool surface_link_condition(const Mesh& mesh, const std::vector<Index>& ball_a, 
 template <class Context>
 bool collapse_edge(Context& ctx, Cavity& cavity, Index a, Index b, const Collapse_options& opt = {}) {
   auto& mesh = ctx.mesh();
+  if (ctx.frozen(a)) return false;  // a frozen vertex is never removed (its faces' edges then stay too)
   mesh.ball(a, ctx.ball);
   ctx.shell.clear();
   for (Index t : ctx.ball)

@@ -79,6 +79,31 @@ class Remeshing_context {
   bool keep_boundary() const { return keep_boundary_; }
   void set_keep_boundary(bool k) { keep_boundary_ = k; }
 
+  /// Frozen vertices (Adapt_parameters::frozen_patches): the vertices of the
+  /// frozen faces. A frozen vertex is never moved nor removed; an edge with
+  /// two frozen ends on the boundary is never split, collapsed nor swapped,
+  /// so every frozen face survives bit-identical. New vertices are never
+  /// frozen. Data, not a lock: the parallel driver freezes part interfaces
+  /// with it, the boundary layers their layers.
+  bool frozen(Index v) const { return v < frozen_.size() && frozen_[v] != 0; }
+  bool has_frozen() const { return any_frozen_; }
+  /// Freezes the vertices of every boundary face whose patch is in `patches` (sorted).
+  void freeze_patches(std::span<const int> patches) {
+    frozen_.assign(mesh_.vertex_capacity(), 0);
+    any_frozen_ = false;
+    if (patches.empty()) return;
+    for (Index t = 0; t < mesh_.tet_capacity(); ++t) {
+      if (!mesh_.is_tet_alive(t)) continue;
+      const auto tv = mesh_.tet_vertices(t);
+      for (int i = 0; i < 4; ++i) {
+        const int patch = mesh_.face_patch(t, i);
+        if (patch == no_patch || !std::binary_search(patches.begin(), patches.end(), patch)) continue;
+        for (int k = 0; k < 4; ++k)
+          if (k != i) frozen_[tv[k]] = 1, any_frozen_ = true;
+      }
+    }
+  }
+
   const Metric_3& metric(Index v) const { return metric_[v]; }
   const Symmetric_3& log_metric(Index v) const { return log_metric_[v]; }
   std::span<const Metric_3> metrics() const { return metric_; }
@@ -189,6 +214,12 @@ class Remeshing_context {
       if (old_to_new[v] != invalid_index)
         m[old_to_new[v]] = metric_[v], l[old_to_new[v]] = log_metric_[v], s[old_to_new[v]] = sqrt_det_[v];
     metric_ = std::move(m), log_metric_ = std::move(l), sqrt_det_ = std::move(s);
+    if (any_frozen_) {
+      std::vector<std::uint8_t> fz(n, 0);
+      for (Index v = 0; v < old_to_new.size() && v < frozen_.size(); ++v)
+        if (old_to_new[v] != invalid_index) fz[old_to_new[v]] = frozen_[v];
+      frozen_ = std::move(fz);
+    }
     for (Vertex_field& f : fields_) {
       std::vector<double> values(n * f.components);
       for (Index v = 0; v < old_to_new.size(); ++v)
@@ -215,6 +246,8 @@ class Remeshing_context {
   const Boundary_projector* geometry_ = nullptr;
   const Boundary_projector* initial_surface_ = nullptr;
   bool keep_boundary_ = false;
+  std::vector<std::uint8_t> frozen_;
+  bool any_frozen_ = false;
 };
 
 }  // namespace Anisotropic_remeshing_3

@@ -218,7 +218,7 @@ struct Smooth_options {
 template <class Context>
 bool smooth_vertex(Context& ctx, Index v, const Smooth_options& opt = {}) {
   auto& mesh = ctx.mesh();
-  if (mesh.vertex_class(v) == Vertex_class::corner) return false;
+  if (mesh.vertex_class(v) == Vertex_class::corner || ctx.frozen(v)) return false;
   mesh.ball(v, ctx.ball);
   if (ctx.ball.empty()) return false;
   double q_old = 1e300;

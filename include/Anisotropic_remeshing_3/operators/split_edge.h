@@ -123,6 +123,7 @@ Index split_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = in
     }
   }
   if (cls != Vertex_class::interior && ctx.keep_boundary()) return invalid_index;
+  if (cls != Vertex_class::interior && ctx.frozen(a) && ctx.frozen(b)) return invalid_index;  // maybe a frozen face's edge
   // A boundary point goes on the surface; if that would invert a tet it is
   // drawn back towards the straight point (and counted).
   const Vector_3 curved = cls == Vertex_class::interior ? straight : boundary_edge_point(ctx, a, b, s, straight, ridge);

@@ -231,6 +231,7 @@ template <class Context>
 bool swap_boundary_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = invalid_index) {
   auto& mesh = ctx.mesh();
   if (ctx.keep_boundary() || mesh.is_feature_edge(a, b)) return false;
+  if (ctx.frozen(a) && ctx.frozen(b)) return false;  // maybe a frozen face's edge
   mesh.shell(a, b, ctx.shell, hint);
   static thread_local std::vector<Index> ring;
   int patch = no_patch;

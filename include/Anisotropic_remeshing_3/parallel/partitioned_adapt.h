@@ -1,0 +1,368 @@
+// Anisotropic_remeshing_3 — the partitioned driver: adapt a Tet_mesh_3 part
+// by part, the parts on threads (TBB tasks; std::thread without TBB).
+//
+//   auto report = adapt_partitioned(mesh, field, {.threads = 0});  // 0: all cores
+//
+// Rounds (doc/parallel.md):
+//   1. slabs across the longest axis, cut at the quantiles of the predicted
+//      output (tet volume × √det M): K parts, K from the mesh and metric size
+//      only (never from the thread count). Each part is a mesh of its own
+//      whose cut faces are a frozen patch (Adapt_parameters::frozen_patches);
+//      the serial engine adapts it unchanged; the parts are merged.
+//   2. bands: the tets holding a cut face of the last round, grown by a few
+//      rings of tets, as parts (every former cut face is inside one and its
+//      vertices are free there); the rest of the mesh is kept as it is. The
+//      bands are adapted with their own cuts frozen, and merged.
+//   3. again around the cuts of round 2, until a round does (almost) nothing
+//      or after max_rounds.
+// The parts and their order depend on the mesh only; each part is adapted by
+// the serial engine on its own mesh with its own copy of the field's mutable
+// state, so `threads` changes the time, never the mesh.
+#ifndef ANISOTROPIC_REMESHING_3_PARALLEL_PARTITIONED_ADAPT_H
+#define ANISOTROPIC_REMESHING_3_PARALLEL_PARTITIONED_ADAPT_H
+
+#include <Anisotropic_remeshing_3/adapt.h>
+#include <Anisotropic_remeshing_3/metric_fields/background_metric_field.h>
+#include <Anisotropic_remeshing_3/metric_fields/gradation.h>
+#include <Anisotropic_remeshing_3/metric_fields/vertex_metric_field.h>
+#include <Anisotropic_remeshing_3/parallel/partition.h>
+
+#ifdef AR3_HAVE_TBB
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#endif
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <mutex>
+#include <numeric>
+#include <thread>
+#include <type_traits>
+#include <vector>
+
+namespace Anisotropic_remeshing_3 {
+
+/// Options of the partitioned driver beyond Adapt_parameters.
+struct Partition_parameters {
+  double tets_per_part = 40000.0;  ///< round 1: K = predicted output tets / this (at least 1, at most max_parts)
+  int max_parts = 64;
+  /// Round 1: a slab at least this many of the input's tets thick (mean tet
+  /// size from the volume and the tet count): thinner slabs would leave
+  /// their whole width near a cut, for round 2 to redo.
+  double min_slab_tets = 8.0;
+  int band_layers = 2;   ///< layers of tets (through faces) around the balls of the last round's cut vertices (rounds >= 2)
+  /// Rounds at most (1: the first only). Two suffice: every face frozen in
+  /// round 2 (the bands' cuts) was free in round 1, every face frozen in
+  /// round 1 is inside a band in round 2.
+  int max_rounds = 2;
+};
+
+/// Whether the driver gives each part a copy of the field: fields with
+/// per-copy mutable state (a walk hint) must not be shared by threads.
+template <class Field>
+inline constexpr bool field_copied_per_part = std::is_same_v<Field, Background_metric_field>;
+
+namespace parallel_detail {
+
+/// The field a part sees: the vertex metrics of its vertices (its own
+/// numbering), the source field (bounded) at new points.
+template <class Interpolator>
+class Part_metric_field {
+ public:
+  Part_metric_field(const Interpolator& f, std::span<const Metric_3> metrics) : f_(f), metrics_(metrics) {}
+  Metric_3 vertex_metric(Index v, const Vector_3&) const {
+    if (v >= metrics_.size()) throw Error("partitioned adapt: no metric for part vertex " + std::to_string(v + 1));
+    return metrics_[v];
+  }
+  Metric_3 interpolate(const Vector_3& p, std::span<const Metric_3> c, std::span<const double> w) const {
+    return f_.interpolate(p, c, w);
+  }
+
+ private:
+  const Interpolator& f_;
+  std::span<const Metric_3> metrics_;
+};
+
+/// A Boundary_projector behind a mutex (projections from several threads).
+struct Serialized_projector {
+  const Boundary_projector* g;
+  std::mutex* m;
+  bool has_patch(int patch) const {
+    const std::lock_guard<std::mutex> lock(*m);
+    return g->has_patch(patch);
+  }
+  Surface_projection project(int patch, const Vector_3& p) const {
+    const std::lock_guard<std::mutex> lock(*m);
+    return g->project(patch, p);
+  }
+  std::optional<Vector_3> project_ridge(int a, int b, const Vector_3& p) const {
+    const std::lock_guard<std::mutex> lock(*m);
+    return g->project_ridge(a, b, p);
+  }
+};
+
+/// Runs work(i) for i in `order` on `threads` workers taking the next item
+/// as they finish (largest first when `order` is sorted so); rethrows the
+/// first exception after all workers stop.
+template <class Work>
+void run_parts(int threads, const std::vector<std::size_t>& order, Work&& work) {
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto worker = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < order.size();) {
+      try {
+        work(order[i]);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next = order.size();
+      }
+    }
+  };
+  threads = std::max(1, std::min<int>(threads, int(order.size())));
+  if (threads == 1) {
+    worker();
+  } else {
+#ifdef AR3_HAVE_TBB
+    tbb::task_arena arena(threads);
+    arena.execute([&] { tbb::parallel_for(0, threads, [&](int) { worker(); }); });
+#else
+    std::vector<std::thread> pool;
+    for (int k = 1; k < threads; ++k) pool.emplace_back(worker);
+    worker();
+    for (auto& t : pool) t.join();
+#endif
+  }
+  if (error) std::rethrow_exception(error);
+}
+
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Predicted output tets of each tet: its volume in the metric (mean √det of its corners) over the unit tet's.
+inline std::vector<double> predicted_tets(const Tet_mesh_3& mesh, std::span<const Metric_3> metrics) {
+  std::vector<double> w(mesh.tet_capacity(), 0.0);
+  for (Index t = 0; t < mesh.tet_capacity(); ++t) {
+    if (!mesh.is_tet_alive(t)) continue;
+    const auto& tv = mesh.tet_vertices(t);
+    const Vector_3 a = mesh.point(tv[0]);
+    const double vol = std::abs((mesh.point(tv[1]) - a).dot((mesh.point(tv[2]) - a).cross(mesh.point(tv[3]) - a))) / 6.0;
+    double s = 0.0;
+    for (Index v : tv) s += std::sqrt(std::max(0.0, metrics[v].determinant()));
+    w[t] = vol * 0.25 * s / 0.11785113019775792;
+  }
+  return w;
+}
+
+}  // namespace parallel_detail
+
+/// Threads for Adapt_parameters::threads (0: all cores).
+inline int resolve_threads(int threads) {
+  if (threads > 0) return threads;
+#ifdef AR3_HAVE_TBB
+  return std::max(1, tbb::this_task_arena::max_concurrency());
+#else
+  return std::max(1u, std::thread::hardware_concurrency());
+#endif
+}
+
+/// The part count of round 1, from the mesh and the metric only.
+inline int partition_count(const Tet_mesh_3& mesh, std::span<const double> predicted, const Partition_parameters& q) {
+  double total = 0.0;
+  for (double w : predicted) total += w;
+  const double size = std::max(total, double(mesh.number_of_tets()));
+  const int by_size = std::clamp(int(std::floor(size / q.tets_per_part)), 1, std::max(1, q.max_parts));
+  // The slabs' axis: the longest of the bounding box; the input's mean tet size.
+  Vector_3 lo = Vector_3::Constant(1e300), hi = Vector_3::Constant(-1e300);
+  for (Index v = 0; v < mesh.vertex_capacity(); ++v)
+    if (mesh.is_vertex_alive(v)) lo = lo.cwiseMin(mesh.point(v)), hi = hi.cwiseMax(mesh.point(v));
+  double volume = 0.0;
+  for (Index t = 0; t < mesh.tet_capacity(); ++t)
+    if (mesh.is_tet_alive(t)) {
+      const auto& tv = mesh.tet_vertices(t);
+      const Vector_3 a = mesh.point(tv[0]);
+      volume += std::abs((mesh.point(tv[1]) - a).dot((mesh.point(tv[2]) - a).cross(mesh.point(tv[3]) - a))) / 6.0;
+    }
+  if (mesh.number_of_tets() == 0 || !(volume > 0.0)) return 1;
+  const double h = std::cbrt(6.0 * volume / double(mesh.number_of_tets()));
+  const int by_resolution = std::max(1, int(std::floor((hi - lo).maxCoeff() / (q.min_slab_tets * h))));
+  return std::min(by_size, by_resolution);
+}
+
+/// Adapts `mesh` like adapt(), part by part on p.threads threads (see the
+/// file comment). With one part (a small mesh, or p.parts == 1) it is adapt().
+/// Adapt_report::passes holds one entry per round (pass = round number),
+/// Adapt_report::rounds the round figures. With a true geometry
+/// (p.geometry) the parts run one at a time: geometry/cad_geometry_3.h is
+/// not thread safe (and its projection hint would make the mesh depend on
+/// the order of the calls); p.initial_surface is shared behind a mutex.
+template <Metric_field_3 Field>
+Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt_parameters& p = {},
+                               const Adapt_callbacks& cb = {}, std::vector<Metric_3>* final_metrics = nullptr,
+                               std::vector<Vertex_field>* vertex_fields = nullptr,
+                               const Partition_parameters& q = {}) {
+  using namespace parallel_detail;
+  if (p.parts == 1) return adapt(mesh, field, p, cb, final_metrics, vertex_fields);
+  if (p.hmin < 0.0 || !(p.hmax > 0.0) || p.hmin > p.hmax)
+    throw Error("adapt: sizes must satisfy 0 <= hmin <= hmax, got hmin = " + std::to_string(p.hmin) +
+                ", hmax = " + std::to_string(p.hmax));
+  const auto start = std::chrono::steady_clock::now();
+  Adapt_report report;
+  const Bounded_metric_field<Field> bounded(field, p.hmin, p.hmax, p.max_anisotropy);
+  std::vector<Metric_3> metrics(mesh.vertex_capacity());
+  for (Index v = 0; v < mesh.vertex_capacity(); ++v)
+    if (mesh.is_vertex_alive(v)) metrics[v] = bounded.vertex_metric(v, mesh.point(v));
+  const bool graded = p.hgrad > 1.0;
+  if (graded) {  // gradation over the whole mesh, before any cut
+    std::vector<Vector_3> points(mesh.vertex_capacity(), Vector_3::Zero());
+    for (Index v = 0; v < mesh.vertex_capacity(); ++v)
+      if (mesh.is_vertex_alive(v)) points[v] = mesh.point(v);
+    std::vector<std::array<Index, 4>> tets;
+    for (Index t = 0; t < mesh.tet_capacity(); ++t)
+      if (mesh.is_tet_alive(t)) tets.push_back(mesh.tet_vertices(t));
+    report.gradation_sweeps = gradate(metrics, points, unique_edges(tets), {.beta = p.hgrad, .law = p.gradation_law});
+  }
+  const std::vector<double> predicted = predicted_tets(mesh, metrics);
+  const int k1 = p.parts > 1 ? p.parts : partition_count(mesh, predicted, q);
+  if (k1 == 1) return adapt(mesh, field, p, cb, final_metrics, vertex_fields);
+
+  // One part: the serial engine, its cut frozen, its field private.
+  Adapt_parameters pp = p;
+  pp.hgrad = 0.0, pp.hmin = 0.0, pp.hmax = std::numeric_limits<double>::infinity(), pp.max_anisotropy = 0.0;
+  pp.parts = 1, pp.validate_each_pass = false;
+  pp.frozen_patches.push_back(part_interface_patch);
+  std::sort(pp.frozen_patches.begin(), pp.frozen_patches.end());
+  pp.frozen_patches.erase(std::unique(pp.frozen_patches.begin(), pp.frozen_patches.end()), pp.frozen_patches.end());
+  int threads = resolve_threads(p.threads);
+  if (p.geometry) threads = 1;
+  std::mutex surface_mutex;
+  Serialized_projector serialized{p.initial_surface, &surface_mutex};
+  std::optional<Boundary_projector> shared_surface;
+  if (p.initial_surface && threads > 1) {
+    shared_surface.emplace(serialized);
+    pp.initial_surface = &*shared_surface;
+  }
+  auto adapt_part = [&](Mesh_part& part, Adapt_report& r) {
+    std::vector<Metric_3> out;
+    std::vector<Vertex_field>* fields = part.fields.empty() ? nullptr : &part.fields;
+    auto run_with = [&](const auto& interpolator) {
+      const Part_metric_field<std::decay_t<decltype(interpolator)>> pf(interpolator, part.metrics);
+      r = adapt(part.mesh, pf, pp, {}, &out, fields);
+    };
+    if (graded) {
+      run_with(Vertex_metric_field());
+    } else if constexpr (field_copied_per_part<Field>) {
+      const Field copy = field;  // its own walk hint
+      run_with(Bounded_metric_field<Field>(copy, p.hmin, p.hmax, p.max_anisotropy));
+    } else {
+      run_with(bounded);
+    }
+    part.metrics = std::move(out);
+  };
+
+  std::vector<int> part_of_tet = slab_partition(mesh, predicted, k1);
+  int parts = k1;
+  std::vector<Face_key> cut_faces;
+  for (int round = 1; round <= std::max(1, q.max_rounds); ++round) {
+    Round_report rr;
+    rr.round = round;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (round > 1) parts = band_partition(mesh, cut_faces, q.band_layers, part_of_tet);
+    const std::vector<std::vector<Index>> tets = tets_of_parts(mesh, part_of_tet, parts);
+    std::vector<Mesh_part> part(static_cast<std::size_t>(parts));
+    std::vector<std::size_t> all(static_cast<std::size_t>(parts));
+    std::iota(all.begin(), all.end(), 0);
+    const std::vector<Vertex_field>* fields = vertex_fields && !vertex_fields->empty() ? vertex_fields : nullptr;
+    run_parts(threads, all, [&](std::size_t k) {
+      part[k] = extract_part(mesh, part_of_tet, int(k), tets[k], metrics, fields);
+      part[k].adapt = round == 1 || int(k) + 1 < parts;  // later rounds: the last part is the rest, kept
+    });
+    rr.extract_seconds = seconds_since(t0);
+    // Largest first, so the workers finish together.
+    std::vector<std::size_t> order;
+    std::vector<double> weight(std::size_t(parts), 0.0);
+    for (std::size_t k = 0; k < part.size(); ++k) {
+      if (!part[k].adapt) continue;
+      order.push_back(k);
+      for (Index t : tets[k]) weight[k] += predicted.size() > t && round == 1 ? predicted[t] + 1.0 : 1.0;
+      rr.cut_faces += part[k].cut_faces;
+      rr.adapted_tets += tets[k].size();
+    }
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return weight[a] > weight[b]; });
+    rr.parts = int(order.size());
+    std::vector<Adapt_report> reports(part.size());
+    std::vector<double> part_seconds(part.size(), 0.0);
+    const auto t1 = std::chrono::steady_clock::now();
+    run_parts(threads, order, [&](std::size_t k) {
+      const auto s = std::chrono::steady_clock::now();
+      adapt_part(part[k], reports[k]);
+      part_seconds[k] = seconds_since(s);
+    });
+    rr.adapt_seconds = seconds_since(t1);
+    for (std::size_t k : order) {
+      rr.counts += reports[k].total;
+      rr.part_seconds_sum += part_seconds[k];
+      rr.part_seconds_max = std::max(rr.part_seconds_max, part_seconds[k]);
+      report.total += reports[k].total;
+      if (report.stopped.empty() && !reports[k].stopped.empty()) report.stopped = reports[k].stopped;
+    }
+    const auto t2 = std::chrono::steady_clock::now();
+    Merged_parts merged;
+    mesh = merge_parts(part, mesh, merged);
+    part.clear();
+    metrics = std::move(merged.metrics);
+    if (fields) *vertex_fields = std::move(merged.fields);
+    cut_faces = std::move(merged.cut_faces);
+    rr.merge_seconds = seconds_since(t2);
+    rr.seconds = seconds_since(t0);
+    // The round's line: the merged mesh's figures.
+    Pass_report pr;
+    pr.pass = round;
+    pr.parts = rr.parts;
+    pr.counts = rr.counts;
+    pr.vertices = mesh.number_of_vertices(), pr.tets = mesh.number_of_tets();
+    {
+      const Vertex_metric_field vf(metrics);
+      Remeshing_context<Tet_mesh_3, Vertex_metric_field> ctx(mesh, vf);
+      std::vector<internal::Edge_work> edges;
+      internal::Edge_scratch scratch;
+      internal::collect_edges(ctx, edges, pr.unit_share, scratch);
+      internal::quality_summary(ctx, pr.worst_quality, pr.mean_quality);
+    }
+    pr.seconds = seconds_since(start);
+    report.passes.push_back(pr);
+    report.rounds.push_back(rr);
+    if (cb.on_pass) cb.on_pass(pr);
+    if (p.validate_each_pass && cb.validator) cb.validator(round);
+    if (round > 1 && double(rr.counts.splits + rr.counts.collapses) <= p.convergence_ratio * double(pr.vertices)) {
+      report.converged = true;
+      break;
+    }
+  }
+  // Morton order again (the merge appends part after part).
+  const std::vector<Index> map = mesh.compact();
+  std::vector<Metric_3> m(mesh.vertex_capacity());
+  for (Index v = 0; v < map.size(); ++v)
+    if (map[v] != invalid_index) m[map[v]] = metrics[v];
+  if (vertex_fields)
+    for (Vertex_field& f : *vertex_fields) {
+      std::vector<double> values(mesh.vertex_capacity() * std::size_t(f.components), 0.0);
+      for (Index v = 0; v < map.size(); ++v)
+        if (map[v] != invalid_index)
+          std::copy_n(f.values.begin() + std::size_t(v) * f.components, f.components,
+                      values.begin() + std::size_t(map[v]) * f.components);
+      f.values = std::move(values);
+    }
+  if (final_metrics) *final_metrics = std::move(m);
+  report.threads = threads;
+  report.seconds = seconds_since(start);
+  return report;
+}
+
+}  // namespace Anisotropic_remeshing_3
+
+#endif

@@ -1,0 +1,295 @@
+// Frozen patches (Adapt_parameters::frozen_patches), parts as data
+// (parallel/partition.h: extract, merge) and the partitioned driver
+// (parallel/partitioned_adapt.h): validity, determinism whatever the thread
+// count, former cuts inside later parts, quality near former cuts.
+#include <Anisotropic_remeshing_3/Tet_mesh_3.h>
+#include <Anisotropic_remeshing_3/adapt.h>
+#include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
+#include <Anisotropic_remeshing_3/parallel/partition.h>
+#include <Anisotropic_remeshing_3/parallel/partitioned_adapt.h>
+#include <Anisotropic_remeshing_3/validity.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <map>
+#include <set>
+#include <tuple>
+#include <vector>
+
+#include "test_meshes.h"
+
+namespace parallel_partition_test {
+
+using namespace ar3_test;
+
+using Point = std::array<double, 3>;
+using Tri = std::array<Point, 3>;
+
+Point point_of(const Tet_mesh_3& m, Index v) {
+  const Vector_3& p = m.point(v);
+  return {p[0], p[1], p[2]};
+}
+
+/// Everything about a mesh that does not depend on its numbering.
+struct Canonical {
+  std::set<std::pair<std::array<Point, 4>, int>> tets;
+  std::set<std::pair<Tri, int>> faces;  // boundary faces with their patch
+  std::set<std::pair<std::array<Point, 2>, int>> ridges;
+  std::map<Point, std::pair<int, int>> vertices;  // class, ref
+  bool operator==(const Canonical&) const = default;
+};
+
+Canonical canonical(const Tet_mesh_3& m) {
+  Canonical c;
+  for (Index t = 0; t < m.tet_capacity(); ++t) {
+    if (!m.is_tet_alive(t)) continue;
+    const auto& tv = m.tet_vertices(t);
+    std::array<Point, 4> p{point_of(m, tv[0]), point_of(m, tv[1]), point_of(m, tv[2]), point_of(m, tv[3])};
+    std::sort(p.begin(), p.end());
+    c.tets.insert({p, m.subdomain(t)});
+    for (int i = 0; i < 4; ++i) {
+      if (m.face_patch(t, i) == no_patch) continue;
+      const auto& f = tet_face_vertices[i];
+      Tri q{point_of(m, tv[f[0]]), point_of(m, tv[f[1]]), point_of(m, tv[f[2]])};
+      std::sort(q.begin(), q.end());
+      c.faces.insert({q, m.face_patch(t, i)});
+    }
+  }
+  for (const auto& [key, ref] : m.feature_edges()) {
+    std::array<Point, 2> e{point_of(m, Index(key >> 32)), point_of(m, Index(key & 0xffffffffu))};
+    std::sort(e.begin(), e.end());
+    c.ridges.insert({e, ref});
+  }
+  for (Index v = 0; v < m.vertex_capacity(); ++v)
+    if (m.is_vertex_alive(v)) c.vertices[point_of(m, v)] = {int(m.vertex_class(v)), m.vertex_ref(v)};
+  return c;
+}
+
+Grid_options grid(int n) {
+  Grid_options o;
+  o.n = n;
+  o.subdomains = 2;
+  o.jitter = 0.2;
+  o.seed = 7;
+  o.ridge_refs = true;
+  return o;
+}
+
+/// A smooth anisotropic field (test_meshes.h), a little coarser for speed.
+Metric_3 test_field(const Vector_3& p) { return Metric_3(0.5 * ar3_test::varying_metric(p).tensor()); }
+
+std::vector<Metric_3> vertex_metrics(const Tet_mesh_3& m) {
+  std::vector<Metric_3> out(m.vertex_capacity());
+  for (Index v = 0; v < m.vertex_capacity(); ++v)
+    if (m.is_vertex_alive(v)) out[v] = test_field(m.point(v));
+  return out;
+}
+
+TEST(Frozen_patches, FrozenFacesAndVerticesSurviveBitIdentical) {
+  Tet_mesh_3 mesh(make_grid(grid(4)));
+  const Canonical before = canonical(mesh);
+  Adapt_parameters p;
+  p.max_passes = 6;
+  p.optimization_passes = 2;
+  p.frozen_patches = {x_min, first_interface_id};  // a side and the interface between the slabs
+  const auto report = adapt(mesh, Analytic_metric_field(test_field), p);
+  EXPECT_GT(report.total.splits, 100u);
+  EXPECT_GT(report.total.moves, 100u);
+  EXPECT_TRUE(valid_by_oracle(mesh.to_mesh_data()));
+  EXPECT_TRUE(consistent(mesh));
+  const Canonical after = canonical(mesh);
+  std::size_t frozen_faces = 0;
+  for (const auto& [face, patch] : before.faces) {
+    if (patch != x_min && patch != first_interface_id) continue;
+    ++frozen_faces;
+    EXPECT_TRUE(after.faces.count({face, patch})) << "a frozen face of patch " << patch << " changed";
+    for (const Point& q : face) EXPECT_TRUE(after.vertices.count(q)) << "a frozen vertex moved or went away";
+  }
+  EXPECT_GT(frozen_faces, 40u);
+  // The other patches were adapted: their faces changed.
+  std::size_t other_kept = 0, other = 0;
+  for (const auto& [face, patch] : before.faces)
+    if (patch != x_min && patch != first_interface_id) ++other, other_kept += after.faces.count({face, patch});
+  EXPECT_LT(other_kept, other / 2);
+}
+
+TEST(Mesh_parts, ExtractAndMergeWithoutAdaptingGiveTheSameMesh) {
+  const Tet_mesh_3 mesh(make_grid(grid(5)));
+  const std::vector<double> weight(mesh.tet_capacity(), 1.0);
+  const int k = 3;
+  const std::vector<int> part_of = slab_partition(mesh, weight, k);
+  const auto tets = tets_of_parts(mesh, part_of, k);
+  const std::vector<Metric_3> metrics = vertex_metrics(mesh);
+  std::vector<Mesh_part> parts;
+  std::size_t cut = 0;
+  for (int i = 0; i < k; ++i) {
+    parts.push_back(extract_part(mesh, part_of, i, tets[std::size_t(i)], metrics));
+    EXPECT_GT(parts.back().mesh.number_of_tets(), 100u);
+    EXPECT_TRUE(consistent(parts.back().mesh));
+    cut += parts.back().cut_faces;
+  }
+  EXPECT_GT(cut, 20u);
+  Merged_parts merged;
+  const Tet_mesh_3 back = merge_parts(parts, mesh, merged);
+  EXPECT_EQ(back.number_of_vertices(), mesh.number_of_vertices());
+  EXPECT_EQ(back.number_of_tets(), mesh.number_of_tets());
+  EXPECT_TRUE(canonical(back) == canonical(mesh));
+  EXPECT_EQ(merged.cut_faces.size(), cut / 2);
+  for (Index v = 0; v < back.vertex_capacity(); ++v)
+    EXPECT_EQ(merged.metrics[v].tensor(), test_field(back.point(v)).tensor());
+}
+
+Adapt_parameters partitioned_parameters(int threads) {
+  Adapt_parameters p;
+  p.max_passes = 6;
+  p.optimization_passes = 2;
+  p.parts = 3;
+  p.threads = threads;
+  return p;
+}
+
+TEST(Partitioned_adapt, ValidAndKeepsWhatMustBeKept) {
+  const Mesh_data input = make_grid(grid(4));
+  const Invariants invariants = Invariants::of(input);
+  Tet_mesh_3 mesh(input);
+  const auto features = feature_lengths(mesh);
+  const auto report = adapt_partitioned(mesh, Analytic_metric_field(test_field), partitioned_parameters(2));
+  ASSERT_GE(report.rounds.size(), 2u);
+  EXPECT_EQ(report.rounds[0].parts, 3);
+  const Mesh_data out = mesh.to_mesh_data();
+  EXPECT_TRUE(valid_by_oracle(out));
+  EXPECT_TRUE(consistent(mesh));
+  EXPECT_TRUE(kept(invariants, out));
+  EXPECT_TRUE(on_patch_planes(out, grid(4)));
+  for (const auto& [ref, length] : features) EXPECT_NEAR(feature_lengths(mesh).at(ref), length, 1e-12);
+  for (int patch : patch_ids(out)) EXPECT_NE(patch, part_interface_patch);
+}
+
+TEST(Partitioned_adapt, OneAndTwoThreadsGiveTheSameMesh) {
+  Tet_mesh_3 a(make_grid(grid(4))), b(make_grid(grid(4)));
+  adapt_partitioned(a, Analytic_metric_field(test_field), partitioned_parameters(1));
+  adapt_partitioned(b, Analytic_metric_field(test_field), partitioned_parameters(2));
+  EXPECT_TRUE(same_mesh(a.to_mesh_data(), b.to_mesh_data()));
+  EXPECT_GT(a.number_of_tets(), 1000u);
+}
+
+TEST(Partitioned_adapt, FormerCutsAreInsideLaterPartsAndFreeThere) {
+  Tet_mesh_3 mesh(make_grid(grid(4)));
+  const int k = 3;
+  std::vector<Metric_3> metrics = vertex_metrics(mesh);
+  const std::vector<double> weight(mesh.tet_capacity(), 1.0);
+  std::vector<int> part_of = slab_partition(mesh, weight, k);
+  auto tets = tets_of_parts(mesh, part_of, k);
+  std::vector<Mesh_part> parts;
+  Adapt_parameters p;
+  p.max_passes = 4;
+  p.frozen_patches = {part_interface_patch};
+  for (int i = 0; i < k; ++i) {
+    parts.push_back(extract_part(mesh, part_of, i, tets[std::size_t(i)], metrics));
+    std::vector<Metric_3> out;
+    adapt(parts.back().mesh, Analytic_metric_field(test_field), p, {}, &out);
+    parts.back().metrics = out;
+  }
+  Merged_parts merged;
+  Tet_mesh_3 round1 = merge_parts(parts, mesh, merged);
+  ASSERT_TRUE(valid_by_oracle(round1.to_mesh_data()));
+  const std::vector<Face_key> former = merged.cut_faces;
+  ASSERT_GT(former.size(), 10u);
+  // Round 2: bands around the former cuts, the rest kept.
+  const int n = band_partition(round1, former, 2, part_of);
+  ASSERT_GE(n, 2);
+  tets = tets_of_parts(round1, part_of, n);
+  std::map<Face_key, std::vector<int>> sides;
+  for (Index t = 0; t < round1.tet_capacity(); ++t) {
+    if (!round1.is_tet_alive(t)) continue;
+    const auto& tv = round1.tet_vertices(t);
+    for (int i = 0; i < 4; ++i) {
+      const auto& f = tet_face_vertices[i];
+      const Face_key key = face_key(tv[f[0]], tv[f[1]], tv[f[2]]);
+      if (std::binary_search(former.begin(), former.end(), key)) sides[key].push_back(part_of[t]);
+    }
+  }
+  ASSERT_EQ(sides.size(), former.size());
+  for (const auto& [key, s] : sides) {
+    ASSERT_EQ(s.size(), 2u);
+    EXPECT_EQ(s[0], s[1]) << "a former cut face is on a cut again";
+    EXPECT_LT(s[0], n - 1) << "a former cut face is in the part kept as it is";
+  }
+  // Offered to the operators: none of its vertices is on a cut of round 2
+  // (so none is frozen there), and round 2 does change those faces.
+  std::set<Point> new_cut;
+  for (int i = 0; i < n; ++i) {
+    Mesh_part part = extract_part(round1, part_of, i, tets[std::size_t(i)], merged.metrics);
+    for (const auto& cp : part.cut_points) new_cut.insert(cp.first);
+  }
+  for (const Face_key& f : former)
+    for (Index v : f) EXPECT_FALSE(new_cut.count(point_of(round1, v))) << "a former cut vertex is frozen again";
+  parts.clear();
+  for (int i = 0; i < n; ++i) {
+    parts.push_back(extract_part(round1, part_of, i, tets[std::size_t(i)], merged.metrics));
+    if (i + 1 == n) continue;  // the rest, kept
+    std::vector<Metric_3> out;
+    adapt(parts.back().mesh, Analytic_metric_field(test_field), p, {}, &out);
+    parts.back().metrics = out;
+  }
+  Merged_parts merged2;
+  const Tet_mesh_3 round2 = merge_parts(parts, round1, merged2);
+  EXPECT_TRUE(valid_by_oracle(round2.to_mesh_data()));
+  std::size_t former_kept = 0;
+  std::set<Point> round2_points;
+  for (Index v = 0; v < round2.vertex_capacity(); ++v)
+    if (round2.is_vertex_alive(v)) round2_points.insert(point_of(round2, v));
+  std::set<Index> former_vertices;
+  for (const Face_key& f : former) former_vertices.insert(f.begin(), f.end());
+  for (Index v : former_vertices) former_kept += round2_points.count(point_of(round1, v));
+  EXPECT_LT(former_kept, former_vertices.size()) << "no former cut vertex was moved or removed";
+}
+
+TEST(Partitioned_adapt, TetsNearFormerCutsAreAsGoodAsTheRest) {
+  Tet_mesh_3 mesh(make_grid(grid(8)));
+  // Where the first round cuts (2 parts, as the driver makes them): the x
+  // range of its cut faces.
+  std::vector<Metric_3> metrics = vertex_metrics(mesh);
+  const std::vector<double> predicted = parallel_detail::predicted_tets(mesh, metrics);
+  const std::vector<int> part_of = slab_partition(mesh, predicted, 2);
+  std::vector<std::pair<double, double>> cut_ranges(1, {1e300, -1e300});
+  for (Index t = 0; t < mesh.tet_capacity(); ++t)
+    for (int i = 0; i < 4; ++i) {
+      const Index n = mesh.neighbor(t, i);
+      if (n == invalid_index || part_of[n] <= part_of[t]) continue;
+      const auto& f = tet_face_vertices[i];
+      auto& r = cut_ranges[std::size_t(part_of[t])];
+      for (int c = 0; c < 3; ++c) {
+        const double x = mesh.point(mesh.tet_vertices(t)[f[c]])[0];
+        r.first = std::min(r.first, x), r.second = std::max(r.second, x);
+      }
+    }
+  Adapt_parameters p = partitioned_parameters(2);
+  p.parts = 2;
+  adapt_partitioned(mesh, Analytic_metric_field(test_field), p);
+  const Analytic_metric_field field(test_field);
+  const Remeshing_context<Tet_mesh_3, Analytic_metric_field<Metric_3 (*)(const Vector_3&)>> ctx(mesh, field);
+  // Two layers of tets: twice the largest tet extent along x near the cut.
+  double near_min = 1.0, rest_min = 1.0, near_sum = 0.0, rest_sum = 0.0;
+  std::size_t near_n = 0, rest_n = 0;
+  for (Index t = 0; t < mesh.tet_capacity(); ++t) {
+    if (!mesh.is_tet_alive(t)) continue;
+    const auto& tv = mesh.tet_vertices(t);
+    double lo = 1e300, hi = -1e300;
+    for (Index v : tv) lo = std::min(lo, mesh.point(v)[0]), hi = std::max(hi, mesh.point(v)[0]);
+    const double reach = 2.0 * (hi - lo);
+    bool near = false;
+    for (const auto& [a, b] : cut_ranges) near = near || (hi >= a - reach && lo <= b + reach);
+    const double q = ctx.tet_quality(t);
+    if (near) near_min = std::min(near_min, q), near_sum += q, ++near_n;
+    else rest_min = std::min(rest_min, q), rest_sum += q, ++rest_n;
+  }
+  ASSERT_GT(near_n, 100u);
+  ASSERT_GT(rest_n, 100u);
+  const double near_mean = near_sum / double(near_n), rest_mean = rest_sum / double(rest_n);
+  EXPECT_GE(near_min, rest_min - 0.05) << "near " << near_min << ", rest " << rest_min;
+  EXPECT_GE(near_mean, rest_mean - 0.02) << "near " << near_mean << ", rest " << rest_mean;
+}
+
+}  // namespace parallel_partition_test
