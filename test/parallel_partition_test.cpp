@@ -270,7 +270,16 @@ TEST(Partitioned_adapt, TetsNearFormerCutsAreAsGoodAsTheRest) {
   adapt_partitioned(mesh, Analytic_metric_field(test_field), p);
   const Analytic_metric_field field(test_field);
   const Remeshing_context<Tet_mesh_3, Analytic_metric_field<Metric_3 (*)(const Vector_3&)>> ctx(mesh, field);
-  // Two layers of tets: twice the largest tet extent along x near the cut.
+  // Two layers of tets: twice the median tet extent along x, from the cut.
+  std::vector<double> extents;
+  for (Index t = 0; t < mesh.tet_capacity(); ++t) {
+    if (!mesh.is_tet_alive(t)) continue;
+    double lo = 1e300, hi = -1e300;
+    for (Index v : mesh.tet_vertices(t)) lo = std::min(lo, mesh.point(v)[0]), hi = std::max(hi, mesh.point(v)[0]);
+    extents.push_back(hi - lo);
+  }
+  std::nth_element(extents.begin(), extents.begin() + extents.size() / 2, extents.end());
+  const double reach = 2.0 * extents[extents.size() / 2];
   double near_min = 1.0, rest_min = 1.0, near_sum = 0.0, rest_sum = 0.0;
   std::size_t near_n = 0, rest_n = 0;
   for (Index t = 0; t < mesh.tet_capacity(); ++t) {
@@ -278,7 +287,6 @@ TEST(Partitioned_adapt, TetsNearFormerCutsAreAsGoodAsTheRest) {
     const auto& tv = mesh.tet_vertices(t);
     double lo = 1e300, hi = -1e300;
     for (Index v : tv) lo = std::min(lo, mesh.point(v)[0]), hi = std::max(hi, mesh.point(v)[0]);
-    const double reach = 2.0 * (hi - lo);
     bool near = false;
     for (const auto& [a, b] : cut_ranges) near = near || (hi >= a - reach && lo <= b + reach);
     const double q = ctx.tet_quality(t);

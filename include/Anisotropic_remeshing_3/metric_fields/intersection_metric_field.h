@@ -6,10 +6,19 @@
 #define ANISOTROPIC_REMESHING_3_METRIC_FIELDS_INTERSECTION_METRIC_FIELD_H
 
 #include <Anisotropic_remeshing_3/concepts.h>
+#include <Anisotropic_remeshing_3/metric_fields/background_metric_field.h>
+
+#include <type_traits>
 
 #include <span>
 
 namespace Anisotropic_remeshing_3 {
+
+/// How an intersection holds a field: a Background_metric_field by value (a
+/// cheap copy of shared, read-only state plus its own walk hint, so a copy of
+/// the intersection can interpolate on another thread), any other by reference.
+template <class F>
+using Intersection_member = std::conditional_t<std::is_same_v<F, Background_metric_field>, F, const F&>;
 
 /// M(x) = M1(x) ∩ M2(x). At new points each field answers on its own terms
 /// (analytic fields evaluate, discrete ones interpolate their own vertex
@@ -30,8 +39,8 @@ class Intersection_metric_field {
   }
 
  private:
-  const Field1& f1_;
-  const Field2& f2_;
+  Intersection_member<Field1> f1_;
+  Intersection_member<Field2> f2_;
 };
 
 }  // namespace Anisotropic_remeshing_3

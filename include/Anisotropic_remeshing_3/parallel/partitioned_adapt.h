@@ -24,6 +24,7 @@
 #include <Anisotropic_remeshing_3/adapt.h>
 #include <Anisotropic_remeshing_3/metric_fields/background_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/gradation.h>
+#include <Anisotropic_remeshing_3/metric_fields/intersection_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/vertex_metric_field.h>
 #include <Anisotropic_remeshing_3/parallel/partition.h>
 
@@ -63,6 +64,9 @@ struct Partition_parameters {
 /// per-copy mutable state (a walk hint) must not be shared by threads.
 template <class Field>
 inline constexpr bool field_copied_per_part = std::is_same_v<Field, Background_metric_field>;
+template <Metric_field_3 F1, Metric_field_3 F2>
+inline constexpr bool field_copied_per_part<Intersection_metric_field<F1, F2>> =
+    std::is_same_v<F1, Background_metric_field> || std::is_same_v<F2, Background_metric_field>;
 
 namespace parallel_detail {
 
