@@ -260,17 +260,17 @@ TEST(Partitioned_adapt, TetsNearFormerCutsAreAsGoodAsTheRest) {
       if (n == invalid_index || part_of[n] <= part_of[t]) continue;
       const auto& f = tet_face_vertices[i];
       auto& r = cut_ranges[std::size_t(part_of[t])];
-      for (int c = 0; c < 3; ++c) {
-        const double x = mesh.point(mesh.tet_vertices(t)[f[c]])[0];
-        r.first = std::min(r.first, x), r.second = std::max(r.second, x);
-      }
+      double x = 0.0;  // the cut face's centroid
+      for (int c = 0; c < 3; ++c) x += mesh.point(mesh.tet_vertices(t)[f[c]])[0] / 3.0;
+      r.first = std::min(r.first, x), r.second = std::max(r.second, x);
     }
   Adapt_parameters p = partitioned_parameters(2);
   p.parts = 2;
   adapt_partitioned(mesh, Analytic_metric_field(test_field), p);
   const Analytic_metric_field field(test_field);
   const Remeshing_context<Tet_mesh_3, Analytic_metric_field<Metric_3 (*)(const Vector_3&)>> ctx(mesh, field);
-  // Two layers of tets: twice the median tet extent along x, from the cut.
+  // Two layers of tets (centroids about half an extent apart): the median
+  // tet extent along x, from the cut's face centroids to the tet centroids.
   std::vector<double> extents;
   for (Index t = 0; t < mesh.tet_capacity(); ++t) {
     if (!mesh.is_tet_alive(t)) continue;
@@ -279,22 +279,21 @@ TEST(Partitioned_adapt, TetsNearFormerCutsAreAsGoodAsTheRest) {
     extents.push_back(hi - lo);
   }
   std::nth_element(extents.begin(), extents.begin() + extents.size() / 2, extents.end());
-  const double reach = 2.0 * extents[extents.size() / 2];
+  const double reach = extents[extents.size() / 2];
   double near_min = 1.0, rest_min = 1.0, near_sum = 0.0, rest_sum = 0.0;
   std::size_t near_n = 0, rest_n = 0;
   for (Index t = 0; t < mesh.tet_capacity(); ++t) {
     if (!mesh.is_tet_alive(t)) continue;
     const auto& tv = mesh.tet_vertices(t);
-    double lo = 1e300, hi = -1e300;
-    for (Index v : tv) lo = std::min(lo, mesh.point(v)[0]), hi = std::max(hi, mesh.point(v)[0]);
+    const double x = 0.25 * (mesh.point(tv[0])[0] + mesh.point(tv[1])[0] + mesh.point(tv[2])[0] + mesh.point(tv[3])[0]);
     bool near = false;
-    for (const auto& [a, b] : cut_ranges) near = near || (hi >= a - reach && lo <= b + reach);
+    for (const auto& [a, b] : cut_ranges) near = near || (x >= a - reach && x <= b + reach);
     const double q = ctx.tet_quality(t);
     if (near) near_min = std::min(near_min, q), near_sum += q, ++near_n;
     else rest_min = std::min(rest_min, q), rest_sum += q, ++rest_n;
   }
   ASSERT_GT(near_n, 100u);
-  ASSERT_GT(rest_n, 100u);
+  ASSERT_GT(rest_n, 100u) << "cut x in [" << cut_ranges[0].first << ", " << cut_ranges[0].second << "], reach " << reach;
   const double near_mean = near_sum / double(near_n), rest_mean = rest_sum / double(rest_n);
   EXPECT_GE(near_min, rest_min - 0.05) << "near " << near_min << ", rest " << rest_min;
   EXPECT_GE(near_mean, rest_mean - 0.02) << "near " << near_mean << ", rest " << rest_mean;
