@@ -79,7 +79,7 @@ struct Adapt_parameters {
   /// no projection). Interior edges between frozen vertices may still be split
   /// or swapped. The parallel driver freezes part interfaces this way
   /// (parallel/partition.h), boundary layers their layers.
-  std::vector<int> frozen_patches;
+  std::vector<int> frozen_patches{};
   /// Threads of the partitioned driver (parallel/partitioned_adapt.h; 0: all
   /// cores). adapt() itself is serial. The parts depend on the mesh only, so
   /// the result does not depend on this number.

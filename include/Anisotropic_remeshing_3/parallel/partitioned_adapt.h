@@ -53,7 +53,11 @@ struct Partition_parameters {
   /// size from the volume and the tet count): thinner slabs would leave
   /// their whole width near a cut, for round 2 to redo.
   double min_slab_tets = 8.0;
-  int band_layers = 2;   ///< layers of tets (through faces) around the balls of the last round's cut vertices (rounds >= 2)
+  /// Layers of tets (through faces) around the balls of the last round's cut
+  /// vertices (rounds >= 2). Measured on the test's 8-grid (2 parts): worst
+  /// quality 0.41 with 2 layers, 0.57 with 4, 0.52 with 8; the rest of that
+  /// mesh 0.52.
+  int band_layers = 4;
   /// Rounds at most (1: the first only). Two suffice: every face frozen in
   /// round 2 (the bands' cuts) was free in round 1, every face frozen in
   /// round 1 is inside a band in round 2.
