@@ -129,6 +129,7 @@ printf 'patch 1 hmax=-0.1\n' > in/value.par
 printf 'patch wall hmax=0.1\n' > in/unknown-patch.par
 printf 'patch 1 hmax=0.5\npatch 1 hmin=0.1\n' > in/twice.par
 printf 'patch 2 hausd=0.01\n' > in/hausd.par
+printf 'patch 1 hmax=0.5\n' > in/good.par
 
 # Solutions at the 64 vertices of in/cube.mesh.
 sol() {  # sol NAME TYPE COUNT VALUE...: COUNT lines of the given values
@@ -265,6 +266,7 @@ bad in/keyword.par          "in/keyword\.par: line 2: expected 'patch' or 'subdo
 bad in/value.par            'in/value\.par: line 1: hmax: expected a positive number, got .-0\.1.' -- adapt in/tet.mesh --local-parameters in/value.par -o out/x.mesh
 bad in/unknown-patch.par    "in/unknown-patch\.par: line 1: no patch named 'wall' in in/tet\.mesh; its patches: 1, 2, 3, 4" -- adapt in/tet.mesh --local-parameters in/unknown-patch.par -o out/x.mesh
 bad in/twice.par            "in/twice\.par: line 2: patch '1' is already given on line 1" -- adapt in/tet.mesh --local-parameters in/twice.par -o out/x.mesh
+bad --parts                 '--local-parameters and --parts 2: the local sizes are looked up on the input mesh' -- adapt in/tet.mesh --local-parameters in/good.par --parts 2 -o out/x.mesh
 bad in/hausd.par            'in/hausd\.par: hausd is given for some patches: it needs --hausd' -- adapt in/tet.mesh --local-parameters in/hausd.par -o out/x.mesh
 bad in/missing.par          'in/missing\.par: cannot open the local parameter file' -- adapt in/tet.mesh --local-parameters in/missing.par -o out/x.mesh
 # Solutions (metrics) for in/cube.mesh.

@@ -677,7 +677,7 @@ int run_adapt(const Arguments& a) {
   p.validate_each_pass = a.has("--validate-each-pass");
   p.profile = a.has("--profile");
   p.threads = a.integer("--threads", 0, 0);  // 0: all cores
-  p.parts = a.integer("--parts", 0, 0);      // 0: from the mesh and metric size; 1: one part (the serial engine)
+  p.parts = a.integer("--parts", 1, 0);      // 1 (default): the serial engine; 0: from the mesh and metric size
   p.keep_boundary = a.has("--nosurf");
   const std::string geometry_path = a.get("--geometry");
   if (a.has("--geometry") && geometry_path.empty()) throw Usage_error{"--geometry needs a file name"};
@@ -757,6 +757,9 @@ int run_adapt(const Arguments& a) {
   // --local-parameters FILE: parsed before the mesh is read (a bad file fails fast).
   const std::string local_path = a.get("--local-parameters");
   if (a.has("--local-parameters") && local_path.empty()) throw Usage_error{"--local-parameters needs a file name"};
+  if (a.has("--local-parameters") && p.parts != 1)
+    throw Usage_error{"--local-parameters and --parts " + a.get("--parts") +
+                      ": the local sizes are looked up on the input mesh, which a part is not; give one of them"};
   std::optional<io::Local_parameter_file> local_file;
   if (!local_path.empty()) local_file = io::read_local_parameters(local_path);
 
@@ -1303,10 +1306,10 @@ std::vector<Command> commands() {
            {{"--field"}, Arity::value, "SOL", "solution fields at the input vertices to carry along (linear interpolation)"},
            {{"--field-output"}, Arity::value, "FILE", "where the carried fields go (.sol/.solb), at the output vertices"},
            {{"--quiet", "-q"}, Arity::flag, "", "no progress lines (the final statistics are still printed)"},
-           {{"--threads"}, Arity::value, "N", "threads (default 0: all cores). A large mesh is adapted by parts, chosen from\n"
-                                              "the mesh and the metric only: N changes the time, never the mesh (doc/parallel.md)"},
-           {{"--parts"}, Arity::value, "K", "parts of the first round (default 0: from the mesh and metric size only; 1: no parts,\n"
-                                            "the serial engine)"},
+           {{"--threads"}, Arity::value, "N", "threads for the parts of --parts (default 0: all cores): N changes the time,\n"
+                                              "never the mesh (doc/parallel.md)"},
+           {{"--parts"}, Arity::value, "K", "parts of the first round (default 1: no parts, the serial engine; 0: from the mesh\n"
+                                            "and metric size only; experimental: the worst tet is below the serial one's)"},
            {{"--overwrite"}, Arity::flag, "", "allow an output to be the same file as an input"},
            {{"--validate-each-pass"}, Arity::flag, "", "run the full validity check after every pass (slow)"},
            {{"--profile"}, Arity::flag, "", "time per phase (metric, collapse, split, swap, smooth, gradation, projection, validity), printed and in --json"},

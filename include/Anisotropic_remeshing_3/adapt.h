@@ -85,9 +85,11 @@ struct Adapt_parameters {
   /// cores). adapt() itself is serial. The parts depend on the mesh only, so
   /// the result does not depend on this number.
   int threads = 0;
-  /// Parts of the partitioned driver: 0 from the mesh and metric size only
-  /// (never from `threads`), 1 serial.
-  int parts = 0;
+  /// Parts of the partitioned driver: 1 (the default) the serial engine, no
+  /// parts; 0 from the mesh and metric size only (never from `threads`); K > 1
+  /// that many. The default stays serial while a partitioned run's worst tet
+  /// is below the serial one's (doc/parallel.md: ×4 step 0.236 against 0.439).
+  int parts = 1;
   double convergence_ratio = 1e-3;  ///< stop size passes when splits + collapses ≤ this × vertices
   /// Growth guard: stop growing (no more size passes, no splits after) once
   /// the mesh has more than this × the vertices its metric's complexity
