@@ -20,8 +20,15 @@ targets=(${TARGETS:-medit_mesh medit_meshb medit_sol medit_solb gmsh_ascii gmsh_
 
 command -v clang++ >/dev/null || { echo "fuzz: clang++ not found (scripts/install-deps.sh installs clang)" >&2; exit 1; }
 
+# Ninja when it is there and the folder is not a Makefile build already: with
+# Make, `cmake --build --target A B ...` builds the targets one after another
+# (13 one-source targets: about 235 s at -j2 in CI); Ninja builds them side by side.
+generator=()
+if command -v ninja >/dev/null && [[ ! -f "$build_dir/Makefile" ]]; then
+  generator=(-G Ninja)
+fi
 echo "==== configure $build_dir/ (clang++, libFuzzer + ASan + UBSan) ===="
-cmake -S . -B "$build_dir" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+cmake -S . -B "$build_dir" "${generator[@]}" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DAR3_BUILD_FUZZERS=ON \
   -DAR3_BUILD_TESTS=OFF -DAR3_BUILD_TOOLS=OFF -DAR3_BUILD_EXAMPLES=OFF >/dev/null
 echo "==== build ($build_dir/, -j$jobs) ===="
