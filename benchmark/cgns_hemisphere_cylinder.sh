@@ -37,11 +37,7 @@ out=$(realpath "$out")
 make_work_dir
 cd "$work"
 
-# The file's physical surfaces 1-5 have no names: name them after their CAD
-# faces (found from the triangles' positions: r = 100, y = 0, x = 10,
-# cylinder r = 0.5, nose sphere) in a $PhysicalNames section of a copy.
-sed '/^\$EndMeshFormat/a $PhysicalNames\n5\n2 1 "farfield"\n2 2 "symmetry"\n2 3 "outflow"\n2 4 "body_cylinder"\n2 5 "body_nose"\n$EndPhysicalNames' \
-  "$data/hsc-gmsh-26.msh" > named.msh
+named_hemisphere_cylinder "$data" named.msh
 "$ar3" convert named.msh in.cgns | tee "$out/convert.log"
 "$ar3" convert in.cgns in.mesh >/dev/null
 # f = x + 2y + 3z at the vertices of in.mesh, as a Medit .sol

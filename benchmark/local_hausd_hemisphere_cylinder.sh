@@ -41,8 +41,7 @@ out=$(realpath "$out")
 make_work_dir
 cd "$work"
 
-sed '/^\$EndMeshFormat/a $PhysicalNames\n5\n2 1 "farfield"\n2 2 "symmetry"\n2 3 "outflow"\n2 4 "body_cylinder"\n2 5 "body_nose"\n$EndPhysicalNames' \
-  "$data/hsc-gmsh-26.msh" > named.msh
+named_hemisphere_cylinder "$data" named.msh
 "$ar3" convert named.msh in.cgns >/dev/null
 fine=$(awk -v d="$hausd" 'BEGIN { printf "%g", d / 10 }')
 coarse=$(awk -v d="$hausd" 'BEGIN { printf "%g", d * 10 }')
