@@ -20,9 +20,8 @@ targets=(${TARGETS:-medit_mesh medit_meshb medit_sol medit_solb gmsh_ascii gmsh_
 
 command -v clang++ >/dev/null || { echo "fuzz: clang++ not found (scripts/install-deps.sh installs clang)" >&2; exit 1; }
 
-# Ninja when it is there and the folder is not a Makefile build already: with
-# Make, `cmake --build --target A B ...` builds the targets one after another
-# (13 one-source targets: about 235 s at -j2 in CI); Ninja builds them side by side.
+# Ninja when it is there and the folder is not a Makefile build already (the
+# same build either way now that all targets are one program, fuzz_all).
 generator=()
 if command -v ninja >/dev/null && [[ ! -f "$build_dir/Makefile" ]]; then
   generator=(-G Ninja)
@@ -32,7 +31,8 @@ cmake -S . -B "$build_dir" "${generator[@]}" -DCMAKE_CXX_COMPILER=clang++ -DCMAK
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DAR3_BUILD_FUZZERS=ON \
   -DAR3_BUILD_TESTS=OFF -DAR3_BUILD_TOOLS=OFF -DAR3_BUILD_EXAMPLES=OFF >/dev/null
 echo "==== build ($build_dir/, -j$jobs) ===="
-cmake --build "$build_dir" -j "$jobs" --target "${targets[@]/#/fuzz_}"
+# fuzz_all: one program for every target (fuzz_<target> links to it).
+cmake --build "$build_dir" -j "$jobs" --target fuzz_all
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:symbolize=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}

@@ -26,6 +26,7 @@
 #include <Anisotropic_remeshing_3/io/read_write.h>
 #include <Anisotropic_remeshing_3/io/vtu.h>
 #include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
+#include <Anisotropic_remeshing_3/metric_fields/any_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/background_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/boundary_layer_metric.h>
 #include <Anisotropic_remeshing_3/metric_fields/gradation.h>
@@ -41,6 +42,7 @@
 #include <Anisotropic_remeshing_3/progress.h>
 #include <Anisotropic_remeshing_3/solution_interpolation.h>
 #include <Anisotropic_remeshing_3/statistics.h>
+#include <Anisotropic_remeshing_3/text_format.h>
 #include <Anisotropic_remeshing_3/validity.h>
 
 #include <algorithm>
@@ -127,11 +129,7 @@ struct Arguments {
   }
 };
 
-std::string lower_extension(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return ext;
-}
+using ar3::text_format::lower_extension;
 
 bool looks_like_mesh_or_solution(const std::string& s) {
   const std::string ext = lower_extension(s);
@@ -343,22 +341,7 @@ void check_output_folder(const std::string& path) {
                      (fs::exists(parent, ec) ? " is not a folder" : ": the folder does not exist"));
 }
 
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      out += b;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
+using ar3::text_format::json_string;
 
 // ============================================================================
 // The commands
@@ -912,6 +895,8 @@ int run_adapt(const Arguments& a) {
   if (!(max_elements > 0.0)) throw Usage_error{"--max-elements: expected a positive number, got " + a.get("--max-elements")};
   p.max_vertex_ratio = a.real("--max-vertex-ratio", 4.0);
   if (!(p.max_vertex_ratio >= 0.0)) throw Usage_error{"--max-vertex-ratio: expected a number >= 0 (0: no guard)"};
+  // The field is chosen at run time; Any_metric_field_3 instantiates the
+  // engine once for all of them (and once more with local parameters).
   auto run_field = [&](const auto& field, int n, const ar3::Adapt_parameters& p) {
     const ar3::Bounded_metric_field bounded(field, p.hmin, p.hmax, p.max_anisotropy);
     std::vector<ar3::Metric_3> m(input.points.size());
@@ -932,28 +917,29 @@ int run_adapt(const Arguments& a) {
     if (!quiet) std::cout << ar3::pass_line_header(cycles > 1) << "\n";
     reports = ar3::adapt_cycles(mesh, field, p, n, cb, &final_metrics, fields);
   };
-  auto run = [&](const auto& field, int n) {
+  auto run = [&](const ar3::Any_metric_field_3& field, int n) {
     if (!local) return run_field(field, n, p);
     local->hmin = p.hmin, local->hmax = p.hmax;  // as set by now (--hausd gives hmax a default)
     ar3::Adapt_parameters unbounded = p;  // the global bounds are in *local
     unbounded.hmin = 0.0, unbounded.hmax = std::numeric_limits<double>::infinity();
     run_field(ar3::Local_size_field(field, mesh, *local), n, unbounded);
   };
+  using Any = ar3::Any_metric_field_3;
   if (bl_field && solution_field) {
-    run(ar3::Intersection_metric_field(*bl_field, *solution_field), 1);
+    run(Any(ar3::Intersection_metric_field(*bl_field, *solution_field)), 1);
   } else if (bl_field) {
-    run(*bl_field, cycles);
+    run(Any(std::cref(*bl_field)), cycles);
   } else if (solution_field) {
-    run(*solution_field, 1);
+    run(Any(*solution_field), 1);  // a copy: its own walk hint
   } else if (!source.ugawg_case.empty() && surface_field) {
     const auto volume = analytic_metric(source);
-    run(ar3::Intersection_metric_field(volume, *surface_field), cycles);
+    run(Any(ar3::Intersection_metric_field(volume, *surface_field)), cycles);
   } else if (!source.ugawg_case.empty()) {
-    run(analytic_metric(source), cycles);
+    run(Any(analytic_metric(source)), cycles);
   } else if (surface_field) {
-    run(*surface_field, cycles);
+    run(Any(*surface_field), cycles);
   } else {
-    run(ar3::Analytic_metric_field([](const ar3::Vector_3&) { return ar3::Metric_3(); }), cycles);
+    run(Any(ar3::Analytic_metric_field([](const ar3::Vector_3&) { return ar3::Metric_3(); })), cycles);
   }
   if (!quiet)
     for (const auto& r : reports)

@@ -18,6 +18,7 @@
 #include <Anisotropic_remeshing_3/io/atomic_file.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
 #include <Anisotropic_remeshing_3/statistics.h>
+#include <Anisotropic_remeshing_3/text_format.h>
 
 #include <algorithm>
 #include <array>
@@ -176,20 +177,7 @@ inline std::string label(double x) {
 }
 
 /// The text with &, <, >, " and ' escaped for XML.
-inline std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+inline std::string escape(const std::string& s) { return Anisotropic_remeshing_3::text_format::xml_escape(s); }
 
 /// A "nice" tick step (1, 2 or 5 times a power of ten) giving about `count` ticks over `range`.
 inline double tick_step(double range, int count = 5) {

@@ -24,6 +24,7 @@
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
 #include <Anisotropic_remeshing_3/parallel/partitioned_adapt.h>
+#include <Anisotropic_remeshing_3/text_format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -60,10 +61,7 @@ inline std::string format(const char* fmt, auto... args) {
 
 /// A JSON number: non-finite values (a worst quality of an empty mesh, an
 /// infinite hmax) are not numbers in JSON, so they become null.
-inline std::string json_number(double x) {
-  if (!std::isfinite(x)) return "null";
-  return format("%.17g", x);
-}
+using Anisotropic_remeshing_3::text_format::json_number;
 
 inline std::string json_counts(const Operation_counts& c) {
   return "{\"splits\": " + std::to_string(c.splits) + ", \"collapses\": " + std::to_string(c.collapses) +

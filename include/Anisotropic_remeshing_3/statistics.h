@@ -17,6 +17,7 @@
 #include <Anisotropic_remeshing_3/Metric_3.h>
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
+#include <Anisotropic_remeshing_3/text_format.h>
 
 #include <algorithm>
 #include <array>
@@ -417,14 +418,7 @@ inline std::string format_statistics(const Mesh_statistics& s) {
 
 namespace statistics_detail {
 
-/// The shortest decimal text that reads back to exactly x (at most 17
-/// significant digits); JSON has no NaN or infinity, so those become null.
-inline std::string json_number(double x) {
-  if (!std::isfinite(x)) return "null";
-  char text[32];
-  const auto r = std::to_chars(text, text + sizeof text, x);
-  return std::string(text, r.ptr);
-}
+using Anisotropic_remeshing_3::text_format::json_number;
 
 template <std::size_t N>
 std::string json_counts(const std::array<std::size_t, N>& counts) {

@@ -59,6 +59,7 @@
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/geometry/analytic_surface_3.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
+#include <Anisotropic_remeshing_3/text_format.h>
 
 // OpenCASCADE defines a function-like macro Handle(T), which breaks CGAL
 // headers included after it: the CGAL headers the library uses come first
@@ -159,11 +160,7 @@ inline Vector_3 vec(const gp_Dir& d) { return {d.X(), d.Y(), d.Z()}; }
 inline Vector_3 vec(const gp_Vec& d) { return {d.X(), d.Y(), d.Z()}; }
 inline gp_Pnt pnt(const Vector_3& p) { return gp_Pnt(p[0], p[1], p[2]); }
 
-inline std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return ext;
-}
+using Anisotropic_remeshing_3::text_format::lower_extension;
 
 /// Collects what OpenCASCADE says while reading (instead of its printing to stdout).
 class Collecting_printer : public Message_Printer {

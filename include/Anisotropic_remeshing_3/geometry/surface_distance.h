@@ -25,6 +25,7 @@
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/geometry/analytic_surface_3.h>  // Surface_geometry_3, Surface_projection
 #include <Anisotropic_remeshing_3/mesh_data.h>
+#include <Anisotropic_remeshing_3/text_format.h>
 
 #include <algorithm>
 #include <array>
@@ -96,13 +97,7 @@ inline void merge(Distance_summary& into, const Distance_summary& s) {
   into.count = n;
 }
 
-/// The shortest decimal text that reads back to exactly x; null for NaN and Inf.
-inline std::string json_number(double x) {
-  if (!std::isfinite(x)) return "null";
-  char text[32];
-  const auto r = std::to_chars(text, text + sizeof text, x);
-  return std::string(text, r.ptr);
-}
+using Anisotropic_remeshing_3::text_format::json_number;
 
 /// x in %.3e, for the text report.
 inline std::string short_number(double x) {

@@ -31,6 +31,7 @@
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/io/atomic_file.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
+#include <Anisotropic_remeshing_3/text_format.h>
 
 #include <algorithm>
 #include <array>
@@ -87,12 +88,7 @@ inline bool is_blank(char c) {
   return c == ' ' || c == '\n' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
 }
 
-/// Lower-case extension with its dot (".meshb"), "" when there is none.
-inline std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
+using Anisotropic_remeshing_3::text_format::lower_extension;
 
 /// A token shown in an error message: quoted, cut after 40 characters,
 /// unprintable bytes as \xNN (binary garbage must not wreck the terminal).

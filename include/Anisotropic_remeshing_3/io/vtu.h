@@ -26,6 +26,7 @@
 #include <Anisotropic_remeshing_3/io/atomic_file.h>
 #include <Anisotropic_remeshing_3/io/medit.h>  // check_writable
 #include <Anisotropic_remeshing_3/mesh_data.h>
+#include <Anisotropic_remeshing_3/text_format.h>
 
 #include <algorithm>
 #include <array>
@@ -54,19 +55,7 @@ struct Vtu_options {
 
 namespace detail {
 
-inline std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+using Anisotropic_remeshing_3::text_format::xml_escape;
 
 /// One DataArray: its XML attributes and a function writing its values.
 struct Vtu_array {

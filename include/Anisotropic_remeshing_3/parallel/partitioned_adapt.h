@@ -65,9 +65,12 @@ struct Partition_parameters {
 };
 
 /// Whether the driver gives each part a copy of the field: fields with
-/// per-copy mutable state (a walk hint) must not be shared by threads.
+/// per-copy mutable state (a walk hint) must not be shared by threads; a
+/// field type may ask for it by a member `static constexpr bool
+/// copied_per_part = true` (Any_metric_field_3, which may hold any field).
 template <class Field>
-inline constexpr bool field_copied_per_part = std::is_same_v<Field, Background_metric_field>;
+inline constexpr bool field_copied_per_part =
+    std::is_same_v<Field, Background_metric_field> || requires { requires Field::copied_per_part; };
 template <Metric_field_3 F1, Metric_field_3 F2>
 inline constexpr bool field_copied_per_part<Intersection_metric_field<F1, F2>> =
     std::is_same_v<F1, Background_metric_field> || std::is_same_v<F2, Background_metric_field>;
