@@ -66,8 +66,16 @@ r = {"run": name, "threads": int(threads), "parts": int(parts), "repetition": in
      "valid_by_ar3_check": valid == "true", "unit_share": st["edge_length"]["unit_share"],
      "quality_min": st["quality"]["min"], "quality_mean": st["quality"]["mean"], "uptime_before": load.strip(),
      "rounds": cycle.get("rounds", []), "statistics": st}
+# The critical-path model: the run's wall time with each round's parts replaced
+# by its longest part (what free cores would give; the machine may be shared).
+rounds = r["rounds"]
+if rounds:
+    r["parts_cpu_seconds"] = sum(x["part_seconds_sum"] for x in rounds)
+    r["critical_path_seconds"] = wall - sum(x["adapt_seconds"] for x in rounds) + sum(x["part_seconds_max"] for x in rounds)
+    r["serial_seconds_outside_parts"] = wall - sum(x["adapt_seconds"] for x in rounds)
 json.dump(r, open(dest, "w"), indent=1)
-print(f'{name} threads {threads} parts {parts} #{k}: {tets} tets {wall:7.2f} s (cpu {cpu:7.2f} s) {rss / 1024:7.1f} MB '
+cp = f' critical path {r["critical_path_seconds"]:.2f} s' if rounds else ''
+print(f'{name} threads {threads} parts {parts} #{k}: {tets} tets {wall:7.2f} s (cpu {cpu:7.2f} s{cp}) {rss / 1024:7.1f} MB '
       f'unit {100 * r["unit_share"]:6.2f} % qmin {r["quality_min"]:.3f} qmean {r["quality_mean"]:.3f} valid {valid} | {load.strip()}')
 PY
 }
@@ -96,6 +104,8 @@ for (name, threads, parts), rs in sorted(groups.items()):
                  "peak_rss_mb": max(r["peak_rss_mb"] for r in rs), "tets": rs[0]["tets"],
                  "unit_share": rs[0]["unit_share"], "quality_min": rs[0]["quality_min"], "quality_mean": rs[0]["quality_mean"],
                  "valid": all(r["valid_by_ar3_check"] for r in rs),
+                 "cpu_seconds_median": statistics.median(r["cpu_seconds"] for r in rs),
+                 "critical_path_seconds_median": statistics.median(r.get("critical_path_seconds", r["wall_seconds"]) for r in rs),
                  "same_mesh_every_repetition": len({(r["tets"], r["quality_min"]) for r in rs}) == 1})
 summary = {"rows": rows}
 for name in {r["run"] for r in rows}:
@@ -104,10 +114,15 @@ for name in {r["run"] for r in rows}:
         summary[f"{name}_speedup_2_over_1_threads"] = by[(1, 0)]["wall_seconds_median"] / by[(2, 0)]["wall_seconds_median"]
     if (1, 1) in by and (2, 0) in by:
         summary[f"{name}_speedup_2_threads_over_serial_engine"] = by[(1, 1)]["wall_seconds_median"] / by[(2, 0)]["wall_seconds_median"]
+    if (1, 0) in by:  # the model: 1-thread wall over its critical path (free cores)
+        summary[f"{name}_model_speedup_over_1_thread"] = by[(1, 0)]["wall_seconds_median"] / by[(1, 0)]["critical_path_seconds_median"]
+    if (1, 0) in by and (1, 1) in by:
+        summary[f"{name}_model_speedup_over_serial_engine"] = by[(1, 1)]["wall_seconds_median"] / by[(1, 0)]["critical_path_seconds_median"]
 json.dump(summary, open(os.path.join(out, "summary.json"), "w"), indent=1)
-print("| case | threads | parts | median wall s | tets | unit % | min Q | mean Q | peak MB | valid |")
+print("| case | threads | parts | median wall s | CPU s | critical path s | tets | unit % | min Q | mean Q | peak MB | valid |")
 for r in rows:
-    print(f'| {r["run"]} | {r["threads"]} | {"auto" if r["parts"] == 0 else r["parts"]} | {r["wall_seconds_median"]:.2f} | {r["tets"]} | '
+    print(f'| {r["run"]} | {r["threads"]} | {"auto" if r["parts"] == 0 else r["parts"]} | {r["wall_seconds_median"]:.2f} | '
+          f'{r["cpu_seconds_median"]:.2f} | {r["critical_path_seconds_median"]:.2f} | {r["tets"]} | '
           f'{100 * r["unit_share"]:.2f} | {r["quality_min"]:.3f} | {r["quality_mean"]:.3f} | {r["peak_rss_mb"]:.0f} | {r["valid"]} |')
 for k, v in summary.items():
     if k != "rows": print(f"{k}: {v:.3f}")

@@ -299,4 +299,98 @@ TEST(Partitioned_adapt, TetsNearFormerCutsAreAsGoodAsTheRest) {
   EXPECT_GE(near_mean, rest_mean - 0.02) << "near " << near_mean << ", rest " << rest_mean;
 }
 
+TEST(Mesh_parts, SplitLargePartsBisectsTheBandsOnlyAndKeepsTheRestLast) {
+  const Tet_mesh_3 mesh(make_grid(grid(5)));
+  const std::vector<double> weight(mesh.tet_capacity(), 1.0);
+  std::vector<int> part = slab_partition(mesh, weight, 3);  // parts 0, 1 "bands", 2 the rest
+  std::vector<std::size_t> before(3, 0);
+  for (Index t = 0; t < mesh.tet_capacity(); ++t)
+    if (mesh.is_tet_alive(t)) ++before[std::size_t(part[t])];
+  const std::size_t max_tets = before[0] / 3;
+  std::vector<int> split = part;
+  const int n = split_large_parts(mesh, split, 3, 2, max_tets);
+  ASSERT_GE(n, 1 + 2 * 4);  // each band of ~3 × max_tets: 4 pieces at least (bisection), plus the rest
+  std::vector<std::size_t> size(std::size_t(n), 0);
+  for (Index t = 0; t < mesh.tet_capacity(); ++t) {
+    if (!mesh.is_tet_alive(t)) continue;
+    ASSERT_GE(split[t], 0);
+    ASSERT_LT(split[t], n);
+    ++size[std::size_t(split[t])];
+    EXPECT_EQ(split[t] == n - 1, part[t] == 2) << "the rest must stay whole and last";
+  }
+  for (int k = 0; k + 1 < n; ++k) {
+    EXPECT_LE(size[std::size_t(k)], max_tets);
+    EXPECT_GT(size[std::size_t(k)], max_tets / 3);
+  }
+  EXPECT_EQ(size.back(), before[2]);
+  std::vector<int> again = part;
+  EXPECT_EQ(split_large_parts(mesh, again, 3, 2, max_tets), n);
+  EXPECT_EQ(again, split);
+}
+
+TEST(Partitioned_adapt, CutRefinedBeforeTheFirstRound) {
+  Tet_mesh_3 mesh(make_grid(grid(4)));
+  std::vector<Metric_3> metrics = vertex_metrics(mesh);
+  const std::vector<double> weight(mesh.tet_capacity(), 1.0);
+  std::vector<int> part = slab_partition(mesh, weight, 2);
+  const Analytic_metric_field field(test_field);
+  auto cut_lengths = [&](double& longest) {
+    const Vertex_metric_field vf(metrics);
+    const Remeshing_context<Tet_mesh_3, Vertex_metric_field> ctx(mesh, vf);
+    std::size_t n = 0;
+    longest = 0.0;
+    for (Index t = 0; t < mesh.tet_capacity(); ++t) {
+      if (!mesh.is_tet_alive(t)) continue;
+      for (int i = 0; i < 4; ++i) {
+        const Index o = mesh.neighbor(t, i);
+        if (o == invalid_index || part[o] == part[t]) continue;
+        const auto& f = tet_face_vertices[i];
+        const auto& tv = mesh.tet_vertices(t);
+        for (int e = 0; e < 3; ++e) longest = std::max(longest, ctx.edge_length(tv[f[e]], tv[f[(e + 1) % 3]]));
+        ++n;
+      }
+    }
+    return n;
+  };
+  double longest_before = 0.0, longest_after = 0.0;
+  const std::size_t faces_before = cut_lengths(longest_before);
+  ASSERT_GT(longest_before, 2.0);
+  const std::size_t splits =
+      parallel_detail::refine_cut(mesh, part, metrics, nullptr, field, std::sqrt(2.0), 8, nullptr, nullptr);
+  EXPECT_GT(splits, 50u);
+  ASSERT_EQ(part.size(), mesh.tet_capacity());
+  for (Index t = 0; t < mesh.tet_capacity(); ++t)
+    if (mesh.is_tet_alive(t)) {
+      EXPECT_TRUE(part[t] == 0 || part[t] == 1);
+    }
+  const std::size_t faces_after = cut_lengths(longest_after);
+  EXPECT_GT(faces_after, 2 * faces_before);
+  EXPECT_LT(longest_after, 0.75 * longest_before);
+  EXPECT_TRUE(valid_by_oracle(mesh.to_mesh_data()));
+  EXPECT_TRUE(consistent(mesh));
+  for (Index v = 0; v < mesh.vertex_capacity(); ++v)  // new vertices carry the field's metric
+    if (mesh.is_vertex_alive(v)) {
+      EXPECT_TRUE(std::isfinite(metrics[v].determinant()));
+      EXPECT_GT(metrics[v].determinant(), 0.0);
+    }
+}
+
+TEST(Partitioned_adapt, SplitBandsGiveARoundThreeAndTheSameMeshOnOneAndTwoThreads) {
+  Partition_parameters q;
+  q.band_piece_tets = 1500;  // the test's band is a few thousand tets: bisect it
+  Tet_mesh_3 a(make_grid(grid(4))), b(make_grid(grid(4)));
+  Adapt_parameters p = partitioned_parameters(1);
+  p.parts = 2;
+  p.max_passes = 4, p.optimization_passes = 1;  // the rounds are what is tested: fewer passes, a faster test
+  const auto ra = adapt_partitioned(a, Analytic_metric_field(test_field), p, {}, nullptr, nullptr, q);
+  p.threads = 2;
+  const auto rb = adapt_partitioned(b, Analytic_metric_field(test_field), p, {}, nullptr, nullptr, q);
+  ASSERT_EQ(ra.rounds.size(), 3u) << "the bisection's cut crosses round 1's: a third round around it";
+  EXPECT_GE(ra.rounds[1].parts, 2);
+  EXPECT_LT(ra.rounds[2].adapted_tets, ra.rounds[1].adapted_tets);
+  EXPECT_TRUE(same_mesh(a.to_mesh_data(), b.to_mesh_data()));
+  EXPECT_TRUE(valid_by_oracle(a.to_mesh_data()));
+  EXPECT_TRUE(consistent(a));
+}
+
 }  // namespace parallel_partition_test

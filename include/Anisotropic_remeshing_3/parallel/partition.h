@@ -322,22 +322,18 @@ inline std::vector<int> slab_partition(const Tet_mesh_3& mesh, std::span<const d
   return part;
 }
 
-/// Later rounds: the balls of the vertices of the last round's cut faces (so
-/// those vertices are inside, free to move), grown by `layers` layers of
-/// tets through faces, split into connected parts
-/// (through faces), numbered by their smallest tet; every other tet goes to
-/// one more part, kept as it is (the last). Returns the part count (bands + 1).
-inline int band_partition(const Tet_mesh_3& mesh, std::span<const Face_key> cut_faces, int layers,
-                          std::vector<int>& part) {
+/// Later rounds: the balls of the seed vertices (`seed[v] != 0`, so those
+/// vertices are inside, free to move), grown by `layers` layers of tets
+/// through faces, split into connected parts (through faces), numbered by
+/// their smallest tet; every other tet goes to one more part, kept as it is
+/// (the last). Returns the part count (bands + 1).
+inline int band_partition(const Tet_mesh_3& mesh, std::span<const std::uint8_t> seed, int layers, std::vector<int>& part) {
   const std::size_t nt = mesh.tet_capacity();
-  std::vector<std::uint8_t> in(nt, 0), vmark(mesh.vertex_capacity(), 0);
-  for (const Face_key& f : cut_faces)
-    for (Index v : f)
-      if (v < vmark.size()) vmark[v] = 1;
+  std::vector<std::uint8_t> in(nt, 0);
   for (Index t = 0; t < nt; ++t)
     if (mesh.is_tet_alive(t))
       for (Index v : mesh.tet_vertices(t))
-        if (vmark[v]) {
+        if (v < seed.size() && seed[v]) {
           in[t] = 1;
           break;
         }
@@ -373,6 +369,68 @@ inline int band_partition(const Tet_mesh_3& mesh, std::span<const Face_key> cut_
   for (Index t = 0; t < nt; ++t)
     if (mesh.is_tet_alive(t) && part[t] < 0) part[t] = bands;
   return bands + 1;
+}
+
+/// The same, seeded by the vertices of the last round's cut faces.
+inline int band_partition(const Tet_mesh_3& mesh, std::span<const Face_key> cut_faces, int layers,
+                          std::vector<int>& part) {
+  std::vector<std::uint8_t> seed(mesh.vertex_capacity(), 0);
+  for (const Face_key& f : cut_faces)
+    for (Index v : f)
+      if (v < seed.size()) seed[v] = 1;
+  return band_partition(mesh, std::span<const std::uint8_t>(seed), layers, part);
+}
+
+/// Splits each of the parts [0, adapted) with more than `max_tets` tets in
+/// two, again and again, across the longest side of the box of its tets'
+/// centroids at their median (ties by tet index): bands on several threads.
+/// Parts [adapted, parts) are renumbered after the new ones, in order.
+/// Returns the new part count. Deterministic: from the mesh only.
+inline int split_large_parts(const Tet_mesh_3& mesh, std::vector<int>& part, int parts, int adapted,
+                             std::size_t max_tets) {
+  if (max_tets == 0) return parts;
+  std::vector<std::vector<Index>> groups(std::size_t(std::max(adapted, 0)));
+  for (Index t = 0; t < mesh.tet_capacity(); ++t)
+    if (mesh.is_tet_alive(t) && part[t] >= 0 && part[t] < adapted) groups[std::size_t(part[t])].push_back(t);
+  auto centroid = [&](Index t) {
+    Vector_3 c = Vector_3::Zero();
+    for (Index v : mesh.tet_vertices(t)) c += mesh.point(v);
+    return Vector_3(0.25 * c);
+  };
+  std::vector<std::vector<Index>> out;
+  std::vector<std::vector<Index>> todo(groups.rbegin(), groups.rend());  // a stack: the first group first
+  while (!todo.empty()) {
+    std::vector<Index> g = std::move(todo.back());
+    todo.pop_back();
+    if (g.size() <= max_tets) {
+      out.push_back(std::move(g));
+      continue;
+    }
+    Vector_3 lo = Vector_3::Constant(1e300), hi = Vector_3::Constant(-1e300);
+    std::vector<std::pair<double, Index>> key;
+    key.reserve(g.size());
+    for (Index t : g) {
+      const Vector_3 c = centroid(t);
+      lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
+    }
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+      if (hi[k] - lo[k] > hi[axis] - lo[axis]) axis = k;
+    for (Index t : g) key.push_back({centroid(t)[axis], t});
+    std::sort(key.begin(), key.end());
+    std::vector<Index> first, second;
+    for (std::size_t i = 0; i < key.size(); ++i) (2 * i < key.size() ? first : second).push_back(key[i].second);
+    std::sort(first.begin(), first.end());
+    std::sort(second.begin(), second.end());
+    todo.push_back(std::move(second));
+    todo.push_back(std::move(first));
+  }
+  const int pieces = int(out.size());
+  for (Index t = 0; t < mesh.tet_capacity(); ++t)
+    if (mesh.is_tet_alive(t) && part[t] >= adapted) part[t] = pieces + (part[t] - adapted);
+  for (int k = 0; k < pieces; ++k)
+    for (Index t : out[std::size_t(k)]) part[t] = k;
+  return pieces + (parts - adapted);
 }
 
 }  // namespace Anisotropic_remeshing_3

@@ -6,15 +6,20 @@
 // Rounds (doc/parallel.md):
 //   1. slabs across the longest axis, cut at the quantiles of the predicted
 //      output (tet volume × √det M): K parts, K from the mesh and metric size
-//      only (never from the thread count). Each part is a mesh of its own
-//      whose cut faces are a frozen patch (Adapt_parameters::frozen_patches);
-//      the serial engine adapts it unchanged; the parts are merged.
-//   2. bands: the tets holding a cut face of the last round, grown by a few
-//      rings of tets, as parts (every former cut face is inside one and its
-//      vertices are free there); the rest of the mesh is kept as it is. The
-//      bands are adapted with their own cuts frozen, and merged.
-//   3. again around the cuts of round 2, until a round does (almost) nothing
-//      or after max_rounds.
+//      only (never from the thread count). The cut's edges longer than √2 in
+//      the metric are split first (on the whole mesh), so the cut each part
+//      keeps frozen is at the output's size, not the input's. Each part is a
+//      mesh of its own whose cut faces are a frozen patch
+//      (Adapt_parameters::frozen_patches); the serial engine adapts it
+//      unchanged; the parts are merged.
+//   2. bands: the tets holding a vertex of round 1's cut, grown by a few
+//      layers of tets, as parts (every former cut face is inside one and its
+//      vertices are free there), bands larger than band_piece_tets bisected
+//      so one band runs on several threads; the rest of the mesh is kept as
+//      it is. The bands are adapted with their own cuts frozen, and merged.
+//   3. a bisection's cut crosses round 1's: the vertices frozen in both
+//      rounds (a line) get a band of their own, adapted alone; then every
+//      vertex has been free in some round and the driver stops.
 // The parts and their order depend on the mesh only; each part is adapted by
 // the serial engine on its own mesh with its own copy of the field's mutable
 // state, so `threads` changes the time, never the mesh.
@@ -22,6 +27,7 @@
 #define ANISOTROPIC_REMESHING_3_PARALLEL_PARTITIONED_ADAPT_H
 
 #include <Anisotropic_remeshing_3/adapt.h>
+#include <Anisotropic_remeshing_3/operators/split_edge.h>
 #include <Anisotropic_remeshing_3/metric_fields/background_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/gradation.h>
 #include <Anisotropic_remeshing_3/metric_fields/intersection_metric_field.h>
@@ -58,10 +64,18 @@ struct Partition_parameters {
   /// quality 0.41 with 2 layers, 0.57 with 4, 0.52 with 8; the rest of that
   /// mesh 0.52.
   int band_layers = 4;
-  /// Rounds at most (1: the first only). Two suffice: every face frozen in
-  /// round 2 (the bands' cuts) was free in round 1, every face frozen in
-  /// round 1 is inside a band in round 2.
-  int max_rounds = 2;
+  /// Rounds at most (1: the first only). The driver stops once no vertex has
+  /// been frozen in every round so far: after round 2 when no band was
+  /// bisected (the bands' cuts were free in round 1), after round 3 otherwise
+  /// (its bands hold the vertices frozen in rounds 1 and 2).
+  int max_rounds = 3;
+  /// Round 2: bands of more tets than this are bisected (0: never), so one
+  /// band runs on several threads; the vertices a bisection freezes again
+  /// (frozen in round 1 too) are inside the bands of round 3.
+  std::size_t band_piece_tets = 60000;
+  /// Round 1: split the cut's edges longer than this (metric) before the
+  /// parts are extracted (0: keep the input's cut).
+  double cut_max_length = 1.4142135623730951;
 };
 
 /// Whether the driver gives each part a copy of the field: fields with
@@ -164,6 +178,83 @@ inline std::vector<double> predicted_tets(const Tet_mesh_3& mesh, std::span<cons
     w[t] = vol * 0.25 * s / 0.11785113019775792;
   }
   return w;
+}
+
+/// Splits the edges of the cut (the faces between tets of different parts)
+/// longer than `max_length` in the metric, on the whole mesh before the parts
+/// are extracted, so the cut each part keeps frozen is at the metric's size
+/// and not the input's: a coarse frozen cut made the parts refine against it
+/// (slivers of quality 0 beside it) and left its whole neighbourhood to the
+/// next round. New tets keep the part of the tet they come from. Returns the splits.
+template <class Interpolator>
+std::size_t refine_cut(Tet_mesh_3& mesh, std::vector<int>& part_of_tet, std::vector<Metric_3>& metrics,
+                       std::vector<Vertex_field>* fields, const Interpolator& f, double max_length, int sweeps,
+                       const Boundary_projector* geometry, const Boundary_projector* initial_surface) {
+  const Part_metric_field<Interpolator> pf(f, metrics);
+  Remeshing_context<Tet_mesh_3, Part_metric_field<Interpolator>> ctx(mesh, pf);
+  if (fields) ctx.vertex_fields() = std::move(*fields);
+  ctx.set_geometry(geometry);
+  ctx.set_initial_surface(initial_surface);
+  ctx.acceptance().relative = 1e6;  // as the first size pass: the parts' free vertices repair what it leaves
+  Cavity cavity;
+  std::size_t splits = 0;
+  std::vector<Index> shell, ball;
+  std::vector<std::pair<std::uint64_t, int>> opposite;  // the shell's tets by their edge away from (a, b)
+  for (int sweep = 0; sweep < sweeps; ++sweep) {
+    std::vector<std::pair<double, std::uint64_t>> edges;
+    for (Index t = 0; t < mesh.tet_capacity(); ++t) {
+      if (!mesh.is_tet_alive(t)) continue;
+      const auto& tv = mesh.tet_vertices(t);
+      for (int i = 0; i < 4; ++i) {
+        const Index n = mesh.neighbor(t, i);
+        if (n == invalid_index || n < t || part_of_tet[n] == part_of_tet[t]) continue;
+        const auto& fv = tet_face_vertices[i];
+        for (int e = 0; e < 3; ++e) {
+          const Index a = tv[fv[e]], b = tv[fv[(e + 1) % 3]];
+          const double l = ctx.edge_length(a, b);
+          if (l > max_length) edges.push_back({-l, edge_key(a, b)});
+        }
+      }
+    }
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    std::size_t done = 0;
+    for (const auto& [l, key] : edges) {
+      const Index a = Index(key >> 32), b = Index(key & 0xffffffffu);
+      if (!mesh.is_vertex_alive(a) || !mesh.is_vertex_alive(b)) continue;
+      mesh.shell(a, b, shell);
+      if (shell.empty()) continue;
+      opposite.clear();
+      for (Index t : shell) {
+        Index x = invalid_index, y = invalid_index;
+        for (Index v : mesh.tet_vertices(t))
+          if (v != a && v != b) (x == invalid_index ? x : y) = v;
+        opposite.push_back({edge_key(x, y), part_of_tet[t]});
+      }
+      const Index m = split_edge(ctx, cavity, a, b);
+      if (m == invalid_index) continue;
+      ++done;
+      part_of_tet.resize(mesh.tet_capacity(), -1);
+      mesh.ball(m, ball);
+      for (Index t : ball) {
+        Index x = invalid_index, y = invalid_index;
+        for (Index v : mesh.tet_vertices(t))
+          if (v != m && v != a && v != b) (x == invalid_index ? x : y) = v;
+        const std::uint64_t k = edge_key(x, y);
+        for (const auto& [ok, part] : opposite)
+          if (ok == k) part_of_tet[t] = part;
+      }
+    }
+    splits += done;
+    if (done == 0) break;
+  }
+  part_of_tet.resize(mesh.tet_capacity(), -1);
+  metrics.assign(ctx.metrics().begin(), ctx.metrics().begin() + mesh.vertex_capacity());
+  if (fields) {
+    *fields = std::move(ctx.vertex_fields());
+    for (Vertex_field& vf : *fields) vf.values.resize(mesh.vertex_capacity() * std::size_t(vf.components), 0.0);
+  }
+  return splits;
 }
 
 }  // namespace parallel_detail
@@ -273,13 +364,37 @@ Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
   };
 
   std::vector<int> part_of_tet = slab_partition(mesh, predicted, k1);
+  double refine_seconds = 0.0;  // counted in round 1's extraction
+  if (q.cut_max_length > 0.0) {
+    const auto tc = std::chrono::steady_clock::now();
+    std::vector<Vertex_field>* cf = vertex_fields && !vertex_fields->empty() ? vertex_fields : nullptr;
+    if (graded) {
+      refine_cut(mesh, part_of_tet, metrics, cf, Vertex_metric_field(), q.cut_max_length, 8, p.geometry, pp.initial_surface);
+    } else if constexpr (field_copied_per_part<Field>) {
+      const Field copy = field;
+      refine_cut(mesh, part_of_tet, metrics, cf, Bounded_metric_field<Field>(copy, p.hmin, p.hmax, p.max_anisotropy),
+                     q.cut_max_length, 8, p.geometry, pp.initial_surface);
+    } else {
+      refine_cut(mesh, part_of_tet, metrics, cf, bounded, q.cut_max_length, 8, p.geometry, pp.initial_surface);
+    }
+    refine_seconds = seconds_since(tc);
+  }
   int parts = k1;
   std::vector<Face_key> cut_faces;
+  std::vector<std::array<double, 3>> always_frozen;  // positions: frozen vertices come back bit-identical
   for (int round = 1; round <= std::max(1, q.max_rounds); ++round) {
     Round_report rr;
     rr.round = round;
     const auto t0 = std::chrono::steady_clock::now();
-    if (round > 1) parts = band_partition(mesh, cut_faces, q.band_layers, part_of_tet);
+    if (round > 1) {
+      // Bands around the vertices frozen in every round so far.
+      std::vector<std::uint8_t> seed(mesh.vertex_capacity(), 0);
+      for (Index v = 0; v < mesh.vertex_capacity(); ++v)
+        if (mesh.is_vertex_alive(v))
+          seed[v] = std::binary_search(always_frozen.begin(), always_frozen.end(), partition_detail::key_of(mesh.point(v)));
+      parts = band_partition(mesh, std::span<const std::uint8_t>(seed), q.band_layers, part_of_tet);
+      if (round == 2) parts = split_large_parts(mesh, part_of_tet, parts, parts - 1, q.band_piece_tets);
+    }
     const std::vector<std::vector<Index>> tets = tets_of_parts(mesh, part_of_tet, parts);
     std::vector<Mesh_part> part(static_cast<std::size_t>(parts));
     std::vector<std::size_t> all(static_cast<std::size_t>(parts));
@@ -289,7 +404,7 @@ Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
       part[k] = extract_part(mesh, part_of_tet, int(k), tets[k], metrics, fields);
       part[k].adapt = round == 1 || int(k) + 1 < parts;  // later rounds: the last part is the rest, kept
     });
-    rr.extract_seconds = seconds_since(t0);
+    rr.extract_seconds = seconds_since(t0) + (round == 1 ? refine_seconds : 0.0);
     // Largest first, so the workers finish together.
     std::vector<std::size_t> order;
     std::vector<double> weight(std::size_t(parts), 0.0);
@@ -325,8 +440,19 @@ Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
     metrics = std::move(merged.metrics);
     if (fields) *vertex_fields = std::move(merged.fields);
     cut_faces = std::move(merged.cut_faces);
+    {  // the vertices frozen in this round and every round before
+      std::vector<std::array<double, 3>> now;
+      for (const Face_key& f : cut_faces)
+        for (Index v : f) {
+          const auto key = partition_detail::key_of(mesh.point(v));
+          if (round == 1 || std::binary_search(always_frozen.begin(), always_frozen.end(), key)) now.push_back(key);
+        }
+      std::sort(now.begin(), now.end());
+      now.erase(std::unique(now.begin(), now.end()), now.end());
+      always_frozen = std::move(now);
+    }
     rr.merge_seconds = seconds_since(t2);
-    rr.seconds = seconds_since(t0);
+    rr.seconds = seconds_since(t0) + (round == 1 ? refine_seconds : 0.0);
     // The round's line: the merged mesh's figures.
     Pass_report pr;
     pr.pass = round;
@@ -346,7 +472,8 @@ Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
     report.rounds.push_back(rr);
     if (cb.on_pass) cb.on_pass(pr);
     if (p.validate_each_pass && cb.validator) cb.validator(round);
-    if (round > 1 && double(rr.counts.splits + rr.counts.collapses) <= p.convergence_ratio * double(pr.vertices)) {
+    if (always_frozen.empty() ||
+        (round > 1 && double(rr.counts.splits + rr.counts.collapses) <= p.convergence_ratio * double(pr.vertices))) {
       report.converged = true;
       break;
     }
