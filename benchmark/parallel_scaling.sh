@@ -116,8 +116,10 @@ for name in {r["run"] for r in rows}:
         summary[f"{name}_speedup_2_threads_over_serial_engine"] = by[(1, 1)]["wall_seconds_median"] / by[(2, 0)]["wall_seconds_median"]
     if (1, 0) in by:  # the model: 1-thread wall over its critical path (free cores)
         summary[f"{name}_model_speedup_over_1_thread"] = by[(1, 0)]["wall_seconds_median"] / by[(1, 0)]["critical_path_seconds_median"]
-    if (1, 0) in by and (1, 1) in by:
-        summary[f"{name}_model_speedup_over_serial_engine"] = by[(1, 1)]["wall_seconds_median"] / by[(1, 0)]["critical_path_seconds_median"]
+    if (1, 0) in by and (1, 1) in by:  # in CPU seconds: the runs' loads differ
+        t1 = by[(1, 0)]
+        modelled = t1["cpu_seconds_median"] * t1["critical_path_seconds_median"] / t1["wall_seconds_median"]
+        summary[f"{name}_model_speedup_over_serial_engine_cpu"] = by[(1, 1)]["cpu_seconds_median"] / modelled
 json.dump(summary, open(os.path.join(out, "summary.json"), "w"), indent=1)
 print("| case | threads | parts | median wall s | CPU s | critical path s | tets | unit % | min Q | mean Q | peak MB | valid |")
 for r in rows:
