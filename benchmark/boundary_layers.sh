@@ -35,12 +35,12 @@ timed() {
   echo "$name: wall $wall, peak RSS $rss KiB"
 }
 
-# measure NAME MESH BODY H0: columns, validity and statistics in M_bl of a result.
+# measure NAME MESH BODY H0 [GROWTH LAYERS]: columns, validity and statistics in M_bl of a result.
 measure() {
-  local name=$1 mesh=$2 body=$3 h0=$4
-  "$ar3" columns "$mesh" --body "$body" --h0 "$h0" --growth 1.2 --layers 10 --json "$out/$name-columns.json"
+  local name=$1 mesh=$2 body=$3 h0=$4 q=${5:-1.2} k=${6:-10}
+  "$ar3" columns "$mesh" --body "$body" --h0 "$h0" --growth $q --layers $k --json "$out/$name-columns.json"
   "$ar3" check "$mesh"
-  "$ar3" metric "$mesh" --boundary-layer --body "$body" --h0 "$h0" --growth 1.2 --layers 10 --hmax 0.1 \
+  "$ar3" metric "$mesh" --boundary-layer --body "$body" --h0 "$h0" --growth $q --layers $k --hmax 0.1 \
     -o "$work/$name-bl.sol" > /dev/null
   "$ar3" stats "$mesh" --metric "$work/$name-bl.sol" --json "$out/$name-stats-in-Mbl.json" > /dev/null
 }
@@ -68,6 +68,41 @@ for method in prisms paper; do
   timed $name "$ar3" layers "$src/data/naca-wing-in-box.mesh" --body 7 --h0 1e-4 --growth 1.2 --layers 10 \
     --method $method -o "$work/$name.mesh" --json "$out/$name.json"
   measure $name "$work/$name.mesh" 7 1e-4
+done
+
+# The hemisphere-cylinder (UGAWG; its physical surfaces named): body = the
+# cylinder (4) and the nose (5); the rim on the symmetry plane y = 0 and on
+# the outflow plane x = 10, where the columns slide.
+hsc_data=${HSC_DATA:-/work/shared/data/ugawg/hemisphere-cylinder}
+if [[ -f $hsc_data/hsc-gmsh-26.msh ]]; then
+  source "$src/benchmark/common.sh"
+  named_hemisphere_cylinder "$hsc_data" "$work/hsc.msh"
+  name=hsc-layers-prisms-h0-1e-4
+  timed $name "$ar3" layers "$work/hsc.msh" --body 4,5 --h0 1e-4 --growth 1.2 --layers 10 -o "$work/$name.mesh" \
+    --json "$out/$name.json"
+  measure $name "$work/$name.mesh" 4,5 1e-4
+else
+  echo "no $hsc_data/hsc-gmsh-26.msh (set HSC_DATA): the hemisphere-cylinder rows are skipped"
+fi
+
+# The wing with first cells near y+ = 1: h0 = 1e-6 chord, q = 1.15, 35 layers.
+name=wing-layers-prisms-h0-1e-6-35
+timed $name "$ar3" layers "$src/data/naca-wing-in-box.mesh" --body 7 --h0 1e-6 --growth 1.15 --layers 35 \
+  -o "$work/$name.mesh" --json "$out/$name.json"
+measure $name "$work/$name.mesh" 7 1e-6 1.15 35
+
+# Then adapted above the frozen layers, twice across files (`ar3 adapt`
+# recognizes the layers' vertex references): an isotropic size 0.08, then
+# 0.05; the wall columns measured after each.
+prev="$work/$name.mesh"
+for h in 0.08 0.05; do
+  n=$(awk '/^Vertices/{getline; print $1; exit}' "$prev")
+  { printf 'MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n%s\n1 1\n' "$n"; for ((i = 0; i < n; ++i)); do echo $h; done; echo End; } > "$work/iso-$h.sol"
+  next=wing-layers-h0-1e-6-35-adapted-above-$h
+  timed $next "$ar3" adapt "$prev" --metric "$work/iso-$h.sol" -o "$work/$next.mesh" --json "$out/$next.json"
+  "$ar3" columns "$work/$next.mesh" --body 7 --h0 1e-6 --growth 1.15 --layers 35 --json "$out/$next-columns.json"
+  "$ar3" check "$work/$next.mesh"
+  prev="$work/$next.mesh"
 done
 
 # Pictures: cuts coloured by the quality in M_bl, zoomed on the wall.

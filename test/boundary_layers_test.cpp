@@ -116,12 +116,14 @@ TEST(BoundaryLayers, WallColumnsOfAMeshWithoutLayers) {
 
 // A box face as the body: at its rim grad phi lies in the side walls. With
 // the paper's insertion the point on it would make a flat tet on a wall;
-// with prisms moving the top would move the wall's faces. Either way those
-// columns stop at layer 1, say where, and the others grow.
+// with prisms not sliding on the walls, moving the top would move the wall's
+// faces. Either way those columns stop at layer 1, say where, and the others
+// grow.
 TEST_P(BoundaryLayersBothMethods, ColumnsAtTheRimOfTheBodyStopAndSayWhere) {
   Tet_mesh_3 mesh = sphere_in_box();
   Boundary_layer_options opt;
   opt.method = GetParam();
+  opt.slide_on_planar_walls = false;
   opt.body = {1};
   opt.law = {Boundary_layer_law::Kind::geometric, 1e-3, 1.2, 3};
   const Boundary_layer_report r = generate_boundary_layers(mesh, opt);
@@ -253,34 +255,167 @@ TEST(BoundaryLayers, InsertInStar) {
   }
 }
 
+// The same box face, prisms: the rim columns slide on the side walls (their
+// direction is in the walls' planes, their points on them exactly, the
+// walls' faces between them keep the walls' patches), so every column is
+// full; the corner columns slide along the box's vertical edges.
+TEST(BoundaryLayers, RimColumnsSlideOnTheSideWalls) {
+  Tet_mesh_3 mesh = sphere_in_box();
+  const auto before = mesh.to_mesh_data();
+  Boundary_layer_options opt;
+  opt.body = {1};
+  opt.law = {Boundary_layer_law::Kind::geometric, 1e-3, 1.2, 3};
+  const Boundary_layer_report r = generate_boundary_layers(mesh, opt);
+  EXPECT_EQ(r.columns, 97u);
+  EXPECT_EQ(r.layers_complete, 3);
+  EXPECT_TRUE(r.stops.empty()) << r.stops.front().reason;
+  std::size_t on_walls = 0;
+  for (const auto& [root, col] : r.column_vertices) {
+    ASSERT_EQ(col.size(), 4u);
+    const Vector_3 P = mesh.point(root);
+    const bool rim = std::abs(std::abs(P[1]) - 1.0) == 0.0 || std::abs(std::abs(P[2]) - 1.0) == 0.0;
+    if (!rim) continue;
+    ++on_walls;
+    for (int k = 1; k <= 3; ++k) {
+      const Vector_3 x = mesh.point(col[k]);
+      EXPECT_NEAR(x[0], -1.0 + opt.law.layer_height(k), 1e-15);
+      // On the wall(s) of the root, exactly.
+      for (int axis : {1, 2})
+        if (std::abs(P[axis]) == 1.0) EXPECT_EQ(x[axis], P[axis]);
+      EXPECT_NE(mesh.vertex_class(col[k]), Vertex_class::interior);
+    }
+  }
+  EXPECT_EQ(on_walls, 32u);
+  const Mesh_data after = mesh.to_mesh_data();
+  EXPECT_TRUE(ar3_test::valid_by_oracle(after));
+  EXPECT_TRUE(ar3_test::consistent(mesh));
+  // Every patch keeps its area (the walls are planes: the layers' faces on them
+  // replace the faces they cover), the volume is kept.
+  const auto a0 = ar3_test::patch_areas(before), a1 = ar3_test::patch_areas(after);
+  for (const auto& [id, area] : a0) EXPECT_NEAR(a1.at(id), area, 1e-12 * area) << "patch " << id;
+  EXPECT_NEAR(check_validity(after).total_volume, check_validity(before).total_volume, 1e-12);
+}
+
 // Prisms on the floor of a grid cube: the 4 columns off the rim move, the 12
-// on the rim (on the side walls) stay; the result is valid (exact
-// orientation), the volume and every patch's area are kept, and each layer's
-// prisms fill the 18 floor triangles with at least one moving column.
+// on the rim slide on the side walls (the 4 at the corners along the cube's
+// vertical edges); the result is valid (exact orientation), consistent, the
+// volume and every patch's area are kept, and each layer's prisms fill the
+// 18 floor triangles.
 TEST(BoundaryLayers, PrismsOnTheFloorOfAGridCube) {
   using namespace ar3_test;
   Grid_options o;
   o.n = 3;
+  o.ridge_refs = true;  // the cube's vertical edges are feature lines: the corner columns' points go on them
   Tet_mesh_3 mesh(make_grid(o));
   const Invariants before = Invariants::of(mesh.to_mesh_data());
+  const auto lengths_before = feature_lengths(mesh);
   Boundary_layer_options opt;
   opt.body = {z_min};
   opt.law = {Boundary_layer_law::Kind::geometric, 0.01, 1.5, 3};
   const Boundary_layer_report r = generate_boundary_layers(mesh, opt);
   EXPECT_EQ(r.columns, 16u);
-  EXPECT_EQ(r.stops.size(), 12u);
-  for (const auto& s : r.stops) EXPECT_NE(s.reason.find("is on boundary patch"), std::string::npos) << s.reason;
+  EXPECT_TRUE(r.stops.empty());
   ASSERT_EQ(r.inserted.size(), 3u);
   for (int k = 0; k < 3; ++k) {
-    EXPECT_EQ(r.inserted[k], 4u);
-    EXPECT_GT(r.prism_tets[k], 0u);
+    EXPECT_EQ(r.inserted[k], 16u);
+    EXPECT_EQ(r.prism_tets[k], 18u * 3u);
   }
   const Mesh_data after = mesh.to_mesh_data();
   EXPECT_TRUE(valid_by_oracle(after));
+  EXPECT_TRUE(consistent(mesh));
   EXPECT_TRUE(kept(before, after));
+  const auto lengths_after = feature_lengths(mesh);
+  ASSERT_EQ(lengths_after.size(), lengths_before.size());
+  for (const auto& [ref, length] : lengths_before) EXPECT_NEAR(lengths_after.at(ref), length, 1e-12) << "feature line " << ref;
   const Boundary_layer_measures m = measure_boundary_layers(mesh, r, opt.law);
-  EXPECT_EQ(m.columns_measured, 4u);
-  EXPECT_EQ(m.heights_within, 4u);
-  EXPECT_EQ(m.column_edges_aligned, 12u);
+  EXPECT_EQ(m.columns_measured, 16u);
+  EXPECT_EQ(m.heights_within, 16u);
+  EXPECT_EQ(m.column_edges_aligned, 48u);
   EXPECT_LT(m.worst_height_error, 1e-9);
+}
+
+// The NACA wing in a box (sharp trailing edge, flat caps that are body too):
+// tets across the trailing edge and around the caps' rims hold only body
+// vertices; their interior edges between two body vertices are split first,
+// so the front can push the new vertices out of its way. Every column is
+// full (before the split 37 stopped at layer 1 there), every tet positive by
+// exact predicates.
+TEST(BoundaryLayers, WingTrailingEdgeAndCapRimsGetFullColumns) {
+  Tet_mesh_3 mesh(io::read_mesh(std::string(AR3_DATA_DIR) + "/naca-wing-in-box.mesh"));
+  Boundary_layer_options opt;
+  opt.body = {7};
+  opt.law = {Boundary_layer_law::Kind::geometric, 1e-4, 1.2, 4};
+  const Boundary_layer_report r = generate_boundary_layers(mesh, opt);
+  EXPECT_EQ(r.columns, 865u);
+  EXPECT_GT(r.body_edges_split, 0u);
+  EXPECT_GE(double(r.columns - r.stops.size()), 0.99 * double(r.columns));
+  for (const auto& s : r.stops) ADD_FAILURE() << "stopped at layer " << s.layer << ": " << s.reason;
+  EXPECT_EQ(r.layers_complete, 4);
+  const Validity_report v = check_validity(mesh.to_mesh_data());
+  EXPECT_TRUE(v.valid()) << v.summary();
+  const Boundary_layer_measures m = measure_boundary_layers(mesh, r, opt.law);
+  EXPECT_EQ(m.columns_measured, 865u);
+  EXPECT_LT(m.worst_height_error, 1e-9);
+}
+
+// Without the split, the columns at the trailing edge stop there (the test
+// above is not passing by chance).
+TEST(BoundaryLayers, WingWithoutTheSplitStopsAtTheTrailingEdge) {
+  Tet_mesh_3 mesh(io::read_mesh(std::string(AR3_DATA_DIR) + "/naca-wing-in-box.mesh"));
+  Boundary_layer_options opt;
+  opt.body = {7};
+  opt.split_body_edges = false;
+  opt.law = {Boundary_layer_law::Kind::geometric, 1e-4, 1.2, 1};
+  const Boundary_layer_report r = generate_boundary_layers(mesh, opt);
+  EXPECT_EQ(r.body_edges_split, 0u);
+  std::size_t at_trailing_edge = 0;
+  for (const auto& s : r.stops) at_trailing_edge += s.point[0] > 0.99;
+  EXPECT_GT(at_trailing_edge, 0u);
+}
+
+// Layers marked in the file (vertex references), recognized when read back,
+// and kept through an adaptation above them: every layer tet comes out with
+// the same points, the mesh above is adapted (its tets change), the result
+// is valid, and a second cycle keeps them again.
+TEST(BoundaryLayers, LayersKeptThroughAFollowingAdaptation) {
+  Tet_mesh_3 layered = sphere_in_box();
+  Boundary_layer_options opt;
+  opt.body = {7};
+  opt.law = {Boundary_layer_law::Kind::geometric, 1e-3, 1.2, 3};
+  const Boundary_layer_report r = generate_boundary_layers(layered, opt);
+  ASSERT_EQ(r.layers_complete, 3);
+  const Mesh_data written = mark_boundary_layers(layered, r);
+  Tet_mesh_3 mesh(written);  // as read back
+  const std::size_t layer_tets = count_boundary_layer_tets(mesh);
+  EXPECT_EQ(layer_tets, r.prism_tets[0] + r.prism_tets[1] + r.prism_tets[2]);
+  auto layer_tet_points = [](const Tet_mesh_3& m) {
+    std::set<std::array<std::array<double, 3>, 4>> s;
+    for (Index t = 0; t < m.tet_capacity(); ++t) {
+      if (!m.is_tet_alive(t) || !is_boundary_layer_tet(m, t)) continue;
+      std::array<std::array<double, 3>, 4> p;
+      for (int i = 0; i < 4; ++i) {
+        const Vector_3 x = m.point(m.tet_vertices(t)[i]);
+        p[i] = {x[0], x[1], x[2]};
+      }
+      std::sort(p.begin(), p.end());
+      s.insert(p);
+    }
+    return s;
+  };
+  const auto before = layer_tet_points(mesh);
+  ASSERT_EQ(before.size(), layer_tets);
+  const std::size_t tets_before = mesh.number_of_tets();
+  const Analytic_metric_field coarse([](const Vector_3&) { return Metric_3::isotropic(0.3); });
+  Adapt_parameters p;
+  p.max_passes = 3;
+  for (int cycle = 1; cycle <= 2; ++cycle) {
+    Frozen_layers_report fr;
+    adapt_above_boundary_layers(mesh, coarse, p, nullptr, nullptr, &fr);
+    EXPECT_EQ(fr.layer_tets, layer_tets);
+    EXPECT_GT(fr.interface_faces, 0u);
+    EXPECT_EQ(layer_tet_points(mesh), before) << "cycle " << cycle;
+    const Validity_report v = check_validity(mesh.to_mesh_data());
+    EXPECT_TRUE(v.valid()) << v.summary();
+  }
+  EXPECT_NE(mesh.number_of_tets(), tets_before);  // the mesh above was adapted
 }

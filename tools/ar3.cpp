@@ -596,7 +596,7 @@ int run_layers(const Arguments& a) {
   ar3::Tet_mesh_3 mesh(input);
   const ar3::Boundary_layer_report r = ar3::generate_boundary_layers(mesh, opt);
   const ar3::Boundary_layer_measures m = ar3::measure_boundary_layers(mesh, r, opt.law);
-  ar3::Mesh_data result = mesh.to_mesh_data();
+  ar3::Mesh_data result = ar3::mark_boundary_layers(mesh, r);  // the layers' vertex references
   ar3::copy_names(input, result);
   const ar3::Validity_report valid = ar3::check_validity(result);
   if (!valid.valid()) throw ar3::Error("boundary layers: the result is not valid (not written): " + valid.summary());
@@ -930,7 +930,18 @@ int run_adapt(const Arguments& a) {
       throw ar3::Error(text);
     }
     if (!quiet) std::cout << ar3::pass_line_header(cycles > 1) << "\n";
-    reports = ar3::adapt_cycles(mesh, field, p, n, cb, &final_metrics, fields);
+    if (const std::size_t layer_tets = ar3::count_boundary_layer_tets(mesh); layer_tets > 0) {
+      // Layers marked by `ar3 layers` (doc/boundary_layers.md): kept frozen, the mesh above adapted.
+      for (int c = 1; c <= n; ++c) {
+        ar3::Frozen_layers_report fr;
+        reports.push_back(ar3::adapt_above_boundary_layers(mesh, field, p, c == n ? &final_metrics : nullptr, fields, &fr));
+        if (!quiet)
+          std::cout << "cycle " << c << ": " << fr.layer_tets << " boundary-layer tets kept, " << fr.interface_faces
+                    << " faces between them and the mesh above frozen\n";
+      }
+    } else {
+      reports = ar3::adapt_cycles(mesh, field, p, n, cb, &final_metrics, fields);
+    }
   };
   auto run = [&](const auto& field, int n) {
     if (!local) return run_field(field, n, p);

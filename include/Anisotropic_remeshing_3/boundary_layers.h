@@ -59,6 +59,8 @@
 #include <Anisotropic_remeshing_3/operators/cavity.h>
 #include <Anisotropic_remeshing_3/operators/remeshing_context.h>
 #include <Anisotropic_remeshing_3/operators/swap_edge.h>
+#include <Anisotropic_remeshing_3/parallel/partition.h>
+#include <Anisotropic_remeshing_3/parallel/partitioned_adapt.h>
 
 #include <algorithm>
 #include <chrono>
@@ -89,6 +91,21 @@ struct Boundary_layer_options {
   double max_split_parameter = 0.5; ///< the new point is at most this far along its edge, or along the room above
   double collision_tolerance = 0.2; ///< |Φ(target) − y_k| ≤ this · y_k
   int swap_passes = 4;              ///< rounds of edge removal and re-alignment per layer
+  /// Method prisms: first split, at its midpoint, every interior edge whose
+  /// two ends are body vertices (repeated while such edges remain, at most 4
+  /// rounds). A tet holding only body vertices (across a sharp trailing edge,
+  /// around a convex ridge) leaves no vertex of the mesh above to push out of
+  /// the way of the front: with the split it has one.
+  bool split_body_edges = true;
+  int pushes_per_layer = 3;
+  /// Method prisms: a column whose root is on walls that are not body (the
+  /// body's rim on a symmetry plane, an outflow plane), planar around the
+  /// root, slides on them (its direction projected on them); else it stops
+  /// at the rim.
+  bool slide_on_planar_walls = true;
+  /// Columns at ridges and corners of the body along the angle-weighted mean
+  /// of the body triangles' normals there (else the L2-projected ∇Φ).
+  bool ridge_pseudo_normal = true;  ///< method prisms: times a vertex of the mesh above may be pushed, per layer
 };
 
 /// Where and why a column stopped.
@@ -110,6 +127,7 @@ struct Boundary_layer_report {
   std::size_t tets_before = 0, tets_after = 0, vertices_before = 0, vertices_after = 0;
   std::size_t swaps = 0;
   std::size_t pushed_rounds = 0;  ///< method prisms: retries after pushing the mesh above away
+  std::size_t body_edges_split = 0;  ///< interior edges between two body vertices split first (split_body_edges)
   /// The layer tets (all four vertices on columns: the body's or the layers'),
   /// and their quality (UGAWG mean ratio) in M_bl.
   std::size_t layer_tets = 0, layer_tets_below_0_1 = 0;
@@ -120,6 +138,9 @@ struct Boundary_layer_report {
   std::map<Index, std::vector<Index>> column_vertices;
   /// Per body vertex, the column's direction n_P (unit ∇Φ at P when generated).
   std::map<Index, Vector_3> column_normal;
+  /// The body's triangles (their vertices, oriented into the domain): with
+  /// column_vertices, the layers' prisms.
+  std::vector<std::array<Index, 3>> body_triangles;
 };
 
 namespace boundary_layer_detail {
@@ -356,6 +377,81 @@ double move_vertex_towards(Context& ctx, Index v, const Vector_3& target) {
   return 0.0;
 }
 
+/// Splits at its midpoint every interior edge (on no patch, not a feature
+/// edge) whose two ends are body vertices, up to `rounds` times (the halves
+/// of a split edge have one body end and need no second split; new such
+/// edges appear only where a split's shell joins two body vertices across
+/// it). A midpoint split keeps every tet positive (each half of a positive
+/// tet is positive), checked by exact predicates all the same. Returns the
+/// number of edges split.
+template <Remeshable_mesh_3 Mesh>
+std::size_t split_interior_body_edges(Mesh& mesh, const Boundary_layer_options& opt, double hmax, int rounds = 4) {
+  std::size_t split = 0;
+  for (int round = 0; round < rounds; ++round) {
+    const Body_surface body(mesh, opt.body);
+    const Distance_map map = distance_map(mesh, body);
+    const Boundary_layer_metric_field field(body, map, opt.law, hmax);
+    Remeshing_context<Mesh, Boundary_layer_metric_field> ctx(mesh, field);
+    Cavity cavity;
+    std::vector<std::uint8_t> on_body(mesh.vertex_capacity(), 0);
+    for (Index v : body.vertices()) on_body[v] = 1;
+    std::vector<std::pair<Index, Index>> edges;
+    for (Index t = 0; t < mesh.tet_capacity(); ++t) {
+      if (!mesh.is_tet_alive(t)) continue;
+      const auto tv = mesh.tet_vertices(t);
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j)
+          if (on_body[tv[i]] && on_body[tv[j]]) edges.push_back(std::minmax(tv[i], tv[j]));
+    }
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    std::size_t now = 0;
+    for (const auto& [a, b] : edges) {
+      mesh.shell(a, b, ctx.shell, invalid_index);
+      if (ctx.shell.empty()) continue;  // gone with an earlier split of this round
+      bool on_boundary = false;
+      const Vector_3 mid = 0.5 * (Vector_3(mesh.point(a)) + Vector_3(mesh.point(b)));
+      if (split_edge_at(ctx, cavity, a, b, mid, on_boundary) != invalid_index) ++now;
+    }
+    split += now;
+    if (!now) break;
+  }
+  return split;
+}
+
+/// The boundary patches other than the body around vertex p (faces of its
+/// ball on the mesh's boundary), each with its unit normal, when every such
+/// patch is planar around p (its faces' normals within 1e-4 rad of their
+/// mean); empty otherwise.
+template <class Mesh>
+std::vector<std::pair<int, Vector_3>> planar_walls_around(const Mesh& mesh, Index p, const std::set<int>& body_ids,
+                                                          std::vector<Index>& ball) {
+  std::map<int, std::vector<Vector_3>> normals;
+  mesh.ball(p, ball);
+  for (Index t : ball) {
+    const auto tv = mesh.tet_vertices(t);
+    for (int f = 0; f < 4; ++f) {
+      const int patch = mesh.face_patch(t, f);
+      if (patch == no_patch || body_ids.count(patch) || tv[f] == p) continue;
+      if (mesh.neighbor(t, f) != invalid_index) return {};  // an interface: not a wall
+      const Vector_3 a = mesh.point(tv[tet_face_vertices[f][0]]), b = mesh.point(tv[tet_face_vertices[f][1]]),
+                     c = mesh.point(tv[tet_face_vertices[f][2]]);
+      normals[patch].push_back((b - a).cross(c - a));
+    }
+  }
+  std::vector<std::pair<int, Vector_3>> walls;
+  for (const auto& [patch, ns] : normals) {
+    Vector_3 m = Vector_3::Zero();
+    for (const Vector_3& n : ns) m += n;
+    if (!(m.norm() > 0.0)) return {};
+    m.normalize();
+    for (const Vector_3& n : ns)
+      if (n.normalized().dot(m) < 1.0 - 5e-9) return {};
+    walls.push_back({patch, m});
+  }
+  return walls;
+}
+
 inline std::string format_point(const Vector_3& p) {
   std::ostringstream o;
   o.precision(9);
@@ -377,8 +473,6 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
   r.layers_requested = opt.law.layers;
   r.tets_before = mesh.number_of_tets();
   r.vertices_before = mesh.number_of_vertices();
-  const Body_surface body(mesh, opt.body);
-  const Distance_map map = distance_map(mesh, body);
   double hmax = opt.hmax;
   if (!(hmax > 0.0)) {
     Vector_3 lo = Vector_3::Constant(1e300), hi = Vector_3::Constant(-1e300);
@@ -386,6 +480,10 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
       if (mesh.is_vertex_alive(v)) lo = lo.cwiseMin(mesh.point(v)), hi = hi.cwiseMax(mesh.point(v));
     hmax = (hi - lo).norm();
   }
+  if (opt.method == Boundary_layer_method::prisms && opt.split_body_edges)
+    r.body_edges_split = split_interior_body_edges(mesh, opt, hmax);
+  const Body_surface body(mesh, opt.body);
+  const Distance_map map = distance_map(mesh, body);
   const Boundary_layer_metric_field field(body, map, opt.law, hmax);
   Remeshing_context<Mesh, Boundary_layer_metric_field> ctx(mesh, field);
   Cavity cavity;
@@ -395,7 +493,12 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
     Index root, top;
     Vector_3 n;
     bool growing = true;
+    /// The walls that are not body around the root (its rim), each planar
+    /// there: (patch, unit normal). The column slides on them: n_P is
+    /// projected onto them, and its points are on them.
+    std::vector<std::pair<int, Vector_3>> slide;
   };
+  const std::set<int> body_ids(opt.body.begin(), opt.body.end());
   std::vector<Column> columns;
   std::vector<std::uint8_t> layer_vertex(mesh.vertex_capacity(), 0);
   auto mark_layer_vertex = [&](Index v) {
@@ -408,13 +511,42 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
   const auto around = body_triangles_around(body, mesh.vertex_capacity());
   for (Index p : body.vertices()) {
     Vector_3 n = field.vertex_normal(p), smooth_normal;
-    if (body_vertex_normal(body, around[p], n, smooth_normal)) n = smooth_normal;
-    columns.push_back({p, p, n});
+    if (body_vertex_normal(body, around[p], n, smooth_normal)) {
+      n = smooth_normal;
+    } else if (opt.ridge_pseudo_normal) {
+      // A ridge or corner: the angle-weighted mean of the unit normals of the
+      // body triangles at P (the bisector of a wedge such as a sharp
+      // trailing edge), on the side of ∇Φ: as far from both faces as can be.
+      Vector_3 sum = Vector_3::Zero();
+      for (Index k : around[p]) {
+        const auto& tri = body.triangles()[k];
+        int i = 0;
+        while (tri[i] != p) ++i;
+        const Vector_3 a = body.point(tri[(i + 1) % 3]) - body.point(p), b = body.point(tri[(i + 2) % 3]) - body.point(p);
+        const double angle = std::atan2(a.cross(b).norm(), a.dot(b));
+        sum += angle * body.area_normal(k).normalized();
+      }
+      if (sum.norm() > 1e-12 && sum.dot(n) > 0.0) n = sum.normalized();
+    }
+    std::vector<std::pair<int, Vector_3>> slide;
+    if (opt.slide_on_planar_walls) slide = planar_walls_around(mesh, p, body_ids, ctx.ball);
+    if (!slide.empty()) {
+      // n_P in the walls' planes: projected on one plane, along the line of two.
+      if (slide.size() == 1) n -= n.dot(slide[0].second) * slide[0].second;
+      else if (slide.size() == 2) {
+        const Vector_3 line = slide[0].second.cross(slide[1].second);
+        n = line.dot(n) >= 0.0 ? line : Vector_3(-line);
+      } else n = Vector_3::Zero();
+      if (!(n.norm() > 1e-3)) slide.clear(), n = field.vertex_normal(p);  // no direction in the walls: the column stops there
+      else n.normalize();
+    }
+    columns.push_back({p, p, n, true, slide});
     mark_layer_vertex(p);
     r.column_vertices[p] = {p};
     r.column_normal[p] = columns.back().n;
   }
   r.columns = columns.size();
+  r.body_triangles = body.triangles();
   auto stop = [&](Column& c, int layer, std::string why) {
     c.growing = false;
     r.stops.push_back({layer, c.root, mesh.point(c.top), std::move(why)});
@@ -438,10 +570,10 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
   std::vector<std::array<int, 3>> front;
   for (const auto& tr : body.triangles()) front.push_back({column_of[tr[0]], column_of[tr[1]], column_of[tr[2]]});
   std::vector<std::uint8_t> below;  // per tet: a prism tet of a layer (under the front)
-  std::set<int> body_ids(opt.body.begin(), opt.body.end());
   std::map<Index, int> pushes;  // per vertex of the mesh above, the times it was pushed away
   auto advance_front = [&](int k, double y, std::size_t& inserted, std::size_t& prism_count) {
     below.resize(mesh.tet_capacity(), 0);
+    pushes.clear();
     std::vector<char> moving(columns.size(), 0);
     std::vector<Vector_3> target(columns.size());
     for (std::size_t i = 0; i < columns.size(); ++i) {
@@ -469,6 +601,9 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
           const int patch = mesh.face_patch(t, f);
           if (patch == no_patch || tv[f] == c.top) continue;
           if (k == 1 && body_ids.count(patch) && mesh.neighbor(t, f) == invalid_index) continue;
+          if (mesh.neighbor(t, f) == invalid_index &&
+              std::any_of(c.slide.begin(), c.slide.end(), [&](const auto& w) { return w.first == patch; }))
+            continue;  // a planar wall the column slides on
           wall = patch;
         }
       }
@@ -538,6 +673,12 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
         for (Index& x : nt.vertices)
           if (renamed[x] != invalid_index) x = renamed[x];
         nt.subdomain = mesh.subdomain(t);
+        // Walls keep their patches (faces on the walls a column slides on
+        // are renamed; the body's faces under the first layer are not kept:
+        // the prisms' bottoms take them).
+        for (int f = 0; f < 4; ++f)
+          if (mesh.neighbor(t, f) == invalid_index && !body_ids.count(mesh.face_patch(t, f)))
+            nt.patch[f] = mesh.face_patch(t, f);
         if (!positive(nt.vertices)) {
           block(nt.vertices);
           continue;
@@ -577,6 +718,24 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
             for (int b = a + 1; b < 4; ++b) degenerate = degenerate || nt.vertices[a] == nt.vertices[b];
           if (degenerate) continue;  // a column that stays
           nt.subdomain = above->second;
+          // A face of the prism on a wall its columns slide on: the wall's patch.
+          for (int f = 0; f < 4; ++f) {
+            std::array<int, 3> lf;
+            for (int j = 0; j < 3; ++j) lf[j] = st[tet_face_vertices[f][j]] % 3;
+            const Column& c0 = columns[tri[lf[0]]];
+            for (const auto& [patch, m] : c0.slide) {
+              auto slides = [&](int j) {
+                const auto& sl = columns[tri[lf[j]]].slide;
+                return std::any_of(sl.begin(), sl.end(), [&](const auto& w) { return w.first == patch; });
+              };
+              if (!slides(1) || !slides(2)) continue;
+              const std::array<Index, 3> fv = {nt.vertices[tet_face_vertices[f][0]], nt.vertices[tet_face_vertices[f][1]],
+                                               nt.vertices[tet_face_vertices[f][2]]};
+              if (fv[0] == fv[1] || fv[1] == fv[2] || fv[0] == fv[2]) continue;
+              const Vector_3 fn = (point(fv[1]) - point(fv[0])).cross(point(fv[2]) - point(fv[0]));
+              if (std::abs(fn.normalized().dot(m)) >= 1.0 - 1e-6) nt.patch[f] = patch;
+            }
+          }
           if (!positive(nt.vertices)) {
             block(nt.vertices);
             continue;
@@ -594,7 +753,7 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
         offenders.erase(std::unique(offenders.begin(), offenders.end()), offenders.end());
         bool pushed = false;
         for (Index x : round < 48 ? offenders : std::vector<Index>{}) {
-          if (pushes[x] >= 3 || !map.is_near(x) || mesh.vertex_class(x) != Vertex_class::interior) continue;
+          if (pushes[x] >= opt.pushes_per_layer || !map.is_near(x) || mesh.vertex_class(x) != Vertex_class::interior) continue;
           ++pushes[x];
           const Vector_3 g = map.gradient[x];
           if (!(g.norm() > 0.5)) continue;
@@ -615,7 +774,11 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
       }
       // Every new tet is positive: create the vertices, then the tets.
       std::vector<Index> created_vertex;
-      for (const Vector_3& x : placeholder_point) created_vertex.push_back(mesh.add_vertex(x, Vertex_class::interior));
+      for (std::size_t j = 0; j < placeholder_point.size(); ++j) {
+        const std::size_t walls = columns[placeholder_column[j]].slide.size();
+        created_vertex.push_back(mesh.add_vertex(
+            placeholder_point[j], walls == 0 ? Vertex_class::interior : walls == 1 ? Vertex_class::surface : Vertex_class::ridge));
+      }
       for (New_tet& nt : tets)
         for (Index& x : nt.vertices)
           if (x >= base) x = created_vertex[x - base];
@@ -630,6 +793,23 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
       below.resize(mesh.tet_capacity(), 0);
       for (std::size_t j = 0; j < made.size(); ++j) below[made[j]] = prism_tet[j];
       prism_count = std::size_t(std::count(prism_tet.begin(), prism_tet.end(), char(1)));
+      // Feature edges from a sliding top to the mesh above (a ridge
+      // between two walls) now start at its new vertex; the column edge
+      // between them is on that ridge too.
+      for (std::size_t j = 0; j < created_vertex.size(); ++j) {
+        const Column& c = columns[placeholder_column[j]];
+        if (c.slide.size() < 2) continue;
+        mesh.ball(created_vertex[j], ctx.ball);
+        link_of(mesh, created_vertex[j], ctx.ball, link);
+        for (Index w : link) {
+          if (w < layer_vertex.size() && layer_vertex[w]) continue;
+          if (!mesh.is_feature_edge(c.top, w)) continue;
+          const int ref = mesh.feature_edge_ref(c.top, w);
+          mesh.remove_feature_edge(c.top, w);
+          mesh.add_feature_edge(created_vertex[j], w, ref);
+          mesh.add_feature_edge(c.top, created_vertex[j], ref);
+        }
+      }
       for (std::size_t j = 0; j < created_vertex.size(); ++j) {
         Column& c = columns[placeholder_column[j]];
         const Index v = created_vertex[j];
@@ -780,6 +960,14 @@ struct Boundary_layer_measures {
   std::size_t column_edges_missing = 0;
   double worst_column_angle_degrees = 0.0;  ///< of column edges to ∇Φ at the root
   std::size_t column_edges_aligned = 0;     ///< column edges within `angle_tolerance_degrees` of ∇Φ
+  /// The layers as prisms: a body triangle's three columns between two
+  /// consecutive levels. Aspect: the mean length of the prism's 6 triangle
+  /// edges over the mean of its 3 column edges (≫ 1 in thin layers). Skew:
+  /// the largest angle between a column edge and the normal of the prism's
+  /// bottom triangle, in degrees (0: a right prism).
+  std::size_t prisms = 0;
+  double prism_aspect_median = 0.0, prism_aspect_max = 0.0;
+  double prism_skew_mean_degrees = 0.0, prism_skew_max_degrees = 0.0, prism_skew_p99_degrees = 0.0;
 };
 
 /// Layer heights along n_P: (c_k − c_{k−1})·n_P against h_k = y_k − y_{k−1};
@@ -815,6 +1003,45 @@ Boundary_layer_measures measure_boundary_layers(const Mesh& mesh, const Boundary
       ok = ok && err <= height_tolerance;
     }
     if (ok) ++m.heights_within;
+  }
+  std::vector<double> aspects, skews;
+  for (const auto& tri : r.body_triangles) {
+    const std::vector<Index>* col[3];
+    bool all = true;
+    for (int j = 0; j < 3; ++j) {
+      const auto it = r.column_vertices.find(tri[j]);
+      all = all && it != r.column_vertices.end();
+      if (all) col[j] = &it->second;
+    }
+    if (!all) continue;
+    const std::size_t levels = std::min({col[0]->size(), col[1]->size(), col[2]->size()});
+    for (std::size_t k = 1; k < levels; ++k) {
+      Vector_3 lo[3], hi[3];
+      for (int j = 0; j < 3; ++j) lo[j] = mesh.point((*col[j])[k - 1]), hi[j] = mesh.point((*col[j])[k]);
+      double in_plane = 0.0, up = 0.0;
+      for (int j = 0; j < 3; ++j)
+        in_plane += (lo[(j + 1) % 3] - lo[j]).norm() + (hi[(j + 1) % 3] - hi[j]).norm(), up += (hi[j] - lo[j]).norm();
+      const Vector_3 nb = (lo[1] - lo[0]).cross(lo[2] - lo[0]);
+      if (!(up > 0.0) || !(nb.norm() > 0.0)) continue;
+      double skew = 0.0;
+      for (int j = 0; j < 3; ++j) {
+        const Vector_3 e = hi[j] - lo[j];
+        skew = std::max(skew, std::acos(std::clamp(std::abs(e.dot(nb)) / (e.norm() * nb.norm()), 0.0, 1.0)) * 180.0 /
+                                  std::numbers::pi);
+      }
+      aspects.push_back((in_plane / 6.0) / (up / 3.0));
+      skews.push_back(skew);
+    }
+  }
+  m.prisms = aspects.size();
+  if (m.prisms) {
+    std::sort(aspects.begin(), aspects.end());
+    std::sort(skews.begin(), skews.end());
+    m.prism_aspect_median = aspects[aspects.size() / 2], m.prism_aspect_max = aspects.back();
+    double sum = 0.0;
+    for (double x : skews) sum += x;
+    m.prism_skew_mean_degrees = sum / double(skews.size()), m.prism_skew_max_degrees = skews.back();
+    m.prism_skew_p99_degrees = skews[std::min(skews.size() - 1, std::size_t(0.99 * double(skews.size())))];
   }
   return m;
 }
@@ -915,6 +1142,11 @@ inline std::string boundary_layer_summary(const Boundary_layer_report& r, const 
   o << "  heights within 20 % of h0 q^k: " << m.heights_within << " of " << m.columns_measured
     << " full columns (worst " << m.worst_height_error * 100 << " %); column edges within 15 deg of grad phi: "
     << m.column_edges_aligned << " of " << m.column_edges << " (worst " << m.worst_column_angle_degrees << " deg)\n";
+  if (r.body_edges_split) o << "  interior edges between two body vertices split first: " << r.body_edges_split << "\n";
+  o << "  full columns: " << r.columns - r.stops.size() << " of " << r.columns << "; prisms: " << m.prisms
+    << ", aspect (in-plane / height) median " << m.prism_aspect_median << " max " << m.prism_aspect_max
+    << ", skew (column edge to bottom normal) mean " << m.prism_skew_mean_degrees << " deg, 99 % below "
+    << m.prism_skew_p99_degrees << " deg, max " << m.prism_skew_max_degrees << " deg\n";
   const std::size_t shown = std::min(r.stops.size(), stops_shown);
   for (std::size_t i = 0; i < shown; ++i) {
     const auto& s = r.stops[i];
@@ -947,6 +1179,23 @@ inline std::string wall_column_json(const Wall_column_measures& w) {
   return j.str();
 }
 
+/// The stops counted by reason (the text before its first ':' or number) and layer, as a JSON object.
+inline std::string stop_reasons_json(const Boundary_layer_report& r) {
+  std::map<std::string, std::size_t> count;
+  for (const auto& s : r.stops) {
+    std::string why = s.reason;
+    if (why.find("would invert a tet") != std::string::npos) why = "a tet of the mesh above would invert";
+    else if (why.find("another part of the body is nearer") != std::string::npos) why = "another part of the body is nearer";
+    else if (why.find("is on boundary patch") != std::string::npos) why = "the top is on a wall that is not body";
+    else if (why.find("medial axis") != std::string::npos) why = "the medial axis";
+    else if (why.find("would not conform") != std::string::npos) why = "the prisms would not conform";
+    count[why + ", layer " + std::to_string(s.layer)]++;
+  }
+  std::string j = "{";
+  for (const auto& [why, n] : count) j += (j.size() > 1 ? ", \"" : "\"") + why + "\": " + std::to_string(n);
+  return j + "}";
+}
+
 /// The JSON record of a layer run (benchmark/boundary_layers.sh).
 inline std::string boundary_layer_json(const std::string& input, const Boundary_layer_report& r,
                                        const Boundary_layer_measures& m, const Wall_column_measures& w,
@@ -970,9 +1219,135 @@ inline std::string boundary_layer_json(const std::string& input, const Boundary_
     << ",\n  \"worst_height_error\": " << m.worst_height_error << ",\n  \"column_edges\": " << m.column_edges
     << ",\n  \"column_edges_within_15_degrees\": " << m.column_edges_aligned
     << ",\n  \"worst_column_angle_degrees\": " << m.worst_column_angle_degrees << ",\n  \"stops\": " << r.stops.size()
+    << ",\n  \"full_columns\": " << r.columns - r.stops.size() << ",\n  \"body_edges_split\": " << r.body_edges_split
+    << ",\n  \"prisms\": " << m.prisms << ",\n  \"prism_aspect_median\": " << m.prism_aspect_median
+    << ",\n  \"prism_aspect_max\": " << m.prism_aspect_max << ",\n  \"prism_skew_mean_degrees\": " << m.prism_skew_mean_degrees
+    << ",\n  \"prism_skew_p99_degrees\": " << m.prism_skew_p99_degrees
+    << ",\n  \"prism_skew_max_degrees\": " << m.prism_skew_max_degrees << ",\n  \"stop_reasons\": " << stop_reasons_json(r)
     << ",\n  \"wall_columns\": " << wall_column_json(w)
     << ",\n  \"valid\": " << (valid ? "true" : "false") << "\n}\n";
   return j.str();
+}
+
+// ---- frozen layers: marked in the files, kept by later adaptations -------
+
+/// The vertex reference of the layers' vertices in what ar3 writes:
+/// boundary_layer_vertex_ref + k on the k-th vertex of a column (k = 0: the
+/// body vertex, k ≤ max_boundary_layers). A tet whose four vertices carry it,
+/// at two consecutive levels k and k + 1, is a layer tet.
+inline constexpr int boundary_layer_vertex_ref = 1'000'000'000;
+inline constexpr int max_boundary_layers = 999;
+
+/// The mesh's data with its layers marked (the vertex references above).
+inline Mesh_data mark_boundary_layers(const Tet_mesh_3& mesh, const Boundary_layer_report& r) {
+  std::vector<Index> old_to_new;
+  Mesh_data d = mesh.to_mesh_data(&old_to_new);
+  for (const auto& [root, col] : r.column_vertices)
+    for (std::size_t k = 0; k < col.size() && k <= std::size_t(max_boundary_layers); ++k)
+      if (col[k] < old_to_new.size() && old_to_new[col[k]] != invalid_index)
+        d.point_refs[old_to_new[col[k]]] = boundary_layer_vertex_ref + int(k);
+  return d;
+}
+
+/// Per vertex, its level in the layers (from its reference), or -1.
+inline int boundary_layer_level(const Tet_mesh_3& mesh, Index v) {
+  const int ref = mesh.vertex_ref(v);
+  return ref >= boundary_layer_vertex_ref && ref <= boundary_layer_vertex_ref + max_boundary_layers
+             ? ref - boundary_layer_vertex_ref
+             : -1;
+}
+
+/// Whether tet t is a layer tet: its vertices are all marked, at two
+/// consecutive levels.
+inline bool is_boundary_layer_tet(const Tet_mesh_3& mesh, Index t) {
+  int lo = max_boundary_layers + 1, hi = -1;
+  for (Index v : mesh.tet_vertices(t)) {
+    const int k = boundary_layer_level(mesh, v);
+    if (k < 0) return false;
+    lo = std::min(lo, k), hi = std::max(hi, k);
+  }
+  return hi == lo + 1;
+}
+
+inline std::size_t count_boundary_layer_tets(const Tet_mesh_3& mesh) {
+  std::size_t n = 0;
+  for (Index t = 0; t < mesh.tet_capacity(); ++t)
+    if (mesh.is_tet_alive(t) && is_boundary_layer_tet(mesh, t)) ++n;
+  return n;
+}
+
+/// What adapt_above_boundary_layers() did besides the engine's report.
+struct Frozen_layers_report {
+  std::size_t layer_tets = 0;  ///< kept as they are
+  std::size_t interface_faces = 0;  ///< faces between the layers and the mesh above (frozen)
+};
+
+/// adapt() above the layers: the layer tets (is_boundary_layer_tet) are one
+/// part, kept as it is; the tets above another, adapted by the serial engine
+/// with its interface to the layers frozen (parallel/partition.h:
+/// extract_part, merge_parts; Adapt_parameters::frozen_patches), the one
+/// mechanism of the partitioned driver's part interfaces. The layers' points,
+/// tets and references come out unchanged. Without layer tets it is adapt().
+/// The metric is evaluated (bounded, graded over the whole mesh when
+/// p.hgrad > 1) at the vertices first, as by the partitioned driver.
+template <Metric_field_3 Field>
+Adapt_report adapt_above_boundary_layers(Tet_mesh_3& mesh, const Field& field, const Adapt_parameters& p = {},
+                                         std::vector<Metric_3>* final_metrics = nullptr,
+                                         std::vector<Vertex_field>* vertex_fields = nullptr,
+                                         Frozen_layers_report* frozen = nullptr) {
+  std::vector<int> part_of_tet(mesh.tet_capacity(), 1);
+  std::size_t layer_tets = 0;
+  for (Index t = 0; t < mesh.tet_capacity(); ++t)
+    if (mesh.is_tet_alive(t) && is_boundary_layer_tet(mesh, t)) part_of_tet[t] = 0, ++layer_tets;
+  if (frozen) frozen->layer_tets = layer_tets;
+  if (!layer_tets) return adapt(mesh, field, p, {}, final_metrics, vertex_fields);
+  if (p.hmin < 0.0 || !(p.hmax > 0.0) || p.hmin > p.hmax)
+    throw Error("adapt: sizes must satisfy 0 <= hmin <= hmax, got hmin = " + std::to_string(p.hmin) +
+                ", hmax = " + std::to_string(p.hmax));
+  const Bounded_metric_field<Field> bounded(field, p.hmin, p.hmax, p.max_anisotropy);
+  std::vector<Metric_3> metrics(mesh.vertex_capacity());
+  for (Index v = 0; v < mesh.vertex_capacity(); ++v)
+    if (mesh.is_vertex_alive(v)) metrics[v] = bounded.vertex_metric(v, mesh.point(v));
+  const bool graded = p.hgrad > 1.0;
+  Adapt_report report;
+  if (graded) {
+    std::vector<Vector_3> points(mesh.vertex_capacity(), Vector_3::Zero());
+    for (Index v = 0; v < mesh.vertex_capacity(); ++v)
+      if (mesh.is_vertex_alive(v)) points[v] = mesh.point(v);
+    std::vector<std::array<Index, 4>> tets;
+    for (Index t = 0; t < mesh.tet_capacity(); ++t)
+      if (mesh.is_tet_alive(t)) tets.push_back(mesh.tet_vertices(t));
+    report.gradation_sweeps = gradate(metrics, points, unique_edges(tets), {.beta = p.hgrad, .law = p.gradation_law});
+  }
+  const std::vector<std::vector<Index>> tets = tets_of_parts(mesh, part_of_tet, 2);
+  const std::vector<Vertex_field>* fields = vertex_fields && !vertex_fields->empty() ? vertex_fields : nullptr;
+  std::vector<Mesh_part> part(2);
+  for (int k = 0; k < 2; ++k) part[std::size_t(k)] = extract_part(mesh, part_of_tet, k, tets[std::size_t(k)], metrics, fields);
+  part[0].adapt = false;
+  if (frozen) frozen->interface_faces = part[1].cut_faces;
+  Adapt_parameters pp = p;
+  pp.hgrad = 0.0, pp.hmin = 0.0, pp.hmax = std::numeric_limits<double>::infinity(), pp.max_anisotropy = 0.0;
+  pp.parts = 1;
+  pp.frozen_patches.push_back(part_interface_patch);
+  std::sort(pp.frozen_patches.begin(), pp.frozen_patches.end());
+  pp.frozen_patches.erase(std::unique(pp.frozen_patches.begin(), pp.frozen_patches.end()), pp.frozen_patches.end());
+  std::vector<Metric_3> out;
+  std::vector<Vertex_field>* part_fields = part[1].fields.empty() ? nullptr : &part[1].fields;
+  auto run_with = [&](const auto& interpolator) {
+    const parallel_detail::Part_metric_field<std::decay_t<decltype(interpolator)>> pf(interpolator, part[1].metrics);
+    const Adapt_report r = adapt(part[1].mesh, pf, pp, {}, &out, part_fields);
+    const std::size_t sweeps = report.gradation_sweeps;
+    report = r;
+    report.gradation_sweeps += sweeps;
+  };
+  if (graded) run_with(Vertex_metric_field());
+  else run_with(bounded);
+  part[1].metrics = std::move(out);
+  Merged_parts merged;
+  mesh = merge_parts(part, mesh, merged);
+  if (final_metrics) *final_metrics = std::move(merged.metrics);
+  if (fields) *vertex_fields = std::move(merged.fields);
+  return report;
 }
 
 }  // namespace Anisotropic_remeshing_3
