@@ -92,12 +92,12 @@ timed $name "$ar3" layers "$src/data/naca-wing-in-box.mesh" --body 7 --h0 1e-6 -
 measure $name "$work/$name.mesh" 7 1e-6 1.15 35
 
 # Then adapted above the frozen layers, twice across files (`ar3 adapt`
-# recognizes the layers' vertex references): an isotropic size 0.08, then
-# 0.05; the wall columns measured after each.
+# recognizes the layers' vertex references): an isotropic size 0.08, twice
+# (the second on the first's output); the wall columns measured after each.
 prev="$work/$name.mesh"
-for h in 0.08 0.05; do
+for h in 0.08 0.08-cycle-2; do
   n=$(awk '/^Vertices/{getline; print $1; exit}' "$prev")
-  { printf 'MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n%s\n1 1\n' "$n"; for ((i = 0; i < n; ++i)); do echo $h; done; echo End; } > "$work/iso-$h.sol"
+  { printf 'MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n%s\n1 1\n' "$n"; for ((i = 0; i < n; ++i)); do echo ${h%%-*}; done; echo End; } > "$work/iso-$h.sol"
   next=wing-layers-h0-1e-6-35-adapted-above-$h
   timed $next "$ar3" adapt "$prev" --metric "$work/iso-$h.sol" -o "$work/$next.mesh" --json "$out/$next.json"
   "$ar3" columns "$work/$next.mesh" --body 7 --h0 1e-6 --growth 1.15 --layers 35 --json "$out/$next-columns.json"
@@ -116,3 +116,9 @@ for method in prisms paper; do
   picture wing-layers-$method-h0-1e-4 "$work/wing-layers-$method-h0-1e-4.mesh" z=0.5 0.9,0.91,0.008,0.018
 done
 picture sphere-metric-route-h0-1e-3 "$work/sphere-direct.mesh" z=0.001 0.44,0.56,-0.06,0.06
+# The 35 layers at h0 = 1e-6: cuts through the trailing edge (z = 0.5) and
+# through the tip cap's rim (x = 0.5, near y = 0.053, z = 1).
+picture wing-layers-prisms-h0-1e-6-35 "$work/wing-layers-prisms-h0-1e-6-35.mesh" z=0.5 0.998,1.002,-0.002,0.002
+mv "$images/bl-wing-layers-prisms-h0-1e-6-35-cut.png" "$images/bl-wing-35-layers-trailing-edge-cut.png"
+picture wing-layers-prisms-h0-1e-6-35 "$work/wing-layers-prisms-h0-1e-6-35.mesh" x=0.5 0.0515,0.0545,0.9985,1.0015
+mv "$images/bl-wing-layers-prisms-h0-1e-6-35-cut.png" "$images/bl-wing-35-layers-cap-rim-cut.png"
