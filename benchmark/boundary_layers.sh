@@ -35,12 +35,12 @@ timed() {
   echo "$name: wall $wall, peak RSS $rss KiB"
 }
 
-# measure NAME MESH BODY H0: columns, validity and statistics in M_bl of a result.
+# measure NAME MESH BODY H0 [GROWTH LAYERS]: columns, validity and statistics in M_bl of a result.
 measure() {
-  local name=$1 mesh=$2 body=$3 h0=$4
-  "$ar3" columns "$mesh" --body "$body" --h0 "$h0" --growth 1.2 --layers 10 --json "$out/$name-columns.json"
+  local name=$1 mesh=$2 body=$3 h0=$4 q=${5:-1.2} k=${6:-10}
+  "$ar3" columns "$mesh" --body "$body" --h0 "$h0" --growth $q --layers $k --json "$out/$name-columns.json"
   "$ar3" check "$mesh"
-  "$ar3" metric "$mesh" --boundary-layer --body "$body" --h0 "$h0" --growth 1.2 --layers 10 --hmax 0.1 \
+  "$ar3" metric "$mesh" --boundary-layer --body "$body" --h0 "$h0" --growth $q --layers $k --hmax 0.1 \
     -o "$work/$name-bl.sol" > /dev/null
   "$ar3" stats "$mesh" --metric "$work/$name-bl.sol" --json "$out/$name-stats-in-Mbl.json" > /dev/null
 }
@@ -70,6 +70,41 @@ for method in prisms paper; do
   measure $name "$work/$name.mesh" 7 1e-4
 done
 
+# The hemisphere-cylinder (UGAWG; its physical surfaces named): body = the
+# cylinder (4) and the nose (5); the rim on the symmetry plane y = 0 and on
+# the outflow plane x = 10, where the columns slide.
+hsc_data=${HSC_DATA:-/work/shared/data/ugawg/hemisphere-cylinder}
+if [[ -f $hsc_data/hsc-gmsh-26.msh ]]; then
+  source "$src/benchmark/common.sh"
+  named_hemisphere_cylinder "$hsc_data" "$work/hsc.msh"
+  name=hsc-layers-prisms-h0-1e-4
+  timed $name "$ar3" layers "$work/hsc.msh" --body 4,5 --h0 1e-4 --growth 1.2 --layers 10 -o "$work/$name.mesh" \
+    --json "$out/$name.json"
+  measure $name "$work/$name.mesh" 4,5 1e-4
+else
+  echo "no $hsc_data/hsc-gmsh-26.msh (set HSC_DATA): the hemisphere-cylinder rows are skipped"
+fi
+
+# The wing with first cells near y+ = 1: h0 = 1e-6 chord, q = 1.15, 35 layers.
+name=wing-layers-prisms-h0-1e-6-35
+timed $name "$ar3" layers "$src/data/naca-wing-in-box.mesh" --body 7 --h0 1e-6 --growth 1.15 --layers 35 \
+  -o "$work/$name.mesh" --json "$out/$name.json"
+measure $name "$work/$name.mesh" 7 1e-6 1.15 35
+
+# Then adapted above the frozen layers, twice across files (`ar3 adapt`
+# recognizes the layers' vertex references): an isotropic size 0.08, twice
+# (the second on the first's output); the wall columns measured after each.
+prev="$work/$name.mesh"
+for h in 0.08 0.08-cycle-2; do
+  n=$(awk '/^Vertices/{getline; print $1; exit}' "$prev")
+  { printf 'MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n%s\n1 1\n' "$n"; for ((i = 0; i < n; ++i)); do echo ${h%%-*}; done; echo End; } > "$work/iso-$h.sol"
+  next=wing-layers-h0-1e-6-35-adapted-above-$h
+  timed $next "$ar3" adapt "$prev" --metric "$work/iso-$h.sol" -o "$work/$next.mesh" --json "$out/$next.json"
+  "$ar3" columns "$work/$next.mesh" --body 7 --h0 1e-6 --growth 1.15 --layers 35 --json "$out/$next-columns.json"
+  "$ar3" check "$work/$next.mesh"
+  prev="$work/$next.mesh"
+done
+
 # Pictures: cuts coloured by the quality in M_bl, zoomed on the wall.
 picture() {
   local name=$1 mesh=$2 cut=$3 window=$4
@@ -81,3 +116,9 @@ for method in prisms paper; do
   picture wing-layers-$method-h0-1e-4 "$work/wing-layers-$method-h0-1e-4.mesh" z=0.5 0.9,0.91,0.008,0.018
 done
 picture sphere-metric-route-h0-1e-3 "$work/sphere-direct.mesh" z=0.001 0.44,0.56,-0.06,0.06
+# The 35 layers at h0 = 1e-6: cuts through the trailing edge (z = 0.5) and
+# through the tip cap's rim (x = 0.5, near y = 0.053, z = 1).
+picture wing-layers-prisms-h0-1e-6-35 "$work/wing-layers-prisms-h0-1e-6-35.mesh" z=0.5 0.998,1.002,-0.002,0.002
+mv "$images/bl-wing-layers-prisms-h0-1e-6-35-cut.png" "$images/bl-wing-35-layers-trailing-edge-cut.png"
+picture wing-layers-prisms-h0-1e-6-35 "$work/wing-layers-prisms-h0-1e-6-35.mesh" x=0.5 0.0515,0.0545,0.9985,1.0015
+mv "$images/bl-wing-layers-prisms-h0-1e-6-35-cut.png" "$images/bl-wing-35-layers-cap-rim-cut.png"
