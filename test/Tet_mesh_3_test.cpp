@@ -278,6 +278,46 @@ TEST(Tet_mesh_3, CubeHasSixTetsAndConsistentAdjacency) {
   }
 }
 
+// Change stamps (the quality cache's ground): a moved vertex, a touched
+// vertex and a new tet raise the stamps of exactly the tets they belong to;
+// compact() starts a new epoch.
+TEST(Tet_mesh_3, ChangeStampsFollowMovesTouchesAndNewTets) {
+  Tet_mesh_3 mesh(make_cube(true));
+  auto stamps = [&] {
+    std::vector<std::uint32_t> s;
+    for (Index t = 0; t < mesh.tet_capacity(); ++t) s.push_back(mesh.tet_stamp(t));
+    return s;
+  };
+  auto holds = [&](Index t, Index v) {
+    const auto tv = mesh.tet_vertices(t);
+    return std::find(tv.begin(), tv.end(), v) != tv.end();
+  };
+  for (Index v = 0; v < 8; ++v) {
+    SCOPED_TRACE("vertex " + std::to_string(v));
+    const std::vector<std::uint32_t> before = stamps();
+    const std::uint32_t clock = mesh.stamp_clock();
+    if (v % 2) mesh.set_point(v, mesh.point(v));
+    else mesh.touch_vertex(v);
+    EXPECT_GT(mesh.stamp_clock(), clock);
+    const std::vector<std::uint32_t> after = stamps();
+    for (Index t = 0; t < 6; ++t) {
+      EXPECT_LE(before[t], clock) << "tet " << t;
+      if (holds(t, v)) EXPECT_GT(after[t], clock) << "tet " << t;
+      else EXPECT_EQ(after[t], before[t]) << "tet " << t;
+    }
+  }
+  const std::uint32_t clock = mesh.stamp_clock();
+  const auto tv = mesh.tet_vertices(0);
+  mesh.remove_tet(0);
+  const Index t = mesh.add_tet(tv, 1);  // the same slot again: a new tet all the same
+  EXPECT_EQ(t, 0u);
+  EXPECT_GT(mesh.tet_stamp(t), clock);
+  const std::uint64_t epoch = mesh.stamp_epoch();
+  mesh.compact();
+  EXPECT_GT(mesh.stamp_epoch(), epoch);
+  for (Index u = 0; u < mesh.tet_capacity(); ++u) EXPECT_LE(mesh.tet_stamp(u), mesh.stamp_clock());
+}
+
 TEST(Tet_mesh_3, GridAdjacencyIsSymmetric) {
   for (bool triangles : {true, false}) {
     SCOPED_TRACE(triangles ? "with boundary triangles" : "without boundary triangles");

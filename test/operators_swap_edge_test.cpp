@@ -191,6 +191,49 @@ TEST(RemoveEdge, ChoosesTheBestTriangulationOfTheRing) {
   EXPECT_GT(refused, 0u);
 }
 
+// best_ring_triangulation with a floor (the shell's worst quality, as
+// remove_edge passes it) skips apexes that cannot beat it: whenever the best
+// triangulation beats the floor, its value and every split on the way to it
+// are those of the full dynamic programme; otherwise the value is at most the
+// floor. Random rings (n = 3..12), random metrics, floors around the optimum.
+TEST(RemoveEdge, RingTriangulationWithAFloorMatchesTheFullOne) {
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<double> height(0.3, 1.8), factor(0.5, 1.2);
+  std::size_t above = 0, below = 0;
+  for (int n = 3; n <= max_swap_ring; ++n)
+    for (int trial = 0; trial < 20; ++trial) {
+      SCOPED_TRACE("n = " + std::to_string(n) + ", trial " + std::to_string(trial));
+      const Metric_3 m = random_constant_metric(rng);
+      const Field field = trial % 3 == 2 ? Field(varying_metric) : Field([m](const Vector_3&) { return m; });
+      Tet_mesh_3 mesh(make_shell(n, height(rng), 0.3, unsigned(500 * n + trial)));
+      Remeshing_context ctx(mesh, field);
+      std::vector<Index> shell, ring;
+      mesh.shell(0, 1, shell);
+      ASSERT_TRUE(ordered_ring(mesh, shell, 0, 1, ring));
+      Ring_triangulation full, floored;
+      best_ring_triangulation(ctx, 0, 1, ring, full);
+      const double floor = full.best[0][n - 1] * factor(rng);
+      best_ring_triangulation(ctx, 0, 1, ring, floored, floor);
+      if (full.best[0][n - 1] > floor) {
+        ++above;
+        ASSERT_EQ(floored.best[0][n - 1], full.best[0][n - 1]);
+        // The splits on the chosen triangulation's tree agree.
+        std::function<void(int, int)> same = [&](int i, int j) {
+          if (j <= i + 1) return;
+          ASSERT_EQ(floored.split[i][j], full.split[i][j]) << i << ", " << j;
+          ASSERT_EQ(floored.best[i][j], full.best[i][j]) << i << ", " << j;
+          same(i, full.split[i][j]), same(full.split[i][j], j);
+        };
+        same(0, n - 1);
+      } else {
+        ++below;
+        EXPECT_LE(floored.best[0][n - 1], floor);
+      }
+    }
+  EXPECT_GT(above, 60u);
+  EXPECT_GT(below, 20u);
+}
+
 TEST(RemoveEdge, RefusesBoundaryEdges) {
   Tet_mesh_3 mesh(make_grid({.n = 2}));
   const Field field([](const Vector_3&) { return Metric_3::isotropic(0.5); });

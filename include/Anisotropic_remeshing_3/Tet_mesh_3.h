@@ -23,6 +23,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <numeric>
 #include <sstream>
@@ -360,8 +361,31 @@ class Tet_mesh_3 : public internal::Mesh_tables_3 {
     assign(data, options);
   }
 
+  // ---- change stamps --------------------------------------------------------------
+  // Every change that alters a tet's quality stamps it: a new tet, a moved
+  // vertex, a vertex whose metric changed (touch_vertex, called by the
+  // remeshing context's set_metric). Stamps come from one increasing clock,
+  // so a value computed on tet t when the clock read c is still right while
+  // tet_stamp(t) <= c. compact() and assign() renumber everything: they start
+  // a new epoch, in which no earlier value counts. The remeshing context's
+  // per-tet quality cache rests on this (operators/remeshing_context.h).
+  static constexpr bool has_change_stamps = true;
+  /// The latest stamp of t and of its four vertices.
+  std::uint32_t tet_stamp(Tet t) const {
+    const auto& tv = tets_[t];
+    return std::max({tet_stamp_[t], vertex_stamp_[tv[0]], vertex_stamp_[tv[1]], vertex_stamp_[tv[2]],
+                     vertex_stamp_[tv[3]]});
+  }
+  std::uint32_t stamp_clock() const { return stamp_clock_; }
+  std::uint64_t stamp_epoch() const { return stamp_epoch_; }
+  /// v changed in a way the tables do not see (its metric).
+  void touch_vertex(Vertex v) { vertex_stamp_[v] = next_stamp(); }
+
   // ---- changes (the reading side is Mesh_tables_3's) ---------------------------
-  void set_point(Vertex v, const Vector_3& p) { points_[v] = p; }
+  void set_point(Vertex v, const Vector_3& p) {
+    points_[v] = p;
+    touch_vertex(v);
+  }
   void set_vertex_class(Vertex v, Vertex_class c) { vertex_class_[v] = c; }
   int vertex_ref(Vertex v) const { return vertex_ref_[v]; }
   void set_incident_tet(Vertex v, Tet t) { vertex_tet_[v] = t; }
@@ -370,20 +394,27 @@ class Tet_mesh_3 : public internal::Mesh_tables_3 {
     const Vertex v = claim_vertex(p, c);
     if (v == vertex_ref_.size()) vertex_ref_.push_back(ref);
     else vertex_ref_[v] = ref;
+    if (v >= vertex_stamp_.size()) vertex_stamp_.resize(points_.size(), 0);
+    touch_vertex(v);
     return v;
   }
   void remove_vertex(Vertex v) { release_vertex(v); }
 
   void set_neighbor(Tet t, int i, Tet n) { neighbors_[t][i] = n; }
   Tet add_tet(const std::array<Index, 4>& v, int subdomain) {
-    return claim_tet(v, subdomain);
+    const Tet t = claim_tet(v, subdomain);
+    if (t >= tet_stamp_.size()) tet_stamp_.resize(tets_.size(), 0);
+    tet_stamp_[t] = next_stamp();
+    return t;
   }
   void remove_tet(Tet t) { release_tet(t); }
 
   // ---- conversion -----------------------------------------------------------------
 
   void assign(const Mesh_data& data, const Classification_options& options = {}) {
+    const std::uint64_t epoch = stamp_epoch_;
     *this = Tet_mesh_3();
+    stamp_epoch_ = epoch + 1;
     const std::size_t nv = data.points.size();
     for (std::size_t i = 0; i < nv; ++i)
       add_vertex({data.points[i][0], data.points[i][1], data.points[i][2]}, Vertex_class::interior,
@@ -429,10 +460,22 @@ class Tet_mesh_3 : public internal::Mesh_tables_3 {
     std::vector<Tet> tet_order;
     std::vector<Index> vmap = compact_tables(vertex_order, tet_order);
     permute(vertex_ref_, vertex_order);
+    new_epoch();
     return vmap;
   }
 
  private:
+  std::uint32_t next_stamp() {
+    if (stamp_clock_ == std::numeric_limits<std::uint32_t>::max()) new_epoch();  // the clock wraps: start again
+    return ++stamp_clock_;
+  }
+  /// Every entity stamped anew, in a new epoch (after a renumbering).
+  void new_epoch() {
+    ++stamp_epoch_;
+    stamp_clock_ = 1;
+    vertex_stamp_.assign(points_.size(), 1);
+    tet_stamp_.assign(tets_.size(), 1);
+  }
 
   /// Face adjacency in O(n log n): sort the 4n face keys, match equal neighbours.
   void build_adjacency() {
@@ -700,6 +743,9 @@ class Tet_mesh_3 : public internal::Mesh_tables_3 {
   }
 
   std::vector<int> vertex_ref_;
+  std::vector<std::uint32_t> vertex_stamp_, tet_stamp_;
+  std::uint32_t stamp_clock_ = 1;
+  std::uint64_t stamp_epoch_ = 0;
 };
 
 static_assert(Remeshable_mesh_3<Tet_mesh_3>);

@@ -196,6 +196,8 @@ class Bounded_metric_field {
     if (hmin_ <= 0.0 && !std::isfinite(hmax_) && ratio_ <= 0.0) return m;
     return m.bounded(hmin_ > 0.0 ? hmin_ : 1e-300, std::isfinite(hmax_) ? hmax_ : 1e300, ratio_);
   }
+  /// The wrapped field's interpolate() ignores corners and weights.
+  static constexpr bool ignores_corners = requires { requires Field::ignores_corners; };
   Metric_3 vertex_metric(Index v, const Vector_3& p) const { return bound(f_.vertex_metric(v, p)); }
   Metric_3 interpolate(const Vector_3& p, std::span<const Metric_3> c, std::span<const double> w) const {
     if (!timer_) return bound(f_.interpolate(p, c, w));

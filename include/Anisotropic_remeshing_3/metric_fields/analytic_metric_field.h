@@ -23,6 +23,8 @@ class Analytic_metric_field {
   explicit Analytic_metric_field(F f) : f_(std::move(f)) {}
   Metric_3 operator()(const Vector_3& p) const { return f_(p); }
   Metric_3 vertex_metric(Index, const Vector_3& p) const { return f_(p); }
+  /// interpolate() ignores the corners and weights (smoothing then needs no host tet).
+  static constexpr bool ignores_corners = true;
   Metric_3 interpolate(const Vector_3& p, std::span<const Metric_3>, std::span<const double>) const {
     return f_(p);
   }

@@ -47,6 +47,8 @@ class Background_metric_field {
     return f;
   }
 
+  /// interpolate() ignores the corners and weights (smoothing then needs no host tet).
+  static constexpr bool ignores_corners = true;
   /// The metric at p, from the background mesh (the corners are not used).
   Metric_3 interpolate(const Vector_3& p, std::span<const Metric_3>, std::span<const double>) const {
     const State& s = *state_;

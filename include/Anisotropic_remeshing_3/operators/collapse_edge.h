@@ -113,26 +113,11 @@ bool collapse_edge(Context& ctx, Cavity& cavity, Index a, Index b, const Collaps
   // Link condition on vertices: common neighbours of a and b are shell vertices.
   auto& link_a = ctx.link;
   auto& link_b = ctx.link2;
-  link_a.clear();
-  for (Index t : ctx.ball)
-    for (Index w : mesh.tet_vertices(t))
-      if (w != a && w != b) link_a.push_back(w);
-  std::sort(link_a.begin(), link_a.end());
-  link_a.erase(std::unique(link_a.begin(), link_a.end()), link_a.end());
+  ctx.gather_vertices(ctx.ball, a, b, link_a);
   mesh.ball(b, ctx.ball2);
-  link_b.clear();
-  for (Index t : ctx.ball2)
-    for (Index w : mesh.tet_vertices(t))
-      if (w != a && w != b) link_b.push_back(w);
-  std::sort(link_b.begin(), link_b.end());
-  link_b.erase(std::unique(link_b.begin(), link_b.end()), link_b.end());
+  ctx.gather_vertices(ctx.ball2, a, b, link_b);
   static thread_local std::vector<Index> ring;
-  ring.clear();
-  for (Index t : ctx.shell)
-    for (Index w : mesh.tet_vertices(t))
-      if (w != a && w != b) ring.push_back(w);
-  std::sort(ring.begin(), ring.end());
-  ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+  ctx.gather_vertices(ctx.shell, a, b, ring);
   {
     std::size_t i = 0, j = 0;
     while (i < link_a.size() && j < link_b.size()) {
@@ -171,7 +156,7 @@ bool collapse_edge(Context& ctx, Cavity& cavity, Index a, Index b, const Collaps
   static thread_local std::vector<New_tet> created;
   created.clear();
   double q_old = 1e300, q_new = 1e300;
-  for (Index t : ctx.ball) q_old = std::min(q_old, ctx.quality(mesh.tet_vertices(t)));
+  for (Index t : ctx.ball) q_old = std::min(q_old, ctx.tet_quality(t));
   for (Index t : ctx.ball) {
     const auto tv = mesh.tet_vertices(t);
     if (mesh.local_index(t, b) >= 0) continue;
@@ -204,6 +189,8 @@ bool collapse_edge(Context& ctx, Cavity& cavity, Index a, Index b, const Collaps
         return ++ctx.counts().rejected, false;
     }
     q_new = std::min(q_new, ctx.quality(nt.vertices));
+    // q_new only falls: once it fails the rule the collapse is refused anyway.
+    if (!ctx.acceptance().accepts(q_old, q_new)) return ++ctx.counts().rejected, false;
     created.push_back(nt);
   }
   if (created.empty()) return false;

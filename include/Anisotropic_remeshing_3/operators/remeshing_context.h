@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -56,7 +57,7 @@ class Remeshing_context {
 
   Remeshing_context(Mesh& mesh, const Field& field) : mesh_(mesh), field_(field) {
     const std::size_t n = mesh.vertex_capacity();
-    metric_.resize(n), log_metric_.resize(n), sqrt_det_.resize(n);
+    metric_.resize(n), sqrt_det_.resize(n);
     for (Index v = 0; v < n; ++v)
       if (mesh.is_vertex_alive(v)) set_metric(v, field.vertex_metric(v, mesh.point(v)));
   }
@@ -105,14 +106,17 @@ class Remeshing_context {
   }
 
   const Metric_3& metric(Index v) const { return metric_[v]; }
-  const Symmetric_3& log_metric(Index v) const { return log_metric_[v]; }
+  /// ln M_v, computed on demand (no operator needs it in its inner loop;
+  /// computing it at every set_metric was an eigen-solve per new or moved
+  /// vertex for nothing).
+  Symmetric_3 log_metric(Index v) const { return metric_[v].log(); }
   std::span<const Metric_3> metrics() const { return metric_; }
 
   void set_metric(Index v, const Metric_3& m) {
     if (v >= metric_.size()) grow(v + 1);
     metric_[v] = m;
-    log_metric_[v] = m.log();
     sqrt_det_[v] = std::sqrt(std::max(0.0, m.determinant()));
+    if constexpr (stamped) mesh_.touch_vertex(v);
   }
 
   /// Replaces every vertex metric (e.g. after gradation).
@@ -123,6 +127,7 @@ class Remeshing_context {
 
   // ---- vertex fields ------------------------------------------------------------
   std::vector<Vertex_field>& vertex_fields() { return fields_; }
+  bool has_vertex_fields() const { return !fields_.empty(); }
   /// Field values at v := Σ w_i values(src_i).
   void interpolate_fields(Index v, std::span<const Index> src, std::span<const double> w) {
     for (Vertex_field& f : fields_) {
@@ -179,7 +184,28 @@ class Remeshing_context {
     const Symmetric_3& mb = v[best] == moved ? m.tensor() : metric_[v[best]].tensor();
     return mean_ratio_quality(pts, mb, best_det);
   }
-  double tet_quality(Index t) const { return quality(mesh_.tet_vertices(t)); }
+  /// The quality of live tet t. With a mesh that stamps its changes
+  /// (Tet_mesh_3::has_change_stamps) it is cached per tet and recomputed
+  /// only when t, one of its vertices or one of their metrics changed since.
+  double tet_quality(Index t) const {
+    if constexpr (stamped) {
+      if (quality_epoch_ != mesh_.stamp_epoch()) {
+        quality_epoch_ = mesh_.stamp_epoch();
+        quality_stamp_.assign(mesh_.tet_capacity(), 0);
+        quality_cache_.resize(mesh_.tet_capacity());
+      }
+      if (t >= quality_stamp_.size()) {
+        const std::size_t n = std::max<std::size_t>(mesh_.tet_capacity(), t + 1);
+        quality_stamp_.resize(n, 0), quality_cache_.resize(n);
+      }
+      if (quality_stamp_[t] != 0 && mesh_.tet_stamp(t) <= quality_stamp_[t]) return quality_cache_[t];
+      const double q = quality(mesh_.tet_vertices(t));
+      quality_cache_[t] = q, quality_stamp_[t] = mesh_.stamp_clock();
+      return q;
+    } else {
+      return quality(mesh_.tet_vertices(t));
+    }
+  }
 
   /// Exact orientation test of a tet given by vertices (one may be at a trial point).
   bool is_positive(const std::array<Index, 4>& v) const {
@@ -199,7 +225,7 @@ class Remeshing_context {
   void grow(std::size_t n) {
     if (n <= metric_.size()) return;
     const std::size_t cap = std::max(n, metric_.size() * 3 / 2 + 16);
-    metric_.resize(cap), log_metric_.resize(cap), sqrt_det_.resize(cap, 0.0);
+    metric_.resize(cap), sqrt_det_.resize(cap, 0.0);
   }
 
   /// After Mesh::compact(): permutes per-vertex data by the old-to-new map.
@@ -208,12 +234,11 @@ class Remeshing_context {
     for (Index x : old_to_new)
       if (x != invalid_index) n = std::max<std::size_t>(n, x + 1);
     std::vector<Metric_3> m(n);
-    std::vector<Symmetric_3> l(n);
     std::vector<double> s(n);
     for (Index v = 0; v < old_to_new.size(); ++v)
       if (old_to_new[v] != invalid_index)
-        m[old_to_new[v]] = metric_[v], l[old_to_new[v]] = log_metric_[v], s[old_to_new[v]] = sqrt_det_[v];
-    metric_ = std::move(m), log_metric_ = std::move(l), sqrt_det_ = std::move(s);
+        m[old_to_new[v]] = metric_[v], s[old_to_new[v]] = sqrt_det_[v];
+    metric_ = std::move(m), sqrt_det_ = std::move(s);
     if (any_frozen_) {
       std::vector<std::uint8_t> fz(n, 0);
       for (Index v = 0; v < old_to_new.size() && v < frozen_.size(); ++v)
@@ -230,15 +255,30 @@ class Remeshing_context {
     }
   }
 
+  /// The vertices of `tets` other than `skip_a` and `skip_b`, each once, in
+  /// increasing order (a link, or a ring): gathered with a mark per vertex,
+  /// then only the distinct ones sorted (a sort of every corner was a tenth
+  /// of the run).
+  template <class Tets>
+  void gather_vertices(const Tets& tets, Index skip_a, Index skip_b, std::vector<Index>& out) const {
+    out.clear();
+    if (vertex_mark_.size() < mesh_.vertex_capacity()) vertex_mark_.resize(mesh_.vertex_capacity(), 0);
+    for (Index t : tets)
+      for (Index w : mesh_.tet_vertices(t))
+        if (w != skip_a && w != skip_b && !vertex_mark_[w]) vertex_mark_[w] = 1, out.push_back(w);
+    for (Index w : out) vertex_mark_[w] = 0;
+    std::sort(out.begin(), out.end());
+  }
+
   // Scratch buffers shared by the operators (one operator runs at a time).
   std::vector<Index> ball, ball2, shell, link, link2;
   std::vector<std::array<Index, 4>> new_tets;
 
  private:
+  static constexpr bool stamped = requires { requires Mesh::has_change_stamps; };
   Mesh& mesh_;
   const Field& field_;
   std::vector<Metric_3> metric_;
-  std::vector<Symmetric_3> log_metric_;
   std::vector<double> sqrt_det_;
   std::vector<Vertex_field> fields_;
   Quality_acceptance acceptance_;
@@ -248,6 +288,11 @@ class Remeshing_context {
   bool keep_boundary_ = false;
   std::vector<std::uint8_t> frozen_;
   bool any_frozen_ = false;
+  // tet_quality's cache (stamped meshes): the value, and the mesh's clock when it was computed (0: none).
+  mutable std::vector<double> quality_cache_;
+  mutable std::vector<std::uint32_t> quality_stamp_;
+  mutable std::uint64_t quality_epoch_ = ~std::uint64_t(0);
+  mutable std::vector<std::uint8_t> vertex_mark_;  // gather_vertices: all 0 between calls
 };
 
 }  // namespace Anisotropic_remeshing_3

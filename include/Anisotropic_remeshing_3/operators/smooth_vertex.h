@@ -21,6 +21,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace Anisotropic_remeshing_3 {
 
@@ -226,12 +227,7 @@ bool smooth_vertex(Context& ctx, Index v, const Smooth_options& opt = {}) {
   if (q_old >= opt.only_below) return false;
   const double q_beat = q_old + opt.min_gain;  // a move must do better than this
   auto& link = ctx.link;
-  link.clear();
-  for (Index t : ctx.ball)
-    for (Index w : mesh.tet_vertices(t))
-      if (w != v) link.push_back(w);
-  std::sort(link.begin(), link.end());
-  link.erase(std::unique(link.begin(), link.end()), link.end());
+  ctx.gather_vertices(ctx.ball, v, v, link);
   if (ctx.keep_boundary() && mesh.vertex_class(v) != Vertex_class::interior) return false;
   const Move_constraint constraint = move_constraint(mesh, v, ctx.ball, link);
   Curved_move curved;
@@ -264,11 +260,16 @@ bool smooth_vertex(Context& ctx, Index v, const Smooth_options& opt = {}) {
     }
     // Metric at p: from the ball tet containing it (Log-Euclidean for discrete
     // fields). A point projected onto a curved surface may lie just outside the
-    // ball: the nearest tet then gives it, with clamped weights.
+    // ball: the nearest tet then gives it, with clamped weights. A field that
+    // ignores the corners, with no vertex fields to carry, needs no host:
+    // a point outside the ball then fails the exact orientation test below.
     Index host = invalid_index;
     std::array<double, 4> w{};
     double best_min = -1e300;
-    for (Index t : ctx.ball) {
+    constexpr bool any_host = requires { requires std::remove_cvref_t<decltype(ctx.field())>::ignores_corners; } &&
+                              !requires { ctx.field().metric_at_move(mesh, v, std::span<const Index>(ctx.ball), p, std::array<Metric_3, 4>{}, w); };
+    if (any_host && !ctx.has_vertex_fields()) host = ctx.ball.front(), best_min = 0.0, w = {0.25, 0.25, 0.25, 0.25};
+    else for (Index t : ctx.ball) {
       const auto tv = mesh.tet_vertices(t);
       const auto wt = barycentric(p, mesh.point(tv[0]), mesh.point(tv[1]), mesh.point(tv[2]), mesh.point(tv[3]));
       const double mn = std::min({wt[0], wt[1], wt[2], wt[3]});

@@ -147,7 +147,7 @@ Index split_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = in
   // Build the two halves of every shell tet; check them before touching the mesh.
   static thread_local std::vector<New_tet> halves;
   double q_old = 1e300;
-  for (Index t : ctx.shell) q_old = std::min(q_old, ctx.quality(mesh.tet_vertices(t)));
+  for (Index t : ctx.shell) q_old = std::min(q_old, ctx.tet_quality(t));
   const Index m = invalid_index - 1;  // placeholder index of the new vertex
   const double sqrt_det_m = std::sqrt(std::max(0.0, ms.determinant()));
   Vector_3 p = curved;
@@ -174,6 +174,9 @@ Index split_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = in
         halves.push_back(nt);
       }
       if (!positive) break;
+      // A straight point has no other try: once the worst new tet fails the
+      // rule (q_new only falls), the split is refused as it would be at the end.
+      if (!is_curved && !ctx.acceptance().accepts(q_old, q_new)) return ++ctx.counts().rejected, invalid_index;
     }
     if (positive) {
       built = true;

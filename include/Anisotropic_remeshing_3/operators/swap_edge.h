@@ -76,26 +76,33 @@ struct Ring_triangulation {
   int split[max_swap_ring][max_swap_ring];
 };
 
+/// `floor`: only the triangulations whose worst tet beats it matter (the
+/// caller refuses the others). A candidate apex whose sub-polygons already
+/// cannot beat max(floor, the best so far) is skipped without evaluating its
+/// two tets. best[0][n − 1] (and every split on the way to it) is then the
+/// same as without the floor whenever it is above the floor; otherwise it is
+/// at most the floor.
 template <class Context>
 void best_ring_triangulation(const Context& ctx, Index a, Index b, const std::vector<Index>& ring,
-                             Ring_triangulation& rt) {
+                             Ring_triangulation& rt, double floor = -1e300) {
   const int n = int(ring.size());
-  // q(i, j, k): worst of the two tets on triangle (r_i, r_j, r_k), i < j < k.
-  auto tri_quality = [&](int i, int j, int k) {
-    const std::array<Index, 4> ta = {a, ring[i], ring[j], ring[k]};
-    const std::array<Index, 4> tb = {b, ring[i], ring[k], ring[j]};
-    return std::min(ctx.quality(ta), ctx.quality(tb));
-  };
   for (int len = 2; len < n; ++len)
     for (int i = 0; i + len < n; ++i) {
       const int j = i + len;
-      rt.best[i][j] = -1e300;
+      double best = -1e300;
       for (int k = i + 1; k < j; ++k) {
-        double q = tri_quality(i, k, j);
+        double q = 1e300;
         if (k > i + 1) q = std::min(q, rt.best[i][k]);
         if (j > k + 1) q = std::min(q, rt.best[k][j]);
-        if (q > rt.best[i][j]) rt.best[i][j] = q, rt.split[i][j] = k;
+        const double bar = std::max(floor, best);  // q must beat this to matter
+        if (!(q > bar)) continue;
+        // The two tets on triangle (r_i, r_k, r_j): a and b joined to it.
+        q = std::min(q, ctx.quality(std::array<Index, 4>{a, ring[i], ring[k], ring[j]}));
+        if (!(q > bar)) continue;
+        q = std::min(q, ctx.quality(std::array<Index, 4>{b, ring[i], ring[j], ring[k]}));
+        if (q > best) best = q, rt.split[i][j] = k;
       }
+      rt.best[i][j] = best;
     }
 }
 
@@ -137,7 +144,7 @@ bool remove_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = in
   double q_old = 1e300;
   for (Index t : ctx.shell) q_old = std::min(q_old, ctx.tet_quality(t));
   Ring_triangulation rt;
-  best_ring_triangulation(ctx, a, b, ring, rt);
+  best_ring_triangulation(ctx, a, b, ring, rt, q_old);
   const double q_new = rt.best[0][n - 1];
   if (!(q_new > q_old) || !ctx.acceptance().accepts(q_old, q_new)) return false;
   static thread_local std::vector<New_tet> created;
@@ -300,7 +307,7 @@ bool swap_boundary_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hi
   double q_old = 1e300;
   for (Index t : ctx.shell) q_old = std::min(q_old, ctx.tet_quality(t));
   Ring_triangulation rt;
-  best_ring_triangulation(ctx, a, b, ring, rt);
+  best_ring_triangulation(ctx, a, b, ring, rt, q_old);
   const double q_new = rt.best[0][ring.size() - 1];
   if (!(q_new > q_old) || !ctx.acceptance().accepts(q_old, q_new)) return false;
   const bool positive = emit_ring_triangulation(ctx, a, b, ring, rt, mesh.subdomain(ctx.shell[0]), patch, created);
