@@ -474,8 +474,10 @@ expect_in bl-rim "stopped: layer 1 at body vertex"
 expect_in bl-rim "cannot be inserted without an invalid tet"
 run bl-rim-check 0 "$ar3" check sib-rim.mesh
 run bl-rim-prisms 0 "$ar3" layers sib.mesh --body 1 --h0 1e-3 --growth 1.2 --layers 3 -o sib-rim-prisms.mesh
-expect_in bl-rim-prisms "which is not the body: the layer cannot leave it there"
-expect_in bl-rim-prisms "layer 1: height 0.001, 65 points on the column lines"
+# The prisms method slides the rim columns along the side walls: every column is full.
+expect_in bl-rim-prisms "3 of 3 layers complete at 97 body vertices"
+expect_in bl-rim-prisms "layer 1: height 0.001, 97 points on the column lines"
+expect_in bl-rim-prisms "full columns: 97 of 97"
 run bl-rim-prisms-check 0 "$ar3" check sib-rim-prisms.mesh
 run bl-bad-method 2 "$ar3" layers sib.mesh --body 7 --h0 1e-5 --growth 1.2 --method extrude -o bad-bl.mesh
 expect_in bl-bad-method "--method: prisms or paper, got 'extrude'"

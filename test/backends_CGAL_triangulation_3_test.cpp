@@ -201,6 +201,33 @@ TEST(CGAL_triangulation_3, TwoSubdomainsKeepTheirInterface) {
   EXPECT_GT(mesh.number_of_tets(), input.tetrahedra.size());
 }
 
+// Threads: the CGAL backend is adapted by the serial engine only. threads > 1
+// with parts (the partitioned driver's) is refused with a message naming the
+// backend; with parts = 1 (the serial engine) the thread count does not matter.
+TEST(CGAL_triangulation_3, ThreadsRefusedWithPartsAcceptedWithoutThem) {
+  const Mesh_data input = make_grid({.n = 2});
+  Tr tr;
+  build_triangulation(input, tr);
+  Mesh mesh(tr);
+  Adapt_parameters p;
+  p.max_passes = 2;
+  p.optimization_passes = 0;
+  p.threads = 2;
+  p.parts = 0;
+  try {
+    adapt(mesh, Analytic_metric_field(varying_metric), p);
+    ADD_FAILURE() << "threads = 2 with parts = 0 was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("adapts on one thread"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(valid_triangulation(tr));  // refused before any work
+  EXPECT_EQ(mesh.number_of_tets(), input.tetrahedra.size());
+  p.parts = 1;
+  adapt(mesh, Analytic_metric_field(varying_metric), p);
+  EXPECT_TRUE(valid_triangulation(tr));
+  EXPECT_GT(mesh.number_of_tets(), input.tetrahedra.size());
+}
+
 // An L-shaped domain inside the cube: the cells of the notch get index 0 and
 // stay in the triangulation (between the domain and its convex hull). They
 // follow every change of the domain boundary and stay positive.

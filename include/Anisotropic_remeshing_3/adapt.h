@@ -87,8 +87,9 @@ struct Adapt_parameters {
   int threads = 0;
   /// Parts of the partitioned driver: 1 (the default) the serial engine, no
   /// parts; 0 from the mesh and metric size only (never from `threads`); K > 1
-  /// that many. The default stays serial while a partitioned run's worst tet
-  /// is below the serial one's (doc/parallel.md: ×4 step 0.236 against 0.439).
+  /// that many. The default stays serial until curved and CAD boundaries are
+  /// measured by parts too (doc/parallel.md: on the ×4 step, 2 threads 1.82×
+  /// the serial engine, worst tet 0.399 against 0.439).
   int parts = 1;
   double convergence_ratio = 1e-3;  ///< stop size passes when splits + collapses ≤ this × vertices
   /// Growth guard: stop growing (no more size passes, no splits after) once
@@ -800,7 +801,7 @@ Adapt_report adapt(Mesh& mesh, const Field& field, const Adapt_parameters& p = {
     throw Error("adapt: sizes must satisfy 0 <= hmin <= hmax, got hmin = " + std::to_string(p.hmin) +
                 ", hmax = " + std::to_string(p.hmax));
   if constexpr (!std::is_same_v<Mesh, Tet_mesh_3>)
-    if (p.threads > 1)
+    if (p.threads > 1 && p.parts != 1)
       throw Error("adapt: this mesh backend (e.g. the CGAL Triangulation_3 adapter) adapts on one thread, threads = " +
                   std::to_string(p.threads) + " asks for more: only Tet_mesh_3 is adapted by parts on threads "
                   "(parallel/partitioned_adapt.h); give threads = 1 (or 0)");

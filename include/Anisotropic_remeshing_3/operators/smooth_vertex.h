@@ -261,14 +261,18 @@ bool smooth_vertex(Context& ctx, Index v, const Smooth_options& opt = {}) {
     // Metric at p: from the ball tet containing it (Log-Euclidean for discrete
     // fields). A point projected onto a curved surface may lie just outside the
     // ball: the nearest tet then gives it, with clamped weights. A field that
-    // ignores the corners, with no vertex fields to carry, needs no host:
-    // a point outside the ball then fails the exact orientation test below.
+    // ignores the corners, with no vertex fields to carry, needs no host for
+    // an interior vertex: a point outside its ball then fails the exact
+    // orientation test below (all ball tets positive puts p in the ball's
+    // kernel). Not for a boundary vertex: its ball does not surround it, so its
+    // tets can all stay positive while p leaves the ball and its boundary
+    // faces fold over their patch (Degenerate_input.SliverInTheInput).
     Index host = invalid_index;
     std::array<double, 4> w{};
     double best_min = -1e300;
     constexpr bool any_host = requires { requires std::remove_cvref_t<decltype(ctx.field())>::ignores_corners; } &&
                               !requires { ctx.field().metric_at_move(mesh, v, std::span<const Index>(ctx.ball), p, std::array<Metric_3, 4>{}, w); };
-    if (any_host && !ctx.has_vertex_fields()) host = ctx.ball.front(), best_min = 0.0, w = {0.25, 0.25, 0.25, 0.25};
+    if (any_host && !ctx.has_vertex_fields() && mesh.vertex_class(v) == Vertex_class::interior) host = ctx.ball.front(), best_min = 0.0, w = {0.25, 0.25, 0.25, 0.25};
     else for (Index t : ctx.ball) {
       const auto tv = mesh.tet_vertices(t);
       const auto wt = barycentric(p, mesh.point(tv[0]), mesh.point(tv[1]), mesh.point(tv[2]), mesh.point(tv[3]));
