@@ -38,6 +38,16 @@ std::vector<Metric_3> metrics_of(const Mesh_data& m) {
   return out;
 }
 
+/// Four size passes and one optimisation pass; `parts` parts on as many threads.
+Adapt_parameters few_passes(int parts) {
+  Adapt_parameters p;
+  p.max_passes = 4;
+  p.optimization_passes = 1;
+  p.parts = parts;
+  p.threads = parts;
+  return p;
+}
+
 TEST(Any_metric_field_3, AnswersAsTheFieldItHolds) {
   const Mesh_data m = make_grid({.n = 3, .jitter = 0.3});
   const Background_metric_field background(m, metrics_of(m));
@@ -76,9 +86,7 @@ TEST(Any_metric_field_3, ACopyHoldsItsOwnFieldAndCrefARefersToOne) {
 TEST(Any_metric_field_3, AdaptMakesTheSameMeshAsWithTheFieldItself) {
   const Mesh_data input = make_grid({.n = 3, .jitter = 0.2, .seed = 5});
   const Background_metric_field background(input, metrics_of(input));
-  Adapt_parameters p;
-  p.max_passes = 4;
-  p.optimization_passes = 1;
+  const Adapt_parameters p = few_passes(1);
   Tet_mesh_3 a(input), b(input);
   adapt(a, background, p);
   adapt(b, Any_metric_field_3(background), p);
@@ -90,11 +98,7 @@ TEST(Any_metric_field_3, ThePartitionedDriverCopiesItPerPart) {
   static_assert(field_copied_per_part<Any_metric_field_3>);
   const Mesh_data input = make_grid({.n = 4, .jitter = 0.2, .seed = 9});
   const Background_metric_field background(input, metrics_of(input));
-  Adapt_parameters p;
-  p.max_passes = 4;
-  p.optimization_passes = 1;
-  p.parts = 2;
-  p.threads = 2;
+  const Adapt_parameters p = few_passes(2);
   Tet_mesh_3 a(input), b(input);
   adapt_partitioned(a, background, p);
   adapt_partitioned(b, Any_metric_field_3(background), p);

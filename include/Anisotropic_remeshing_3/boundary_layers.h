@@ -723,7 +723,9 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
             std::array<int, 3> lf;
             for (int j = 0; j < 3; ++j) lf[j] = st[tet_face_vertices[f][j]] % 3;
             const Column& c0 = columns[tri[lf[0]]];
-            for (const auto& [patch, m] : c0.slide) {
+            for (const auto& slide_entry : c0.slide) {
+              const auto patch = slide_entry.first;  // not a structured binding: clang 14 cannot capture one
+              const auto& m = slide_entry.second;
               auto slides = [&](int j) {
                 const auto& sl = columns[tri[lf[j]]].slide;
                 return std::any_of(sl.begin(), sl.end(), [&](const auto& w) { return w.first == patch; });
@@ -1305,20 +1307,9 @@ Adapt_report adapt_above_boundary_layers(Tet_mesh_3& mesh, const Field& field, c
     throw Error("adapt: sizes must satisfy 0 <= hmin <= hmax, got hmin = " + std::to_string(p.hmin) +
                 ", hmax = " + std::to_string(p.hmax));
   const Bounded_metric_field<Field> bounded(field, p.hmin, p.hmax, p.max_anisotropy);
-  std::vector<Metric_3> metrics(mesh.vertex_capacity());
-  for (Index v = 0; v < mesh.vertex_capacity(); ++v)
-    if (mesh.is_vertex_alive(v)) metrics[v] = bounded.vertex_metric(v, mesh.point(v));
   const bool graded = p.hgrad > 1.0;
   Adapt_report report;
-  if (graded) {
-    std::vector<Vector_3> points(mesh.vertex_capacity(), Vector_3::Zero());
-    for (Index v = 0; v < mesh.vertex_capacity(); ++v)
-      if (mesh.is_vertex_alive(v)) points[v] = mesh.point(v);
-    std::vector<std::array<Index, 4>> tets;
-    for (Index t = 0; t < mesh.tet_capacity(); ++t)
-      if (mesh.is_tet_alive(t)) tets.push_back(mesh.tet_vertices(t));
-    report.gradation_sweeps = gradate(metrics, points, unique_edges(tets), {.beta = p.hgrad, .law = p.gradation_law});
-  }
+  std::vector<Metric_3> metrics = whole_mesh_vertex_metrics(mesh, field, p, &report.gradation_sweeps);
   const std::vector<std::vector<Index>> tets = tets_of_parts(mesh, part_of_tet, 2);
   const std::vector<Vertex_field>* fields = vertex_fields && !vertex_fields->empty() ? vertex_fields : nullptr;
   std::vector<Mesh_part> part(2);

@@ -302,6 +302,31 @@ inline int partition_count(const Tet_mesh_3& mesh, std::span<const double> predi
 /// (p.geometry) the parts run one at a time: geometry/cad_geometry_3.h is
 /// not thread safe (and its projection hint would make the mesh depend on
 /// the order of the calls); p.initial_surface is shared behind a mutex.
+/// The field's metric at every live vertex of `mesh`, bounded by p.hmin,
+/// p.hmax and p.max_anisotropy, and graded over the whole mesh when
+/// p.hgrad > 1 (before any cut, so that the parts carry graded metrics and
+/// the gradation does not stop at their interfaces). The gradation's sweeps
+/// go to *sweeps. Dead vertices get the identity.
+template <Metric_field_3 Field>
+std::vector<Metric_3> whole_mesh_vertex_metrics(const Tet_mesh_3& mesh, const Field& field, const Adapt_parameters& p,
+                                                std::size_t* sweeps = nullptr) {
+  const Bounded_metric_field<Field> bounded(field, p.hmin, p.hmax, p.max_anisotropy);
+  std::vector<Metric_3> metrics(mesh.vertex_capacity());
+  for (Index v = 0; v < mesh.vertex_capacity(); ++v)
+    if (mesh.is_vertex_alive(v)) metrics[v] = bounded.vertex_metric(v, mesh.point(v));
+  if (p.hgrad > 1.0) {
+    std::vector<Vector_3> points(mesh.vertex_capacity(), Vector_3::Zero());
+    for (Index v = 0; v < mesh.vertex_capacity(); ++v)
+      if (mesh.is_vertex_alive(v)) points[v] = mesh.point(v);
+    std::vector<std::array<Index, 4>> tets;
+    for (Index t = 0; t < mesh.tet_capacity(); ++t)
+      if (mesh.is_tet_alive(t)) tets.push_back(mesh.tet_vertices(t));
+    const std::size_t n = gradate(metrics, points, unique_edges(tets), {.beta = p.hgrad, .law = p.gradation_law});
+    if (sweeps) *sweeps = n;
+  }
+  return metrics;
+}
+
 template <Metric_field_3 Field>
 Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt_parameters& p = {},
                                const Adapt_callbacks& cb = {}, std::vector<Metric_3>* final_metrics = nullptr,
@@ -315,19 +340,8 @@ Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
   const auto start = std::chrono::steady_clock::now();
   Adapt_report report;
   const Bounded_metric_field<Field> bounded(field, p.hmin, p.hmax, p.max_anisotropy);
-  std::vector<Metric_3> metrics(mesh.vertex_capacity());
-  for (Index v = 0; v < mesh.vertex_capacity(); ++v)
-    if (mesh.is_vertex_alive(v)) metrics[v] = bounded.vertex_metric(v, mesh.point(v));
   const bool graded = p.hgrad > 1.0;
-  if (graded) {  // gradation over the whole mesh, before any cut
-    std::vector<Vector_3> points(mesh.vertex_capacity(), Vector_3::Zero());
-    for (Index v = 0; v < mesh.vertex_capacity(); ++v)
-      if (mesh.is_vertex_alive(v)) points[v] = mesh.point(v);
-    std::vector<std::array<Index, 4>> tets;
-    for (Index t = 0; t < mesh.tet_capacity(); ++t)
-      if (mesh.is_tet_alive(t)) tets.push_back(mesh.tet_vertices(t));
-    report.gradation_sweeps = gradate(metrics, points, unique_edges(tets), {.beta = p.hgrad, .law = p.gradation_law});
-  }
+  std::vector<Metric_3> metrics = whole_mesh_vertex_metrics(mesh, field, p, &report.gradation_sweeps);
   const std::vector<double> predicted = predicted_tets(mesh, metrics);
   const int k1 = p.parts > 1 ? p.parts : partition_count(mesh, predicted, q);
   if (k1 == 1) return adapt(mesh, field, p, cb, final_metrics, vertex_fields);
