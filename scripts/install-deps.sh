@@ -14,6 +14,7 @@ packages=(
   libboost-dev libgmp-dev libmpfr-dev  # CGAL's own dependencies (exact number types)
   libtbb-dev                    # parallel passes
   googletest libgtest-dev       # unit tests
+  libcli11-dev nlohmann-json3-dev  # ar3's option parsing (CLI11) and JSON reports (nlohmann-json); header-only
   time                          # /usr/bin/time -v: peak memory in benchmark/
   libbenchmark-dev              # benchmark/
   libocct-modeling-algorithms-dev libocct-data-exchange-dev  # OpenCASCADE 7.6: STEP/IGES/BRep CAD geometry (optional, AR3_WITH_OCCT)

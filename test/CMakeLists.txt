@@ -25,7 +25,7 @@ file(GLOB AR3_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.
 
 # The driver's tests: each instantiates the engine for its own fields, so they
 # share less and are batched two by two (the two cores build them side by side).
-set(AR3_ENGINE_TESTS adapt_test adaptive_loop_test backends_CGAL_triangulation_3_test boundary_layers_test
+set(AR3_ENGINE_TESTS adapt_test adaptive_loop_test jobs_adapt_job_test backends_CGAL_triangulation_3_test boundary_layers_test
     degenerate_input_test soak_test stress_test)
 
 function(ar3_test_group out name)

@@ -78,6 +78,13 @@ inline Scalar_field_3 by_name(const std::string& name) {
   throw Error("unknown analytic field '" + name + "' (expected one of " + list + ")");
 }
 
+/// "fields:" and a line per field with its formula (the epilog of `ar3 loop --help`).
+inline std::string help_list() {
+  std::string s = "fields:";
+  for (const std::string& name : names()) s += "\n  " + name + std::string(18 - name.size(), ' ') + by_name(name).formula;
+  return s;
+}
+
 }  // namespace analytic_fields
 
 /// The interpolation error of a mesh for a field.
