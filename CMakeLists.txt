@@ -108,6 +108,24 @@ else()
   message(STATUS "TBB not used: the partitioned driver runs its parts on std::thread (AR3_WITH_TBB=OFF)")
 endif()
 
+# MPI (Debian's libopenmpi-dev, openmpi-bin): the program ar3-mpi, the parts
+# of the partitioned driver on MPI ranks (parallel/mpi_adapt.h). Optional: ON
+# when found; OFF builds everything else, and nothing else needs MPI.
+find_package(MPI QUIET COMPONENTS CXX)
+option(AR3_WITH_MPI "Build ar3-mpi, the partitioned driver on MPI ranks" ${MPI_CXX_FOUND})
+set(AR3_HAVE_MPI OFF)
+if(AR3_WITH_MPI)
+  if(NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "AR3_WITH_MPI is ON but MPI was not found: install libopenmpi-dev and openmpi-bin "
+                        "(scripts/install-deps.sh) or configure with -DAR3_WITH_MPI=OFF")
+  endif()
+  set(AR3_HAVE_MPI ON)
+  find_program(AR3_MPIEXEC NAMES mpirun mpiexec)
+  message(STATUS "MPI ${MPI_CXX_VERSION}: ar3-mpi enabled (${AR3_MPIEXEC})")
+else()
+  message(STATUS "MPI not used: ar3-mpi not built (AR3_WITH_MPI=OFF)")
+endif()
+
 # ---- the header-only library -------------------------------------------------
 add_library(Anisotropic_remeshing_3 INTERFACE)
 add_library(Anisotropic_remeshing_3::Anisotropic_remeshing_3 ALIAS Anisotropic_remeshing_3)

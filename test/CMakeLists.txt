@@ -103,6 +103,9 @@ endforeach()
 
 # Scripted tests of the ar3 program and of the installed package.
 file(GLOB AR3_SCRIPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.sh)
+if(NOT AR3_HAVE_MPI OR NOT TARGET ar3-mpi)
+  list(FILTER AR3_SCRIPT_TESTS EXCLUDE REGEX "/mpi_test\\.sh$")  # ar3-mpi is built with MPI only
+endif()
 foreach(script ${AR3_SCRIPT_TESTS})
   get_filename_component(name ${script} NAME_WE)
   set(parts all)
@@ -127,6 +130,14 @@ foreach(script ${AR3_SCRIPT_TESTS})
     set_tests_properties(${test_name} PROPERTIES TIMEOUT 3000 COST 10000 LABELS "script")
   endforeach()
 endforeach()
+
+# ar3-mpi under mpirun (test/mpi_test.sh). CI runs as root, which OpenMPI
+# refuses unless told; OpenMPI's own allocations are reported as leaks by
+# LeakSanitizer (not ours: the sanitizer build keeps every other check on).
+if(AR3_HAVE_MPI AND TARGET ar3-mpi)
+  set_tests_properties(mpi_test PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "AR3_MPI=$<TARGET_FILE:ar3-mpi>;AR3_MPIEXEC=${AR3_MPIEXEC};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;ASAN_OPTIONS=detect_leaks=0:halt_on_error=1")
+endif()
 
 # Compile-time concept check: a call of adapt() with a broken mesh type must
 # fail to compile with Remeshable_mesh_3 in the first error line. Named

@@ -2,3 +2,10 @@
 add_executable(ar3 ar3.cpp)
 target_link_libraries(ar3 PRIVATE Anisotropic_remeshing_3::Anisotropic_remeshing_3 ar3_build_flags)
 install(TARGETS ar3 RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# ar3-mpi: the partitioned driver's parts on MPI ranks (AR3_WITH_MPI, doc/parallel.md).
+if(AR3_HAVE_MPI)
+  add_executable(ar3-mpi ar3_mpi.cpp)
+  target_link_libraries(ar3-mpi PRIVATE Anisotropic_remeshing_3::Anisotropic_remeshing_3 ar3_build_flags MPI::MPI_CXX)
+  install(TARGETS ar3-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

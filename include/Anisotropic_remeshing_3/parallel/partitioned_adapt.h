@@ -43,6 +43,7 @@
 #include <atomic>
 #include <chrono>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <numeric>
 #include <thread>
@@ -109,6 +110,18 @@ class Part_metric_field {
   const Interpolator& f_;
   std::span<const Metric_3> metrics_;
 };
+
+/// Adapts one part with the serial engine: its vertex metrics, `interpolator`
+/// at new points, `pp` (part_parameters(): the cut frozen); the part's metrics
+/// become its final ones. The same on threads and on MPI ranks.
+template <class Interpolator>
+void adapt_part_with(Mesh_part& part, const Interpolator& interpolator, const Adapt_parameters& pp, Adapt_report& r) {
+  std::vector<Metric_3> out;
+  std::vector<Vertex_field>* fields = part.fields.empty() ? nullptr : &part.fields;
+  const Part_metric_field<Interpolator> pf(interpolator, part.metrics);
+  r = adapt(part.mesh, pf, pp, {}, &out, fields);
+  part.metrics = std::move(out);
+}
 
 /// A Boundary_projector behind a mutex (projections from several threads).
 struct Serialized_projector {
@@ -272,6 +285,25 @@ inline int resolve_threads(int threads) {
 #endif
 }
 
+/// The parameters a part is adapted with: the sizes already in its vertex
+/// metrics (bounded and graded on the whole mesh), one part, its cut frozen.
+inline Adapt_parameters part_parameters(const Adapt_parameters& p) {
+  Adapt_parameters pp = p;
+  pp.hgrad = 0.0, pp.hmin = 0.0, pp.hmax = std::numeric_limits<double>::infinity(), pp.max_anisotropy = 0.0;
+  pp.parts = 1, pp.validate_each_pass = false;
+  pp.frozen_patches.push_back(part_interface_patch);
+  std::sort(pp.frozen_patches.begin(), pp.frozen_patches.end());
+  pp.frozen_patches.erase(std::unique(pp.frozen_patches.begin(), pp.frozen_patches.end()), pp.frozen_patches.end());
+  return pp;
+}
+
+/// What adapts a round's parts in place of the threads: adapts parts[k] for
+/// each k of `order` (largest first), setting reports[k] and seconds[k] (its
+/// adapt() time). Empty: the threads (run_parts). The MPI driver
+/// (parallel/mpi_adapt.h) sends the parts to ranks.
+using Part_runner = std::function<void(std::vector<Mesh_part>& parts, const std::vector<std::size_t>& order,
+                                       std::vector<Adapt_report>& reports, std::vector<double>& seconds)>;
+
 /// The part count of round 1, from the mesh and the metric only.
 inline int partition_count(const Tet_mesh_3& mesh, std::span<const double> predicted, const Partition_parameters& q) {
   double total = 0.0;
@@ -331,7 +363,7 @@ template <Metric_field_3 Field>
 Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt_parameters& p = {},
                                const Adapt_callbacks& cb = {}, std::vector<Metric_3>* final_metrics = nullptr,
                                std::vector<Vertex_field>* vertex_fields = nullptr,
-                               const Partition_parameters& q = {}) {
+                               const Partition_parameters& q = {}, const Part_runner& runner = {}) {
   using namespace parallel_detail;
   if (p.parts == 1) return adapt(mesh, field, p, cb, final_metrics, vertex_fields);
   if (p.hmin < 0.0 || !(p.hmax > 0.0) || p.hmin > p.hmax)
@@ -347,12 +379,7 @@ Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
   if (k1 == 1) return adapt(mesh, field, p, cb, final_metrics, vertex_fields);
 
   // One part: the serial engine, its cut frozen, its field private.
-  Adapt_parameters pp = p;
-  pp.hgrad = 0.0, pp.hmin = 0.0, pp.hmax = std::numeric_limits<double>::infinity(), pp.max_anisotropy = 0.0;
-  pp.parts = 1, pp.validate_each_pass = false;
-  pp.frozen_patches.push_back(part_interface_patch);
-  std::sort(pp.frozen_patches.begin(), pp.frozen_patches.end());
-  pp.frozen_patches.erase(std::unique(pp.frozen_patches.begin(), pp.frozen_patches.end()), pp.frozen_patches.end());
+  Adapt_parameters pp = part_parameters(p);
   int threads = resolve_threads(p.threads);
   if (p.geometry) threads = 1;
   std::mutex surface_mutex;
@@ -363,12 +390,7 @@ Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
     pp.initial_surface = &*shared_surface;
   }
   auto adapt_part = [&](Mesh_part& part, Adapt_report& r) {
-    std::vector<Metric_3> out;
-    std::vector<Vertex_field>* fields = part.fields.empty() ? nullptr : &part.fields;
-    auto run_with = [&](const auto& interpolator) {
-      const Part_metric_field<std::decay_t<decltype(interpolator)>> pf(interpolator, part.metrics);
-      r = adapt(part.mesh, pf, pp, {}, &out, fields);
-    };
+    auto run_with = [&](const auto& interpolator) { adapt_part_with(part, interpolator, pp, r); };
     if (graded) {
       run_with(Vertex_metric_field());
     } else if constexpr (field_copied_per_part<Field>) {
@@ -377,7 +399,6 @@ Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
     } else {
       run_with(bounded);
     }
-    part.metrics = std::move(out);
   };
 
   std::vector<int> part_of_tet = slab_partition(mesh, predicted, k1);
@@ -437,11 +458,15 @@ Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
     std::vector<Adapt_report> reports(part.size());
     std::vector<double> part_seconds(part.size(), 0.0);
     const auto t1 = std::chrono::steady_clock::now();
-    run_parts(threads, order, [&](std::size_t k) {
-      const auto s = std::chrono::steady_clock::now();
-      adapt_part(part[k], reports[k]);
-      part_seconds[k] = seconds_since(s);
-    });
+    if (runner) {
+      runner(part, order, reports, part_seconds);
+    } else {
+      run_parts(threads, order, [&](std::size_t k) {
+        const auto s = std::chrono::steady_clock::now();
+        adapt_part(part[k], reports[k]);
+        part_seconds[k] = seconds_since(s);
+      });
+    }
     rr.adapt_seconds = seconds_since(t1);
     for (std::size_t k : order) {
       rr.counts += reports[k].total;

@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# ar3-mpi (doc/parallel.md, "Distributed (MPI)") on P = 1, 2, 4 ranks
+# (--oversubscribe: this machine has 2 cores), beside the serial engine and the
+# threads driver on 1 thread with the same parts:
+#   cube-cylinder   data/cube-cylinder.mesh, the UGAWG linear metric, CYCLES cycles
+#   x4              (--x4) the x4 step of parallel_scaling.sh: the cycle-6 cube,
+#                   the linear metric x 4 as a .sol, one adaptation
+#
+#   [AR3=build/tools/ar3] [AR3_MPI=build/tools/ar3-mpi] benchmark/mpi_scaling.sh
+#       [--cycles N] [--parts K] [--ranks "1 2 4"] [--x4] [--out DIR]
+#
+# Each run: wall time (the program's own), peak memory per rank (getrusage in
+# ar3-mpi), its rounds with the migration per round (parts and bytes sent and
+# back, pack+send and wait times, adapt time per rank), `ar3 stats` (UGAWG
+# measures), `ar3 check` (the exact validity check), `uptime` before. One JSON
+# per run in DIR (default benchmark/results/mpi-scaling).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+cycles=2
+parts=4
+ranks_list="1 2 4"
+x4=0
+out=benchmark/results/mpi-scaling
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --cycles) cycles=$2; shift 2 ;;
+    --parts) parts=$2; shift 2 ;;
+    --ranks) ranks_list=$2; shift 2 ;;
+    --x4) x4=1; shift ;;
+    --out) out=$2; shift 2 ;;
+    *) echo "usage: $0 [--cycles N] [--parts K] [--ranks \"1 2 4\"] [--x4] [--out DIR]" >&2; exit 2 ;;
+  esac
+done
+source benchmark/common.sh
+ar3_binary
+mpi=${AR3_MPI:-build/tools/ar3-mpi}
+[[ -x $mpi ]] || { echo "mpi_scaling: $mpi not built (ninja -C build ar3-mpi)" >&2; exit 1; }
+mkdir -p "$out"
+make_work_dir
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+
+# record NAME KIND RANKS STATS_ARGS...: one JSON from the run's files in $work/NAME.*
+record() {
+  local name=$1 kind=$2 ranks=$3
+  shift 3
+  "$ar3" stats "$work/$name.mesh" "$@" --json "$work/$name.stats.json" >/dev/null
+  local valid=true
+  "$ar3" check "$work/$name.mesh" >/dev/null 2>&1 || valid=false
+  python3 - "$name" "$kind" "$ranks" "$work/$name" "$valid" "$load" "$out/$name.json" <<'PY'
+import json, re, sys
+name, kind, ranks, base, valid, load, dest = sys.argv[1:]
+st = json.load(open(base + ".stats.json"))
+r = {"run": name, "kind": kind, "ranks": int(ranks), "valid_by_ar3_check": valid == "true",
+     "tets": st["tetrahedra"], "unit_share": st["edge_length"]["unit_share"], "quality_min": st["quality"]["min"],
+     "quality_mean": st["quality"]["mean"], "volume": st["volume"], "uptime_before": load.strip()}
+if kind == "mpi":
+    rep = json.load(open(base + ".report.json"))
+    r.update({k: rep[k] for k in ("wall_seconds", "read_seconds", "adapt_seconds", "write_seconds",
+                                  "peak_memory_mb_per_rank", "rounds")})
+else:
+    text = open(base + ".time").read()
+    h, m, s = (["0"] + re.search(r"Elapsed \(wall clock\) time.*?: ([\d:.]+)", text).group(1).split(":"))[-3:]
+    r["wall_seconds"] = float(h) * 3600 + float(m) * 60 + float(s)
+    r["peak_memory_mb_per_rank"] = [int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", text).group(1)) / 1024.0]
+json.dump(r, open(dest, "w"), indent=1)
+mem = " ".join(f"{x:.0f}" for x in r["peak_memory_mb_per_rank"])
+mig = ""
+if kind == "mpi":
+    mig = " | rounds: " + "; ".join(f'c{x["cycle"]}r{x["round"]} {x["parts"]}p {(x["bytes_out"] + x["bytes_back"]) / 1e6:.1f} MB '
+                                    f'send {x["pack_send_seconds"]:.2f} s wait {x["wait_receive_seconds"]:.2f} s' for x in r["rounds"])
+print(f'{name}: {r["tets"]} tets {r["wall_seconds"]:7.2f} s, MB per rank [{mem}], unit {100 * r["unit_share"]:6.2f} % '
+      f'qmin {r["quality_min"]:.3f} qmean {r["quality_mean"]:.3f} volume {r["volume"]!r} valid {valid}{mig}')
+PY
+}
+
+# case NAME INPUT METRIC_ARGS... (stats with the same metric)
+bench() {
+  local case=$1 in=$2
+  shift 2
+  load=$(uptime)
+  /usr/bin/time -v -o "$work/$case-serial.time" "$ar3" adapt "$in" "$@" --parts 1 -o "$work/$case-serial.mesh" --quiet >/dev/null
+  record "$case-serial" serial 1 "${stats_args[@]}"
+  load=$(uptime)
+  /usr/bin/time -v -o "$work/$case-threads1-p$parts.time" "$ar3" adapt "$in" "$@" --parts "$parts" --threads 1 \
+    -o "$work/$case-threads1-p$parts.mesh" --quiet >/dev/null
+  record "$case-threads1-p$parts" threads 1 "${stats_args[@]}"
+  for np in $ranks_list; do
+    load=$(uptime)
+    mpirun -np "$np" --oversubscribe "$mpi" adapt "$in" "$@" --parts "$parts" -o "$work/$case-mpi$np-p$parts.mesh" \
+      --quiet --json "$work/$case-mpi$np-p$parts.report.json"
+    record "$case-mpi$np-p$parts" mpi "$np" "${stats_args[@]}"
+    cmp -s "$work/$case-mpi$np-p$parts.mesh" "$work/$case-threads1-p$parts.mesh" &&
+      echo "  same mesh as the threads driver (--parts $parts)" || echo "  NOT the threads driver's mesh"
+  done
+}
+
+stats_args=(--ugawg linear)
+bench cube-cylinder data/cube-cylinder.mesh --ugawg linear --cycles "$cycles"
+if [[ $x4 == 1 ]]; then
+  "$ar3" adapt data/cube-linear-00.mesh --ugawg linear --cycles 6 -o "$work/cycle-6.mesh" --quiet --threads 1 --parts 1 >/dev/null
+  python3 benchmark/ugawg_sol.py "$work/cycle-6.mesh" "$work/x4.sol" 4
+  stats_args=(--ugawg linear --metric-scale 4)
+  bench x4 "$work/cycle-6.mesh" --metric "$work/x4.sol"
+fi

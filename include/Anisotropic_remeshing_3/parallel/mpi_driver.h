@@ -1,0 +1,283 @@
+// Anisotropic_remeshing_3 — the whole `ar3-mpi adapt` run on every rank:
+// read (rank 0), the input's boundary to every rank (the curved surface the
+// boundary vertices slide on), cycles of adapt_partitioned() with the parts
+// on the ranks (parallel/mpi_adapt.h), the exact validity check, and the
+// output (one gathered file written by rank 0, or one file per rank with the
+// global vertex numbers). Any rank that throws prints its error and calls
+// MPI_Abort: the whole run stops, and no output file is left half written
+// (the writers write a temporary file and rename it).
+#ifndef ANISOTROPIC_REMESHING_3_PARALLEL_MPI_DRIVER_H
+#define ANISOTROPIC_REMESHING_3_PARALLEL_MPI_DRIVER_H
+
+#include <Anisotropic_remeshing_3/geometry/reference_surface_3.h>
+#include <Anisotropic_remeshing_3/io/read_write.h>
+#include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
+#include <Anisotropic_remeshing_3/metric_fields/any_metric_field.h>
+#include <Anisotropic_remeshing_3/metric_fields/background_metric_field.h>
+#include <Anisotropic_remeshing_3/metric_fields/vertex_metric_field.h>
+#include <Anisotropic_remeshing_3/parallel/mpi_adapt.h>
+#include <Anisotropic_remeshing_3/plot.h>
+#include <Anisotropic_remeshing_3/progress.h>
+#include <Anisotropic_remeshing_3/statistics.h>
+#include <Anisotropic_remeshing_3/validity.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace Anisotropic_remeshing_3::mpi {
+
+struct Mpi_adapt_options {
+  std::string input, output, json;
+  std::string ugawg_case;     ///< --ugawg
+  std::string metric_path;    ///< --metric SOL
+  double metric_scale = 1.0;  ///< --metric-scale: the --ugawg metric times this (as ar3 adapt)
+  double hmin = 0.0, hmax = std::numeric_limits<double>::infinity(), hgrad = 0.0;
+  int cycles = 1;
+  int parts = 0;              ///< 0: the threads driver's count, from the mesh and metric
+  bool per_rank = false;
+  bool keep_boundary = false;  ///< --nosurf
+  bool quiet = false;
+  int fail_rank = -1;         ///< a test of the error path: this rank throws on its first part
+};
+
+namespace mpi_driver_detail {
+
+inline std::string json_number(double x) {
+  if (!std::isfinite(x)) return "null";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.9g", x);
+  return b;
+}
+
+inline std::string json_list(const std::vector<double>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_number(v[i]);
+  return s + "]";
+}
+
+inline std::string piece_path(const std::string& out, int rank, const std::string& extension) {
+  const std::string ext = io::detail::lower_extension(out);
+  const std::string stem = out.substr(0, out.size() - ext.size());
+  return stem + "." + std::to_string(rank) + (extension.empty() ? ext : extension);
+}
+
+}  // namespace mpi_driver_detail
+
+/// Runs on every rank of `comm`; returns the exit status (0).
+inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
+  using namespace mpi_driver_detail;
+  const int rank = rank_of(comm), ranks = size_of(comm);
+  const auto start = std::chrono::steady_clock::now();
+  if (o.ugawg_case.empty() == o.metric_path.empty() && !(o.ugawg_case.empty() && std::isfinite(o.hmax)))
+    throw Error("give one of --ugawg CASE, --metric SOL or --hmax H");
+  Adapt_parameters p;
+  p.threads = 1;  // one thread per rank
+  p.parts = o.parts;
+  p.hmin = o.hmin, p.hmax = o.hmax, p.hgrad = o.hgrad;
+  p.keep_boundary = o.keep_boundary;
+  p.max_vertex_ratio = 4.0;  // the growth guard at 4 x the predicted size, as ar3 adapt
+
+  // Rank 0 reads; every rank gets the input's boundary.
+  std::optional<Mesh_data> input;
+  std::vector<char> surface_bytes;
+  double read_seconds = 0.0;
+  if (rank == 0) {
+    input = io::read_mesh(o.input);
+    throw_if_invalid(*input, o.input);
+    Byte_writer w;
+    put_mesh_data(w, boundary_surface(*input));
+    surface_bytes = std::move(w.bytes());
+    read_seconds = parallel_detail::seconds_since(start);
+  }
+  broadcast_bytes(surface_bytes, 0, comm);
+  std::optional<Reference_surface_3> surface;
+  std::optional<Boundary_projector> projector;
+  {
+    Byte_reader in(surface_bytes);
+    const Mesh_data s = get_mesh_data(in);
+    if (!s.triangles.empty() && !p.keep_boundary) {
+      surface.emplace(s, o.input, Reference_surface_3::Interpolation::curved);
+      projector.emplace(*surface);
+      p.initial_surface = &*projector;
+    }
+  }
+  surface_bytes = {};
+
+  // The field new points take in a part: the analytic metric (bounded) where
+  // there is one and no gradation; else the part's own vertex metrics.
+  Any_metric_field_3 analytic(Analytic_metric_field([](const Vector_3&) { return Metric_3(); }));
+  if (!o.ugawg_case.empty()) {
+    const ugawg::Function f = ugawg::by_name(o.ugawg_case);
+    const double s = o.metric_scale;
+    analytic = Any_metric_field_3(Analytic_metric_field([f, s](const Vector_3& x) { return s == 1.0 ? f(x) : f(x).scaled(s); }));
+  }
+  const bool vertex_interpolation = p.hgrad > 1.0 || !o.metric_path.empty();
+  const Adapt_parameters pp = part_parameters(p);
+  int parts_done = 0;
+  const Part_adapter adapt_one = [&](Mesh_part& part, Adapt_report& r) {
+    if (rank == o.fail_rank && parts_done == 0)
+      throw Error("a failure asked for by the test hook AR3_MPI_FAIL_RANK=" + std::to_string(o.fail_rank) +
+                  " while adapting a part of " + std::to_string(part.mesh.number_of_tets()) + " tets");
+    ++parts_done;
+    if (vertex_interpolation) {
+      parallel_detail::adapt_part_with(part, Vertex_metric_field(), pp, r);
+    } else {
+      const Any_metric_field_3 copy = analytic;  // its own state, as the threads driver's copy per part
+      parallel_detail::adapt_part_with(part, Bounded_metric_field<Any_metric_field_3>(copy, p.hmin, p.hmax, p.max_anisotropy),
+                                       pp, r);
+    }
+  };
+
+  if (rank != 0) {
+    serve_parts(comm, adapt_one);
+  }
+  std::optional<Tet_mesh_3> mesh;
+  std::vector<Metric_3> metrics;
+  std::vector<Adapt_report> reports;
+  std::vector<std::size_t> first_migration;  // per cycle: its first entry in runner.rounds()
+  Mpi_part_runner runner(comm, adapt_one);
+  double adapt_seconds = 0.0;
+  if (rank == 0) {
+    mesh.emplace(*input);
+    std::optional<Any_metric_field_3> field;
+    int cycles = o.cycles;
+    if (!o.metric_path.empty()) {
+      const Solution_data sol = io::read_solution(o.metric_path);
+      io::check_solution_size(sol, input->points.size(), o.metric_path);
+      field.emplace(Background_metric_field(*input, Vertex_metric_field::from_solution(sol, o.metric_path).metrics()));
+      cycles = 1;  // a discrete metric is known on the input only
+    } else {
+      field.emplace(analytic);
+    }
+    if (!o.quiet) {
+      std::cout << "ar3-mpi: adapting " << o.input << " (" << input->points.size() << " vertices, "
+                << input->tetrahedra.size() << " tetrahedra) on " << ranks << " ranks, " << cycles << " cycle(s)\n"
+                << pass_line_header(cycles > 1) << std::endl;
+    }
+    input.reset();  // the mesh is in `mesh` now
+    const auto ta = std::chrono::steady_clock::now();
+    for (int c = 1; c <= cycles; ++c) {
+      Adapt_callbacks cb;
+      if (!o.quiet) cb.on_pass = [&](const Pass_report& r) { std::cout << pass_line(r, cycles > 1 ? c : 0) << std::endl; };
+      first_migration.push_back(runner.rounds().size());
+      reports.push_back(adapt_partitioned(*mesh, *field, p, cb, c == cycles ? &metrics : nullptr, nullptr,
+                                          Partition_parameters{}, runner.runner()));
+    }
+    adapt_seconds = parallel_detail::seconds_since(ta);
+    runner.stop();
+    // The vertex numbers of the gathered file: compact (Morton order).
+    const std::vector<Index> map = mesh->compact();
+    std::vector<Metric_3> m(mesh->vertex_capacity());
+    for (Index v = 0; v < map.size() && v < metrics.size(); ++v)
+      if (map[v] != invalid_index) m[map[v]] = metrics[v];
+    metrics = std::move(m);
+  }
+
+  // Output.
+  const auto tw = std::chrono::steady_clock::now();
+  Mesh_statistics stats;
+  std::size_t global_vertices = 0;
+  if (rank == 0) {
+    const Mesh_data result = mesh->to_mesh_data();
+    throw_if_invalid(result, "adapted mesh (an internal error: please report it; nothing was written)");
+    stats = compute_statistics(result, metrics);
+    global_vertices = result.points.size();
+    if (!o.per_rank) io::write_mesh(o.output, result);
+  }
+  if (o.per_rank) {
+    Rank_piece mine;
+    if (rank == 0) {
+      std::vector<Rank_piece> pieces = rank_pieces(*mesh, metrics, ranks);
+      for (int r = 1; r < ranks; ++r) {
+        Byte_writer w;
+        put_mesh_data(w, pieces[std::size_t(r)].mesh);
+        w.put_vector(pieces[std::size_t(r)].global_vertex);
+        w.put(std::uint64_t(global_vertices));
+        pieces[std::size_t(r)] = Rank_piece();
+        send_bytes(w.bytes(), r, mpi_detail::tag_results, comm);
+      }
+      mine = std::move(pieces[0]);
+    } else {
+      const std::vector<char> bytes = receive_bytes(0, mpi_detail::tag_results, comm);
+      Byte_reader in(bytes);
+      mine.mesh = get_mesh_data(in);
+      mine.global_vertex = in.get_vector<std::uint64_t>();
+      global_vertices = in.get<std::uint64_t>();
+    }
+    io::write_mesh(piece_path(o.output, rank, ""), mine.mesh);
+    write_text_file(piece_path(o.output, rank, ".gid"), global_numbers_text(mine, rank, ranks, global_vertices));
+  }
+  const double write_seconds = parallel_detail::seconds_since(tw);
+  const std::vector<double> memory = gather_peak_memory_mb(comm);
+  MPI_Barrier(comm);
+  if (rank != 0) return 0;
+
+  const double wall = parallel_detail::seconds_since(start);
+  if (!o.quiet) {
+    for (std::size_t c = 0; c < reports.size(); ++c)
+      for (std::size_t i = 0; i < reports[c].rounds.size(); ++i) {
+        const Round_report& x = reports[c].rounds[i];
+        std::cout << "cycle " << c + 1 << " round " << x.round << ": " << x.parts << " parts (" << x.adapted_tets
+                  << " tets, " << x.cut_faces << " cut faces): " << x.seconds << " s (extract " << x.extract_seconds
+                  << ", adapt on the ranks " << x.adapt_seconds << ", merge " << x.merge_seconds << ")";
+        const std::size_t k = first_migration[c] + i;
+        if (k < runner.rounds().size()) {
+          const Migration_report& mr = runner.rounds()[k];
+          std::cout << "; migration " << mr.parts_sent << " parts, " << (mr.bytes_out + mr.bytes_back) / 1e6
+                    << " MB, pack+send " << mr.pack_send_seconds << " s";
+        }
+        std::cout << "\n";
+      }
+    std::cout << "ar3-mpi: " << stats.tets << " tets, " << stats.vertices << " vertices, unit edges "
+              << 100.0 * stats.unit_share << " %, quality min " << stats.quality_min << " mean " << stats.quality_mean
+              << ", volume " << json_number(stats.volume) << "; " << wall << " s; peak memory per rank (MB)";
+    for (double x : memory) std::cout << " " << json_number(x);
+    std::cout << "\nwrote " << (o.per_rank ? piece_path(o.output, 0, "") + " ... (" + std::to_string(ranks) + " files + .gid)" : o.output)
+              << std::endl;
+  }
+  if (!o.json.empty()) {
+    std::ostringstream j;
+    j << "{\n  \"program\": \"ar3-mpi\",\n  \"ranks\": " << ranks << ",\n  \"parts_option\": " << o.parts
+      << ",\n  \"input\": \"" << o.input << "\",\n  \"output\": \"" << o.output << "\",\n  \"cycles\": " << reports.size()
+      << ",\n  \"wall_seconds\": " << json_number(wall) << ",\n  \"read_seconds\": " << json_number(read_seconds)
+      << ",\n  \"adapt_seconds\": " << json_number(adapt_seconds) << ",\n  \"write_seconds\": " << json_number(write_seconds)
+      << ",\n  \"peak_memory_mb_per_rank\": " << json_list(memory) << ",\n  \"vertices\": " << stats.vertices
+      << ",\n  \"tets\": " << stats.tets << ",\n  \"unit_share\": " << json_number(stats.unit_share)
+      << ",\n  \"quality_min\": " << json_number(stats.quality_min) << ",\n  \"quality_mean\": "
+      << json_number(stats.quality_mean) << ",\n  \"volume\": " << json_number(stats.volume) << ",\n  \"valid\": true"
+      << ",\n  \"rounds\": [";
+    bool first = true;
+    for (std::size_t c = 0; c < reports.size(); ++c)
+      for (std::size_t i = 0; i < reports[c].rounds.size(); ++i) {
+        const Round_report& x = reports[c].rounds[i];
+        j << (first ? "\n" : ",\n") << "    {\"cycle\": " << c + 1 << ", \"round\": " << x.round << ", \"parts\": " << x.parts
+          << ", \"adapted_tets\": " << x.adapted_tets << ", \"cut_faces\": " << x.cut_faces
+          << ", \"seconds\": " << json_number(x.seconds) << ", \"extract_seconds\": " << json_number(x.extract_seconds)
+          << ", \"adapt_seconds\": " << json_number(x.adapt_seconds) << ", \"merge_seconds\": " << json_number(x.merge_seconds)
+          << ", \"part_seconds_sum\": " << json_number(x.part_seconds_sum) << ", \"part_seconds_max\": "
+          << json_number(x.part_seconds_max) << ", \"splits\": " << x.counts.splits << ", \"collapses\": " << x.counts.collapses;
+        const std::size_t k = first_migration[c] + i;
+        if (k < runner.rounds().size()) {
+          const Migration_report& mr = runner.rounds()[k];
+          j << ", \"parts_sent\": " << mr.parts_sent << ", \"bytes_out\": " << mr.bytes_out << ", \"bytes_back\": "
+            << mr.bytes_back << ", \"pack_send_seconds\": " << json_number(mr.pack_send_seconds)
+            << ", \"rank0_adapt_seconds\": " << json_number(mr.local_adapt_seconds) << ", \"wait_receive_seconds\": "
+            << json_number(mr.wait_receive_seconds) << ", \"rank_adapt_seconds\": " << json_list(mr.rank_adapt_seconds);
+        }
+        j << "}";
+        first = false;
+      }
+    j << "\n  ]\n}\n";
+    write_text_file(o.json, j.str());
+  }
+  return 0;
+}
+
+}  // namespace Anisotropic_remeshing_3::mpi
+
+#endif

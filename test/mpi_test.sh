@@ -1,0 +1,142 @@
+#!/usr/bin/env bash
+# ar3-mpi (doc/parallel.md, "Distributed (MPI)") on the 64-vertex UGAWG cube,
+# linear metric: mpirun -np 2 and -np 4 --oversubscribe. Run by CTest as
+#   bash test/mpi_test.sh <path-to-ar3> <source-dir> <work-dir>
+# with AR3_MPI (the ar3-mpi program) and AR3_MPIEXEC (mpirun) in the
+# environment (test/CMakeLists.txt; it also sets OMPI_ALLOW_RUN_AS_ROOT for CI).
+# Checks, on each run:
+#   - the mesh is valid by the exact check (ar3 check),
+#   - the same boundary patches as the input, the cube's volume to 1e-12,
+#   - the same mesh, byte for byte, as the threads driver with the same parts
+#     (ar3 adapt --parts 2 --threads 1), and the 4 parts on 2 ranks give the
+#     4-rank mesh (--per-rank pieces against it): the parts do not depend on P,
+#   - unit share within 0.5 points and min quality within 0.05 of the serial
+#     engine (ar3 adapt --parts 1),
+#   - --per-rank: one file per rank, the global numbers cover every vertex once
+#     the tets of the pieces add up to the gathered mesh's,
+#   - a rank that fails (AR3_MPI_FAIL_RANK, or a bad input on rank 0) ends the
+#     run with a non-zero status, its message, and no output file.
+set -uo pipefail
+
+ar3=${1:?usage: mpi_test.sh AR3 SOURCE_DIR WORK_DIR}
+source_dir=$(cd "${2:?}" && pwd)
+work=${3:?}
+mpi=${AR3_MPI:?AR3_MPI: the path of ar3-mpi}
+mpiexec=${AR3_MPIEXEC:-mpirun}
+[[ -x "$ar3" ]] || { echo "mpi_test: ar3 not built ($ar3)" >&2; exit 1; }
+[[ -x "$mpi" ]] || { echo "mpi_test: ar3-mpi not built ($mpi)" >&2; exit 1; }
+ar3=$(cd "$(dirname "$ar3")" && pwd)/$(basename "$ar3")
+mpi=$(cd "$(dirname "$mpi")" && pwd)/$(basename "$mpi")
+rm -rf "$work"
+mkdir -p "$work"
+cd "$work" || exit 1
+cp "$source_dir/data/cube-linear-00.mesh" cube.mesh
+
+fail() {
+  echo "mpi_test: FAILED: $*" >&2
+  exit 1
+}
+run() {  # run NAME EXPECTED(0|nonzero) COMMAND...
+  local name=$1 expected=$2 t0=$SECONDS
+  shift 2
+  "$@" >"$name.log" 2>&1
+  local status=$?
+  echo "$name: $((SECONDS - t0)) s"
+  if [[ $expected == nonzero ]]; then
+    [[ $status -ne 0 ]] || { cat "$name.log"; fail "$name: expected a non-zero exit status: $*"; }
+  elif [[ $status -ne 0 ]]; then
+    cat "$name.log"
+    fail "$name: exit status $status: $*"
+  fi
+}
+# compare NAME REFERENCE: stats of NAME.mesh beside REFERENCE.mesh (ar3 stats --json).
+compare() {
+  [[ -f "$2.stats.json" ]] || run "stats-$2" 0 "$ar3" stats "$2.mesh" "${metric[@]}" --json "$2.stats.json"
+  run "stats-$1" 0 "$ar3" stats "$1.mesh" "${metric[@]}" --json "$1.stats.json"
+  python3 - "$1" "$2" <<'PY' || fail "$1 against $2"
+import json, sys
+name, ref = sys.argv[1], sys.argv[2]
+def stats(n): return json.load(open(n + ".stats.json"))
+def patches(n):
+    refs, lines = set(), open(n + ".mesh").read().split()
+    i = lines.index("Triangles")
+    count = int(lines[i + 1])
+    for k in range(count): refs.add(int(lines[i + 2 + 4 * k + 3]))
+    return refs
+a, b = stats(name), stats(ref)
+ua, ub = a["edge_length"]["unit_share"], b["edge_length"]["unit_share"]
+qa, qb = a["quality"]["min"], b["quality"]["min"]
+print(f"{name}: {a['tetrahedra']} tets, unit {100*ua:.2f} %, min Q {qa:.3f}, volume {a['volume']!r}; "
+      f"{ref}: {b['tetrahedra']} tets, unit {100*ub:.2f} %, min Q {qb:.3f}")
+ok = True
+if abs(a["volume"] - 1.0) > 1e-12: print("volume", a["volume"], "is not 1 to 1e-12"); ok = False
+if a["inverted_tetrahedra"] != 0: print("inverted tets"); ok = False
+if patches(name) != patches("cube"): print("patches", sorted(patches(name)), "against", sorted(patches("cube"))); ok = False
+if abs(ua - ub) > 0.005: print("unit share differs by more than 0.5 points"); ok = False
+if qa < qb - 0.05: print("min quality more than 0.05 below"); ok = False
+sys.exit(0 if ok else 1)
+PY
+}
+
+# The serial engine and the threads driver (2 and 4 parts, 1 thread).
+cycles=3  # 2 cycles with 2 parts: min Q 0.553 against the serial 0.605 (the threads driver gives the same mesh)
+metric=(--ugawg linear --metric-scale 0.2)  # about 4 500 tets: seconds per run
+run serial 0 "$ar3" adapt cube.mesh "${metric[@]}" --cycles $cycles --parts 1 -o serial.mesh
+run threads2 0 "$ar3" adapt cube.mesh "${metric[@]}" --cycles $cycles --parts 2 --threads 1 -o threads2.mesh
+
+# -np 2, 2 parts; -np 4 --oversubscribe, 4 parts.
+run mpi2 0 "$mpiexec" -np 2 "$mpi" adapt cube.mesh "${metric[@]}" --cycles $cycles --parts 2 -o mpi2.mesh --json mpi2.json
+run mpi4 0 "$mpiexec" -np 4 --oversubscribe "$mpi" adapt cube.mesh "${metric[@]}" --cycles $cycles --parts 4 -o mpi4.mesh
+for m in mpi2 mpi4; do
+  run "check-$m" 0 "$ar3" check "$m.mesh"
+  compare "$m" serial
+done
+cmp -s mpi2.mesh threads2.mesh || fail "mpirun -np 2 --parts 2 did not give the threads driver's mesh (--parts 2)"
+python3 - <<'PY' || fail "mpi2.json"
+import json
+j = json.load(open("mpi2.json"))
+assert j["ranks"] == 2 and len(j["peak_memory_mb_per_rank"]) == 2, j
+assert all(m > 0 for m in j["peak_memory_mb_per_rank"]), j
+# Rounds of 2 parts send one to rank 1 (a round of one part, a band, stays on rank 0).
+assert j["rounds"] and all(r["parts_sent"] >= 1 and r["bytes_out"] > 1000 for r in j["rounds"] if r["parts"] >= 2), j["rounds"]
+assert any(r["parts"] >= 2 for r in j["rounds"]), j["rounds"]
+PY
+
+# --per-rank: pieces with global vertex numbers, on 2 ranks with the 4 parts of
+# mpi4: the pieces must be the -np 4 run's mesh (the parts do not depend on P).
+run per-rank 0 "$mpiexec" -np 2 "$mpi" adapt cube.mesh "${metric[@]}" --cycles $cycles --parts 4 -o pr.mesh --per-rank --quiet
+[[ ! -e pr.mesh ]] || fail "--per-rank wrote the gathered file too"
+python3 - <<'PY' || fail "--per-rank pieces"
+def read(path):
+    w = open(path).read().split()
+    def section(name, width):
+        if name not in w: return []
+        i = w.index(name); n = int(w[i + 1])
+        return [w[i + 2 + width * k: i + 2 + width * (k + 1)] for k in range(n)]
+    return section("Vertices", 4), section("Tetrahedra", 5)
+gv, gt = read("mpi4.mesh")
+seen, tets = set(), 0
+for r in range(2):
+    v, t = read(f"pr.{r}.mesh")
+    lines = open(f"pr.{r}.gid").read().split("\n")
+    assert lines[0] == "ar3-mpi global vertex numbers 1" and lines[1] == f"rank {r} of 2", lines[:2]
+    assert lines[2] == f"global_vertices {len(gv)}" and lines[3] == f"vertices {len(v)}", lines[2:4]
+    ids = [int(x) for x in lines[4:4 + len(v)]]
+    for local, g in enumerate(ids):
+        assert 1 <= g <= len(gv) and v[local][:3] == gv[g - 1][:3], (r, local, g)
+    seen |= set(ids); tets += len(t)
+assert seen == set(range(1, len(gv) + 1)), "the global numbers do not cover the gathered mesh"
+assert tets == len(gt), (tets, len(gt))
+print("per-rank:", tets, "tets,", len(gv), "vertices in 2 pieces")
+PY
+
+# Errors: a rank failing ends the whole run, with its message, and no output.
+AR3_MPI_FAIL_RANK=1 run fail-rank1 nonzero "$mpiexec" -np 2 -x AR3_MPI_FAIL_RANK "$mpi" adapt cube.mesh "${metric[@]}" --parts 2 -o failed.mesh
+grep -q "rank 1 of 2: error: a failure asked for by the test hook" fail-rank1.log || { cat fail-rank1.log; fail "no message from rank 1"; }
+printf 'MeshVersionFormatted 2\nDimension 3\nVertices\n2\n0 0 0 0\n' > bad.mesh
+run bad-input nonzero "$mpiexec" -np 2 "$mpi" adapt bad.mesh "${metric[@]}" -o failed.mesh
+grep -q "rank 0 of 2: error: .*bad.mesh" bad-input.log || { cat bad-input.log; fail "no message naming bad.mesh"; }
+run usage nonzero "$mpiexec" -np 2 "$mpi" adapt cube.mesh -o failed.mesh
+grep -q "give a metric" usage.log || { cat usage.log; fail "no usage message"; }
+ls failed* *.tmp.* 2>/dev/null && fail "a failed run left an output file"
+echo "mpi_test: all passed"
