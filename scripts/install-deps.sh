@@ -21,6 +21,7 @@ packages=(
   doxygen                       # the reference manual (scripts/doc.sh, doc/Doxyfile; CI builds it)
   zlib1g-dev                    # zlib-compressed .vtu input (optional, AR3_WITH_ZLIB; io/vtu_reader.h)
   libcgns-dev                   # CGNS meshes (optional, AR3_WITH_CGNS; io/cgns.h)
+  libopenmpi-dev openmpi-bin    # ar3-mpi: the partitioned driver on MPI ranks (optional, AR3_WITH_MPI; doc/parallel.md)
   python3-meshio python3-h5py   # the independent check of the format tests (meshio; h5py for its CGNS); skipped when absent
 )
 

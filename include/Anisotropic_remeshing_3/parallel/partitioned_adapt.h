@@ -359,6 +359,9 @@ std::vector<Metric_3> whole_mesh_vertex_metrics(const Tet_mesh_3& mesh, const Fi
   return metrics;
 }
 
+/// adapt_partitioned(): `runner`, when given, adapts each round's parts in
+/// place of the threads (the MPI driver, parallel/mpi_adapt.h: the parts on
+/// ranks); the parts, their order and everything else are the same.
 template <Metric_field_3 Field>
 Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt_parameters& p = {},
                                const Adapt_callbacks& cb = {}, std::vector<Metric_3>* final_metrics = nullptr,
