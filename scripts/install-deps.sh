@@ -7,6 +7,7 @@ set -euo pipefail
 
 packages=(
   cmake g++ make ninja-build clang  # build tools; clang builds the sanitizer pass (scripts/test.sh)
+  clang-format                  # the C++ style (.clang-format; scripts/format.sh --check in CI)
   libclang-rt-14-dev            # clang's libFuzzer and sanitizer runtimes (scripts/fuzz.sh; only recommended by clang)
   llvm-14                       # llvm-symbolizer: file:line in the fuzzers' sanitizer reports
   libcgal-dev                   # exact predicates, Triangulation_3 adapter, AABB trees

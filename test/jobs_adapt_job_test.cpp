@@ -55,25 +55,36 @@ TEST_F(AdaptJob, RefusesCombinationsThatDoNotGoTogether) {
             std::string::npos);
   EXPECT_NE(with([](Adapt_job& j) { j.boundary_layer = true, j.metric.ugawg_case = "linear"; }).find("not --ugawg"),
             std::string::npos);
-  EXPECT_NE(with([](Adapt_job& j) { j.boundary_layer = true, j.hausd = 0.01; }).find("give one of them"), std::string::npos);
-  EXPECT_NE(with([](Adapt_job& j) { j.params.hmin = 0.5, j.params.hmax = 0.1; }).find("hmin <= hmax"), std::string::npos);
+  EXPECT_NE(with([](Adapt_job& j) { j.boundary_layer = true, j.hausd = 0.01; }).find("give one of them"),
+            std::string::npos);
+  EXPECT_NE(with([](Adapt_job& j) { j.params.hmin = 0.5, j.params.hmax = 0.1; }).find("hmin <= hmax"),
+            std::string::npos);
   EXPECT_NE(with([](Adapt_job& j) { j.params.keep_boundary = true, j.geometry = "g.geometry"; }).find("--nosurf"),
             std::string::npos);
-  EXPECT_NE(with([](Adapt_job& j) { j.params.keep_boundary = true, j.hausd = 0.01; }).find("--nosurf"), std::string::npos);
+  EXPECT_NE(with([](Adapt_job& j) { j.params.keep_boundary = true, j.hausd = 0.01; }).find("--nosurf"),
+            std::string::npos);
   EXPECT_NE(with([](Adapt_job& j) { j.cad_curvature = true; }).find("needs --hausd"), std::string::npos);
-  EXPECT_NE(with([](Adapt_job& j) { j.hausd = 0.01, j.cad_curvature = true, j.geometry = "g.geometry"; })
-                .find("needs --geometry MODEL"),
+  EXPECT_NE(with([](Adapt_job& j) {
+              j.hausd = 0.01, j.cad_curvature = true, j.geometry = "g.geometry";
+            }).find("needs --geometry MODEL"),
             std::string::npos);
-  EXPECT_NE(with([](Adapt_job& j) { j.hausd = 0.01, j.quadric_fit = true, j.exact_curvature = true; }).find("give one of them"),
+  EXPECT_NE(with([](Adapt_job& j) {
+              j.hausd = 0.01, j.quadric_fit = true, j.exact_curvature = true;
+            }).find("give one of them"),
             std::string::npos);
-  EXPECT_NE(with([](Adapt_job& j) { j.hausd = 0.01, j.exact_curvature = true; }).find("needs a --geometry"), std::string::npos);
-  EXPECT_NE(with([](Adapt_job& j) { j.classification.ridge_angle_degrees = 190.0; }).find("--angle"), std::string::npos);
+  EXPECT_NE(with([](Adapt_job& j) { j.hausd = 0.01, j.exact_curvature = true; }).find("needs a --geometry"),
+            std::string::npos);
+  EXPECT_NE(with([](Adapt_job& j) { j.classification.ridge_angle_degrees = 190.0; }).find("--angle"),
+            std::string::npos);
   EXPECT_NE(with([](Adapt_job& j) { j.field = "u.sol"; }).find("go together"), std::string::npos);
   EXPECT_NE(with([](Adapt_job& j) { j.max_elements = 0.0; }).find("--max-elements"), std::string::npos);
-  EXPECT_NE(with([](Adapt_job& j) { j.local_parameters = "l.txt", j.params.parts = 2; }).find("--local-parameters and --parts"),
+  EXPECT_NE(with([](Adapt_job& j) {
+              j.local_parameters = "l.txt", j.params.parts = 2;
+            }).find("--local-parameters and --parts"),
             std::string::npos);
   EXPECT_NE(with([&](Adapt_job& j) { j.report = j.output; }).find("the report would overwrite"), std::string::npos);
-  EXPECT_NE(with([&](Adapt_job& j) { j.field = "u.sol", j.field_output = j.output; }).find("--field-output"), std::string::npos);
+  EXPECT_NE(with([&](Adapt_job& j) { j.field = "u.sol", j.field_output = j.output; }).find("--field-output"),
+            std::string::npos);
   EXPECT_NE(with([&](Adapt_job& j) { j.output = path("out.txt"); }).find("unknown extension .txt"), std::string::npos);
   // An output over the input is an Error of the file layer (not a usage error).
   Adapt_job over = job();
@@ -97,7 +108,8 @@ TEST_F(AdaptJob, DerivesTheDefaultsThatDependOnOtherValues) {
   with_volume.hausd = 0.01, with_volume.metric.ugawg_case = "linear";
   check_adapt_job(with_volume);
   EXPECT_EQ(with_volume.params.hgrad, 0.0);
-  EXPECT_EQ(jobs::solution_output(Adapt_job{.output = "a/out.mesh", .metric = {.solution_path = "m.solb"}}), "a/out.solb");
+  EXPECT_EQ(jobs::solution_output(Adapt_job{.output = "a/out.mesh", .metric = {.solution_path = "m.solb"}}),
+            "a/out.solb");
   EXPECT_EQ(jobs::solution_output(Adapt_job{.output = "out.vtu", .metric = {.solution_path = "m.sol"}}), "out.sol");
   EXPECT_EQ(jobs::solution_output(Adapt_job{.output = "out.vtu"}), "");
 }

@@ -27,10 +27,12 @@ std::string metric_source_refusal(const Metric_source& m) {
 class MetricSource : public ar3_test::Temp_dir_test {};
 
 TEST_F(MetricSource, RefusesTwoSourcesAnUnknownCaseAndABadScale) {
-  EXPECT_EQ(metric_source_refusal({.solution_path = "m.sol", .ugawg_case = "linear"}), "give --metric or --ugawg, not both");
+  EXPECT_EQ(metric_source_refusal({.solution_path = "m.sol", .ugawg_case = "linear"}),
+            "give --metric or --ugawg, not both");
   EXPECT_NE(metric_source_refusal({.ugawg_case = "polar-3"}).find("--ugawg: "), std::string::npos);
   EXPECT_EQ(metric_source_refusal({.scale = 0.0}), "--metric-scale must be a positive number");
-  EXPECT_EQ(metric_source_refusal({.scale = std::numeric_limits<double>::infinity()}), "--metric-scale must be a positive number");
+  EXPECT_EQ(metric_source_refusal({.scale = std::numeric_limits<double>::infinity()}),
+            "--metric-scale must be a positive number");
   EXPECT_NO_THROW(check_metric_source({.ugawg_case = "polar-2", .scale = 2.0}));
 }
 
@@ -59,7 +61,9 @@ TEST_F(MetricSource, GivesTheMetricAtEveryVertex) {
 TEST_F(MetricSource, OutputChecksNameTheFile) {
   EXPECT_THROW(jobs::check_mesh_output("out.txt"), Request_error);
   EXPECT_NO_THROW(jobs::check_mesh_output("out.meshb"));
-  EXPECT_NE(ar3_test::error_of([&] { jobs::check_output_folder(path("no/such/out.mesh")); }).find("the folder does not exist"),
+  EXPECT_NE(ar3_test::error_of([&] {
+              jobs::check_output_folder(path("no/such/out.mesh"));
+            }).find("the folder does not exist"),
             std::string::npos);
   EXPECT_TRUE(jobs::same_path(path("a.mesh"), path("./a.mesh")));
   EXPECT_FALSE(jobs::same_path(path("a.mesh"), ""));

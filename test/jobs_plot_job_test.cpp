@@ -18,7 +18,8 @@ class PlotJob : public ar3_test::Temp_dir_test {};
 TEST_F(PlotJob, ParsesTheCutPlaneAndTheWindow) {
   EXPECT_EQ(jobs::parse_cut_plane("y=0.25"), std::make_pair(1, 0.25));
   EXPECT_EQ(jobs::parse_cut_plane("z=-1e-3"), std::make_pair(2, -1e-3));
-  for (const char* bad : {"w=1", "x0.5", "x=", "x=abc", "x=1;"}) EXPECT_THROW(jobs::parse_cut_plane(bad), Request_error) << bad;
+  for (const char* bad : {"w=1", "x0.5", "x=", "x=abc", "x=1;"})
+    EXPECT_THROW(jobs::parse_cut_plane(bad), Request_error) << bad;
   EXPECT_EQ(jobs::parse_window("0,1,-2,2.5"), (std::array<double, 4>{0, 1, -2, 2.5}));
   for (const char* bad : {"0,1,2", "0,1,2,3,4", "1,0,0,1", "0,1,1,1", "a,b,c,d", "0;1;0;1"})
     EXPECT_THROW(jobs::parse_window(bad), Request_error) << bad;

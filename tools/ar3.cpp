@@ -23,8 +23,9 @@
 #include <Anisotropic_remeshing_3/jobs/metric_job.h>
 #include <Anisotropic_remeshing_3/jobs/plot_job.h>
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+
+#include "command_line.h"
 
 #include <charconv>
 #include <cmath>
@@ -43,170 +44,7 @@ using ar3::text_format::lower_extension;
 
 namespace {
 
-// ============================================================================
-// Options: declared in a table (names, value, help), parsed by CLI11. The
-// first spelling is an option's name. mmg3d's single-dash spellings (-in,
-// -sol, -hgrad, ...) are taken as the option's long name. Values are converted
-// here, so a bad one is named with the option ("option --hgrad: 'abc' is not
-// a number"). A Request_error is a usage error: exit status 2.
-// ============================================================================
-
-enum class Arity { flag, value, optional_value };
-
-struct Option {
-  std::vector<std::string> names;
-  Arity arity = Arity::flag;
-  std::string metavar, help;
-};
-Option flag(std::vector<std::string> names, std::string help) { return {std::move(names), Arity::flag, "", std::move(help)}; }
-Option value(std::vector<std::string> names, std::string metavar, std::string help) {
-  return {std::move(names), Arity::value, std::move(metavar), std::move(help)};
-}
-
-struct Arguments;
-struct Command {
-  std::string name, brief, synopsis, summary;
-  std::vector<std::string> positionals;  // metavars, all required but the last `optional_positionals`
-  std::vector<Option> options;
-  std::string epilog = {};
-  std::function<int(const Arguments&)> run;
-  std::size_t optional_positionals = 0;
-};
-
-struct Arguments {
-  std::map<std::string, std::string> values;  // option name -> value ("" for flags)
-  std::vector<std::string> positionals;
-  bool has(const std::string& name) const { return values.count(name) != 0; }
-  std::string get(const std::string& name, const std::string& fallback = "") const {
-    auto it = values.find(name);
-    return it == values.end() ? fallback : it->second;
-  }
-  double real(const std::string& name, double fallback) const {
-    if (!has(name)) return fallback;
-    const std::string& s = values.at(name);
-    double x = 0.0;
-    auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
-    if (ec != std::errc() || end != s.data() + s.size() || std::isnan(x))
-      throw Request_error("option " + name + ": '" + s + "' is not a number");
-    return x;
-  }
-  double finite(const std::string& name, double fallback) const {
-    const double x = real(name, fallback);
-    if (!std::isfinite(x)) throw Request_error("option " + name + ": '" + get(name) + "' is not a number");
-    return x;
-  }
-  int integer(const std::string& name, int fallback, int minimum) const {
-    if (!has(name)) return fallback;
-    const std::string& s = values.at(name);
-    int x = 0;
-    auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
-    if (ec != std::errc() || end != s.data() + s.size()) throw Request_error("option " + name + ": '" + s + "' is not an integer");
-    if (x < minimum) throw Request_error("option " + name + ": must be >= " + std::to_string(minimum) + ", got " + s);
-    return x;
-  }
-  std::string required(const std::string& name, const std::string& what) const {
-    if (!has(name) || get(name).empty()) throw Request_error("missing " + what);
-    return get(name);
-  }
-};
-
-bool looks_like_mesh_or_solution(const std::string& s) {
-  return io::is_mesh_output(s) || lower_extension(s) == ".sol" || lower_extension(s) == ".solb";
-}
-
-/// The spelling CLI11 knows an option by: its first "--long" or "-x" name, else "--" + the name.
-std::string cli_name(const Option& o) {
-  for (const std::string& n : o.names)
-    if (n.rfind("--", 0) == 0 || n.size() == 2) return n;
-  return "-" + o.names.front();
-}
-
-/// The hidden CLI11 flag that stands for an optional-value option given without its value.
-std::string without_value(const Option& o) { return cli_name(o) + "-without-value"; }
-
-Arguments parse(const Command& cmd, int argc, char** argv) {
-  // Spellings CLI11 cannot declare (mmg3d's -hgrad ...) become the option's
-  // CLI11 name; an optional value is only the next argument when it is
-  // neither an option nor a mesh or solution file.
-  std::vector<std::string> args;
-  for (int i = 2; i < argc; ++i) {
-    std::string s = argv[i];
-    if (s == "--") {
-      for (; i < argc; ++i) args.push_back(argv[i]);
-      break;
-    }
-    const Option* found = nullptr;
-    for (const Option& o : cmd.options)
-      for (const std::string& n : o.names)
-        if (n == s) found = &o;
-    if (found && found->arity == Arity::optional_value) {
-      const bool value_follows = i + 1 < argc && argv[i + 1][0] != '-' && !looks_like_mesh_or_solution(argv[i + 1]);
-      s = value_follows ? cli_name(*found) + "=" + argv[++i] : without_value(*found);
-    } else if (found) {
-      s = cli_name(*found);
-    }
-    args.push_back(s);
-  }
-  CLI::App app(cmd.summary, "ar3 " + cmd.name);
-  app.set_help_flag();  // --help is answered before parsing
-  app.allow_extras();   // unknown options are reported below, by name
-  std::map<std::string, std::string> stored;
-  std::map<std::string, std::vector<CLI::Option*>> declared;
-  for (const Option& o : cmd.options) {
-    std::string names;
-    for (const std::string& n : o.names)
-      if (n.rfind("--", 0) == 0 || n.size() == 2) names += (names.empty() ? "" : ",") + n;
-    if (names.empty()) names = cli_name(o);
-    CLI::Option* opt = o.arity == Arity::flag ? app.add_flag(names, o.help)
-                                              : app.add_option(names, stored[o.names.front()], o.help)->allow_extra_args(false);
-    declared[o.names.front()].push_back(opt->multi_option_policy(CLI::MultiOptionPolicy::Throw));
-    if (o.arity == Arity::optional_value) declared[o.names.front()].push_back(app.add_flag(without_value(o)));
-  }
-  Arguments a;
-  app.add_option("arguments", a.positionals);
-  std::vector<std::string> reversed(args.rbegin(), args.rend());
-  try {
-    app.parse(reversed);
-  } catch (const CLI::ParseError& e) {
-    const std::string what = e.what();
-    const std::string option = what.substr(0, what.find(':'));
-    if (what.find("At Most") != std::string::npos) throw Request_error("option " + option + " given twice (or under two spellings)");
-    throw Request_error("option " + option + " needs a value");
-  }
-  for (const std::string& r : app.remaining())
-    if (r != "--") throw Request_error((r[0] == '-' ? "unknown option '" : "unexpected argument '") + r.substr(0, r.find('=')) + "'");
-  for (const auto& [name, opts] : declared) {
-    std::size_t count = 0;
-    for (const CLI::Option* o : opts) count += o->count();
-    if (count > 1) throw Request_error("option " + name + " given twice (or under two spellings)");
-    if (count == 1) a.values[name] = opts[0]->count() && stored.count(name) ? stored[name] : "";
-  }
-  if (a.has("-in")) {  // mmg3d's -in IN fills the positional
-    if (!a.positionals.empty()) throw Request_error("the input is given twice (as -in and as " + a.positionals[0] + ")");
-    a.positionals.insert(a.positionals.begin(), a.get("-in"));
-  }
-  if (a.positionals.size() < cmd.positionals.size() - cmd.optional_positionals)
-    throw Request_error("missing " + cmd.positionals[a.positionals.size()]);
-  if (a.positionals.size() > cmd.positionals.size())
-    throw Request_error("unexpected argument '" + a.positionals[cmd.positionals.size()] + "'");
-  return a;
-}
-
-std::string help_text(const Command& cmd) {
-  std::string s = "usage: " + cmd.synopsis + "\n\n" + cmd.summary + "\n";
-  if (!cmd.options.empty()) s += "\noptions:\n";
-  for (const Option& o : cmd.options) {
-    std::string names;
-    for (const std::string& n : o.names) names += (names.empty() ? "" : ", ") + n;
-    if (o.arity == Arity::value) names += " " + o.metavar;
-    if (o.arity == Arity::optional_value) names += " [" + o.metavar + "]";
-    s += "  " + names + (names.size() < 26 ? std::string(26 - names.size(), ' ') : "\n" + std::string(28, ' '));
-    for (char c : o.help) s += c == '\n' ? "\n" + std::string(28, ' ') : std::string(1, c);
-    s += "\n";
-  }
-  if (!cmd.epilog.empty()) s += "\n" + cmd.epilog + "\n";
-  return s;
-}
+using namespace ar3_cli;
 
 // ============================================================================
 // From options to the library's values
@@ -220,22 +58,30 @@ ar3::Metric_source metric_source(const Arguments& a) {
 }
 
 io::Write_options write_options(const Arguments& a) {
-  return {.gmsh_binary = a.has("--gmsh-binary"), .vtu_binary = !a.has("--vtu-ascii"), .vtu_boundary_triangles = !a.has("--vtu-tets-only")};
+  return {.gmsh_binary = a.has("--gmsh-binary"),
+          .vtu_binary = !a.has("--vtu-ascii"),
+          .vtu_boundary_triangles = !a.has("--vtu-tets-only")};
 }
 
 /// --lp, --complexity, --error, --hmin, --hmax, --hgrad (of `ar3 metric` and `ar3 loop`).
 ar3::Lp_parameters lp_parameters(const Arguments& a) {
-  return {.p = a.real("--lp", 2.0), .complexity = a.finite("--complexity", 0.0), .error = a.finite("--error", 0.0),
-          .hmin = a.finite("--hmin", 0.0), .hmax = a.finite("--hmax", 0.0), .hgrad = a.finite("--hgrad", 0.0)};
+  return {.p = a.real("--lp", 2.0),
+          .complexity = a.finite("--complexity", 0.0),
+          .error = a.finite("--error", 0.0),
+          .hmin = a.finite("--hmin", 0.0),
+          .hmax = a.finite("--hmax", 0.0),
+          .hgrad = a.finite("--hgrad", 0.0)};
 }
 
 /// --body IDS --h0 H --growth Q [--law L] [--layers K] (of `ar3 layers`, `ar3 columns`, --boundary-layer).
 ar3::Boundary_layer_law boundary_layer_law(const Arguments& a, int default_layers) {
   for (const char* o : {"--body", "--h0", "--growth"}) a.required(o, o);
   const std::string kind = a.get("--law", "geometric");
-  if (kind != "geometric" && kind != "exponential") throw Request_error("--law: geometric or exponential, got '" + kind + "'");
+  if (kind != "geometric" && kind != "exponential")
+    throw Request_error("--law: geometric or exponential, got '" + kind + "'");
   ar3::Boundary_layer_law law;
-  law.kind = kind == "geometric" ? ar3::Boundary_layer_law::Kind::geometric : ar3::Boundary_layer_law::Kind::exponential;
+  law.kind =
+      kind == "geometric" ? ar3::Boundary_layer_law::Kind::geometric : ar3::Boundary_layer_law::Kind::exponential;
   law.h0 = a.finite("--h0", 0.0);
   law.growth = a.finite("--growth", 1.2);
   law.layers = a.integer("--layers", default_layers, 0);
@@ -245,8 +91,10 @@ ar3::Boundary_layer_law boundary_layer_law(const Arguments& a, int default_layer
 
 /// Writes a JSON document to FILE (atomically), `-` or empty: standard output.
 void write_json(const std::string& file, const json& j) {
-  if (file.empty() || file == "-") std::cout << j.dump(2) << "\n";
-  else ar3::write_text_file(file, j.dump(2) + "\n");
+  if (file.empty() || file == "-")
+    std::cout << j.dump(2) << "\n";
+  else
+    ar3::write_text_file(file, j.dump(2) + "\n");
 }
 
 // ============================================================================
@@ -274,7 +122,9 @@ int run_check(const Arguments& a) {
   if (options.max_reported_per_kind == 0) options.max_reported_per_kind = std::numeric_limits<std::size_t>::max();
   const ar3::Validity_report report = ar3::check_validity(io::read_mesh(path), options);
   std::cout << path << ": " << report.summary();
-  if (!report.valid()) std::cout.flush(), std::cerr << "ar3: error: " << path << ": invalid tetrahedral mesh (the problems are listed above)\n";
+  if (!report.valid())
+    std::cout.flush(),
+        std::cerr << "ar3: error: " << path << ": invalid tetrahedral mesh (the problems are listed above)\n";
   return report.valid() ? 0 : 1;
 }
 
@@ -283,7 +133,8 @@ int run_convert(const Arguments& a) {
   const ar3::Metric_source source = metric_source(a);
   ar3::jobs::check_mesh_output(out);
   const bool vtu = lower_extension(out) == ".vtu";
-  if (source.given() && !vtu) throw Request_error("--metric and --ugawg are only used when writing .vtu (the quality and metric data)");
+  if (source.given() && !vtu)
+    throw Request_error("--metric and --ugawg are only used when writing .vtu (the quality and metric data)");
   for (const std::string& i : {in, source.solution_path})
     if (!i.empty()) io::check_not_same_file(i, out);
   const ar3::Mesh_data mesh = io::read_mesh(in);
@@ -295,16 +146,25 @@ int run_convert(const Arguments& a) {
 }
 
 int run_plot(const Arguments& a) {
-  if (a.has("--window") && a.get("--window").empty()) throw Request_error("--window: expected U0,U1,V0,V1 (four numbers), got ''");
-  std::cout << ar3::run_plot_job({.mesh = a.positionals[0], .metric = metric_source(a), .cut = a.get("--cut", "z=0.5"),
-                                  .window = a.get("--window"), .prefix = a.required("-o", "-o PREFIX")});
+  if (a.has("--window") && a.get("--window").empty())
+    throw Request_error("--window: expected U0,U1,V0,V1 (four numbers), got ''");
+  std::cout << ar3::run_plot_job({.mesh = a.positionals[0],
+                                  .metric = metric_source(a),
+                                  .cut = a.get("--cut", "z=0.5"),
+                                  .window = a.get("--window"),
+                                  .prefix = a.required("-o", "-o PREFIX")});
   return 0;
 }
 
 int run_metric(const Arguments& a) {
-  ar3::Metric_job job{.mesh = a.positionals[0], .field = a.positionals.size() > 1 ? a.positionals[1] : "",
-                      .output = a.required("-o", "-o METRIC.sol"), .lp = lp_parameters(a), .body = a.get("--body"),
-                      .background = a.get("--background"), .overwrite = a.has("--overwrite"), .write = write_options(a)};
+  ar3::Metric_job job{.mesh = a.positionals[0],
+                      .field = a.positionals.size() > 1 ? a.positionals[1] : "",
+                      .output = a.required("-o", "-o METRIC.sol"),
+                      .lp = lp_parameters(a),
+                      .body = a.get("--body"),
+                      .background = a.get("--background"),
+                      .overwrite = a.has("--overwrite"),
+                      .write = write_options(a)};
   if (a.has("--boundary-layer")) job.boundary_layer = boundary_layer_law(a, 0);
   for (const char* o : {"--h0", "--growth", "--law", "--layers"})
     if (a.has(o) && !job.boundary_layer) throw Request_error(std::string(o) + " is an option of --boundary-layer");
@@ -332,18 +192,25 @@ int run_columns(const Arguments& a) {
   const ar3::Boundary_layer_law law = boundary_layer_law(a, 10);
   const ar3::Tet_mesh_3 mesh(io::read_mesh(in));
   const double angle = a.finite("--angle", 15.0);
-  const ar3::Wall_column_measures w = ar3::measure_wall_columns(mesh, ar3::parse_patch_ids(a.get("--body")), law, angle);
+  const ar3::Wall_column_measures w =
+      ar3::measure_wall_columns(mesh, ar3::parse_patch_ids(a.get("--body")), law, angle);
   std::cout << in << ": " << mesh.number_of_vertices() << " vertices, " << mesh.number_of_tets() << " tets; "
             << ar3::wall_column_summary(w, law, angle);
   if (a.has("--json"))
-    write_json(a.get("--json"), {{"input", in}, {"vertices", mesh.number_of_vertices()}, {"tets", mesh.number_of_tets()},
+    write_json(a.get("--json"), {{"input", in},
+                                 {"vertices", mesh.number_of_vertices()},
+                                 {"tets", mesh.number_of_tets()},
                                  {"wall_columns", json::parse(ar3::wall_column_json(w))}});
   return 0;
 }
 
 int run_interpolate(const Arguments& a) {
-  std::cout << ar3::run_interpolate_job({.old_mesh = a.positionals[0], .old_solution = a.positionals[1], .new_mesh = a.positionals[2],
-                                         .output = a.get("-o"), .overwrite = a.has("--overwrite"), .write = write_options(a)});
+  std::cout << ar3::run_interpolate_job({.old_mesh = a.positionals[0],
+                                         .old_solution = a.positionals[1],
+                                         .new_mesh = a.positionals[2],
+                                         .output = a.get("-o"),
+                                         .overwrite = a.has("--overwrite"),
+                                         .write = write_options(a)});
   return 0;
 }
 
@@ -352,14 +219,16 @@ int run_adapt(const Arguments& a) {
   job.cycles = a.integer("--cycles", 1, 1), job.boundary_layer = a.has("--boundary-layer");
   for (const char* o : {"--body", "--h0", "--growth", "--law", "--layers"})
     if (a.has(o) && !job.boundary_layer) throw Request_error(std::string(o) + " is an option of --boundary-layer");
-  if (job.boundary_layer && job.metric.ugawg_case.empty()) job.layer_law = boundary_layer_law(a, 10), job.body = a.get("--body");
+  if (job.boundary_layer && job.metric.ugawg_case.empty())
+    job.layer_law = boundary_layer_law(a, 10), job.body = a.get("--body");
   ar3::Adapt_parameters& p = job.params;
   p.max_passes = a.integer("--max-passes", p.max_passes, 0);
   p.hgrad = a.finite("--hgrad", p.hgrad);
   p.hmin = a.finite("--hmin", p.hmin);
   p.hmax = a.real("--hmax", p.hmax);
   job.hmin_given = a.has("--hmin"), job.hgrad_given = a.has("--hgrad");
-  p.validate_each_pass = a.has("--validate-each-pass"), p.profile = a.has("--profile"), p.keep_boundary = a.has("--nosurf");
+  p.validate_each_pass = a.has("--validate-each-pass"), p.profile = a.has("--profile"),
+  p.keep_boundary = a.has("--nosurf");
   p.threads = a.integer("--threads", 0, 0);  // 0: all cores
   p.parts = a.integer("--parts", 1, 0);      // 1 (default): the serial engine; 0: from the mesh and metric size
   p.max_vertex_ratio = a.finite("--max-vertex-ratio", 4.0);
@@ -385,7 +254,8 @@ int run_adapt(const Arguments& a) {
   if (!job.report.empty()) {
     json j = {{"input", job.input}, {"metric", r.metric_name}, {"output", job.output}};
     if (!r.solution_output.empty()) j["output_metric"] = r.solution_output;
-    j["cycles"] = json::parse(ar3::adapt_reports_json(r.reports)), j["statistics"] = json::parse(ar3::statistics_json(r.statistics));
+    j["cycles"] = json::parse(ar3::adapt_reports_json(r.reports)),
+    j["statistics"] = json::parse(ar3::statistics_json(r.statistics));
     write_json(job.report, j);
   }
   std::cout << ar3::adapt_job_summary(job, r);
@@ -394,7 +264,8 @@ int run_adapt(const Arguments& a) {
 
 int run_loop(const Arguments& a) {
   ar3::Loop_job job;
-  job.input = a.positionals[0], job.output = a.required("-o", "-o OUT"), job.field = a.required("--field", "--field NAME");
+  job.input = a.positionals[0], job.output = a.required("-o", "-o OUT"),
+  job.field = a.required("--field", "--field NAME");
   job.metric_output = a.get("--metric-output"), job.report = a.get("--json");
   job.quiet = a.has("--quiet"), job.overwrite = a.has("--overwrite"), job.write = write_options(a);
   if (a.has("--json") && job.report.empty()) throw Request_error("--json needs a file name (REPORT)");
@@ -412,9 +283,14 @@ int run_loop(const Arguments& a) {
   if (!job.report.empty()) {
     json cycles = json::array();
     for (const auto& c : r.loop.cycles) cycles.push_back(json::parse(ar3::loop_cycle_json(c)));
-    write_json(job.report, {{"input", job.input}, {"field", r.field.name}, {"formula", r.field.formula},
-                            {"metric", q.uniform ? "uniform" : "Lp"}, {"metric_interpolation", interpolation},
-                            {"p", q.lp.p}, {"output", job.output}, {"cycles", cycles}});
+    write_json(job.report, {{"input", job.input},
+                            {"field", r.field.name},
+                            {"formula", r.field.formula},
+                            {"metric", q.uniform ? "uniform" : "Lp"},
+                            {"metric_interpolation", interpolation},
+                            {"p", q.lp.p},
+                            {"output", job.output},
+                            {"cycles", cycles}});
   }
   std::cout << ar3::loop_job_summary(job, r);
   return 0;
@@ -422,20 +298,25 @@ int run_loop(const Arguments& a) {
 
 int run_distance(const Arguments& a) {
   if (a.has("--json") && a.get("--json").empty()) throw Request_error("--json needs a file name");
-  const ar3::Distance_job_result r = ar3::run_distance_job({.mesh = a.positionals[0], .geometry = a.get("--geometry"), .report = a.get("--json")});
+  const ar3::Distance_job_result r =
+      ar3::run_distance_job({.mesh = a.positionals[0], .geometry = a.get("--geometry"), .report = a.get("--json")});
   std::cout << r.text;
   if (a.has("--json")) write_json(a.get("--json"), json::parse(ar3::surface_distance_json(r.report)));
   return 0;
 }
 
 int run_error(const Arguments& a) {
-  const ar3::Error_job_result r = ar3::run_error_job({.mesh = a.positionals[0], .field = a.get("--field"), .solution = a.get("--solution")});
+  const ar3::Error_job_result r =
+      ar3::run_error_job({.mesh = a.positionals[0], .field = a.get("--field"), .solution = a.get("--solution")});
   std::cout << r.text;
   if (!a.has("--json")) return 0;
-  json j = {{"mesh", a.positionals[0]}, {"field", r.field.name}, {"vertices", r.vertices}, {"tets", r.tets},
-            {"volume", r.mesh_error.volume}, {"l2_error", r.mesh_error.l2}, {"linf_error", r.mesh_error.linf}};
+  json j = {{"mesh", a.positionals[0]},       {"field", r.field.name},
+            {"vertices", r.vertices},         {"tets", r.tets},
+            {"volume", r.mesh_error.volume},  {"l2_error", r.mesh_error.l2},
+            {"linf_error", r.mesh_error.linf}};
   if (r.solution_error)
-    j["solution"] = a.get("--solution"), j["solution_vertex_difference"] = r.solution_vertex_difference, j["solution_l2_error"] = r.solution_error->l2;
+    j["solution"] = a.get("--solution"), j["solution_vertex_difference"] = r.solution_vertex_difference,
+    j["solution_l2_error"] = r.solution_error->l2;
   io::check_not_same_file(a.positionals[0], a.get("--json"));
   write_json(a.get("--json"), j);
   return 0;
@@ -446,20 +327,29 @@ int run_error(const Arguments& a) {
 // ============================================================================
 
 std::vector<Command> commands() {
-  const Option metric = value({"--metric", "-sol"}, "SOL", "metric at the vertices (.sol/.solb: symmetric tensors, or scalar sizes)");
+  const Option metric =
+      value({"--metric", "-sol"}, "SOL", "metric at the vertices (.sol/.solb: symmetric tensors, or scalar sizes)");
   const Option ugawg = value({"--ugawg"}, "CASE", "analytic UGAWG metric: linear, polar-1 or polar-2");
-  const Option scale = value({"--metric-scale"}, "S", "multiply the metric by S > 0 (sizes / sqrt(S), complexity x S^1.5; default 1)");
+  const Option scale =
+      value({"--metric-scale"}, "S", "multiply the metric by S > 0 (sizes / sqrt(S), complexity x S^1.5; default 1)");
   const Option help = flag({"--help", "-h"}, "show this help and exit");
   const Option overwrite = flag({"--overwrite"}, "allow an output to be the same file as an input");
-  const std::vector<Option> writers = {flag({"--gmsh-binary"}, ".msh output: binary instead of ASCII"),
-                                       flag({"--vtu-ascii"}, ".vtu output: ASCII instead of appended binary"),
-                                       flag({"--vtu-triangles"}, ".vtu output: also write the boundary triangles as cells (the default)"),
-                                       flag({"--vtu-tets-only"}, ".vtu output: the tetrahedra only, without the boundary triangles")};
-  auto with = [](std::vector<Option> a, const std::vector<Option>& b) { return a.insert(a.end(), b.begin(), b.end()), a; };
+  const std::vector<Option> writers = {
+      flag({"--gmsh-binary"}, ".msh output: binary instead of ASCII"),
+      flag({"--vtu-ascii"}, ".vtu output: ASCII instead of appended binary"),
+      flag({"--vtu-triangles"}, ".vtu output: also write the boundary triangles as cells (the default)"),
+      flag({"--vtu-tets-only"}, ".vtu output: the tetrahedra only, without the boundary triangles")};
+  auto with = [](std::vector<Option> a, const std::vector<Option>& b) {
+    return a.insert(a.end(), b.begin(), b.end()), a;
+  };
   const std::vector<Option> law = {
-      value({"--body"}, "IDS", "the body's patch ids, e.g. 7 or 1,2,7"), value({"--h0"}, "H", "the first layer's height, > 0"),
-      value({"--growth"}, "Q", "the ratio q >= 1 (geometric law h0 q^k)\nor alpha >= 0 (exponential law h0 exp(alpha phi))"),
-      value({"--law"}, "LAW", "geometric (default) or exponential"), value({"--layers"}, "K", "the number of layers (default 10; ar3 metric: no limit, the metric is off beyond\nthe K-th layer)")};
+      value({"--body"}, "IDS", "the body's patch ids, e.g. 7 or 1,2,7"),
+      value({"--h0"}, "H", "the first layer's height, > 0"),
+      value({"--growth"}, "Q",
+            "the ratio q >= 1 (geometric law h0 q^k)\nor alpha >= 0 (exponential law h0 exp(alpha phi))"),
+      value({"--law"}, "LAW", "geometric (default) or exponential"),
+      value({"--layers"}, "K",
+            "the number of layers (default 10; ar3 metric: no limit, the metric is off beyond\nthe K-th layer)")};
   const Option field = value({"--field"}, "NAME", "tanh-plane, spherical-shock, shear-layer or quadratic (required)");
   const Option hmin = value({"--hmin", "-hmin"}, "H", "smallest size (default: none)");
   const Option hmax = value({"--hmax", "-hmax"}, "H", "largest size (default: the bounding-box diagonal)");
@@ -468,29 +358,49 @@ std::vector<Command> commands() {
   const Option validate = flag({"--validate-each-pass"}, "run the full validity check after every pass (slow)");
   const Option lp = value({"--lp"}, "P", "the norm, P >= 1 or inf (default 2)");
   std::vector<Command> c;
-  c.push_back({"stats", "UGAWG statistics of a mesh in a metric (text or JSON)", "ar3 stats MESH [--metric SOL | --ugawg CASE] [--json [FILE]]",
+  c.push_back({"stats",
+               "UGAWG statistics of a mesh in a metric (text or JSON)",
+               "ar3 stats MESH [--metric SOL | --ugawg CASE] [--json [FILE]]",
                "Prints the UGAWG statistics of MESH in a metric: counts, volume, edge lengths (share in\n"
                "[1/sqrt2, sqrt2]) and mean-ratio qualities with their histograms. Without a metric the\n"
                "identity is used (Euclidean lengths).",
                {"MESH"},
-               {metric, ugawg, scale,
-                {{"--json"}, Arity::optional_value, "FILE",
-                 "print the statistics as JSON instead of text (to FILE if given,\nthen the text goes to the terminal); FILE is the next argument\n"
+               {metric,
+                ugawg,
+                scale,
+                {{"--json"},
+                 Arity::optional_value,
+                 "FILE",
+                 "print the statistics as JSON instead of text (to FILE if given,\nthen the text goes to the "
+                 "terminal); FILE is the next argument\n"
                  "unless it begins with '-' or names a mesh or solution file"},
                 help},
-               "", run_stats});
-  c.push_back({"check", "full validity check; exit status 1 if the mesh is invalid", "ar3 check MESH [--max-per-kind N]",
-               "Full validity check of MESH: indices, exact orientation of every tetrahedron, duplicates,\n"
-               "conformity, boundary triangles, manifold boundary, volumes. Prints every problem entity by\n"
-               "entity (numbered from 1, as in mesh files) and a summary. Exit status 0 if the mesh is\nvalid, 1 if not.",
-               {"MESH"}, {value({"--max-per-kind"}, "N", "list at most N problems of each kind (default: all)"), help}, "", run_check});
-  c.push_back({"convert", "convert between .mesh .meshb .msh .ugrid .su2 .vtu", "ar3 convert IN OUT [--metric SOL | --ugawg CASE]",
+               "",
+               run_stats});
+  c.push_back(
+      {"check",
+       "full validity check; exit status 1 if the mesh is invalid",
+       "ar3 check MESH [--max-per-kind N]",
+       "Full validity check of MESH: indices, exact orientation of every tetrahedron, duplicates,\n"
+       "conformity, boundary triangles, manifold boundary, volumes. Prints every problem entity by\n"
+       "entity (numbered from 1, as in mesh files) and a summary. Exit status 0 if the mesh is\nvalid, 1 if not.",
+       {"MESH"},
+       {value({"--max-per-kind"}, "N", "list at most N problems of each kind (default: all)"), help},
+       "",
+       run_check});
+  c.push_back({"convert",
+               "convert between .mesh .meshb .msh .ugrid .su2 .vtu",
+               "ar3 convert IN OUT [--metric SOL | --ugawg CASE]",
                "Converts a mesh by extension: reads and writes .mesh .meshb .msh .ugrid (.b8.ugrid .lb8.ugrid,\n"
                "with the .mapbc beside it) .su2 .vtu (doc/formats.md).\n"
                "A .vtu also gets the cell data \"quality\" (UGAWG mean ratio in the metric, identity by\n"
                "default) and \"subdomain\", and the point data \"metric\" when a metric is given.",
-               {"IN", "OUT"}, with(with({metric, ugawg, scale}, writers), {help}), "", run_convert});
-  c.push_back({"plot", "SVG histograms of quality and edge length, and a cut of the mesh",
+               {"IN", "OUT"},
+               with(with({metric, ugawg, scale}, writers), {help}),
+               "",
+               run_convert});
+  c.push_back({"plot",
+               "SVG histograms of quality and edge length, and a cut of the mesh",
                "ar3 plot MESH [--metric SOL | --ugawg CASE] [--cut x|y|z=VALUE] -o PREFIX",
                "Writes PREFIX-quality.svg (quality histogram), PREFIX-length.svg (edge length histogram)\n"
                "and PREFIX-cut.svg (the tetrahedra cut by a plane, colored by quality).",
@@ -498,95 +408,119 @@ std::vector<Command> commands() {
                {metric, ugawg, scale, value({"--cut"}, "AXIS=VALUE", "cutting plane of PREFIX-cut.svg (default z=0.5)"),
                 value({"--window"}, "U0,U1,V0,V1", "zoom of the cut: the plane's two other coordinates, in order"),
                 value({"-o", "--output"}, "PREFIX", "prefix of the three .svg files (required)"), help},
-               "", run_plot});
+               "",
+               run_plot});
   std::vector<Option> adapt_law;
   for (const Option& o : law) adapt_law.push_back({o.names, o.arity, o.metavar, "with --boundary-layer: " + o.help});
-  c.push_back({"adapt", "adapt a mesh to a metric field (mmg3d-like options)",
-               "ar3 adapt IN [--metric SOL | --ugawg CASE] -o OUT [options]\n"
-               "       ar3 adapt -in IN -sol SOL -out OUT [-hmin H] [-hmax H] [-hgrad B]   (mmg3d spellings)",
-               "Adapts the tetrahedral mesh IN to a metric by local operations (split, collapse, swap, smooth)\n"
-               "and writes OUT (.mesh .meshb .msh .ugrid .su2 .vtu). Prints a progress line per pass and the statistics\n"
-               "of the result. The input is validated first. With --metric SOL the metric of the result is\n"
-               "written beside OUT with SOL's extension (out.mesh -> out.sol). Without a metric, the identity\n"
-               "bounded by --hmin/--hmax: --hmax 0.1 asks for a uniform mesh of size 0.1.",
-               {"IN"},
-               with(with(with({value({"-in"}, "IN", "the input mesh (mmg3d spelling of the positional IN)"), metric, ugawg, scale,
-                               flag({"--boundary-layer"},
-                                    "the boundary-layer metric of eq. 11 (Section 3.4), evaluated exactly at every point by a\n"
-                                    "distance query to the body (--body, --h0, --growth, [--law, --layers]; with --metric SOL:\n"
-                                    "intersected with it): the metric route to boundary layers (doc/boundary_layers.md)")},
-                              adapt_law),
-                         {value({"-o", "-out", "--output"}, "OUT", "the adapted mesh (required)"),
-                          value({"--hgrad", "-hgrad"}, "B", "gradation of the metric, B > 1 (default: none; B <= 1: none)"),
-                          value({"--hmin", "-hmin"}, "H", "smallest size allowed (default: none)"),
-                          value({"--hmax", "-hmax"}, "H", "largest size allowed (default: none)"), max_passes,
-                          value({"--max-elements"}, "N",
-                                "refuse, before any work, a metric whose complexity asks for more than N tets\n"
-                                "(default 5e7, about 20 GB at ~400 bytes per tet)"),
-                          value({"--max-vertex-ratio"}, "R",
-                                "growth guard: stop growing when the mesh has more than R x the vertices its metric's\n"
-                                "complexity predicts (2 per unit; default 4; 0: no guard)"),
-                          value({"--cycles"}, "N",
-                                "adapt cycles (default 1); each evaluates the analytic metric at\n"
-                                "the current vertices, then adapts: the UGAWG protocol (--ugawg only)"),
-                          value({"--json"}, "REPORT", "write the report of every pass and the final statistics as JSON"),
-                          value({"--field"}, "SOL", "solution fields at the input vertices to carry along (linear interpolation)"),
-                          value({"--field-output"}, "FILE", "where the carried fields go (.sol/.solb), at the output vertices"),
-                          flag({"--quiet", "-q"}, "no progress lines (the final statistics are still printed)"),
-                          value({"--threads"}, "N", "threads for the parts of --parts (default 0: all cores): N changes the time,\n"
-                                                    "never the mesh (doc/parallel.md)"),
-                          value({"--parts"}, "K", "parts of the first round (default 1: no parts, the serial engine; 0: from the mesh\n"
-                                                  "and metric size only; experimental: the worst tet is below the serial one's)"),
-                          overwrite, validate,
-                          flag({"--profile"}, "time per phase (metric, collapse, split, swap, smooth, gradation, projection, validity), printed and in --json"),
-                          value({"--geometry"}, "FILE",
-                                "the true geometry of boundary patches: new and moved boundary points go on it.\n"
-                                "FILE: the text format (lines 'patch ID plane|sphere|cylinder|cone|torus ...', doc/surfaces.md),\n"
-                                "or a surface mesh (.stl: patch 1; .mesh/.meshb triangles, refs = patch ids),\n"
-                                "or a CAD model (.step/.stp, .iges/.igs, .brep; OpenCASCADE): patches matched to faces (doc/cad.md)"),
-                          value({"--local-parameters"}, "FILE",
-                                "hmin, hmax and hausd per boundary patch, hmin and hmax per subdomain (as mmg3d's local\n"
-                                "parameters), by number or by the name the mesh's format carries: lines such as\n"
-                                "'patch wall hmax=0.01 hausd=0.001', 'subdomain 2 hmin=0.1' (doc/formats.md). A patch's\n"
-                                "sizes bound the metric at its vertices, a subdomain's in its tets, in place of --hmin/--hmax;\n"
-                                "a patch's hausd replaces --hausd EPS there (hausd entries need --hausd)"),
-                          value({"--hausd", "-hausd"}, "EPS",
-                                "surface metric (eqs. 8-10; the geometry's curvatures, else a quadric fit) for a distance\n"
-                                "EPS between the mesh and the surface,\n"
-                                "intersected with the volume metric; 'input': the input surface's own deviation. Without\n"
-                                "a volume metric, sizes away from the surface are hmax (default: bounding-box diagonal / 10)\n"
-                                "and --hgrad defaults to 1.3. The surface metric's sizes are at least hmin (default:\n"
-                                "bounding-box diagonal / 1000; --hmin overrides it) and never fitted across a ridge (--angle)"),
-                          flag({"--exact-curvature"}, "with --hausd and a --geometry of analytic surfaces or a CAD model: the surface\n"
-                                                      "metric from the geometry's principal curvatures instead of the quadric fit\n"
-                                                      "(the default with such a geometry)"),
-                          flag({"--quadric-fit"}, "with --hausd: the surface metric from the quadric fit of the mesh's own surface\n"
-                                                  "even when the --geometry gives curvatures"),
-                          flag({"--cad-curvature"}, "with --hausd and a CAD --geometry: the CAD faces' principal curvatures\n"
-                                                    "instead of the quadric fit"),
-                          value({"--cad-association"}, "FILE", "with a CAD --geometry: write per boundary vertex its CAD face (u, v),\n"
-                                                               "edge (t) or vertex (format in doc/cad.md)"),
-                          value({"--angle", "-ar"}, "DEG", "dihedral angle above which a boundary edge is a ridge (default 45)"),
-                          flag({"--nosurf", "-nosurf"}, "keep boundary vertices, edges and faces as they are")}),
-                    with(writers, {help})),
-               "Outputs are written to a temporary file and renamed, so an interrupted run leaves no partial\n"
-               "output under the requested name.",
-               run_adapt});
-  c.push_back({"metric", "the Lp interpolation-error metric of solution fields (eq. 6)",
-               "ar3 metric MESH FIELD.sol --lp P (--complexity N | --error E) [--hmin H] [--hmax H] [--hgrad B] -o METRIC.sol",
-               "Recovers the Hessian of every scalar field of FIELD.sol (least squares on the vertex balls),\n"
-               "makes the Lp metric of each (eq. 6), normalized to the complexity N or to the error E (eq. 7),\n"
-               "intersects them, bounds sizes to [hmin, hmax], grades with B > 1, and writes METRIC.sol.",
-               {"MESH", "FIELD"},
-               with(with({lp, flag({"--boundary-layer"}, "the boundary-layer metric (eq. 11) of the body patches instead:\n"
-                                                          "FIELD is then optional (its Lp metric is intersected with it)")},
-                         adapt_law),
-                    {value({"--background"}, "SOL", "with --boundary-layer: intersect with this metric (.sol)"),
-                     value({"--complexity"}, "N", "target complexity (about half the vertex count)"),
-                     value({"--error"}, "E", "target interpolation error"), hmin, hmax, hgrad,
-                     value({"-o", "--output"}, "METRIC", "the metric file (.sol/.solb, required)"), overwrite, help}),
-               "", run_metric, 1});
-  c.push_back({"layers", "add boundary layers on body patches, layer by layer (Section 4.2)",
+  c.push_back(
+      {"adapt",
+       "adapt a mesh to a metric field (mmg3d-like options)",
+       "ar3 adapt IN [--metric SOL | --ugawg CASE] -o OUT [options]\n"
+       "       ar3 adapt -in IN -sol SOL -out OUT [-hmin H] [-hmax H] [-hgrad B]   (mmg3d spellings)",
+       "Adapts the tetrahedral mesh IN to a metric by local operations (split, collapse, swap, smooth)\n"
+       "and writes OUT (.mesh .meshb .msh .ugrid .su2 .vtu). Prints a progress line per pass and the statistics\n"
+       "of the result. The input is validated first. With --metric SOL the metric of the result is\n"
+       "written beside OUT with SOL's extension (out.mesh -> out.sol). Without a metric, the identity\n"
+       "bounded by --hmin/--hmax: --hmax 0.1 asks for a uniform mesh of size 0.1.",
+       {"IN"},
+       with(
+           with(
+               with({value({"-in"}, "IN", "the input mesh (mmg3d spelling of the positional IN)"), metric, ugawg, scale,
+                     flag({"--boundary-layer"},
+                          "the boundary-layer metric of eq. 11 (Section 3.4), evaluated exactly at every point by a\n"
+                          "distance query to the body (--body, --h0, --growth, [--law, --layers]; with --metric SOL:\n"
+                          "intersected with it): the metric route to boundary layers (doc/boundary_layers.md)")},
+                    adapt_law),
+               {value({"-o", "-out", "--output"}, "OUT", "the adapted mesh (required)"),
+                value({"--hgrad", "-hgrad"}, "B", "gradation of the metric, B > 1 (default: none; B <= 1: none)"),
+                value({"--hmin", "-hmin"}, "H", "smallest size allowed (default: none)"),
+                value({"--hmax", "-hmax"}, "H", "largest size allowed (default: none)"),
+                max_passes,
+                value({"--max-elements"}, "N",
+                      "refuse, before any work, a metric whose complexity asks for more than N tets\n"
+                      "(default 5e7, about 20 GB at ~400 bytes per tet)"),
+                value({"--max-vertex-ratio"}, "R",
+                      "growth guard: stop growing when the mesh has more than R x the vertices its metric's\n"
+                      "complexity predicts (2 per unit; default 4; 0: no guard)"),
+                value({"--cycles"}, "N",
+                      "adapt cycles (default 1); each evaluates the analytic metric at\n"
+                      "the current vertices, then adapts: the UGAWG protocol (--ugawg only)"),
+                value({"--json"}, "REPORT", "write the report of every pass and the final statistics as JSON"),
+                value({"--field"}, "SOL",
+                      "solution fields at the input vertices to carry along (linear interpolation)"),
+                value({"--field-output"}, "FILE", "where the carried fields go (.sol/.solb), at the output vertices"),
+                flag({"--quiet", "-q"}, "no progress lines (the final statistics are still printed)"),
+                value({"--threads"}, "N",
+                      "threads for the parts of --parts (default 0: all cores): N changes the time,\n"
+                      "never the mesh (doc/parallel.md)"),
+                value({"--parts"}, "K",
+                      "parts of the first round (default 1: no parts, the serial engine; 0: from the mesh\n"
+                      "and metric size only; experimental: the worst tet is below the serial one's)"),
+                overwrite,
+                validate,
+                flag({"--profile"},
+                     "time per phase (metric, collapse, split, swap, smooth, gradation, projection, validity), printed "
+                     "and in --json"),
+                value(
+                    {"--geometry"}, "FILE",
+                    "the true geometry of boundary patches: new and moved boundary points go on it.\n"
+                    "FILE: the text format (lines 'patch ID plane|sphere|cylinder|cone|torus ...', doc/surfaces.md),\n"
+                    "or a surface mesh (.stl: patch 1; .mesh/.meshb triangles, refs = patch ids),\n"
+                    "or a CAD model (.step/.stp, .iges/.igs, .brep; OpenCASCADE): patches matched to faces "
+                    "(doc/cad.md)"),
+                value({"--local-parameters"}, "FILE",
+                      "hmin, hmax and hausd per boundary patch, hmin and hmax per subdomain (as mmg3d's local\n"
+                      "parameters), by number or by the name the mesh's format carries: lines such as\n"
+                      "'patch wall hmax=0.01 hausd=0.001', 'subdomain 2 hmin=0.1' (doc/formats.md). A patch's\n"
+                      "sizes bound the metric at its vertices, a subdomain's in its tets, in place of --hmin/--hmax;\n"
+                      "a patch's hausd replaces --hausd EPS there (hausd entries need --hausd)"),
+                value({"--hausd", "-hausd"}, "EPS",
+                      "surface metric (eqs. 8-10; the geometry's curvatures, else a quadric fit) for a distance\n"
+                      "EPS between the mesh and the surface,\n"
+                      "intersected with the volume metric; 'input': the input surface's own deviation. Without\n"
+                      "a volume metric, sizes away from the surface are hmax (default: bounding-box diagonal / 10)\n"
+                      "and --hgrad defaults to 1.3. The surface metric's sizes are at least hmin (default:\n"
+                      "bounding-box diagonal / 1000; --hmin overrides it) and never fitted across a ridge (--angle)"),
+                flag({"--exact-curvature"},
+                     "with --hausd and a --geometry of analytic surfaces or a CAD model: the surface\n"
+                     "metric from the geometry's principal curvatures instead of the quadric fit\n"
+                     "(the default with such a geometry)"),
+                flag({"--quadric-fit"},
+                     "with --hausd: the surface metric from the quadric fit of the mesh's own surface\n"
+                     "even when the --geometry gives curvatures"),
+                flag({"--cad-curvature"},
+                     "with --hausd and a CAD --geometry: the CAD faces' principal curvatures\n"
+                     "instead of the quadric fit"),
+                value({"--cad-association"}, "FILE",
+                      "with a CAD --geometry: write per boundary vertex its CAD face (u, v),\n"
+                      "edge (t) or vertex (format in doc/cad.md)"),
+                value({"--angle", "-ar"}, "DEG", "dihedral angle above which a boundary edge is a ridge (default 45)"),
+                flag({"--nosurf", "-nosurf"}, "keep boundary vertices, edges and faces as they are")}),
+           with(writers, {help})),
+       "Outputs are written to a temporary file and renamed, so an interrupted run leaves no partial\n"
+       "output under the requested name.",
+       run_adapt});
+  c.push_back(
+      {"metric",
+       "the Lp interpolation-error metric of solution fields (eq. 6)",
+       "ar3 metric MESH FIELD.sol --lp P (--complexity N | --error E) [--hmin H] [--hmax H] [--hgrad B] -o METRIC.sol",
+       "Recovers the Hessian of every scalar field of FIELD.sol (least squares on the vertex balls),\n"
+       "makes the Lp metric of each (eq. 6), normalized to the complexity N or to the error E (eq. 7),\n"
+       "intersects them, bounds sizes to [hmin, hmax], grades with B > 1, and writes METRIC.sol.",
+       {"MESH", "FIELD"},
+       with(with({lp, flag({"--boundary-layer"},
+                           "the boundary-layer metric (eq. 11) of the body patches instead:\n"
+                           "FIELD is then optional (its Lp metric is intersected with it)")},
+                 adapt_law),
+            {value({"--background"}, "SOL", "with --boundary-layer: intersect with this metric (.sol)"),
+             value({"--complexity"}, "N", "target complexity (about half the vertex count)"),
+             value({"--error"}, "E", "target interpolation error"), hmin, hmax, hgrad,
+             value({"-o", "--output"}, "METRIC", "the metric file (.sol/.solb, required)"), overwrite, help}),
+       "",
+       run_metric,
+       1});
+  c.push_back({"layers",
+               "add boundary layers on body patches, layer by layer (Section 4.2)",
                "ar3 layers IN --body IDS --h0 H --growth Q [--layers K] -o OUT",
                "Builds the distance map to the body patches IDS and, for K layers of heights h0 q^k, inserts\n"
                "at every body vertex a point at the layer height along the edge closest to grad phi, aligns\n"
@@ -594,13 +528,17 @@ std::vector<Command> commands() {
                "mesh away from the body is kept. Columns stop (and are reported) where layers would collide\n"
                "or a point cannot be inserted without an invalid tet. Prints the figures of the layers.",
                {"IN"},
-               with(law, {value({"--method"}, "M", "prisms (default: the front advances, a sheet of prisms per layer)\n"
-                                                  "or paper (a point per column on the edge going up, then edge removal)"),
-                          value({"--hmax"}, "H", "largest size of the boundary-layer metric (default: the bounding-box diagonal)"),
+               with(law, {value({"--method"}, "M",
+                                "prisms (default: the front advances, a sheet of prisms per layer)\n"
+                                "or paper (a point per column on the edge going up, then edge removal)"),
+                          value({"--hmax"}, "H",
+                                "largest size of the boundary-layer metric (default: the bounding-box diagonal)"),
                           value({"-o", "--output"}, "OUT", "the mesh with its layers (required)"),
                           value({"--json"}, "REPORT", "also write the figures as JSON"), overwrite, help}),
-               "", run_layers});
-  c.push_back({"columns", "measure the wall-aligned cells above body patches (any mesh: either boundary-layer route)",
+               "",
+               run_layers});
+  c.push_back({"columns",
+               "measure the wall-aligned cells above body patches (any mesh: either boundary-layer route)",
                "ar3 columns IN --body IDS --h0 H --growth Q [--layers K]",
                "From every vertex of the body patches IDS, walks up the edges within --angle degrees of\n"
                "grad phi (the edge closest in angle at each step) below 1.2 times the layers' thickness,\n"
@@ -609,44 +547,59 @@ std::vector<Command> commands() {
                {"IN"},
                with(law, {value({"--angle"}, "DEG", "largest angle of a column edge to grad phi (default 15)"),
                           value({"--json"}, "REPORT", "also write the figures as JSON"), help}),
-               "", run_columns});
-  c.push_back({"interpolate", "carry solution fields from an old mesh to a new one", "ar3 interpolate OLD.mesh OLD.sol NEW.mesh -o NEW.sol",
+               "",
+               run_columns});
+  c.push_back({"interpolate",
+               "carry solution fields from an old mesh to a new one",
+               "ar3 interpolate OLD.mesh OLD.sol NEW.mesh -o NEW.sol",
                "Locates every vertex of NEW.mesh in OLD.mesh (walk along the adjacency, AABB tree for points\n"
                "outside) and interpolates every field of OLD.sol there (linear; tensors Log-Euclidean).",
                {"OLD", "SOL", "NEW"},
-               {value({"-o", "--output"}, "NEW.sol", "the interpolated fields (.sol/.solb; .cgns: NEW with them as FlowSolution; required)"),
+               {value({"-o", "--output"}, "NEW.sol",
+                      "the interpolated fields (.sol/.solb; .cgns: NEW with them as FlowSolution; required)"),
                 overwrite, help},
-               "", run_interpolate});
-  c.push_back({"loop", "the adaptive loop (field, Lp metric, adapt, interpolate) for an analytic field",
-               "ar3 loop MESH --field NAME (--complexity N | --error E) [--lp P] [--cycles K] -o OUT [options]",
-               "Runs the paper's Section 2.2 cycle K times from MESH with an analytic field NAME in place of\n"
-               "a solver: evaluate the field at the vertices, recover its Hessian, make the Lp metric\n"
-               "(normalized to N or E, bounded, graded), adapt, carry the field to the new mesh (reported:\n"
-               "the largest difference to the exact field), and measure the L2 interpolation error. Prints a\n"
-               "line per pass and per cycle. Writes OUT, the field at its vertices beside it (OUT.sol), and\n"
-               "with a .vtu the field (point data named after it) and \"metric\".",
-               {"MESH"},
-               with({field, lp, value({"--complexity"}, "N", "target complexity (the vertex count is about 2 N)"),
-                     value({"--error"}, "E", "target interpolation error"), value({"--cycles"}, "K", "cycles (default 5)"),
-                     flag({"--uniform"}, "isotropic metric of complexity N instead of the Lp metric\n(the uniform mesh of the same size)"),
-                     value({"--metric-interpolation"}, "MODE",
-                           "metric at new and moved points: background (located in the\nmesh it was computed on, default) or neighbours "
-                           "(Log-Euclidean\nbetween the point's current neighbours)"),
-                     hmin, hmax, hgrad, max_passes,
-                     value({"-o", "--output"}, "OUT", "the last mesh (.mesh .meshb .msh .ugrid .su2 .vtu, required)"),
-                     value({"--metric-output"}, "FILE", "also write the last metric (.sol/.solb)"),
-                     value({"--json"}, "REPORT", "write every cycle's report (passes, errors, statistics) as JSON"),
-                     flag({"--quiet", "-q"}, "no progress lines (the cycle table is still printed)"), overwrite, validate},
-                    with(writers, {help})),
-               ar3::analytic_fields::help_list(), run_loop});
-  c.push_back({"distance", "distance of a mesh's boundary to the true geometry, per patch", "ar3 distance MESH --geometry FILE [--json FILE]",
+               "",
+               run_interpolate});
+  c.push_back(
+      {"loop",
+       "the adaptive loop (field, Lp metric, adapt, interpolate) for an analytic field",
+       "ar3 loop MESH --field NAME (--complexity N | --error E) [--lp P] [--cycles K] -o OUT [options]",
+       "Runs the paper's Section 2.2 cycle K times from MESH with an analytic field NAME in place of\n"
+       "a solver: evaluate the field at the vertices, recover its Hessian, make the Lp metric\n"
+       "(normalized to N or E, bounded, graded), adapt, carry the field to the new mesh (reported:\n"
+       "the largest difference to the exact field), and measure the L2 interpolation error. Prints a\n"
+       "line per pass and per cycle. Writes OUT, the field at its vertices beside it (OUT.sol), and\n"
+       "with a .vtu the field (point data named after it) and \"metric\".",
+       {"MESH"},
+       with({field, lp, value({"--complexity"}, "N", "target complexity (the vertex count is about 2 N)"),
+             value({"--error"}, "E", "target interpolation error"), value({"--cycles"}, "K", "cycles (default 5)"),
+             flag({"--uniform"},
+                  "isotropic metric of complexity N instead of the Lp metric\n(the uniform mesh of the same size)"),
+             value({"--metric-interpolation"}, "MODE",
+                   "metric at new and moved points: background (located in the\nmesh it was computed on, default) or "
+                   "neighbours "
+                   "(Log-Euclidean\nbetween the point's current neighbours)"),
+             hmin, hmax, hgrad, max_passes,
+             value({"-o", "--output"}, "OUT", "the last mesh (.mesh .meshb .msh .ugrid .su2 .vtu, required)"),
+             value({"--metric-output"}, "FILE", "also write the last metric (.sol/.solb)"),
+             value({"--json"}, "REPORT", "write every cycle's report (passes, errors, statistics) as JSON"),
+             flag({"--quiet", "-q"}, "no progress lines (the cycle table is still printed)"), overwrite, validate},
+            with(writers, {help})),
+       ar3::analytic_fields::help_list(),
+       run_loop});
+  c.push_back({"distance",
+               "distance of a mesh's boundary to the true geometry, per patch",
+               "ar3 distance MESH --geometry FILE [--json FILE]",
                "For every boundary patch the geometry has, the largest and mean distance of the patch's\n"
                "vertices, triangle centroids and edge midpoints to the surface (closest-point projection).",
                {"MESH"},
-               {value({"--geometry"}, "FILE", "the geometry (text format, .stl, a surface .mesh or a CAD model; see ar3 adapt --help)"),
+               {value({"--geometry"}, "FILE",
+                      "the geometry (text format, .stl, a surface .mesh or a CAD model; see ar3 adapt --help)"),
                 value({"--json"}, "FILE", "also write the figures as JSON"), help},
-               "", run_distance});
-  c.push_back({"error", "the L2 interpolation error of a mesh (or of a solution) for an analytic field",
+               "",
+               run_distance});
+  c.push_back({"error",
+               "the L2 interpolation error of a mesh (or of a solution) for an analytic field",
                "ar3 error MESH --field NAME [--solution SOL] [--json FILE]",
                "Prints the L2 and largest error of the linear interpolant of the analytic field NAME on MESH\n"
                "(exact integration of degree 7 per tetrahedron). With --solution, also compares the first\n"
@@ -654,7 +607,8 @@ std::vector<Command> commands() {
                {"MESH"},
                {field, value({"--solution"}, "SOL", "vertex values to compare (.sol/.solb, first field scalar)"),
                 value({"--json"}, "FILE", "also write the figures as JSON"), help},
-               ar3::analytic_fields::help_list(), run_error});
+               ar3::analytic_fields::help_list(),
+               run_error});
   return c;
 }
 
@@ -669,29 +623,6 @@ extern "C" const char* __lsan_default_suppressions() { return "leak:Standard_MMg
 int main(int argc, char** argv) {
   std::ios::sync_with_stdio(false);
   io::install_signal_cleanup("ar3");  // SIGINT/SIGTERM/SIGHUP: remove the temporary outputs, then die by the signal
-  const std::vector<Command> cmds = commands();
-  std::string main_help = "usage: ar3 COMMAND [ARGS] [OPTIONS]\n\nAnisotropic remeshing of tetrahedral meshes (Anisotropic_remeshing_3).\n\ncommands:\n";
-  for (const Command& c : cmds) main_help += "  " + c.name + std::string(c.name.size() < 13 ? 13 - c.name.size() : 1, ' ') + c.brief + "\n";
-  main_help += "\nRun 'ar3 COMMAND --help' for the options of a command. Reference: doc/ar3.md\n";
-  if (argc < 2) return std::cerr << main_help, 2;
-  const std::string name = argv[1];
-  if (name == "--help" || name == "-h" || name == "help") return std::cout << main_help, 0;
-  const Command* cmd = nullptr;
-  for (const Command& c : cmds)
-    if (c.name == name) cmd = &c;
-  if (!cmd) return std::cerr << "ar3: unknown command '" << name << "'\nTry 'ar3 --help' for the list of commands.\n", 2;
-  for (int i = 2; i < argc && std::string(argv[i]) != "--"; ++i)
-    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") return std::cout << help_text(*cmd), 0;
-  try {
-    return cmd->run(parse(*cmd, argc, argv));
-  } catch (const Request_error& e) {
-    std::cerr << "ar3 " << cmd->name << ": " << e.what() << "\nTry 'ar3 " << cmd->name << " --help'.\n";
-    return 2;
-  } catch (const std::exception& e) {  // ar3::Error and anything else (bad_alloc...)
-    std::cout.flush();
-    std::string message = e.what();
-    while (!message.empty() && message.back() == '\n') message.pop_back();
-    std::cerr << "ar3: error: " << message << "\n";
-    return 1;
-  }
+  return ar3_cli::run_command_line("ar3", "Anisotropic remeshing of tetrahedral meshes (Anisotropic_remeshing_3).",
+                                   commands(), argc, argv);
 }

@@ -59,22 +59,38 @@ ar3::mpi::Mpi_adapt_options parse(int argc, char** argv) {
       if (i + 1 >= argc) throw Usage_error{a + " needs a value"};
       return argv[++i];
     };
-    if (a == "--ugawg") o.ugawg_case = value();
-    else if (a == "--metric") o.metric_path = value();
-    else if (a == "--metric-scale") o.metric_scale = real(a, value());
-    else if (a == "--hmin") o.hmin = real(a, value());
-    else if (a == "--hmax") o.hmax = real(a, value());
-    else if (a == "--hgrad") o.hgrad = real(a, value());
-    else if (a == "--cycles") o.cycles = integer(a, value(), 1);
-    else if (a == "--parts") o.parts = integer(a, value(), 0);
-    else if (a == "-o" || a == "--output") o.output = value();
-    else if (a == "--json") o.json = value();
-    else if (a == "--per-rank") o.per_rank = true;
-    else if (a == "--nosurf") o.keep_boundary = true;
-    else if (a == "--quiet") o.quiet = true;
-    else if (!a.empty() && a[0] == '-') throw Usage_error{"unknown option " + a};
-    else if (o.input.empty()) o.input = a;
-    else throw Usage_error{"unexpected argument " + a + " (the input is " + o.input + ")"};
+    if (a == "--ugawg")
+      o.ugawg_case = value();
+    else if (a == "--metric")
+      o.metric_path = value();
+    else if (a == "--metric-scale")
+      o.metric_scale = real(a, value());
+    else if (a == "--hmin")
+      o.hmin = real(a, value());
+    else if (a == "--hmax")
+      o.hmax = real(a, value());
+    else if (a == "--hgrad")
+      o.hgrad = real(a, value());
+    else if (a == "--cycles")
+      o.cycles = integer(a, value(), 1);
+    else if (a == "--parts")
+      o.parts = integer(a, value(), 0);
+    else if (a == "-o" || a == "--output")
+      o.output = value();
+    else if (a == "--json")
+      o.json = value();
+    else if (a == "--per-rank")
+      o.per_rank = true;
+    else if (a == "--nosurf")
+      o.keep_boundary = true;
+    else if (a == "--quiet")
+      o.quiet = true;
+    else if (!a.empty() && a[0] == '-')
+      throw Usage_error{"unknown option " + a};
+    else if (o.input.empty())
+      o.input = a;
+    else
+      throw Usage_error{"unexpected argument " + a + " (the input is " + o.input + ")"};
   }
   if (o.input.empty()) throw Usage_error{"no input mesh"};
   if (o.output.empty()) throw Usage_error{"no output: -o OUT"};
@@ -83,7 +99,8 @@ ar3::mpi::Mpi_adapt_options parse(int argc, char** argv) {
   if (o.metric_scale != 1.0 && o.ugawg_case.empty()) throw Usage_error{"--metric-scale goes with --ugawg"};
   if (o.ugawg_case.empty() && o.metric_path.empty() && !std::isfinite(o.hmax))
     throw Usage_error{"give a metric: --ugawg CASE, --metric SOL or --hmax H"};
-  if (!ar3::io::is_mesh_output(o.output)) throw Usage_error{"cannot write a mesh to " + o.output + ": unknown extension"};
+  if (!ar3::io::is_mesh_output(o.output))
+    throw Usage_error{"cannot write a mesh to " + o.output + ": unknown extension"};
   if (!o.ugawg_case.empty()) {
     try {
       ar3::ugawg::by_name(o.ugawg_case);

@@ -55,42 +55,42 @@ namespace Anisotropic_remeshing_3 {
 /// What `ar3 adapt` is asked (doc/ar3.md): plain values, every default the documented one.
 struct Adapt_job {
   std::string input{}, output{};  ///< the mesh files (output by extension)
-  Metric_source metric{};       ///< --metric / --ugawg / --metric-scale
-  int cycles = 1;             ///< --cycles (an analytic metric only)
+  Metric_source metric{};         ///< --metric / --ugawg / --metric-scale
+  int cycles = 1;                 ///< --cycles (an analytic metric only)
   /// --hmin/--hmax/--hgrad/--max-passes/--threads/--parts/--nosurf/...; the
   /// growth guard at 4 × the predicted vertices, as ar3's default.
   Adapt_parameters params{.max_vertex_ratio = 4.0};
-  bool hmin_given = false;   ///< --hmin was given (else --hausd bounds its sizes by the model's size)
-  bool hgrad_given = false;  ///< --hgrad was given (else --hausd alone grades at 1.3)
+  bool hmin_given = false;      ///< --hmin was given (else --hausd bounds its sizes by the model's size)
+  bool hgrad_given = false;     ///< --hgrad was given (else --hausd alone grades at 1.3)
   bool boundary_layer = false;  ///< --boundary-layer: M_bl of eq. 11 on the patches `body`
-  std::string body{};             ///< --body IDS
+  std::string body{};           ///< --body IDS
   Boundary_layer_law layer_law{};
-  std::string geometry{};               ///< --geometry FILE
-  std::optional<double> hausd{};        ///< --hausd EPS (0: 'input', the input surface's own deviation)
-  bool exact_curvature = false;       ///< --exact-curvature
-  bool cad_curvature = false;         ///< --cad-curvature
-  bool quadric_fit = false;           ///< --quadric-fit
-  std::string cad_association{};        ///< --cad-association FILE (written)
+  std::string geometry{};                   ///< --geometry FILE
+  std::optional<double> hausd{};            ///< --hausd EPS (0: 'input', the input surface's own deviation)
+  bool exact_curvature = false;             ///< --exact-curvature
+  bool cad_curvature = false;               ///< --cad-curvature
+  bool quadric_fit = false;                 ///< --quadric-fit
+  std::string cad_association{};            ///< --cad-association FILE (written)
   Classification_options classification{};  ///< --angle
-  std::string local_parameters{};       ///< --local-parameters FILE
-  std::string field{}, field_output{};    ///< --field SOL --field-output FILE
-  std::string report{};                 ///< --json REPORT: checked against the other files; written by the caller
-  double max_elements = 5e7;          ///< --max-elements
+  std::string local_parameters{};           ///< --local-parameters FILE
+  std::string field{}, field_output{};      ///< --field SOL --field-output FILE
+  std::string report{};                     ///< --json REPORT: checked against the other files; written by the caller
+  double max_elements = 5e7;                ///< --max-elements
   bool quiet = false, overwrite = false;
   io::Write_options write{};
 };
 
 /// What an adapt job made (its files are written by then).
 struct Adapt_job_result {
-  Mesh_data mesh{};                   ///< the result, as written
-  std::vector<Metric_3> metrics{};    ///< the metric at its vertices
+  Mesh_data mesh{};                 ///< the result, as written
+  std::vector<Metric_3> metrics{};  ///< the metric at its vertices
   Mesh_statistics statistics{};
   std::vector<Adapt_report> reports{};  ///< one per cycle
-  std::string metric_name{};          ///< what the metric was, in words
-  std::string solution_output{};      ///< the metric written beside the mesh (with --metric), or empty
-  double seconds = 0.0;             ///< of the cycles
+  std::string metric_name{};            ///< what the metric was, in words
+  std::string solution_output{};        ///< the metric written beside the mesh (with --metric), or empty
+  double seconds = 0.0;                 ///< of the cycles
   Operation_counts total{};
-  std::string geometry_text{};        ///< projections onto the geometry and vertices left off it
+  std::string geometry_text{};  ///< projections onto the geometry and vertices left off it
 };
 
 namespace jobs {
@@ -118,7 +118,8 @@ inline void check_adapt_job(Adapt_job& job) {
   if (job.input.empty()) throw E("missing IN");
   if (job.output.empty()) throw E("missing -o OUT (or -out OUT)");
   if (job.cycles < 1) throw E("option --cycles: must be >= 1, got " + std::to_string(job.cycles));
-  if (job.boundary_layer && !job.metric.ugawg_case.empty()) throw E("--boundary-layer goes with --metric SOL, not --ugawg");
+  if (job.boundary_layer && !job.metric.ugawg_case.empty())
+    throw E("--boundary-layer goes with --metric SOL, not --ugawg");
   if (job.boundary_layer && job.hausd) throw E("--boundary-layer and --hausd: give one of them");
   if (job.boundary_layer) job.layer_law.check();
   if (job.cycles > 1 && !job.metric.solution_path.empty())
@@ -128,11 +129,13 @@ inline void check_adapt_job(Adapt_job& job) {
   if (p.hmin < 0.0 || !(p.hmax > 0.0) || p.hmin > p.hmax)
     throw E("--hmin and --hmax: need 0 <= hmin <= hmax and hmax > 0, got hmin = " + text_format::json_number(p.hmin) +
             ", hmax = " + (std::isfinite(p.hmax) ? text_format::json_number(p.hmax) : std::string("inf")));
-  if (p.keep_boundary && !job.geometry.empty()) throw E("--nosurf keeps the boundary as it is: --geometry would not be used");
+  if (p.keep_boundary && !job.geometry.empty())
+    throw E("--nosurf keeps the boundary as it is: --geometry would not be used");
   if (job.hausd && !(*job.hausd >= 0.0 && std::isfinite(*job.hausd)))
     throw E("--hausd: expected a positive number or 'input'");
   if (p.keep_boundary && job.hausd) throw E("--nosurf keeps the boundary as it is: --hausd would not be used");
-  if (job.cad_curvature && !job.hausd) throw E("--cad-curvature is the curvature of the surface metric: it needs --hausd");
+  if (job.cad_curvature && !job.hausd)
+    throw E("--cad-curvature is the curvature of the surface metric: it needs --hausd");
   if ((job.cad_curvature || !job.cad_association.empty()) && !is_cad_model_path(job.geometry))
     throw E(std::string(job.cad_curvature ? "--cad-curvature" : "--cad-association") +
             " needs --geometry MODEL (.step, .stp, .iges, .igs or .brep)");
@@ -140,13 +143,15 @@ inline void check_adapt_job(Adapt_job& job) {
     throw E("--quadric-fit and --exact-curvature (--cad-curvature): give one of them");
   if (job.quadric_fit && !job.hausd) throw E("--quadric-fit is the curvature of the surface metric: it needs --hausd");
   if (job.cad_curvature) job.exact_curvature = true;
-  if (job.exact_curvature && !job.hausd) throw E("--exact-curvature is the curvature of the surface metric: it needs --hausd");
+  if (job.exact_curvature && !job.hausd)
+    throw E("--exact-curvature is the curvature of the surface metric: it needs --hausd");
   if (job.exact_curvature && job.geometry.empty())
     throw E("--exact-curvature needs a --geometry of analytic surfaces (.geometry) or a CAD model");
   const double angle = job.classification.ridge_angle_degrees;
   if (!(angle > 0.0 && angle < 180.0))
     throw E("--angle: expected a dihedral angle in degrees in (0, 180), got " + text_format::json_number(angle));
-  if (job.hausd && !job.hgrad_given && !job.metric.given()) p.hgrad = 1.3;  // as mmg3d: the surface metric alone is graded into the volume
+  if (job.hausd && !job.hgrad_given && !job.metric.given())
+    p.hgrad = 1.3;  // as mmg3d: the surface metric alone is graded into the volume
   if (!(job.max_elements > 0.0)) throw E("--max-elements: expected a positive number");
   if (!(p.max_vertex_ratio >= 0.0)) throw E("--max-vertex-ratio: expected a number >= 0 (0: no guard)");
   if (!job.local_parameters.empty() && p.parts != 1)
@@ -232,7 +237,9 @@ inline Job_metric_field make_metric_field(Adapt_job& job, const Mesh_data& input
       if (!job.metric.given()) p.hmax = hmax;
     }
     const double surface_hmin = job.hmin_given ? p.hmin : std::min(1e-3 * diagonal, hmax);
-    const Surface_metric_parameters sp{.hausdorff = *job.hausd, .hmin = surface_hmin, .hmax = hmax,
+    const Surface_metric_parameters sp{.hausdorff = *job.hausd,
+                                       .hmin = surface_hmin,
+                                       .hmax = hmax,
                                        .ridge_angle_degrees = job.classification.ridge_angle_degrees,
                                        .patch_hausdorff = local ? local->patch_hausdorff() : std::map<int, double>{}};
     // A geometry that knows its curvatures (analytic surfaces, a CAD model)
@@ -368,7 +375,8 @@ inline Adapt_job_result run_adapt_job(Adapt_job job, std::ostream& log) {
   if (local_file) {
     local = io::resolve_local_parameters(*local_file, input, job.input, {p.hmin, p.hmax});
     if (!local->patch_hausdorff().empty() && !job.hausd)
-      throw Request_error(job.local_parameters + ": hausd is given for some patches: it needs --hausd EPS (the surface "
+      throw Request_error(job.local_parameters +
+                          ": hausd is given for some patches: it needs --hausd EPS (the surface "
                           "metric; EPS for the other patches)");
   }
   std::optional<Geometry_file> geometry{};
@@ -402,11 +410,13 @@ inline Adapt_job_result run_adapt_job(Adapt_job job, std::ostream& log) {
 #endif
     if (p.keep_boundary) log << "boundary kept as it is (--nosurf)\n";
     if (local)
-      log << "local parameters (" << job.local_parameters << "): " << io::local_parameters_summary(*local, input) << "\n";
+      log << "local parameters (" << job.local_parameters << "): " << io::local_parameters_summary(*local, input)
+          << "\n";
   }
   const int cycles = metric.cycles;
   Cycle_callbacks cb;
-  if (!quiet) cb.on_pass = [&](int cycle, const Pass_report& r) { log << pass_line(r, cycles > 1 ? cycle : 0) << std::endl; };
+  if (!quiet)
+    cb.on_pass = [&](int cycle, const Pass_report& r) { log << pass_line(r, cycles > 1 ? cycle : 0) << std::endl; };
   if (p.validate_each_pass)
     cb.validator = [&](int cycle, int pass) {
       throw_if_invalid(mesh.to_mesh_data(), "mesh after cycle " + std::to_string(cycle) + ", pass " +
@@ -463,7 +473,8 @@ inline Adapt_job_result run_adapt_job(Adapt_job job, std::ostream& log) {
             << ", adapt " << x.adapt_seconds << " [parts: sum " << x.part_seconds_sum << ", longest "
             << x.part_seconds_max << "], merge " << x.merge_seconds << ")\n";
   for (std::size_t c = 0; c < result.reports.size(); ++c)
-    if (!result.reports[c].stopped.empty()) log << "growth guard (cycle " << c + 1 << "): " << result.reports[c].stopped << "\n";
+    if (!result.reports[c].stopped.empty())
+      log << "growth guard (cycle " << c + 1 << "): " << result.reports[c].stopped << "\n";
 
   std::vector<Index> old_to_new{};
   result.mesh = mesh.to_mesh_data(&old_to_new);
@@ -479,7 +490,8 @@ inline Adapt_job_result run_adapt_job(Adapt_job job, std::ostream& log) {
   if (carried)
     io::write_solution(job.field_output,
                        jobs::renumbered_fields(*carried, vertex_fields, old_to_new, result.mesh.points.size()));
-  jobs::write_mesh_for_users(job.output, result.mesh, result.metrics, job.metric.given() || job.boundary_layer, job.write);
+  jobs::write_mesh_for_users(job.output, result.mesh, result.metrics, job.metric.given() || job.boundary_layer,
+                             job.write);
 #ifdef AR3_HAVE_OCCT
   if (!job.cad_association.empty())
     write_text_file(job.cad_association, cad_association_text(cad_association_records(result.mesh, *geometry->cad()),
@@ -491,13 +503,14 @@ inline Adapt_job_result run_adapt_job(Adapt_job job, std::ostream& log) {
     g << "projection onto the geometry: " << result.total.projections << " vertices moved onto it, "
       << result.total.projections_refused
       << " refused (a tet would have been inverted; the point stayed nearer the straight one)\n";
-    const auto off = vertices_off_geometry(result.mesh, geometry->projector(),
-                                           1e-9 * detail::bounding_box_diagonal(result.mesh));
+    const auto off =
+        vertices_off_geometry(result.mesh, geometry->projector(), 1e-9 * detail::bounding_box_diagonal(result.mesh));
     if (!off.empty()) {
       g << "  " << off.size() << " boundary vertices left off the geometry (written where they are; a later "
         << "run with the same --geometry puts them back):";
       for (std::size_t k = 0; k < off.size() && k < 10; ++k)
-        g << (k ? "," : "") << " vertex " << off[k].vertex + 1 << " (patch " << off[k].patch << ") at " << off[k].distance;
+        g << (k ? "," : "") << " vertex " << off[k].vertex + 1 << " (patch " << off[k].patch << ") at "
+          << off[k].distance;
       g << (off.size() > 10 ? ", ...\n" : "\n");
     }
     result.geometry_text = g.str();

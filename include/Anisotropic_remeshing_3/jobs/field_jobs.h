@@ -31,18 +31,22 @@ struct Interpolate_job {
 inline std::string run_interpolate_job(const Interpolate_job& job) {
   if (job.output.empty()) throw Request_error("missing -o NEW.sol");
   if (!job.overwrite)
-    for (const std::string& in : {job.old_mesh, job.old_solution, job.new_mesh}) io::check_not_same_file(in, job.output);
+    for (const std::string& in : {job.old_mesh, job.old_solution, job.new_mesh})
+      io::check_not_same_file(in, job.output);
   jobs::check_output_folder(job.output);
   const Mesh_data old_mesh = io::read_mesh(job.old_mesh), new_mesh = io::read_mesh(job.new_mesh);
   const Solution_data old_sol = io::read_solution(job.old_solution);
   io::check_solution_size(old_sol, old_mesh.points.size(), job.old_solution);
   Interpolation_stats stats;
   const Solution_data new_sol = interpolate_solution(old_mesh, old_sol, new_mesh, stats);
-  if (text_format::lower_extension(job.output) == ".cgns") io::write_mesh_with_solution(job.output, new_mesh, new_sol);
-  else io::write_solution(job.output, new_sol, job.write);
+  if (text_format::lower_extension(job.output) == ".cgns")
+    io::write_mesh_with_solution(job.output, new_mesh, new_sol);
+  else
+    io::write_solution(job.output, new_sol, job.write);
   std::ostringstream s;
   s << job.old_solution << " -> " << job.output << ": " << new_sol.fields.size() << " field(s) at " << stats.points
-    << " points (" << stats.fallback_calls << " located by the AABB fallback, " << stats.outside << " outside the old mesh)\n";
+    << " points (" << stats.fallback_calls << " located by the AABB fallback, " << stats.outside
+    << " outside the old mesh)\n";
   return s.str();
 }
 
@@ -71,9 +75,9 @@ inline Error_job_result run_error_job(const Error_job& job) {
   const std::vector<double> exact = evaluate_at_vertices(mesh, r.field);
   r.mesh_error = interpolation_error(mesh, exact, r.field);
   std::ostringstream s;
-  s << job.mesh << ": field " << r.field.name << " = " << r.field.formula << "\n  " << r.vertices << " vertices, " << r.tets
-    << " tetrahedra, volume " << r.mesh_error.volume << "\n  interpolation error of the mesh: L2 " << r.mesh_error.l2
-    << ", max " << r.mesh_error.linf << "\n";
+  s << job.mesh << ": field " << r.field.name << " = " << r.field.formula << "\n  " << r.vertices << " vertices, "
+    << r.tets << " tetrahedra, volume " << r.mesh_error.volume << "\n  interpolation error of the mesh: L2 "
+    << r.mesh_error.l2 << ", max " << r.mesh_error.linf << "\n";
   if (!job.solution.empty()) {
     const Solution_data sol = io::read_solution(job.solution);
     io::check_solution_size(sol, mesh.points.size(), job.solution);

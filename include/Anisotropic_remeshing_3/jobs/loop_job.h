@@ -25,7 +25,7 @@ namespace Anisotropic_remeshing_3 {
 /// What `ar3 loop` is asked (doc/ar3.md).
 struct Loop_job {
   std::string input{}, output{};  ///< the mesh files; the field is written beside the output (OUT.sol)
-  std::string field{};          ///< an analytic field by name (analytic_fields::names())
+  std::string field{};            ///< an analytic field by name (analytic_fields::names())
   Adaptive_loop_parameters loop{};
   std::string metric_output{};  ///< the last metric (.sol/.solb), or empty
   std::string report{};         ///< --json REPORT: checked against the other files; written by the caller
@@ -37,7 +37,7 @@ struct Loop_job_result {
   Loop_result loop{};
   Scalar_field_3 field{};
   std::string field_output{};  ///< OUT.sol
-  double seconds = 0.0;      ///< metric + adapt + interpolation + error, over the cycles
+  double seconds = 0.0;        ///< metric + adapt + interpolation + error, over the cycles
 };
 
 /// The analytic field of that name, or a Request_error listing the names.
@@ -58,7 +58,8 @@ inline Loop_job_result run_loop_job(const Loop_job& job, std::ostream& log) {
   r.field = analytic_field_by_name(job.field);
   const Adaptive_loop_parameters& q = job.loop;
   if (job.output.empty()) throw Request_error("missing -o OUT");
-  if ((q.lp.complexity != 0.0) == (q.lp.error != 0.0)) throw Request_error("give exactly one of --complexity N or --error E");
+  if ((q.lp.complexity != 0.0) == (q.lp.error != 0.0))
+    throw Request_error("give exactly one of --complexity N or --error E");
   if (q.cycles < 1) throw Request_error("option --cycles: must be >= 1, got " + std::to_string(q.cycles));
   jobs::check_mesh_output(job.output);
   jobs::check_output_folder(job.output);
@@ -106,7 +107,8 @@ inline Loop_job_result run_loop_job(const Loop_job& job, std::ostream& log) {
   io::write_solution(r.field_output, field);
   if (!job.metric_output.empty()) io::write_solution(job.metric_output, to_solution(r.loop.metric), job.write);
   jobs::write_mesh_for_users(job.output, r.loop.mesh, r.loop.metric, true, job.write, field.fields);
-  for (const auto& c : r.loop.cycles) r.seconds += c.seconds_metric + c.seconds_adapt + c.seconds_interpolate + c.seconds_error;
+  for (const auto& c : r.loop.cycles)
+    r.seconds += c.seconds_metric + c.seconds_adapt + c.seconds_interpolate + c.seconds_error;
   return r;
 }
 
@@ -116,8 +118,8 @@ inline std::string loop_job_summary(const Loop_job& job, const Loop_job_result& 
   s << loop_cycle_header() << "\n";
   for (const auto& c : r.loop.cycles) s << loop_cycle_line(c) << "\n";
   s << "wrote " << job.output << " and " << r.field_output << " (field " << r.field.name << ")"
-    << (job.metric_output.empty() ? "" : " and " + job.metric_output) << (job.report.empty() ? "" : " and " + job.report)
-    << " (" << r.seconds << " s)\n"
+    << (job.metric_output.empty() ? "" : " and " + job.metric_output)
+    << (job.report.empty() ? "" : " and " + job.report) << " (" << r.seconds << " s)\n"
     << job.output << " (metric of the last cycle)\n"
     << format_statistics(r.loop.cycles.back().statistics);
   return s.str();

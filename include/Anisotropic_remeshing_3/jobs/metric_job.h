@@ -26,7 +26,7 @@ namespace Anisotropic_remeshing_3 {
 /// What `ar3 metric` is asked (doc/ar3.md).
 struct Metric_job {
   std::string mesh{}, field{}, output{};  ///< MESH, FIELD (.sol; optional with a boundary layer), -o METRIC.sol
-  Lp_parameters lp{};               ///< --lp --complexity --error --hmin --hmax --hgrad
+  Lp_parameters lp{};                     ///< --lp --complexity --error --hmin --hmax --hgrad
   /// --boundary-layer: M_bl of the patches `body` (its law; hmax: lp.hmax, default the diagonal).
   std::optional<Boundary_layer_law> boundary_layer{};
   std::string body{};        ///< --body IDS
@@ -42,7 +42,8 @@ inline std::string run_metric_job(const Metric_job& job) {
   const bool has_target = job.lp.complexity != 0.0 || job.lp.error != 0.0;
   const bool one_target = (job.lp.complexity != 0.0) != (job.lp.error != 0.0);
   if (!job.boundary_layer) {
-    if (!job.body.empty() || !job.background.empty()) throw E("--body and --background are options of --boundary-layer");
+    if (!job.body.empty() || !job.background.empty())
+      throw E("--body and --background are options of --boundary-layer");
     if (job.field.empty()) throw E("missing FIELD");
     if (!one_target) throw E("give exactly one of --complexity N or --error E");
   } else if (!job.field.empty() && !one_target) {
@@ -94,7 +95,8 @@ inline std::string run_metric_job(const Metric_job& job) {
       gradate(metric, points, unique_edges(data.tetrahedra), {.beta = job.lp.hgrad});
     }
     what << job.mesh << " -> " << job.output << ": boundary-layer metric at " << metric.size() << " vertices (h0 "
-         << law.h0 << ", growth " << law.growth << ", thickness " << law.thickness() << ", hmax " << hmax << with << ")";
+         << law.h0 << ", growth " << law.growth << ", thickness " << law.thickness() << ", hmax " << hmax << with
+         << ")";
   }
   io::write_solution(job.output, to_solution(metric), job.write);
   what << ", complexity " << metric_complexity(data, metric) << "\n";

@@ -43,7 +43,7 @@ class Request_error : public Error {
 struct Metric_source {
   std::string solution_path{};  ///< a .sol/.solb at the input's vertices (ar3 --metric)
   std::string ugawg_case{};     ///< linear, polar-1 or polar-2 (ar3 --ugawg)
-  double scale = 1.0;         ///< the metric multiplied by this (ar3 --metric-scale)
+  double scale = 1.0;           ///< the metric multiplied by this (ar3 --metric-scale)
   bool given() const { return !solution_path.empty() || !ugawg_case.empty(); }
   std::string description() const {
     if (!solution_path.empty()) return solution_path;
@@ -104,7 +104,8 @@ inline void check_mesh_output(const std::string& path) {
 inline bool same_path(const std::string& a, const std::string& b) {
   if (a.empty() || b.empty()) return false;
   std::error_code ea, eb;
-  const std::filesystem::path pa = std::filesystem::weakly_canonical(a, ea), pb = std::filesystem::weakly_canonical(b, eb);
+  const std::filesystem::path pa = std::filesystem::weakly_canonical(a, ea),
+                              pb = std::filesystem::weakly_canonical(b, eb);
   return !ea && !eb && pa == pb;
 }
 
@@ -122,7 +123,8 @@ inline void check_output_folder(const std::string& path) {
 inline void check_distinct_outputs(const std::vector<std::string>& outputs) {
   for (std::size_t i = 0; i < outputs.size(); ++i)
     for (std::size_t j = i + 1; j < outputs.size(); ++j)
-      if (same_path(outputs[i], outputs[j])) throw Request_error(outputs[j] + ": would overwrite another output of this run");
+      if (same_path(outputs[i], outputs[j]))
+        throw Request_error(outputs[j] + ": would overwrite another output of this run");
 }
 
 /// Writes a mesh by extension; a .vtu also gets the cell data "quality" and
@@ -141,8 +143,9 @@ inline void write_mesh_for_users(const std::string& path, const Mesh_data& mesh,
     f.name = "metric";
     fields.point_fields.push_back(std::move(f));
   }
-  io::write_vtu(path, mesh, fields,
-                {.binary = w.vtu_binary, .boundary_triangles = w.vtu_boundary_triangles, .triangle_values_from_tets = true});
+  io::write_vtu(
+      path, mesh, fields,
+      {.binary = w.vtu_binary, .boundary_triangles = w.vtu_boundary_triangles, .triangle_values_from_tets = true});
 }
 
 }  // namespace jobs

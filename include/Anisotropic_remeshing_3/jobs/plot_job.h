@@ -35,7 +35,8 @@ inline std::pair<int, double> parse_cut_plane(const std::string& cut) {
   if (cut.size() < 3 || cut[1] != '=' || (cut[0] != 'x' && cut[0] != 'y' && cut[0] != 'z'))
     throw Request_error("--cut: expected x=VALUE, y=VALUE or z=VALUE, got '" + cut + "'");
   auto [end, ec] = std::from_chars(cut.data() + 2, cut.data() + cut.size(), value);
-  if (ec != std::errc() || end != cut.data() + cut.size()) throw Request_error("--cut: '" + cut.substr(2) + "' is not a number");
+  if (ec != std::errc() || end != cut.data() + cut.size())
+    throw Request_error("--cut: '" + cut.substr(2) + "' is not a number");
   return {cut[0] - 'x', value};
 }
 
