@@ -11,9 +11,17 @@
 #     --boundary-layer` on the result, then `ar3 stats`), wall time and peak
 #     memory (/usr/bin/time -v);
 #   - zoomed cuts of both sphere results and of the wing (doc/images/bl-*.png).
-# Usage: benchmark/boundary_layers.sh BUILD_DIR  -> benchmark/results/boundary-layers/*.json
+#
+# `benchmark/boundary_layers.sh BUILD_DIR prisms` runs the layer route only,
+# written as prisms (`--prisms`): the wing at h0 = 1e-4 (without and with
+# `--taper`), the hemisphere-cylinder at h0 = 1e-4 and the sphere at
+# h0 = 1e-3 (q = 1.2, 10 layers); meshio reads each hybrid file back (the
+# wedges' count and smallest volume: prisms-*-meshio.json), then `ar3 adapt
+# --prisms` above the wing's layers (size 0.1) keeps every prism.
+# Usage: benchmark/boundary_layers.sh BUILD_DIR [all|prisms]  -> benchmark/results/boundary-layers/*.json
 set -euo pipefail
-build=${1:?usage: $0 BUILD_DIR}
+build=${1:?usage: $0 BUILD_DIR [all|prisms]}
+mode=${2:-all}
 src=$(cd "$(dirname "$0")/.." && pwd)
 ar3=$build/tools/ar3
 out=$src/benchmark/results/boundary-layers
@@ -45,10 +53,62 @@ measure() {
   "$ar3" stats "$mesh" --metric "$work/$name-bl.sol" --json "$out/$name-stats-in-Mbl.json" > /dev/null
 }
 
+# meshio_prisms NAME MESH: the wedges meshio reads in MESH, their smallest volume (Medit order).
+meshio_prisms() {
+  /usr/bin/python3 - "$2" > "$out/$1-meshio.json" <<'PY'
+import json, sys
+import meshio
+import numpy as np
+m = meshio.read(sys.argv[1])
+w = np.concatenate([c.data for c in m.cells if c.type == "wedge"])
+p = [m.points[w[:, i]] for i in range(6)]
+vol = lambda a, b, c, d: np.einsum("ij,ij->i", np.cross(b - a, c - a), d - a) / 6.0
+v = vol(p[0], p[1], p[2], p[3]) + vol(p[1], p[2], p[3], p[4]) + vol(p[2], p[3], p[4], p[5])
+tets = sum(len(c.data) for c in m.cells if c.type == "tetra")
+print(json.dumps({"wedges": int(len(w)), "tetra": int(tets), "smallest_wedge_volume": float(v.min()),
+                  "non_positive_wedges": int((v <= 0).sum())}))
+PY
+  cat "$out/$1-meshio.json"
+}
+
+if [[ $mode == prisms ]]; then
+  for taper in "" --taper; do
+    name=prisms-wing-h0-1e-4${taper:+-taper}
+    timed $name "$ar3" layers "$src/data/naca-wing-in-box.mesh" --body 7 --h0 1e-4 --growth 1.2 --layers 10 $taper \
+      --prisms -o "$work/$name.mesh" --json "$out/$name.json"
+    "$ar3" check "$work/$name.mesh"
+    meshio_prisms $name "$work/$name.mesh"
+  done
+  hsc_data=${HSC_DATA:-/work/shared/data/ugawg/hemisphere-cylinder}
+  if [[ -f $hsc_data/hsc-gmsh-26.msh ]]; then
+    source "$src/benchmark/common.sh"
+    named_hemisphere_cylinder "$hsc_data" "$work/hsc.msh"
+    name=prisms-hsc-h0-1e-4
+    timed $name "$ar3" layers "$work/hsc.msh" --body 4,5 --h0 1e-4 --growth 1.2 --layers 10 --prisms \
+      -o "$work/$name.mesh" --json "$out/$name.json"
+    "$ar3" check "$work/$name.mesh"
+    meshio_prisms $name "$work/$name.mesh"
+  fi
+fi
+
 n=$(awk '/^Vertices/{getline; print $1; exit}' "$src/data/sphere-in-box.mesh")
 { printf 'MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n%s\n1 1\n' "$n"; for ((i = 0; i < n; ++i)); do echo 0.1; done; echo End; } > "$work/iso.sol"
 "$ar3" adapt "$src/data/sphere-in-box.mesh" --metric "$work/iso.sol" --geometry "$src/data/sphere-in-box.geometry" \
   -o "$work/sphere-iso.mesh" -q --json "$out/sphere-isotropic-adapt.json" > /dev/null
+
+if [[ $mode == prisms ]]; then
+  name=prisms-sphere-h0-1e-3
+  timed $name "$ar3" layers "$work/sphere-iso.mesh" --body 7 --h0 1e-3 --growth 1.2 --layers 10 --prisms \
+    -o "$work/$name.mesh" --json "$out/$name.json"
+  "$ar3" check "$work/$name.mesh"
+  meshio_prisms $name "$work/$name.mesh"
+  # ar3 adapt on the wing's hybrid file: the prisms read as tets, frozen, written as prisms again.
+  name=prisms-wing-h0-1e-4-adapted-above-0.1
+  timed $name "$ar3" adapt "$work/prisms-wing-h0-1e-4.mesh" --hmax 0.1 --prisms -o "$work/$name.mesh" --json "$out/$name.json"
+  "$ar3" check "$work/$name.mesh"
+  meshio_prisms $name "$work/$name.mesh"
+  exit 0
+fi
 
 for method in prisms paper; do
   for h0 in 1e-5 1e-3; do

@@ -479,6 +479,48 @@ expect_in bl-rim-prisms "3 of 3 layers complete at 97 body vertices"
 expect_in bl-rim-prisms "layer 1: height 0.001, 97 points on the column lines"
 expect_in bl-rim-prisms "full columns: 97 of 97"
 run bl-rim-prisms-check 0 "$ar3" check sib-rim-prisms.mesh
+# The layers written as prisms (a hybrid mesh): Medit Prisms, and through ar3 convert (the prisms read
+# back as tets, written as prisms again) Gmsh and VTU wedges. meshio reads the same wedges from each,
+# every one of positive volume in Gmsh's order (meshio turns VTK's wedges, whose first triangle is turned
+# the other way, to it on reading: the .vtu's VTK order is checked too).
+run bl-prisms 0 "$ar3" layers sib.mesh --body 7 --h0 1e-3 --growth 1.2 --layers 3 --prisms -o sib-prisms.mesh
+expect_in bl-prisms "3 of 3 layers complete at 159 body vertices"
+prisms_in_file() { awk '$1 == "Prisms" { getline; print $1; exit }' "$1"; }
+n_prisms=$(prisms_in_file sib-prisms.mesh)
+[[ -n $n_prisms && $n_prisms -gt 0 ]] || fail "sib-prisms.mesh: no Prisms section"
+expect_in bl-prisms "prisms: $n_prisms,"
+run bl-prisms-msh 0 "$ar3" convert sib-prisms.mesh sib-prisms.msh --prisms
+run bl-prisms-vtu 0 "$ar3" convert sib-prisms.mesh sib-prisms.vtu --prisms
+run bl-prisms-back 0 "$ar3" convert sib-prisms.msh sib-prisms-back.mesh --prisms
+[[ $(prisms_in_file sib-prisms-back.mesh) == "$n_prisms" ]] || fail "sib-prisms-back.mesh: not $n_prisms prisms"
+run bl-prisms-check 0 "$ar3" check sib-prisms.mesh
+if /usr/bin/python3 -c 'import meshio' >/dev/null 2>&1; then
+  /usr/bin/python3 - sib-prisms.mesh sib-prisms.msh sib-prisms.vtu >meshio-prisms.log 2>&1 <<'PY' || { cat meshio-prisms.log; fail "meshio: the prisms"; }
+import sys
+import meshio
+import numpy as np
+def volume(a, b, c, d):
+    return np.einsum("ij,ij->i", np.cross(b - a, c - a), d - a) / 6.0
+for path in sys.argv[1:]:
+    m = meshio.read(path)
+    w = np.concatenate([c.data for c in m.cells if c.type == "wedge"])
+    # meshio turns VTK's wedges (first triangle turned away from the second) to Gmsh's order on reading
+    p = [m.points[w[:, i]] for i in range(6)]
+    v = volume(p[0], p[1], p[2], p[3]) + volume(p[1], p[2], p[3], p[4]) + volume(p[2], p[3], p[4], p[5])
+    print(path, len(w), "wedges, smallest volume", v.min())
+    assert v.min() > 0.0, path + ": a wedge of non-positive volume"
+PY
+  for f in sib-prisms.mesh sib-prisms.msh sib-prisms.vtu; do
+    grep -qF "$f $n_prisms wedges" meshio-prisms.log || { cat meshio-prisms.log; fail "meshio: not $n_prisms wedges in $f"; }
+  done
+fi
+# ar3 adapt on the hybrid mesh: the prisms read as tets, frozen above, written as prisms again: all kept.
+run bl-prisms-adapt 0 "$ar3" adapt sib-prisms.mesh --hmax 0.3 --max-passes 1 --prisms -o sib-prisms-adapted.mesh
+expect_in bl-prisms-adapt "cycle 1: $((3 * n_prisms)) boundary-layer tets kept"
+[[ $(prisms_in_file sib-prisms-adapted.mesh) == "$n_prisms" ]] || fail "sib-prisms-adapted.mesh: not $n_prisms prisms"
+run bl-prisms-adapt-check 0 "$ar3" check sib-prisms-adapted.mesh
+run bl-prisms-ugrid 1 "$ar3" layers sib.mesh --body 7 --h0 1e-3 --growth 1.2 --layers 1 --prisms -o bad-bl.ugrid
+expect_in bl-prisms-ugrid "bad-bl.ugrid: cannot write prisms to a '.ugrid' file"
 run bl-bad-method 2 "$ar3" layers sib.mesh --body 7 --h0 1e-5 --growth 1.2 --method extrude -o bad-bl.mesh
 expect_in bl-bad-method "--method: prisms or paper, got 'extrude'"
 # The metric route with M_bl evaluated at every point (ar3 adapt --boundary-layer).

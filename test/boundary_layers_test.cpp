@@ -12,6 +12,7 @@
 #include <set>
 #include <string>
 
+#include "test_files.h"
 #include "test_meshes.h"
 
 using namespace Anisotropic_remeshing_3;
@@ -424,4 +425,97 @@ TEST(BoundaryLayers, LayersKeptThroughAFollowingAdaptation) {
     EXPECT_TRUE(v.valid()) << v.summary();
   }
   EXPECT_NE(mesh.number_of_tets(), tets_before);  // the mesh above was adapted
+}
+
+namespace boundary_layers_prisms_test {
+std::set<std::array<std::array<double, 3>, 4>> tets_by_points(const Mesh_data& m) {
+  std::set<std::array<std::array<double, 3>, 4>> s;
+  for (const auto& t : m.tetrahedra) {
+    std::array<std::array<double, 3>, 4> p = {m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]};
+    std::sort(p.begin(), p.end());
+    s.insert(p);
+  }
+  return s;
+}
+std::set<std::array<std::array<double, 3>, 6>> prisms_by_points(const Mesh_data& m) {
+  std::set<std::array<std::array<double, 3>, 6>> s;
+  for (const auto& q : m.prisms) {
+    std::array<std::array<double, 3>, 6> p;
+    for (int i = 0; i < 6; ++i) p[i] = m.points[q[i]];
+    std::sort(p.begin(), p.end());
+    s.insert(p);
+  }
+  return s;
+}
+class Layer_prism_files : public ar3_test::Temp_dir_test {};
+}  // namespace boundary_layers_prisms_test
+
+// The layers written as prisms (Medit Prisms, Gmsh wedges, VTU wedges):
+// each layer of a floor triangle's three columns is one prism (18 per layer
+// on the grid cube's floor), the tets above stay tets; read back, the
+// prisms are cut into the very tets the layers were made of (the same cut
+// rule) and recognized as layer tets, through every format (Gmsh keeps no
+// vertex reference: the levels come from the prism stacks).
+TEST_F(Layer_prism_files, LayersWrittenAsPrismsAndReadBackAsTheSameTets) {
+  using namespace ar3_test;
+  using namespace boundary_layers_prisms_test;
+  Grid_options o;
+  o.n = 3;
+  o.ridge_refs = true;
+  Tet_mesh_3 mesh(make_grid(o));
+  Boundary_layer_options opt;
+  opt.body = {z_min};
+  opt.law = {Boundary_layer_law::Kind::geometric, 0.01, 1.5, 3};
+  const Boundary_layer_report r = generate_boundary_layers(mesh, opt);
+  ASSERT_TRUE(r.stops.empty());
+  const Mesh_data layered = mark_boundary_layers(mesh, r);
+  Mesh_data hybrid = layered;
+  EXPECT_EQ(io::recombine_layer_prisms(hybrid), 3u * 18u);
+  EXPECT_EQ(hybrid.tetrahedra.size(), layered.tetrahedra.size() - 3u * 18u * 3u);
+  io::Write_options w;
+  w.prisms = true;
+  for (const std::string name : {"l.mesh", "l.msh", "l.vtu"}) {
+    io::write_mesh(path(name), layered, w);
+    const Mesh_data back = io::read_mesh(path(name));
+    EXPECT_EQ(tets_by_points(back), tets_by_points(layered)) << name;
+    const Tet_mesh_3 read(back);
+    EXPECT_EQ(count_boundary_layer_tets(read), 3u * 18u * 3u) << name;
+    // And written as prisms again: every prism comes back.
+    Mesh_data again = read.to_mesh_data();
+    EXPECT_EQ(io::recombine_layer_prisms(again), 3u * 18u) << name;
+    EXPECT_EQ(prisms_by_points(again), prisms_by_points(hybrid)) << name;
+  }
+}
+
+// A hybrid file through `ar3 adapt`'s route: the prisms read as tets, the
+// layers frozen during the adaptation above them, and written as prisms
+// again: every prism is kept, with its points.
+TEST_F(Layer_prism_files, HybridMeshKeepsItsPrismsThroughAnAdaptation) {
+  using namespace boundary_layers_prisms_test;
+  Tet_mesh_3 layered = sphere_in_box();
+  Boundary_layer_options opt;
+  opt.body = {7};
+  opt.law = {Boundary_layer_law::Kind::geometric, 1e-3, 1.2, 3};
+  const Boundary_layer_report r = generate_boundary_layers(layered, opt);
+  ASSERT_EQ(r.layers_complete, 3);
+  const std::size_t prisms = (r.prism_tets[0] + r.prism_tets[1] + r.prism_tets[2]) / 3;
+  io::Write_options w;
+  w.prisms = true;
+  io::write_mesh(path("hybrid.meshb"), mark_boundary_layers(layered, r), w);
+  const Mesh_data file = io::read_medit_mesh(path("hybrid.meshb"));
+  ASSERT_EQ(file.prisms.size(), prisms);
+  Tet_mesh_3 mesh(io::read_mesh(path("hybrid.meshb")));
+  const std::size_t tets_before = mesh.number_of_tets();
+  const Analytic_metric_field coarse([](const Vector_3&) { return Metric_3::isotropic(0.3); });
+  Adapt_parameters p;
+  p.max_passes = 2;
+  Frozen_layers_report fr;
+  adapt_above_boundary_layers(mesh, coarse, p, nullptr, nullptr, &fr);
+  EXPECT_EQ(fr.layer_tets, 3 * prisms);
+  EXPECT_NE(mesh.number_of_tets(), tets_before);
+  io::write_mesh(path("adapted.mesh"), mesh.to_mesh_data(), w);
+  const Mesh_data adapted = io::read_medit_mesh(path("adapted.mesh"));
+  EXPECT_EQ(prisms_by_points(adapted), prisms_by_points(file));
+  const Validity_report v = check_validity(io::read_mesh(path("adapted.mesh")));
+  EXPECT_TRUE(v.valid()) << v.summary();
 }

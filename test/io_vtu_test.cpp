@@ -501,7 +501,8 @@ TEST_F(Vtu_io, BadInput) {
   EXPECT_HAS(read(with("0 0 0 1 0 0 0 1 0 0 0 1", "0 0 0 1 0 0 0 1 0 0 0 1 9")), "expected 12 values, found more: '9'");
   EXPECT_HAS(read(with("NumberOfComponents=\"3\"", "NumberOfComponents=\"2\"")), "the points have 2 components: expected 3");
   EXPECT_HAS(read(with("Name=\"offsets\"", "Name=\"ends\"")), "expected a DataArray Name=\"offsets\" in <Cells>, found none");
-  EXPECT_HAS(read(with("10 5", "13 5")), "cell 1: VTK type 13 is not supported: expected 10 (tetrahedron)");
+  EXPECT_HAS(read(with("10 5", "12 5")), "cell 1: VTK type 12 is not supported: expected 10 (tetrahedron), 13 (wedge)");
+  EXPECT_HAS(read(with("10 5", "13 5")), "cell 1 (VTK type 13) has 4 vertices: expected 6");
   EXPECT_HAS(read(with("10 5", "10 5.5")), "DataArray 'types': value 2 (a VTK cell type) is 5.5: expected an integer");
   EXPECT_HAS(read(with("4 7", "3 7")), "cell 1 (VTK type 10) has 3 vertices: expected 4");
   EXPECT_HAS(read(with("4 7", "4 2")), "DataArray 'offsets': value 2 (the end of cell 2) is 2: expected an integer from 4 to 16");

@@ -232,6 +232,9 @@ const Option vtu_triangles_option{
 const Option vtu_tets_only_option{
     {"--vtu-tets-only"}, Arity::flag, "", ".vtu output: the tetrahedra only, without the boundary triangles"};
 const Option gmsh_binary_option{{"--gmsh-binary"}, Arity::flag, "", ".msh output: binary instead of ASCII"};
+const Option prisms_option{{"--prisms"}, Arity::flag, "",
+                           ".mesh/.meshb/.msh/.vtu output: the boundary layers' tets written as prisms\n"
+                           "(io/prism_layers.h; a hybrid mesh, read back as tets with the layers frozen)"};
 
 /// Where the metric comes from: a file, an analytic case, or none (identity).
 struct Metric_source {
@@ -294,6 +297,7 @@ io::Write_options write_options(const Arguments& a) {
   w.gmsh_binary = a.has("--gmsh-binary");
   w.vtu_binary = !a.has("--vtu-ascii");
   w.vtu_boundary_triangles = !a.has("--vtu-tets-only");
+  w.prisms = a.has("--prisms");
   return w;
 }
 
@@ -302,7 +306,7 @@ io::Write_options write_options(const Arguments& a) {
 void write_mesh_for_users(const std::string& path, const ar3::Mesh_data& mesh,
                           const std::vector<ar3::Metric_3>& metrics, bool metric_given, const io::Write_options& w,
                           std::vector<ar3::Field_data> extra_point_fields = {}) {
-  if (lower_extension(path) != ".vtu") return io::write_mesh(path, mesh, w);
+  if (lower_extension(path) != ".vtu" || w.prisms) return io::write_mesh(path, mesh, w);
   io::Vtu_fields fields;
   for (ar3::Field_data& f : extra_point_fields) fields.point_fields.push_back(std::move(f));
   fields.cell_fields.push_back({"quality", ar3::ugawg_tet_qualities(mesh, metrics)});
@@ -575,6 +579,7 @@ int run_layers(const Arguments& a) {
   const std::string method = a.get("--method", "prisms");
   if (method != "prisms" && method != "paper") throw Usage_error{"--method: prisms or paper, got '" + method + "'"};
   opt.method = method == "prisms" ? ar3::Boundary_layer_method::prisms : ar3::Boundary_layer_method::paper;
+  opt.taper_stopped_columns = a.has("--taper");
   const ar3::Mesh_data input = io::read_mesh(in);
   ar3::Tet_mesh_3 mesh(input);
   const ar3::Boundary_layer_report r = ar3::generate_boundary_layers(mesh, opt);
@@ -1237,7 +1242,7 @@ std::vector<Command> commands() {
                  "A .vtu also gets the cell data \"quality\" (UGAWG mean ratio in the metric, identity by\n"
                  "default) and \"subdomain\", and the point data \"metric\" when a metric is given.",
       .positionals = {"IN", "OUT"},
-      .options = {metric_option, ugawg_option, metric_scale_option, gmsh_binary_option, vtu_ascii_option, vtu_triangles_option, vtu_tets_only_option, help_option},
+      .options = {metric_option, ugawg_option, metric_scale_option, gmsh_binary_option, vtu_ascii_option, vtu_triangles_option, vtu_tets_only_option, prisms_option, help_option},
       .run = run_convert,
   });
   c.push_back({
@@ -1347,7 +1352,7 @@ std::vector<Command> commands() {
            {{"--nosurf", "-nosurf"}, Arity::flag, "", "keep boundary vertices, edges and faces as they are"},
            gmsh_binary_option,
            vtu_ascii_option,
-           vtu_triangles_option, vtu_tets_only_option,
+           vtu_triangles_option, vtu_tets_only_option, prisms_option,
            help_option},
       .epilog = "Outputs are written to a temporary file and renamed, so an interrupted run leaves no partial\n"
                 "output under the requested name.",
@@ -1401,6 +1406,9 @@ std::vector<Command> commands() {
                   {{"-o", "--output"}, Arity::value, "OUT", "the mesh with its layers (required)"},
                   {{"--json"}, Arity::value, "REPORT", "also write the figures as JSON"},
                   {{"--overwrite"}, Arity::flag, "", "allow the output to be the input"},
+                  {{"--taper"}, Arity::flag, "", "the neighbours of a stopped column taper: at most one layer more per\n"
+                   "front edge away from it (no step; shorter columns around each stop)"},
+                  prisms_option, gmsh_binary_option,
                   help_option},
       .run = run_layers,
   });

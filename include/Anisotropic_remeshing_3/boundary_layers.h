@@ -53,6 +53,7 @@
 
 #include <Anisotropic_remeshing_3/concepts.h>
 #include <Anisotropic_remeshing_3/error.h>
+#include <Anisotropic_remeshing_3/io/prism_layers.h>
 #include <Anisotropic_remeshing_3/metric_fields/boundary_layer_metric.h>
 #include <Anisotropic_remeshing_3/metric_fields/distance_map.h>
 #include <Anisotropic_remeshing_3/operators/boundary_projection.h>
@@ -106,6 +107,11 @@ struct Boundary_layer_options {
   /// Columns at ridges and corners of the body along the angle-weighted mean
   /// of the body triangles' normals there (else the L2-projected ∇Φ).
   bool ridge_pseudo_normal = true;  ///< method prisms: times a vertex of the mesh above may be pushed, per layer
+  /// Method prisms: the neighbours of a stopped column taper: a column d
+  /// front edges away from one that stopped with j layers gets at most
+  /// j + d layers, so neighbouring columns differ by at most one layer (no
+  /// step), at the price of shorter columns around each stop.
+  bool taper_stopped_columns = false;
 };
 
 /// Where and why a column stopped.
@@ -547,9 +553,24 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
   }
   r.columns = columns.size();
   r.body_triangles = body.triangles();
+  // Tapering (opt.taper_stopped_columns): per column the layers it may get
+  // at most, lowered around every stop (a breadth-first walk on the front's edges).
+  std::vector<std::vector<int>> column_neighbors;
+  std::vector<int> allowed_layers;
   auto stop = [&](Column& c, int layer, std::string why) {
     c.growing = false;
     r.stops.push_back({layer, c.root, mesh.point(c.top), std::move(why)});
+    if (!opt.taper_stopped_columns || column_neighbors.empty()) return;
+    const int from = int(&c - columns.data());
+    std::vector<int> wave = {from}, next;
+    allowed_layers[std::size_t(from)] = std::min(allowed_layers[std::size_t(from)], layer - 1);
+    for (int d = 1; !wave.empty() && layer - 1 + d < opt.law.layers; ++d) {
+      next.clear();
+      for (int i : wave)
+        for (int j : column_neighbors[std::size_t(i)])
+          if (allowed_layers[std::size_t(j)] > layer - 1 + d) allowed_layers[std::size_t(j)] = layer - 1 + d, next.push_back(j);
+      std::swap(wave, next);
+    }
   };
   std::vector<Index> link, new_vertices;
   std::vector<std::pair<double, Index>> candidates;
@@ -569,6 +590,16 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
   for (std::size_t i = 0; i < columns.size(); ++i) column_of[columns[i].root] = int(i);
   std::vector<std::array<int, 3>> front;
   for (const auto& tr : body.triangles()) front.push_back({column_of[tr[0]], column_of[tr[1]], column_of[tr[2]]});
+  allowed_layers.assign(columns.size(), opt.law.layers);
+  if (opt.taper_stopped_columns) {
+    column_neighbors.assign(columns.size(), {});
+    for (const auto& tri : front)
+      for (int j = 0; j < 3; ++j) {
+        auto& nb = column_neighbors[std::size_t(tri[j])];
+        for (int o : {tri[(j + 1) % 3], tri[(j + 2) % 3]})
+          if (std::find(nb.begin(), nb.end(), o) == nb.end()) nb.push_back(o);
+      }
+  }
   std::vector<std::uint8_t> below;  // per tet: a prism tet of a layer (under the front)
   std::map<Index, int> pushes;  // per vertex of the mesh above, the times it was pushed away
   auto advance_front = [&](int k, double y, std::size_t& inserted, std::size_t& prism_count) {
@@ -579,6 +610,10 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
     for (std::size_t i = 0; i < columns.size(); ++i) {
       Column& c = columns[i];
       if (!c.growing) continue;
+      if (allowed_layers[i] < k) {
+        stop(c, k, "tapered to " + std::to_string(allowed_layers[i]) + " layers next to a stopped column");
+        continue;
+      }
       if (map.gradient[c.root].norm() < opt.min_gradient) {
         stop(c, k, "|grad phi| = " + std::to_string(map.gradient[c.root].norm()) + " < " +
                        std::to_string(opt.min_gradient) + ": the medial axis, layers from two sides would collide");
@@ -703,11 +738,14 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
             if (moving[tri[j]]) blocked[tri[j]] = 1, any_blocked = true;
           continue;
         }
-        std::array<int, 3> o = {0, 1, 2};  // p < q < r by column index
-        std::sort(o.begin(), o.end(), [&](int x, int z) { return tri[x] < tri[z]; });
-        const int p = o[0], q = o[1], rr = o[2];
-        const std::array<std::array<int, 4>, 3> staircase = {
-            {{p, q, rr, rr + 3}, {p, q, rr + 3, q + 3}, {p, q + 3, rr + 3, p + 3}}};
+        // The cut of io/prism_layers.h (each quad's diagonal through its
+        // lexicographically smallest point), so that the prisms written and
+        // read back are cut into these very tets.
+        auto lex_less = [&](int x, int z) {
+          const Vector_3 px = point(label[x]), pz = point(label[z]);
+          return std::lexicographical_compare(px.data(), px.data() + 3, pz.data(), pz.data() + 3);
+        };
+        const auto staircase = prism_cut(lex_less);
         for (auto st : staircase) {
           auto u = [&](int j) { return Vector_3(unit[st[j]][0], unit[st[j]][1], unit[st[j]][2]); };
           if ((u(1) - u(0)).cross(u(2) - u(0)).dot(u(3) - u(0)) < 0.0) std::swap(st[0], st[1]);
@@ -970,6 +1008,10 @@ struct Boundary_layer_measures {
   std::size_t prisms = 0;
   double prism_aspect_median = 0.0, prism_aspect_max = 0.0;
   double prism_skew_mean_degrees = 0.0, prism_skew_max_degrees = 0.0, prism_skew_p99_degrees = 0.0;
+  /// Steps: over the body's edges, the difference of the layer counts of
+  /// their two columns; the largest, and the edges where it is more than one.
+  int largest_step_layers = 0;
+  std::size_t steps_over_one_layer = 0;
 };
 
 /// Layer heights along n_P: (c_k − c_{k−1})·n_P against h_k = y_k − y_{k−1};
@@ -1005,6 +1047,16 @@ Boundary_layer_measures measure_boundary_layers(const Mesh& mesh, const Boundary
       ok = ok && err <= height_tolerance;
     }
     if (ok) ++m.heights_within;
+  }
+  std::set<std::pair<Index, Index>> body_edges;
+  for (const auto& tri : r.body_triangles)
+    for (int j = 0; j < 3; ++j) body_edges.insert(std::minmax(tri[j], tri[(j + 1) % 3]));
+  for (const auto& [a, b] : body_edges) {
+    const auto ia = r.column_vertices.find(a), ib = r.column_vertices.find(b);
+    if (ia == r.column_vertices.end() || ib == r.column_vertices.end()) continue;
+    const int step = std::abs(int(ia->second.size()) - int(ib->second.size()));
+    m.largest_step_layers = std::max(m.largest_step_layers, step);
+    if (step > 1) ++m.steps_over_one_layer;
   }
   std::vector<double> aspects, skews;
   for (const auto& tri : r.body_triangles) {
@@ -1148,7 +1200,8 @@ inline std::string boundary_layer_summary(const Boundary_layer_report& r, const 
   o << "  full columns: " << r.columns - r.stops.size() << " of " << r.columns << "; prisms: " << m.prisms
     << ", aspect (in-plane / height) median " << m.prism_aspect_median << " max " << m.prism_aspect_max
     << ", skew (column edge to bottom normal) mean " << m.prism_skew_mean_degrees << " deg, 99 % below "
-    << m.prism_skew_p99_degrees << " deg, max " << m.prism_skew_max_degrees << " deg\n";
+    << m.prism_skew_p99_degrees << " deg, max " << m.prism_skew_max_degrees << " deg; steps between neighbouring columns: largest "
+    << m.largest_step_layers << " layers, " << m.steps_over_one_layer << " body edges over one layer\n";
   const std::size_t shown = std::min(r.stops.size(), stops_shown);
   for (std::size_t i = 0; i < shown; ++i) {
     const auto& s = r.stops[i];
@@ -1191,6 +1244,7 @@ inline std::string stop_reasons_json(const Boundary_layer_report& r) {
     else if (why.find("is on boundary patch") != std::string::npos) why = "the top is on a wall that is not body";
     else if (why.find("medial axis") != std::string::npos) why = "the medial axis";
     else if (why.find("would not conform") != std::string::npos) why = "the prisms would not conform";
+    else if (why.find("tapered") != std::string::npos) why = "tapered next to a stopped column";
     count[why + ", layer " + std::to_string(s.layer)]++;
   }
   std::string j = "{";
@@ -1225,7 +1279,9 @@ inline std::string boundary_layer_json(const std::string& input, const Boundary_
     << ",\n  \"prisms\": " << m.prisms << ",\n  \"prism_aspect_median\": " << m.prism_aspect_median
     << ",\n  \"prism_aspect_max\": " << m.prism_aspect_max << ",\n  \"prism_skew_mean_degrees\": " << m.prism_skew_mean_degrees
     << ",\n  \"prism_skew_p99_degrees\": " << m.prism_skew_p99_degrees
-    << ",\n  \"prism_skew_max_degrees\": " << m.prism_skew_max_degrees << ",\n  \"stop_reasons\": " << stop_reasons_json(r)
+    << ",\n  \"prism_skew_max_degrees\": " << m.prism_skew_max_degrees
+    << ",\n  \"largest_step_layers\": " << m.largest_step_layers << ",\n  \"steps_over_one_layer\": " << m.steps_over_one_layer
+    << ",\n  \"stop_reasons\": " << stop_reasons_json(r)
     << ",\n  \"wall_columns\": " << wall_column_json(w)
     << ",\n  \"valid\": " << (valid ? "true" : "false") << "\n}\n";
   return j.str();
@@ -1233,12 +1289,7 @@ inline std::string boundary_layer_json(const std::string& input, const Boundary_
 
 // ---- frozen layers: marked in the files, kept by later adaptations -------
 
-/// The vertex reference of the layers' vertices in what ar3 writes:
-/// boundary_layer_vertex_ref + k on the k-th vertex of a column (k = 0: the
-/// body vertex, k ≤ max_boundary_layers). A tet whose four vertices carry it,
-/// at two consecutive levels k and k + 1, is a layer tet.
-inline constexpr int boundary_layer_vertex_ref = 1'000'000'000;
-inline constexpr int max_boundary_layers = 999;
+// boundary_layer_vertex_ref and max_boundary_layers: io/prism_layers.h.
 
 /// The mesh's data with its layers marked (the vertex references above).
 inline Mesh_data mark_boundary_layers(const Tet_mesh_3& mesh, const Boundary_layer_report& r) {

@@ -25,6 +25,16 @@ struct Mesh_data {
   std::vector<std::array<Index, 4>> tetrahedra;
   std::vector<int> tetrahedron_refs;  // subdomain ids
 
+  /// Prisms (wedges) of a hybrid mesh, as the Medit, Gmsh and VTU readers
+  /// find them and their writers write them: (a, b, c) one triangle,
+  /// (a', b', c') the other, a-a', b-b', c-c' the three quad edges, and
+  /// (a, b, c) turned so that its normal (right-hand rule) points towards
+  /// (a', b', c') (positive volume; Gmsh's and Medit's order; the VTU
+  /// reader and writer convert VTK's). The library's meshes are tetrahedral:
+  /// io::read_mesh() cuts them into tets (io/prism_layers.h).
+  std::vector<std::array<Index, 6>> prisms;
+  std::vector<int> prism_refs;  // subdomain ids
+
   std::vector<std::array<Index, 3>> triangles;
   std::vector<int> triangle_refs;  // boundary patch ids
 

@@ -3,7 +3,9 @@
 // What a .msh file carries here:
 //   - points: coordinates (bit-exact in binary; ASCII prints the shortest
 //     text that reads back to the same double);
-//   - tetrahedra, triangles and edges with their reference: an element's
+//   - tetrahedra, prisms (type 6, Gmsh's node order: nodes 0 1 2 a triangle
+//     whose normal points towards nodes 3 4 5), triangles and edges with
+//     their reference: an element's
 //     reference is the first physical tag of its entity, or the entity tag
 //     when the entity has no physical tag (or there is no $Entities section);
 //   - corners, as point elements (type 15); a corner's point entity carries
@@ -17,7 +19,7 @@
 // of the refs in use back, names holding a quote or a new line left out),
 // $Entities, $Nodes (node tags may be sparse and unordered: they are mapped
 // to 0-based indices in file order), $Elements (types 4 tetrahedron,
-// 2 triangle, 1 line, 15 point; other types are skipped). Any other section
+// 6 prism, 2 triangle, 1 line, 15 point; other types are skipped). Any other section
 // is skipped up to its $End line, as the format asks.
 // Writing: one entity per distinct reference in each dimension (each with
 // that reference as its single physical tag, so references round-trip) and
@@ -370,7 +372,7 @@ inline void read_gmsh_elements(Gmsh_input& in, Mesh_data& m, const Gmsh_node_map
                    " elements declared in the $Elements header");
     seen += n;
     int ref = entities.reference(dim, entity);
-    if (dim == 3 && type != 4 && n != 0) {
+    if (dim == 3 && type != 4 && type != 6 && n != 0) {
       skipped_volume_elements += n;
       skipped_volume_type = type;
     }
@@ -378,23 +380,27 @@ inline void read_gmsh_elements(Gmsh_input& in, Mesh_data& m, const Gmsh_node_map
       std::uint64_t element_tag;
       if (!in.try_size(element_tag))
         in.fail_expected(block(), "the tag of element " + unsigned_number(std::uint64_t(i) + 1) + " of " + unsigned_number(std::uint64_t(n)));
-      std::array<Index, 4> v{};
+      std::array<Index, 6> v{};
       for (int k = 0; k < nodes; ++k) {
         std::uint64_t t;
         if (!in.try_size(t))
           in.fail_expected("element " + unsigned_number(std::uint64_t(element_tag)) + " (type " + number(type) + ")",
                            number(nodes) + " node tags");
-        if (k >= 4) continue;  // only the first 4 nodes of linear types are used
+        if (k >= 6) continue;  // only the first nodes of linear types are used
         Index idx = map.find(t);
-        if (idx == invalid_index && (type == 1 || type == 2 || type == 4 || type == 15))
+        if (idx == invalid_index && (type == 1 || type == 2 || type == 4 || type == 6 || type == 15))
           in.text.fail_at_last_token("element " + unsigned_number(std::uint64_t(element_tag)) + ": node tag " +
                                      unsigned_number(std::uint64_t(t)) + " is not defined in $Nodes: expected the tag of a node");
         v[k] = idx;
       }
       switch (type) {
         case 4:
-          m.tetrahedra.push_back(v);
+          m.tetrahedra.push_back({v[0], v[1], v[2], v[3]});
           m.tetrahedron_refs.push_back(ref);
+          break;
+        case 6:
+          m.prisms.push_back(v);
+          m.prism_refs.push_back(ref);
           break;
         case 2:
           m.triangles.push_back({v[0], v[1], v[2]});
@@ -418,7 +424,7 @@ inline void read_gmsh_elements(Gmsh_input& in, Mesh_data& m, const Gmsh_node_map
                  unsigned_number(std::uint64_t(seen)) + ": expected the same number");
   // A file of only second-order or hexahedral cells would otherwise read as
   // a mesh without volume: say why instead.
-  if (m.tetrahedra.empty() && skipped_volume_elements != 0)
+  if (m.tetrahedra.empty() && m.prisms.empty() && skipped_volume_elements != 0)
     in.text.fail("the $Elements section holds " + unsigned_number(std::uint64_t(skipped_volume_elements)) +
                  " volume elements (type " + number(skipped_volume_type) +
                  ") but no linear tetrahedra: expected element type 4 (convert with: gmsh file.msh -order 1 -save)");
@@ -598,8 +604,10 @@ inline void write_gmsh_file(Atomic_output_file& file, const Mesh_data& m, bool b
   std::vector<std::pair<int, const std::pair<const int, std::string>*>> named;
   std::set<int> used_patches(m.triangle_refs.begin(), m.triangle_refs.end());
   std::set<int> used_subdomains(m.tetrahedron_refs.begin(), m.tetrahedron_refs.end());
+  used_subdomains.insert(m.prism_refs.begin(), m.prism_refs.end());
   if (m.triangle_refs.empty() && !m.triangles.empty()) used_patches.insert(0);
   if (m.tetrahedron_refs.empty() && !m.tetrahedra.empty()) used_subdomains.insert(0);
+  if (m.prism_refs.empty() && !m.prisms.empty()) used_subdomains.insert(0);
   for (const auto& entry : m.patch_names)
     if (used_patches.count(entry.first) && !entry.second.empty() && entry.second.find_first_of("\"\n") == std::string::npos)
       named.push_back({2, &entry});
@@ -633,6 +641,18 @@ inline void write_gmsh_file(Atomic_output_file& file, const Mesh_data& m, bool b
   std::vector<Gmsh_entity_out> curves = gmsh_entities_by_ref(m.edges, m.edge_refs, m, curve_of);
   std::vector<Gmsh_entity_out> surfaces = gmsh_entities_by_ref(m.triangles, m.triangle_refs, m, surface_of);
   std::vector<Gmsh_entity_out> volumes = gmsh_entities_by_ref(m.tetrahedra, m.tetrahedron_refs, m, volume_of);
+  if (!m.prisms.empty()) {  // one volume entity per reference of the tets and prisms together
+    std::vector<std::array<Index, 6>> cells(m.prisms);
+    std::vector<int> refs(m.prism_refs);
+    refs.resize(cells.size(), 0);
+    for (std::size_t i = 0; i < m.tetrahedra.size(); ++i) {
+      const auto& t = m.tetrahedra[i];
+      cells.push_back({t[0], t[1], t[2], t[3], t[3], t[3]});
+      refs.push_back(ref_or_zero(m.tetrahedron_refs, i));
+    }
+    volume_of.clear();
+    volumes = gmsh_entities_by_ref(cells, refs, m, volume_of);
+  }
 
   // The nodes need an entity to live in: the first of the highest dimension,
   // or a volume without physical tag when there are no elements at all.
@@ -729,7 +749,9 @@ inline void write_gmsh_file(Atomic_output_file& file, const Mesh_data& m, bool b
   runs(1, 1, m.edges.size(), m.edge_refs, curves, curve_of);
   runs(2, 2, m.triangles.size(), m.triangle_refs, surfaces, surface_of);
   runs(3, 4, m.tetrahedra.size(), m.tetrahedron_refs, volumes, volume_of);
-  const std::size_t total = m.corners.size() + m.edges.size() + m.triangles.size() + m.tetrahedra.size();
+  runs(3, 6, m.prisms.size(), m.prism_refs, volumes, volume_of);
+  const std::size_t total =
+      m.corners.size() + m.edges.size() + m.triangles.size() + m.tetrahedra.size() + m.prisms.size();
   out.begin_section("$Elements");
   out.size(blocks.size());
   out.size(total);
@@ -749,6 +771,7 @@ inline void write_gmsh_file(Atomic_output_file& file, const Mesh_data& m, bool b
         case 15: out.size(std::uint64_t(m.corners[i]) + 1); break;
         case 1: for (Index v : m.edges[i]) out.size(std::uint64_t(v) + 1); break;
         case 2: for (Index v : m.triangles[i]) out.size(std::uint64_t(v) + 1); break;
+        case 6: for (Index v : m.prisms[i]) out.size(std::uint64_t(v) + 1); break;
         default: for (Index v : m.tetrahedra[i]) out.size(std::uint64_t(v) + 1); break;
       }
       out.end_line();

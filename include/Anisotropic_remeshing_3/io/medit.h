@@ -4,8 +4,8 @@
 //   .sol   / .solb  : ASCII / binary solution (read_medit_solution, write_medit_solution)
 //
 // What a Medit file carries, all of it round-trips through Mesh_data:
-// vertices with a reference, edges, triangles and tetrahedra each with a
-// reference, Corners and RequiredVertices (vertex lists), Ridges and
+// vertices with a reference, edges, triangles, tetrahedra and prisms
+// (Prisms, code 9) each with a reference, Corners and RequiredVertices (vertex lists), Ridges and
 // RequiredEdges (edge lists), RequiredTriangles (a triangle list). Sections we
 // do not model (Normals, Quadrilaterals, Hexahedra, VerticesOnGeometric...)
 // are skipped on reading; the binary reader skips them through the position
@@ -413,6 +413,7 @@ inline void check_writable(const Mesh_data& m, const std::string& path) {
   check_refs(m.tetrahedron_refs.size(), m.tetrahedra.size(), "tetrahedra");
   check_refs(m.triangle_refs.size(), m.triangles.size(), "triangles");
   check_refs(m.edge_refs.size(), m.edges.size(), "edges");
+  check_refs(m.prism_refs.size(), m.prisms.size(), "prisms");
   if (m.points.size() >= invalid_index) fail("too many points for 32-bit indices");
   for (std::size_t i = 0; i < m.points.size(); ++i)
     for (double x : m.points[i])
@@ -432,6 +433,7 @@ inline void check_writable(const Mesh_data& m, const std::string& path) {
     }
   };
   check(m.tetrahedra, m.points.size(), "tetrahedron", "point");
+  check(m.prisms, m.points.size(), "prism", "point");
   check(m.triangles, m.points.size(), "triangle", "point");
   check(m.edges, m.points.size(), "edge", "point");
   check(m.corners, m.points.size(), "corner", "point");
@@ -458,6 +460,7 @@ inline constexpr int edges = 5;
 inline constexpr int triangles = 6;
 inline constexpr int quadrilaterals = 7;
 inline constexpr int tetrahedra = 8;
+inline constexpr int prisms = 9;
 inline constexpr int corners = 13;
 inline constexpr int ridges = 14;
 inline constexpr int required_vertices = 15;
@@ -478,6 +481,7 @@ enum class Medit_section {
   edges,
   triangles,
   tetrahedra,
+  prisms,
   corners,
   ridges,
   required_vertices,
@@ -485,7 +489,7 @@ enum class Medit_section {
   required_triangles,
   none
 };
-inline constexpr int medit_section_count = 9;
+inline constexpr int medit_section_count = 10;
 
 struct Medit_section_info {
   Medit_section section;
@@ -506,6 +510,8 @@ inline const Medit_section_info& medit_section_info(Medit_section s) {
        {"Triangles", "triangle", "vertex", "Vertices"}},
       {Medit_section::tetrahedra, "Tetrahedra", medit_code::tetrahedra, 4, true,
        {"Tetrahedra", "tetrahedron", "vertex", "Vertices"}},
+      {Medit_section::prisms, "Prisms", medit_code::prisms, 6, true,
+       {"Prisms", "prism", "vertex", "Vertices"}},
       {Medit_section::corners, "Corners", medit_code::corners, 1, false,
        {"Corners", "corner", "vertex", "Vertices"}},
       {Medit_section::ridges, "Ridges", medit_code::ridges, 1, false,
@@ -550,6 +556,7 @@ inline std::size_t medit_section_size(const Mesh_data& m, Medit_section s) {
     case Medit_section::edges: return m.edges.size();
     case Medit_section::triangles: return m.triangles.size();
     case Medit_section::tetrahedra: return m.tetrahedra.size();
+    case Medit_section::prisms: return m.prisms.size();
     case Medit_section::corners: return m.corners.size();
     case Medit_section::ridges: return m.ridges.size();
     case Medit_section::required_vertices: return m.required_vertices.size();
@@ -581,6 +588,7 @@ struct Medit_sections_seen {
         case Medit_section::edges: check_indices_late(m.edges, bound, info.kind, where[i]); break;
         case Medit_section::triangles: check_indices_late(m.triangles, bound, info.kind, where[i]); break;
         case Medit_section::tetrahedra: check_indices_late(m.tetrahedra, bound, info.kind, where[i]); break;
+        case Medit_section::prisms: check_indices_late(m.prisms, bound, info.kind, where[i]); break;
         case Medit_section::corners: check_indices_late(m.corners, bound, info.kind, where[i]); break;
         case Medit_section::ridges: check_indices_late(m.ridges, bound, info.kind, where[i]); break;
         case Medit_section::required_vertices: check_indices_late(m.required_vertices, bound, info.kind, where[i]); break;
@@ -823,6 +831,7 @@ inline Mesh_data read_medit_ascii_mesh(const std::string& path, std::span<const 
       case Medit_section::edges: read_ascii_elements(in, count, info, bound, known, m.edges, m.edge_refs); break;
       case Medit_section::triangles: read_ascii_elements(in, count, info, bound, known, m.triangles, m.triangle_refs); break;
       case Medit_section::tetrahedra: read_ascii_elements(in, count, info, bound, known, m.tetrahedra, m.tetrahedron_refs); break;
+      case Medit_section::prisms: read_ascii_elements(in, count, info, bound, known, m.prisms, m.prism_refs); break;
       default: read_ascii_index_list(in, count, info, bound, known, medit_index_list(m, s)); break;
     }
     seen.seen[si] = true;
@@ -1046,6 +1055,7 @@ inline Mesh_data read_medit_binary_mesh(const std::string& path, std::span<const
       case Medit_section::edges: read_binary_elements(in, f, count, info, bound, known, m.edges, m.edge_refs); break;
       case Medit_section::triangles: read_binary_elements(in, f, count, info, bound, known, m.triangles, m.triangle_refs); break;
       case Medit_section::tetrahedra: read_binary_elements(in, f, count, info, bound, known, m.tetrahedra, m.tetrahedron_refs); break;
+      case Medit_section::prisms: read_binary_elements(in, f, count, info, bound, known, m.prisms, m.prism_refs); break;
       default: read_binary_index_list(in, f, count, info, bound, known, medit_index_list(m, s)); break;
     }
     seen.seen[si] = true;
@@ -1291,6 +1301,7 @@ inline std::uint64_t medit_binary_mesh_size(const Mesh_data& m, int version) {
   section(m.edges.size(), 3 * ib);
   section(m.triangles.size(), 4 * ib);
   section(m.tetrahedra.size(), 5 * ib);
+  section(m.prisms.size(), 7 * ib);
   section(m.corners.size(), ib);
   section(m.ridges.size(), ib);
   section(m.required_vertices.size(), ib);
@@ -1301,7 +1312,7 @@ inline std::uint64_t medit_binary_mesh_size(const Mesh_data& m, int version) {
 
 /// Largest count in the mesh (decides whether 32-bit integers suffice).
 inline std::uint64_t medit_largest_count(const Mesh_data& m) {
-  return std::max({m.points.size(), m.edges.size(), m.triangles.size(), m.tetrahedra.size(), m.corners.size(),
+  return std::max({m.points.size(), m.edges.size(), m.triangles.size(), m.tetrahedra.size(), m.prisms.size(), m.corners.size(),
                    m.ridges.size(), m.required_vertices.size(), m.required_edges.size(),
                    m.required_triangles.size()});
 }
@@ -1373,6 +1384,7 @@ inline void write_medit_ascii_mesh(Atomic_output_file& out, const Mesh_data& m) 
   elements("Edges", m.edges, m.edge_refs);
   elements("Triangles", m.triangles, m.triangle_refs);
   elements("Tetrahedra", m.tetrahedra, m.tetrahedron_refs);
+  elements("Prisms", m.prisms, m.prism_refs);
   list("Corners", m.corners);
   list("Ridges", m.ridges);
   list("RequiredVertices", m.required_vertices);
@@ -1411,6 +1423,7 @@ inline void write_medit_binary_mesh(Atomic_output_file& out, const Mesh_data& m,
   elements(medit_code::edges, m.edges, m.edge_refs);
   elements(medit_code::triangles, m.triangles, m.triangle_refs);
   elements(medit_code::tetrahedra, m.tetrahedra, m.tetrahedron_refs);
+  elements(medit_code::prisms, m.prisms, m.prism_refs);
   list(medit_code::corners, m.corners);
   list(medit_code::ridges, m.ridges);
   list(medit_code::required_vertices, m.required_vertices);

@@ -8,6 +8,14 @@
 //   solutions  : .sol .solb (Medit)
 // doc/formats.md says what each format carries.
 //
+// Prisms (hybrid meshes: Medit Prisms, Gmsh type 6, VTK_WEDGE): read_mesh()
+// and read_mesh_from_memory() cut them into tets and mark their vertices as
+// layer vertices (io/prism_layers.h: cut_prisms_into_tets), as the library
+// is tetrahedral; the format readers (read_medit_mesh...) keep them. With
+// Write_options::prisms, write_mesh() writes the layer tets recombined into
+// prisms (recombine_layer_prisms) to .mesh, .meshb, .msh and .vtu; the
+// other formats' writers take no prism (refused with a message).
+//
 // read_mesh_from_memory() and read_solution_from_memory() read the bytes of
 // a file already in memory, a name standing for the file (its extension
 // picks the format, and messages name it).
@@ -22,6 +30,7 @@
 #include <Anisotropic_remeshing_3/io/atomic_file.h>
 #include <Anisotropic_remeshing_3/io/gmsh.h>
 #include <Anisotropic_remeshing_3/io/medit.h>
+#include <Anisotropic_remeshing_3/io/prism_layers.h>
 #include <Anisotropic_remeshing_3/io/su2.h>
 #include <Anisotropic_remeshing_3/io/ugrid.h>
 #include <Anisotropic_remeshing_3/io/vtu.h>
@@ -42,6 +51,7 @@ struct Write_options {
   bool gmsh_binary = false;      // .msh: binary instead of ASCII
   bool vtu_binary = true;        // .vtu: appended raw binary instead of ASCII
   bool vtu_boundary_triangles = true;   // .vtu: also write the boundary triangles as cells (their patch ids)
+  bool prisms = false;  // .mesh .meshb .msh .vtu: the layer tets recombined into prisms (io/prism_layers.h)
 };
 
 namespace detail {
@@ -81,8 +91,8 @@ inline bool is_mesh_output(const std::string& path) {
 inline std::string mesh_input_extensions() { return detail::mesh_input_extensions; }
 inline std::string mesh_output_extensions() { return detail::mesh_output_extensions; }
 
-/// Reads a mesh, choosing the format from the extension (mesh_input_extensions()).
-inline Mesh_data read_mesh(const std::string& path) {
+namespace detail {
+inline Mesh_data read_mesh_cells(const std::string& path) {
   std::string ext = detail::lower_extension(path);
   if (ext == ".mesh" || ext == ".meshb") return read_medit_mesh(path);
   if (ext == ".msh") return read_gmsh(path);
@@ -96,11 +106,7 @@ inline Mesh_data read_mesh(const std::string& path) {
 #endif
   detail::unknown_extension(path, "read a mesh", detail::mesh_input_extensions);
 }
-
-/// Reads a mesh held in memory: `name` stands for the file in messages and
-/// chooses the format by its extension, as read_mesh() does (side files such
-/// as a UGRID's .mapbc are not read).
-inline Mesh_data read_mesh_from_memory(std::span<const char> bytes, const std::string& name) {
+inline Mesh_data read_mesh_cells_from_memory(std::span<const char> bytes, const std::string& name) {
   std::string ext = detail::lower_extension(name);
   if (ext == ".mesh" || ext == ".meshb") return read_medit_mesh_from_memory(bytes, name);
   if (ext == ".msh") return read_gmsh_from_memory(bytes, name);
@@ -111,10 +117,38 @@ inline Mesh_data read_mesh_from_memory(std::span<const char> bytes, const std::s
     throw Error(name + ": cannot read CGNS from memory: the CGNS library reads files only (use read_mesh())");
   detail::unknown_extension(name, "read a mesh", detail::mesh_input_extensions);
 }
+}  // namespace detail
+
+/// Reads a mesh, choosing the format from the extension
+/// (mesh_input_extensions()); prisms are cut into tets (see above).
+inline Mesh_data read_mesh(const std::string& path) {
+  Mesh_data m = detail::read_mesh_cells(path);
+  cut_prisms_into_tets(m);
+  return m;
+}
+
+/// Reads a mesh held in memory: `name` stands for the file in messages and
+/// chooses the format by its extension, as read_mesh() does (side files such
+/// as a UGRID's .mapbc are not read).
+inline Mesh_data read_mesh_from_memory(std::span<const char> bytes, const std::string& name) {
+  Mesh_data m = detail::read_mesh_cells_from_memory(bytes, name);
+  cut_prisms_into_tets(m);
+  return m;
+}
 
 /// Writes a mesh, choosing the format from the extension (mesh_output_extensions()).
 inline void write_mesh(const std::string& path, const Mesh_data& mesh, const Write_options& options = {}) {
   std::string ext = detail::lower_extension(path);
+  const bool takes_prisms = ext == ".mesh" || ext == ".meshb" || ext == ".msh" || ext == ".vtu";
+  if ((options.prisms || !mesh.prisms.empty()) && !takes_prisms && is_mesh_output(path))
+    throw Error(path + ": cannot write prisms to a '" + ext + "' file: prisms are written to .mesh, .meshb, .msh and .vtu");
+  if (options.prisms) {
+    Mesh_data hybrid = mesh;
+    recombine_layer_prisms(hybrid);
+    Write_options o = options;
+    o.prisms = false;
+    return write_mesh(path, hybrid, o);
+  }
   if (ext == ".mesh") return write_medit_mesh(path, mesh);
   if (ext == ".meshb") return write_medit_mesh(path, mesh, options.medit_binary_version);
   if (ext == ".msh") return write_gmsh(path, mesh, options.gmsh_binary);

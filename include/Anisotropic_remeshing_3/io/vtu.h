@@ -1,6 +1,8 @@
 // Anisotropic_remeshing_3 — VTK XML UnstructuredGrid (.vtu) output, for ParaView.
 //
-// Cells: the tetrahedra (VTK type 10), then, if asked (write_mesh() asks by
+// Cells: the tetrahedra (VTK type 10), the prisms (VTK_WEDGE 13, in VTK's
+// order: its first triangle's normal points away from the second, so
+// Mesh_data's (a, b, c, a', b', c') is written (a, c, b, a', c', b')), then, if asked (write_mesh() asks by
 // default), the boundary triangles (VTK type 5), so that meshio and others
 // see the patches: their "ref" is the patch id. Point data: an int "ref" array (vertex references)
 // and any number of named fields: scalars, 3-vectors and symmetric tensors,
@@ -148,8 +150,10 @@ inline void write_vtu(const std::string& path, const Mesh_data& mesh, const Vtu_
   detail::check_writable(mesh, path);
   const std::uint64_t n_points = mesh.points.size();
   const std::uint64_t n_tets = mesh.tetrahedra.size();
+  const std::uint64_t n_prisms = mesh.prisms.size();
   const std::uint64_t n_tris = options.boundary_triangles ? mesh.triangles.size() : 0;
-  const std::uint64_t n_cells = n_tets + n_tris;
+  const std::uint64_t n_volumes = n_tets + n_prisms;
+  const std::uint64_t n_cells = n_volumes + n_tris;
   const bool binary = options.binary;
   auto fail = [&](const std::string& what) { throw Error(path + ": cannot write: " + what); };
 
@@ -184,8 +188,9 @@ inline void write_vtu(const std::string& path, const Mesh_data& mesh, const Vtu_
   // ---- cell data
   std::vector<detail::Vtu_array> cell_arrays;
   cell_arrays.push_back(make_vtu_array<std::int32_t>("Int32", "ref", 1, n_cells, [&](std::uint64_t i) {
-    return i < n_tets ? detail::ref_or_zero(mesh.tetrahedron_refs, i)
-                      : detail::ref_or_zero(mesh.triangle_refs, i - n_tets);
+    return i < n_tets      ? detail::ref_or_zero(mesh.tetrahedron_refs, i)
+           : i < n_volumes ? detail::ref_or_zero(mesh.prism_refs, i - n_tets)
+                           : detail::ref_or_zero(mesh.triangle_refs, i - n_volumes);
   }));
   auto check_cell_size = [&](const std::string& name, std::size_t size) {
     if (size != n_tets && size != n_cells)
@@ -196,10 +201,11 @@ inline void write_vtu(const std::string& path, const Mesh_data& mesh, const Vtu_
   // Per-tet arrays on triangle cells: NaN / 0, or the value of the tet behind.
   const std::vector<std::int64_t> behind =
       n_tris != 0 && options.triangle_values_from_tets ? detail::tet_of_triangles(mesh) : std::vector<std::int64_t>();
-  auto source = [&, n_tets](std::uint64_t i, std::size_t size) -> std::int64_t {
-    if (i < size) return std::int64_t(i);
-    if (behind.empty() || i < n_tets) return -1;
-    return behind[i - n_tets];
+  // (Per-tet arrays leave the prisms NaN / 0.)
+  auto source = [&, n_tets, n_volumes](std::uint64_t i, std::size_t size) -> std::int64_t {
+    if (size == n_cells || i < n_tets) return i < size ? std::int64_t(i) : -1;
+    if (behind.empty() || i < n_volumes) return -1;
+    return behind[i - n_volumes];
   };
   for (const auto& [name, values] : fields.cell_fields) {
     check_cell_size(name, values.size());
@@ -223,16 +229,23 @@ inline void write_vtu(const std::string& path, const Mesh_data& mesh, const Vtu_
     return mesh.points[i / 3][i % 3];
   });
   detail::Vtu_array connectivity =
-      make_vtu_array<std::int64_t>("Int64", "connectivity", 1, n_tets * 4 + n_tris * 3, [&](std::uint64_t i) {
+      make_vtu_array<std::int64_t>("Int64", "connectivity", 1, n_tets * 4 + n_prisms * 6 + n_tris * 3, [&](std::uint64_t i) {
         if (i < n_tets * 4) return static_cast<std::int64_t>(mesh.tetrahedra[i / 4][i % 4]);
         std::uint64_t j = i - n_tets * 4;
+        if (j < n_prisms * 6) {
+          static constexpr int vtk_order[6] = {0, 2, 1, 3, 5, 4};
+          return static_cast<std::int64_t>(mesh.prisms[j / 6][vtk_order[j % 6]]);
+        }
+        j -= n_prisms * 6;
         return static_cast<std::int64_t>(mesh.triangles[j / 3][j % 3]);
       });
   detail::Vtu_array offsets = make_vtu_array<std::int64_t>("Int64", "offsets", 1, n_cells, [&](std::uint64_t c) {
-    return static_cast<std::int64_t>(c < n_tets ? 4 * (c + 1) : 4 * n_tets + 3 * (c - n_tets + 1));
+    return static_cast<std::int64_t>(c < n_tets      ? 4 * (c + 1)
+                                     : c < n_volumes ? 4 * n_tets + 6 * (c - n_tets + 1)
+                                                     : 4 * n_tets + 6 * n_prisms + 3 * (c - n_volumes + 1));
   });
   detail::Vtu_array types = make_vtu_array<std::uint8_t>("UInt8", "types", 1, n_cells, [&](std::uint64_t c) {
-    return static_cast<std::uint8_t>(c < n_tets ? 10 : 5);  // VTK_TETRA, VTK_TRIANGLE
+    return static_cast<std::uint8_t>(c < n_tets ? 10 : c < n_volumes ? 13 : 5);  // VTK_TETRA, VTK_WEDGE, VTK_TRIANGLE
   });
 
   // Offsets in the appended block: every array is a UInt64 byte count then its bytes.

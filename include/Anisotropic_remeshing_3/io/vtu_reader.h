@@ -16,7 +16,8 @@
 // or ascii, no compressor; meshio: compression=None).
 //
 // What Mesh_data takes from it (one Piece): the points; the cells of VTK type
-// 10 (tetrahedron), 5 (triangle) and 3 (line, as edges); VTK_VERTEX (1) cells
+// 10 (tetrahedron), 13 (wedge, as a prism: VTK's first triangle turned to
+// Mesh_data's order, see mesh_data.h), 5 (triangle) and 3 (line, as edges); VTK_VERTEX (1) cells
 // are skipped; any other type is refused with a message, as Mesh_data holds
 // none. The refs are the first cell data array found among "ref",
 // "medit:ref", "gmsh:physical", "ugrid:ref", "su2:tag", "CellEntityIds",
@@ -578,7 +579,7 @@ class Vtu_reader {
     const std::vector<double> types = values(ta, std::uint64_t(cells_));
     // The offsets first: they say how many vertex numbers to read.
     std::int64_t start = 0;
-    const double most = 8.0 * double(cells_);  // a tetrahedron, the largest cell read, has 4
+    const double most = 8.0 * double(cells_);  // a wedge, the largest cell read, has 6
     for (std::size_t c = 0; c < offsets.size(); ++c)
       start = integral(oa, offsets[c], c, double(start), std::max(double(start), most), "the end of cell " + std::to_string(c + 1));
     const std::vector<double> connectivity = values(ca, std::uint64_t(start));
@@ -588,22 +589,26 @@ class Vtu_reader {
       const std::int64_t end = static_cast<std::int64_t>(offsets[c]);
       const std::int64_t type = integral(ta, types[c], c, 0, 255, "a VTK cell type");
       const std::int64_t n = end - start;
-      const std::int64_t expected = type == 10 ? 4 : type == 5 ? 3 : type == 3 ? 2 : type == 1 ? 1 : -1;
+      const std::int64_t expected =
+          type == 10 ? 4 : type == 13 ? 6 : type == 5 ? 3 : type == 3 ? 2 : type == 1 ? 1 : -1;
       if (expected < 0)
         fail(ta.tag.begin, "cell " + std::to_string(c + 1) + ": VTK type " + std::to_string(type) +
-                               " is not supported: expected 10 (tetrahedron), 5 (triangle), 3 (line) or 1 (vertex); "
-                               "Mesh_data holds no other cell");
+                               " is not supported: expected 10 (tetrahedron), 13 (wedge), 5 (triangle), 3 (line) or 1 "
+                               "(vertex); Mesh_data holds no other cell");
       if (n != expected)
         fail(oa.tag.begin, "cell " + std::to_string(c + 1) + " (VTK type " + std::to_string(type) + ") has " +
                                std::to_string(n) + " vertices: expected " + std::to_string(expected));
-      std::array<Index, 4> v{};
+      std::array<Index, 6> v{};
       for (std::int64_t k = 0; k < n; ++k)
         v[k] = static_cast<Index>(integral(ca, connectivity[std::size_t(start + k)], std::size_t(start + k), 0,
                                            double(points_) - 1, "a vertex of cell " + std::to_string(c + 1)));
       const int ref = refs.empty() ? 0 : refs[c];
       if (type == 10) {
-        m.tetrahedra.push_back(v);
+        m.tetrahedra.push_back({v[0], v[1], v[2], v[3]});
         m.tetrahedron_refs.push_back(ref);
+      } else if (type == 13) {
+        m.prisms.push_back({v[0], v[2], v[1], v[3], v[5], v[4]});  // VTK's order to Mesh_data's
+        m.prism_refs.push_back(ref);
       } else if (type == 5) {
         m.triangles.push_back({v[0], v[1], v[2]});
         m.triangle_refs.push_back(ref);
