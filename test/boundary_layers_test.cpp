@@ -447,8 +447,8 @@ std::set<std::array<std::array<double, 3>, 6>> prisms_by_points(const Mesh_data&
   }
   return s;
 }
-class Layer_prism_files : public ar3_test::Temp_dir_test {};
 }  // namespace boundary_layers_prisms_test
+class Layer_prism_files : public ar3_test::Temp_dir_test {};
 
 // The layers written as prisms (Medit Prisms, Gmsh wedges, VTU wedges):
 // each layer of a floor triangle's three columns is one prism (18 per layer

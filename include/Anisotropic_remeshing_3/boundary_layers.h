@@ -15,8 +15,9 @@
 // triangles at the columns' tops. Every tet above the front that holds a
 // moving top takes the top's new point instead, and each front triangle
 // becomes a prism from the old tops to the new points, cut into 3 tets (the
-// diagonal of each quad face starts at its column of lower index, so
-// neighbouring prisms agree). All of it is one cavity, every new tet checked
+// diagonal of each quad face through its lexicographically smallest point,
+// io/prism_layers.h: neighbouring prisms agree, and a prism written to a
+// file and read back is cut into the same tets). All of it is one cavity, every new tet checked
 // positive by exact predicates first. Where a tet above would invert, the
 // vertices of the mesh above in it are pushed away from the body (along ∇Φ,
 // as far as their balls stay positive) and the layer is tried again; a column
@@ -582,8 +583,8 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
   // above the front that holds a moving top gets the top's new vertex
   // instead (P + y_k n_P), and each front triangle becomes a prism from its
   // tops to their new vertices, cut in 3 tets by the rule "the diagonal of a
-  // quad face starts at its column of lower index" (so neighbouring prisms
-  // agree; a column that stays makes its prisms pyramids or tets). Every new
+  // quad face through its lexicographically smallest point" (so neighbouring
+  // prisms agree; a column that stays makes its prisms pyramids or tets). Every new
   // tet is checked positive by exact predicates before anything changes; a
   // column whose move would invert a tet stays, and the report says where.
   std::vector<int> column_of(mesh.vertex_capacity(), -1);
