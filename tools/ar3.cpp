@@ -60,7 +60,8 @@ ar3::Metric_source metric_source(const Arguments& a) {
 io::Write_options write_options(const Arguments& a) {
   return {.gmsh_binary = a.has("--gmsh-binary"),
           .vtu_binary = !a.has("--vtu-ascii"),
-          .vtu_boundary_triangles = !a.has("--vtu-tets-only")};
+          .vtu_boundary_triangles = !a.has("--vtu-tets-only"),
+          .prisms = a.has("--prisms")};
 }
 
 /// --lp, --complexity, --error, --hmin, --hmax, --hgrad (of `ar3 metric` and `ar3 loop`).
@@ -180,6 +181,7 @@ int run_layers(const Arguments& a) {
   const std::string method = a.get("--method", "prisms");
   if (method != "prisms" && method != "paper") throw Request_error("--method: prisms or paper, got '" + method + "'");
   job.options.method = method == "prisms" ? ar3::Boundary_layer_method::prisms : ar3::Boundary_layer_method::paper;
+  job.options.taper_stopped_columns = a.has("--taper");
   job.overwrite = a.has("--overwrite"), job.write = write_options(a);
   const ar3::Layers_job_result r = ar3::run_layers_job(job);
   std::cout << r.summary;
@@ -334,6 +336,9 @@ std::vector<Command> commands() {
       value({"--metric-scale"}, "S", "multiply the metric by S > 0 (sizes / sqrt(S), complexity x S^1.5; default 1)");
   const Option help = flag({"--help", "-h"}, "show this help and exit");
   const Option overwrite = flag({"--overwrite"}, "allow an output to be the same file as an input");
+  const Option prisms = flag({"--prisms"},
+                             ".mesh/.meshb/.msh/.vtu output: the boundary layers' tets written as prisms\n"
+                             "(io/prism_layers.h; a hybrid mesh, read back as tets with the layers frozen)");
   const std::vector<Option> writers = {
       flag({"--gmsh-binary"}, ".msh output: binary instead of ASCII"),
       flag({"--vtu-ascii"}, ".vtu output: ASCII instead of appended binary"),
@@ -396,7 +401,7 @@ std::vector<Command> commands() {
                "A .vtu also gets the cell data \"quality\" (UGAWG mean ratio in the metric, identity by\n"
                "default) and \"subdomain\", and the point data \"metric\" when a metric is given.",
                {"IN", "OUT"},
-               with(with({metric, ugawg, scale}, writers), {help}),
+               with(with({metric, ugawg, scale}, writers), {prisms, help}),
                "",
                run_convert});
   c.push_back({"plot",
@@ -496,7 +501,7 @@ std::vector<Command> commands() {
                       "edge (t) or vertex (format in doc/cad.md)"),
                 value({"--angle", "-ar"}, "DEG", "dihedral angle above which a boundary edge is a ridge (default 45)"),
                 flag({"--nosurf", "-nosurf"}, "keep boundary vertices, edges and faces as they are")}),
-           with(writers, {help})),
+           with(writers, {prisms, help})),
        "Outputs are written to a temporary file and renamed, so an interrupted run leaves no partial\n"
        "output under the requested name.",
        run_adapt});
@@ -534,7 +539,11 @@ std::vector<Command> commands() {
                           value({"--hmax"}, "H",
                                 "largest size of the boundary-layer metric (default: the bounding-box diagonal)"),
                           value({"-o", "--output"}, "OUT", "the mesh with its layers (required)"),
-                          value({"--json"}, "REPORT", "also write the figures as JSON"), overwrite, help}),
+                          value({"--json"}, "REPORT", "also write the figures as JSON"), overwrite,
+                          flag({"--taper"},
+                               "the neighbours of a stopped column taper: at most one layer more per\n"
+                               "front edge away from it (no step; shorter columns around each stop)"),
+                          prisms, writers[0], help}),
                "",
                run_layers});
   c.push_back({"columns",

@@ -132,7 +132,8 @@ inline void check_distinct_outputs(const std::vector<std::string>& outputs) {
 inline void write_mesh_for_users(const std::string& path, const Mesh_data& mesh, const std::vector<Metric_3>& metrics,
                                  bool metric_given, const io::Write_options& w,
                                  std::vector<Field_data> extra_point_fields = {}) {
-  if (text_format::lower_extension(path) != ".vtu") return io::write_mesh(path, mesh, w);
+  if (text_format::lower_extension(path) != ".vtu" || w.prisms)
+    return io::write_mesh(path, mesh, w);  // prisms: the plain writer
   io::Vtu_fields fields;
   for (Field_data& f : extra_point_fields) fields.point_fields.push_back(std::move(f));
   fields.cell_fields.push_back({"quality", ugawg_tet_qualities(mesh, metrics)});
