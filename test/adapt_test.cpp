@@ -5,6 +5,7 @@
 // sides), and the share of unit edges it reaches; plus parameter errors.
 #include <Anisotropic_remeshing_3/Tet_mesh_3.h>
 #include <Anisotropic_remeshing_3/adapt.h>
+#include <Anisotropic_remeshing_3/geometry/analytic_surface_3.h>
 #include <Anisotropic_remeshing_3/io/medit.h>
 #include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
 #include <Anisotropic_remeshing_3/predicates.h>
@@ -154,6 +155,63 @@ TEST(Adapt, CubeLinearOneCycle) {
   } else {
     std::cout << "(unoptimized build: the unit-edge share is not checked, it needs the full cycle)\n";
   }
+}
+
+/// The largest distance from the midpoint of an edge of patch `patch`'s
+/// triangles to `g`'s surface, over edges with no corner end (corners stay
+/// where the input had them, off the surface).
+double largest_chord_deviation(const Tet_mesh_3& mesh, const Boundary_projector& g, int patch) {
+  double worst = 0.0;
+  for (Index t = 0; t < mesh.tet_capacity(); ++t) {
+    if (!mesh.is_tet_alive(t)) continue;
+    const auto tv = mesh.tet_vertices(t);
+    for (int i = 0; i < 4; ++i) {
+      if (mesh.face_patch(t, i) != patch) continue;
+      const auto& f = tet_face_vertices[i];
+      for (int k = 0; k < 3; ++k) {
+        const Index a = tv[f[k]], b = tv[f[(k + 1) % 3]];
+        if (mesh.vertex_class(a) == Vertex_class::corner || mesh.vertex_class(b) == Vertex_class::corner) continue;
+        const Vector_3 m = 0.5 * (mesh.point(a) + mesh.point(b));
+        worst = std::max(worst, (g.project(patch, m).point - m).norm());
+      }
+    }
+  }
+  return worst;
+}
+
+TEST(Adapt, GeometricSplitCheckBoundsTheChordDeviation) {
+  // The top of a unit cube (patch 6, z = 1) is bent onto a cylinder of radius
+  // 1 along x through the top's edges y = 0 and y = 1. The metric is coarse
+  // (size 0.6): it alone leaves chords far off the cylinder. With hausd, every
+  // boundary edge of the top is within hausd of it (edges at the cube's
+  // corners aside: the corners stay where they are).
+  const double r = 1.0, z0 = 1.0 - std::sqrt(r * r - 0.25);
+  Analytic_geometry_3 cylinder;
+  cylinder.assign(6, Analytic_surface_3::cylinder(Vector_3(0, 0.5, z0), Vector_3(1, 0, 0), r));
+  const Boundary_projector g(cylinder);
+  const Analytic_metric_field field([](const Vector_3&) { return Metric_3::isotropic(0.6); });
+  const double hausd = 0.004;
+  double deviation[2];
+  std::size_t vertices[2];
+  for (int run = 0; run < 2; ++run) {
+    Tet_mesh_3 mesh(make_grid({.n = 3}));
+    Adapt_parameters p;
+    p.geometry = &g;
+    p.hausd = run == 0 ? 0.0 : hausd;
+    adapt(mesh, field, p);
+    EXPECT_TRUE(valid_by_oracle(mesh.to_mesh_data())) << "run " << run;
+    deviation[run] = largest_chord_deviation(mesh, g, 6);
+    vertices[run] = mesh.number_of_vertices();
+  }
+  EXPECT_GT(deviation[0], 2.0 * hausd);  // the metric alone does not resolve the bend
+  EXPECT_LE(deviation[1], hausd);
+  EXPECT_GT(vertices[1], vertices[0]);
+  EXPECT_THROW(
+      [&] {
+        Tet_mesh_3 mesh(make_grid({.n = 2}));
+        adapt(mesh, field, {.hausd = -1.0});
+      }(),
+      Error);
 }
 
 TEST(Adapt, RefusesBadParameters) {

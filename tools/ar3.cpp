@@ -815,6 +815,7 @@ int run_adapt(const Arguments& a) {
     } else {
       surface_field.emplace(ar3::Background_metric_field(input, std::move(sm)).located());
     }
+    if (geometry) p.hausd = surface_report.hausdorff;  // the engine's geometric split check (adapt.h)
   }
   // The input's boundary triangles, curved by their vertex normals: curved
   // patches without a true geometry are smoothed on that surface (it never

@@ -75,6 +75,13 @@ struct Adapt_parameters {
   /// Null: such vertices do not move. Must outlive adapt().
   const Boundary_projector* initial_surface = nullptr;
   bool keep_boundary = false;  ///< leave boundary vertices, edges and faces untouched (--nosurf)
+  /// With a `geometry`: the geometric check of boundary edges (as a Hausdorff
+  /// tolerance). A boundary edge on one patch whose midpoint lies farther than
+  /// this from the patch's geometry is split, whatever its metric length, and
+  /// a collapse that would make such an edge is refused: a curvature peak
+  /// narrower than the edges (a metric known at vertices cannot see it) is
+  /// resolved. 0: no check (ar3 adapt: --hausd EPS with --geometry).
+  double hausd = 0.0;
   /// Frozen boundary patches (sorted ids): their faces and the faces' vertices
   /// come out bit-identical (never moved, removed, split, collapsed or swapped;
   /// no projection). Interior edges between frozen vertices may still be split
@@ -309,7 +316,7 @@ void quality_summary(Context& ctx, double& worst, double& mean) {
 /// has no work. One object per adapt() call (no hidden global state).
 class Change_clock {
  public:
-  enum Phase { collapse, split, swap, smooth, phases };
+  enum Phase { collapse, split, swap, smooth, hausd, phases };
   void reset(std::size_t vertices) {
     changed_.assign(vertices, 0);
     rebuilt_.assign(vertices, 0);
@@ -402,13 +409,54 @@ template <class Context>
 std::size_t split_long_edges(Context& ctx, Cavity& cavity, std::vector<Edge_work>& edges, Change_clock& clock,
                              const Size_options& o = {}) {
   const std::uint32_t since = clock.start(Change_clock::split);
+  auto& mesh = ctx.mesh();
   std::vector<Edge_work> work;
   for (const Edge_work& e : edges)
     if (e.length > unit_length_max && (clock.changed_since(e.a, since) || clock.changed_since(e.b, since)))
       work.push_back(e);
+  // The geometric check (Adapt_parameters::hausd): boundary edges changed
+  // since it last ran whose midpoint is too far from the geometry, split too.
+  if (ctx.hausd() > 0.0 && ctx.geometry() && !ctx.keep_boundary()) {
+    const std::uint32_t since_h = clock.start(Change_clock::hausd);
+    for (const Edge_work& e : edges) {
+      if (e.length > unit_length_max || mesh.vertex_class(e.a) == Vertex_class::interior ||
+          mesh.vertex_class(e.b) == Vertex_class::interior)
+        continue;
+      if (!clock.changed_since(e.a, since_h) && !clock.changed_since(e.b, since_h)) continue;
+      if (!mesh.is_vertex_alive(e.a) || !mesh.is_vertex_alive(e.b)) continue;
+      // Ends on the surface: the midpoint is within half the chord of it.
+      if (!((mesh.point(e.a) - mesh.point(e.b)).norm() > 2.0 * ctx.hausd())) continue;
+      mesh.shell(e.a, e.b, ctx.shell, e.tet);
+      if (ctx.shell.empty()) continue;
+      if (surface_edge_deviation(ctx, e.a, e.b) > ctx.hausd()) work.push_back(e);
+    }
+    // Boundary triangles whose centroid is too far: their longest edge.
+    for (Index t = 0; t < mesh.tet_capacity(); ++t) {
+      if (!mesh.is_tet_alive(t)) continue;
+      const auto tv = mesh.tet_vertices(t);
+      for (int i = 0; i < 4; ++i) {
+        const int patch = mesh.face_patch(t, i);
+        if (patch == no_patch) continue;
+        const auto& f = tet_face_vertices[i];
+        const Index u[3] = {tv[f[0]], tv[f[1]], tv[f[2]]};
+        if (!clock.changed_since(u[0], since_h) && !clock.changed_since(u[1], since_h) &&
+            !clock.changed_since(u[2], since_h))
+          continue;
+        int longest = 0;
+        double l2 = 0.0;
+        for (int k = 0; k < 3; ++k)
+          if (const double d = (mesh.point(u[k]) - mesh.point(u[(k + 1) % 3])).squaredNorm(); d > l2) l2 = d, longest = k;
+        if (!(l2 > 4.0 * ctx.hausd() * ctx.hausd())) continue;
+        const Vector_3 c = (mesh.point(u[0]) + mesh.point(u[1]) + mesh.point(u[2])) / 3.0;
+        if (chord_deviation(ctx, patch, c, c) <= ctx.hausd()) continue;
+        const Index a = u[longest], b = u[(longest + 1) % 3];
+        const double l = ctx.edge_length(a, b);
+        if (l <= unit_length_max) work.push_back({l, std::min(a, b), std::max(a, b), t});
+      }
+    }
+  }
   std::sort(work.begin(), work.end(), [](const Edge_work& x, const Edge_work& y) { return x.length > y.length; });
   std::size_t done = 0;
-  auto& mesh = ctx.mesh();
   for (const Edge_work& e : work) {
     if (!mesh.is_vertex_alive(e.a) || !mesh.is_vertex_alive(e.b)) continue;
     const Split_options opt{.min_new_length = e.length > o.far_length ? 0.0 : o.split_min_length};
@@ -624,6 +672,7 @@ Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
   ctx.set_geometry(p.geometry);
   ctx.set_initial_surface(p.initial_surface);
   ctx.set_keep_boundary(p.keep_boundary);
+  ctx.set_hausd(p.hausd);
   if (!std::is_sorted(p.frozen_patches.begin(), p.frozen_patches.end()))
     throw Error("adapt: frozen_patches must be sorted");
   ctx.freeze_patches(p.frozen_patches);
@@ -793,6 +842,7 @@ template <Remeshable_mesh_3 Mesh, Metric_field_3 Field>
 Adapt_report adapt(Mesh& mesh, const Field& field, const Adapt_parameters& p = {}, const Adapt_callbacks& cb = {},
                    std::vector<Metric_3>* final_metrics = nullptr, std::vector<Vertex_field>* vertex_fields = nullptr) {
   if (p.max_passes < 0 || p.optimization_passes < 0) throw Error("adapt: pass counts must be >= 0");
+  if (!(p.hausd >= 0.0)) throw Error("adapt: hausd must be >= 0, got " + std::to_string(p.hausd));
   if (p.relative_tolerance < 1.0)
     throw Error("adapt: relative quality tolerance must be >= 1, got " + std::to_string(p.relative_tolerance));
   if (p.absolute_tolerance < 0.0 || p.absolute_tolerance >= 1.0)

@@ -276,6 +276,31 @@ inline Vector_3 ridge_tangent(const Vector_3& v, const Vector_3& w, const std::o
   return Vector_3::Zero();
 }
 
+/// Distance from the midpoint of the segment (x, y) to the true geometry of
+/// `patch` (0 when there is none, or the projection is ambiguous).
+template <class Context>
+double chord_deviation(const Context& ctx, int patch, const Vector_3& x, const Vector_3& y) {
+  const Boundary_projector* g = ctx.geometry();
+  if (!g || patch == no_patch || !g->has_patch(patch)) return 0.0;
+  const Vector_3 m = 0.5 * (x + y);
+  const Surface_projection q = g->project(patch, m);
+  if (q.ambiguous || !q.point.allFinite()) return 0.0;
+  return (q.point - m).norm();
+}
+
+/// The geometric split check (Adapt_parameters::hausd): the distance from the
+/// midpoint of boundary edge (a, b) to its patch's true geometry, when the
+/// edge lies on one patch that has one (else 0). ctx.shell must hold the
+/// shell of (a, b). A curvature peak narrower than the edges is invisible to
+/// a metric known at vertices; this sees it.
+template <class Context>
+double surface_edge_deviation(const Context& ctx, Index a, Index b) {
+  const auto& mesh = ctx.mesh();
+  std::array<int, 2> patches{no_patch, no_patch};
+  if (edge_patches(mesh, ctx.shell, a, b, patches) != 1) return 0.0;
+  return chord_deviation(ctx, patches[0], mesh.point(a), mesh.point(b));
+}
+
 }  // namespace Anisotropic_remeshing_3
 
 #endif

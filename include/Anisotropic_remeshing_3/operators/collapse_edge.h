@@ -199,6 +199,25 @@ bool collapse_edge(Context& ctx, Cavity& cavity, Index a, Index b, const Collaps
     if (!std::binary_search(link_b.begin(), link_b.end(), w) && ctx.edge_length(b, w) > opt.max_new_length)
       return ++ctx.counts().rejected, false;
   if (!ctx.acceptance().accepts(q_old, q_new)) return ++ctx.counts().rejected, false;
+  // The geometric check (Adapt_parameters::hausd): no new boundary edge whose
+  // midpoint is farther than hausd from its patch's geometry (what a split
+  // made for it is not collapsed back).
+  if (ctx.hausd() > 0.0 && ctx.geometry() && mesh.vertex_class(a) != Vertex_class::interior)
+    for (const New_tet& nt : created)
+      for (int i = 0; i < 4; ++i) {
+        if (nt.patch[i] == no_patch) continue;
+        const auto& f = tet_face_vertices[i];
+        int ib = -1;
+        for (int k = 0; k < 3; ++k)
+          if (nt.vertices[f[k]] == b) ib = k;
+        if (ib < 0) continue;  // a face without b did not change
+        for (int k = 0; k < 3; ++k) {
+          const Index w = nt.vertices[f[k]];
+          if (k == ib || std::binary_search(link_b.begin(), link_b.end(), w)) continue;  // an edge b-w already there
+          if (chord_deviation(ctx, nt.patch[i], mesh.point(b), mesh.point(w)) > ctx.hausd())
+            return ++ctx.counts().rejected, false;
+        }
+      }
   if (!cavity.plan(mesh, ctx.ball, created, {a, b})) return ++ctx.counts().rejected, false;
   cavity.commit(mesh);
   // Ridges through a now go through b.

@@ -76,6 +76,10 @@ class Remeshing_context {
   /// vertices moved on curved patches without a true geometry are projected.
   const Boundary_projector* initial_surface() const { return initial_surface_; }
   void set_initial_surface(const Boundary_projector* g) { initial_surface_ = g; }
+  /// The largest distance allowed between a boundary edge's midpoint and its
+  /// patch's true geometry (Adapt_parameters::hausd; 0: not checked).
+  double hausd() const { return hausd_; }
+  void set_hausd(double h) { hausd_ = h; }
   /// When set, boundary vertices, edges and faces are not touched (--nosurf).
   bool keep_boundary() const { return keep_boundary_; }
   void set_keep_boundary(bool k) { keep_boundary_ = k; }
@@ -286,6 +290,7 @@ class Remeshing_context {
   const Boundary_projector* geometry_ = nullptr;
   const Boundary_projector* initial_surface_ = nullptr;
   bool keep_boundary_ = false;
+  double hausd_ = 0.0;
   std::vector<std::uint8_t> frozen_;
   bool any_frozen_ = false;
   // tet_quality's cache (stamped meshes): the value, and the mesh's clock when it was computed (0: none).
