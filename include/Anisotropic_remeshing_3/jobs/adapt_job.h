@@ -269,6 +269,7 @@ inline Job_metric_field make_metric_field(Adapt_job& job, const Mesh_data& input
     } else {
       parts.surface.emplace(Background_metric_field(input, std::move(sm)).located());
     }
+    if (geometry) p.hausd = report.hausdorff;  // the engine's geometric split check (adapt.h)
     text << "surface metric: Hausdorff tolerance " << report.hausdorff << " (input surface deviation "
          << report.input_deviation << "), " << report.surface_vertices << " boundary vertices, hmin " << surface_hmin
          << ", hmax " << (std::isfinite(p.hmax) ? p.hmax : 0.1 * diagonal) << ", hgrad " << p.hgrad << "\n";
