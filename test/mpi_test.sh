@@ -135,7 +135,9 @@ AR3_MPI_FAIL_RANK=1 run fail-rank1 nonzero "$mpiexec" -np 2 -x AR3_MPI_FAIL_RANK
 grep -q "rank 1 of 2: error: a failure asked for by the test hook" fail-rank1.log || { cat fail-rank1.log; fail "no message from rank 1"; }
 printf 'MeshVersionFormatted 2\nDimension 3\nVertices\n2\n0 0 0 0\n' > bad.mesh
 run bad-input nonzero "$mpiexec" -np 2 "$mpi" adapt bad.mesh "${metric[@]}" -o failed.mesh
-grep -q "rank 0 of 2: error: .*bad.mesh" bad-input.log || { cat bad-input.log; fail "no message naming bad.mesh"; }
+# The rank's line and mpirun's MPI_Abort banner come through different pipes: look for each part.
+grep -q "rank 0 of 2: error: " bad-input.log && grep -q "bad.mesh:6: vertex 2 of 2: expected its x coordinate" bad-input.log ||
+  { cat bad-input.log; fail "no message naming bad.mesh"; }
 run usage nonzero "$mpiexec" -np 2 "$mpi" adapt cube.mesh -o failed.mesh
 grep -q "give a metric" usage.log || { cat usage.log; fail "no usage message"; }
 ls failed* *.tmp.* 2>/dev/null && fail "a failed run left an output file"

@@ -9,6 +9,7 @@
 
 #include <charconv>
 #include <cstdlib>
+#include <cstdio>
 #include <iostream>
 #include <string>
 
@@ -128,7 +129,12 @@ int main(int argc, char** argv) {
     if (rank == 0) std::cerr << "ar3-mpi: " << e.message << "\n" << usage;
     status = 2;
   } catch (const std::exception& e) {
-    std::cerr << "ar3-mpi: rank " << rank << " of " << ranks << ": error: " << e.what() << std::endl;
+    // One write of the whole line: mpirun forwards each write of a rank as it
+    // comes, and its own MPI_Abort banner could otherwise split the line.
+    const std::string line =
+        "ar3-mpi: rank " + std::to_string(rank) + " of " + std::to_string(ranks) + ": error: " + e.what() + "\n";
+    std::fwrite(line.data(), 1, line.size(), stderr);
+    std::fflush(stderr);
     MPI_Abort(MPI_COMM_WORLD, 1);  // the other ranks may be waiting on this one: stop them all
   }
   MPI_Finalize();
