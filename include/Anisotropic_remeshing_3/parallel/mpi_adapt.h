@@ -118,11 +118,8 @@ class Byte_reader {
   std::size_t at_ = 0;
 };
 
-/// A Tet_mesh_3 as records: its tables (to_mesh_data), then the exact vertex
-/// classes and feature edges it has (extract_part sets some by hand), so the
-/// mesh read back is the same mesh. `old_to_new` gets the map of to_mesh_data.
-inline void put_mesh(Byte_writer& w, const Tet_mesh_3& m, std::vector<Index>& old_to_new) {
-  const Mesh_data d = m.to_mesh_data(&old_to_new);
+/// Mesh_data records (a piece of the output, or the tables of a part) to and from bytes.
+inline void put_mesh_data(Byte_writer& w, const Mesh_data& d) {
   w.put_vector(d.points);
   w.put_vector(d.point_refs);
   w.put_vector(d.tetrahedra);
@@ -133,6 +130,28 @@ inline void put_mesh(Byte_writer& w, const Tet_mesh_3& m, std::vector<Index>& ol
   w.put_vector(d.edge_refs);
   w.put_vector(d.ridges);
   w.put_vector(d.corners);
+}
+inline Mesh_data get_mesh_data(Byte_reader& r) {
+  Mesh_data d;
+  d.points = r.get_vector<std::array<double, 3>>();
+  d.point_refs = r.get_vector<int>();
+  d.tetrahedra = r.get_vector<std::array<Index, 4>>();
+  d.tetrahedron_refs = r.get_vector<int>();
+  d.triangles = r.get_vector<std::array<Index, 3>>();
+  d.triangle_refs = r.get_vector<int>();
+  d.edges = r.get_vector<std::array<Index, 2>>();
+  d.edge_refs = r.get_vector<int>();
+  d.ridges = r.get_vector<Index>();
+  d.corners = r.get_vector<Index>();
+  return d;
+}
+
+/// A Tet_mesh_3 as records: its tables (to_mesh_data), then the exact vertex
+/// classes and feature edges it has (extract_part sets some by hand), so the
+/// mesh read back is the same mesh. `old_to_new` gets the map of to_mesh_data.
+inline void put_mesh(Byte_writer& w, const Tet_mesh_3& m, std::vector<Index>& old_to_new) {
+  const Mesh_data d = m.to_mesh_data(&old_to_new);
+  put_mesh_data(w, d);
   std::vector<std::uint8_t> classes(d.points.size(), 0);
   for (Index v = 0; v < old_to_new.size(); ++v)
     if (old_to_new[v] != invalid_index) classes[old_to_new[v]] = std::uint8_t(m.vertex_class(v));
@@ -148,17 +167,7 @@ inline void put_mesh(Byte_writer& w, const Tet_mesh_3& m, std::vector<Index>& ol
 }
 
 inline void get_mesh(Byte_reader& r, Tet_mesh_3& m) {
-  Mesh_data d;
-  d.points = r.get_vector<std::array<double, 3>>();
-  d.point_refs = r.get_vector<int>();
-  d.tetrahedra = r.get_vector<std::array<Index, 4>>();
-  d.tetrahedron_refs = r.get_vector<int>();
-  d.triangles = r.get_vector<std::array<Index, 3>>();
-  d.triangle_refs = r.get_vector<int>();
-  d.edges = r.get_vector<std::array<Index, 2>>();
-  d.edge_refs = r.get_vector<int>();
-  d.ridges = r.get_vector<Index>();
-  d.corners = r.get_vector<Index>();
+  const Mesh_data d = get_mesh_data(r);
   const std::vector<std::uint8_t> classes = r.get_vector<std::uint8_t>();
   const std::vector<std::pair<std::uint64_t, int>> features = r.get_pairs<std::uint64_t, int>();
   m.assign(d);
@@ -450,33 +459,6 @@ inline Mesh_data boundary_surface(const Mesh_data& mesh) {
   return s;
 }
 
-/// Mesh_data records (a piece of the output) to and from bytes.
-inline void put_mesh_data(Byte_writer& w, const Mesh_data& d) {
-  w.put_vector(d.points);
-  w.put_vector(d.point_refs);
-  w.put_vector(d.tetrahedra);
-  w.put_vector(d.tetrahedron_refs);
-  w.put_vector(d.triangles);
-  w.put_vector(d.triangle_refs);
-  w.put_vector(d.edges);
-  w.put_vector(d.edge_refs);
-  w.put_vector(d.ridges);
-  w.put_vector(d.corners);
-}
-inline Mesh_data get_mesh_data(Byte_reader& r) {
-  Mesh_data d;
-  d.points = r.get_vector<std::array<double, 3>>();
-  d.point_refs = r.get_vector<int>();
-  d.tetrahedra = r.get_vector<std::array<Index, 4>>();
-  d.tetrahedron_refs = r.get_vector<int>();
-  d.triangles = r.get_vector<std::array<Index, 3>>();
-  d.triangle_refs = r.get_vector<int>();
-  d.edges = r.get_vector<std::array<Index, 2>>();
-  d.edge_refs = r.get_vector<int>();
-  d.ridges = r.get_vector<Index>();
-  d.corners = r.get_vector<Index>();
-  return d;
-}
 
 /// One rank's piece of the output: its tets (the faces it shares with another
 /// rank as triangles of ref part_interface_patch) and, per vertex, its
