@@ -28,11 +28,19 @@ case "${1:-}" in
     # the sanitizers' documentation advises. Assertions stay on (Debug).
     compiler=g++
     command -v clang++ >/dev/null && compiler=clang++
-    cmake_options=(-DCMAKE_BUILD_TYPE=Debug -DAR3_SANITIZE=ON -DCMAKE_CXX_COMPILER="$compiler"
+    # Line tables only (GCC: -g1): the sanitizers' reports still name file and
+    # line of every frame; full debug info made the objects twice as large and
+    # the compiles about 12 % longer (doc/building.md). For a debugger, build
+    # with -DCMAKE_CXX_FLAGS_DEBUG=-g.
+    debug_flags=-g1
+    [[ "$compiler" == clang++ ]] && debug_flags=-gline-tables-only
+    cmake_options=(-DCMAKE_BUILD_TYPE=Debug -DAR3_SANITIZE=ON -DCMAKE_CXX_COMPILER="$compiler" -DCMAKE_CXX_FLAGS_DEBUG="$debug_flags"
                    -DCGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE=TRUE
-                   # The examples are built and run by the Release pass; the
-                   # sanitizer pass runs every unit test and every script test.
-                   -DAR3_BUILD_EXAMPLES=OFF)
+                   # The examples, ar3-mpi (mpi_test) and the two tests that
+                   # build programs with the compiler (concepts_compile_fail,
+                   # package_config_test) run in the Release pass only; the
+                   # sanitizer pass runs every other unit and script test.
+                   -DAR3_BUILD_EXAMPLES=OFF -DAR3_WITH_MPI=OFF)
     # Report every sanitizer finding with a stack and fail the test on it.
     export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:halt_on_error=1}
     export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}

@@ -106,6 +106,11 @@ file(GLOB AR3_SCRIPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.
 if(NOT AR3_HAVE_MPI OR NOT TARGET ar3-mpi)
   list(FILTER AR3_SCRIPT_TESTS EXCLUDE REGEX "/mpi_test\\.sh$")  # ar3-mpi is built with MPI only
 endif()
+if(AR3_SANITIZE)
+  # It builds a consumer project with the installed package: a check of the
+  # package's CMake files, run by the Release pass (as concepts_compile_fail).
+  list(FILTER AR3_SCRIPT_TESTS EXCLUDE REGEX "/package_config_test\\.sh$")
+endif()
 foreach(script ${AR3_SCRIPT_TESTS})
   get_filename_component(name ${script} NAME_WE)
   set(parts all)
@@ -141,13 +146,17 @@ endif()
 
 # Compile-time concept check: a call of adapt() with a broken mesh type must
 # fail to compile with Remeshable_mesh_3 in the first error line. Named
-# *_compile_fail.sh so the *_test.sh loop above does not pick it up.
-get_target_property(AR3_EIGEN_INCLUDES Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
-set(AR3_COMPILE_FAIL_INCLUDES)
-foreach(dir ${AR3_EIGEN_INCLUDES} ${CGAL_INCLUDE_DIRS})
-  list(APPEND AR3_COMPILE_FAIL_INCLUDES "-I${dir}")
-endforeach()
-add_test(NAME concepts_compile_fail
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/concepts_compile_fail.sh ${CMAKE_CXX_COMPILER} ${PROJECT_SOURCE_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/concepts_compile_fail.work ${AR3_COMPILE_FAIL_INCLUDES})
-set_tests_properties(concepts_compile_fail PROPERTIES TIMEOUT 300 LABELS "script")
+# *_compile_fail.sh so the *_test.sh loop above does not pick it up. A check
+# of compile errors, not of running code: the Release pass runs it (GCC), the
+# sanitizer pass (clang) leaves it out, to keep CI's time.
+if(NOT AR3_SANITIZE)
+  get_target_property(AR3_EIGEN_INCLUDES Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  set(AR3_COMPILE_FAIL_INCLUDES)
+  foreach(dir ${AR3_EIGEN_INCLUDES} ${CGAL_INCLUDE_DIRS})
+    list(APPEND AR3_COMPILE_FAIL_INCLUDES "-I${dir}")
+  endforeach()
+  add_test(NAME concepts_compile_fail
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/concepts_compile_fail.sh ${CMAKE_CXX_COMPILER} ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/concepts_compile_fail.work ${AR3_COMPILE_FAIL_INCLUDES})
+  set_tests_properties(concepts_compile_fail PROPERTIES TIMEOUT 300 LABELS "script")
+endif()
