@@ -39,7 +39,8 @@
 
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/io/atomic_file.h>
-#include <Anisotropic_remeshing_3/io/medit.h>  // check_writable, ref_or_zero
+#include <Anisotropic_remeshing_3/io/mesh_checks.h>  // check_writable, ref_or_zero
+#include <Anisotropic_remeshing_3/io/scanners.h>     // read_file_bytes, scanners, number, quote_token
 #include <Anisotropic_remeshing_3/io/patch_names.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
 

@@ -25,13 +25,14 @@
 // increasing order, tagged with the patch name or else its number.
 //
 // SU2 ships its reader inside the solver, not as a library, and Debian has
-// none: this is written here, on the scanner of medit.h.
+// none: this is written here, on the scanner of io/scanners.h.
 #ifndef ANISOTROPIC_REMESHING_3_IO_SU2_H
 #define ANISOTROPIC_REMESHING_3_IO_SU2_H
 
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/io/atomic_file.h>
-#include <Anisotropic_remeshing_3/io/medit.h>  // scanners, checks
+#include <Anisotropic_remeshing_3/io/mesh_checks.h>  // check_writable, ref_or_zero
+#include <Anisotropic_remeshing_3/io/scanners.h>     // read_file_bytes, scanners, number, quote_token
 #include <Anisotropic_remeshing_3/io/patch_names.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
 

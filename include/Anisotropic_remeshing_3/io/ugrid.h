@@ -25,13 +25,14 @@
 // patch without one, the patch number as the name of a patch without one.
 //
 // No Debian package has a UGRID library (AFLR's ug_io is not free
-// software), so this is written here, on the scanners of medit.h.
+// software), so this is written here, on the scanners of io/scanners.h.
 #ifndef ANISOTROPIC_REMESHING_3_IO_UGRID_H
 #define ANISOTROPIC_REMESHING_3_IO_UGRID_H
 
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/io/atomic_file.h>
-#include <Anisotropic_remeshing_3/io/medit.h>  // scanners, checks
+#include <Anisotropic_remeshing_3/io/mesh_checks.h>  // check_writable, ref_or_zero
+#include <Anisotropic_remeshing_3/io/scanners.h>     // read_file_bytes, scanners, number, quote_token
 #include <Anisotropic_remeshing_3/io/patch_names.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
 

@@ -32,7 +32,8 @@
 #define ANISOTROPIC_REMESHING_3_IO_VTU_READER_H
 
 #include <Anisotropic_remeshing_3/error.h>
-#include <Anisotropic_remeshing_3/io/medit.h>  // read_file_bytes, number, quote_token
+#include <Anisotropic_remeshing_3/io/mesh_checks.h>  // check_writable, ref_or_zero
+#include <Anisotropic_remeshing_3/io/scanners.h>     // read_file_bytes, scanners, number, quote_token
 #include <Anisotropic_remeshing_3/mesh_data.h>
 
 #ifdef AR3_HAVE_ZLIB
