@@ -1,4 +1,6 @@
-// Tests of concepts.h: which types model Remeshable_mesh_3 and Metric_field_3.
+// Tests of concepts.h: which types model Remeshable_mesh_3, its named
+// refinements (Cavity_vetoing_mesh_3, Cavity_observing_mesh_3,
+// Move_vetoing_mesh_3) and Metric_field_3.
 // A type missing one requirement is rejected (the compile-time error it gets
 // at a call of adapt() is tested by concepts_compile_fail.sh).
 #include <Anisotropic_remeshing_3/Tet_mesh_3.h>
@@ -46,6 +48,24 @@ static_assert(!ar3::Remeshable_mesh_3<int>);
 static_assert(ar3::Metric_field_3<ar3::Analytic_metric_field<ar3::Metric_3 (*)(const ar3::Vector_3&)>>);
 static_assert(ar3::Metric_field_3<ar3::Vertex_metric_field>);
 static_assert(!ar3::Metric_field_3<Field_without_interpolate>);
+// The named refinements for the optional members: the CGAL backend has all
+// three (its mesh is embedded in the triangulation's exterior), Tet_mesh_3 none.
+static_assert(ar3::Cavity_vetoing_mesh_3<ar3::Triangulation_3_mesh<Remeshing_tr>>);
+static_assert(ar3::Cavity_observing_mesh_3<ar3::Triangulation_3_mesh<Remeshing_tr>>);
+static_assert(ar3::Move_vetoing_mesh_3<ar3::Triangulation_3_mesh<Remeshing_tr>>);
+static_assert(!ar3::Cavity_vetoing_mesh_3<ar3::Tet_mesh_3>);
+static_assert(!ar3::Cavity_observing_mesh_3<ar3::Tet_mesh_3>);
+static_assert(!ar3::Move_vetoing_mesh_3<ar3::Tet_mesh_3>);
+/// A refinement's member on a type that is no Remeshable_mesh_3 does not make it one.
+struct Move_veto_only {
+  bool accepts_move(ar3::Index, const ar3::Vector_3&) const { return true; }
+};
+static_assert(!ar3::Move_vetoing_mesh_3<Move_veto_only>);
+/// The wrong result type (not convertible to bool) is not the refinement.
+struct Mesh_with_void_accepts_move : ar3::Tet_mesh_3 {
+  void accepts_move(ar3::Index, const ar3::Vector_3&) const {}
+};
+static_assert(!ar3::Move_vetoing_mesh_3<Mesh_with_void_accepts_move>);
 
 TEST(Concepts, ModelsAndNonModels) {
   EXPECT_TRUE(ar3::Remeshable_mesh_3<ar3::Tet_mesh_3>);
@@ -54,6 +74,9 @@ TEST(Concepts, ModelsAndNonModels) {
   EXPECT_FALSE(ar3::Remeshable_mesh_3<Mesh_without_shell>);
   EXPECT_FALSE(ar3::Remeshable_mesh_3<Mesh_without_compact>);
   EXPECT_FALSE(ar3::Metric_field_3<Field_without_interpolate>);
+  EXPECT_TRUE(ar3::Move_vetoing_mesh_3<ar3::Triangulation_3_mesh<Remeshing_tr>>);
+  EXPECT_FALSE(ar3::Move_vetoing_mesh_3<ar3::Tet_mesh_3>);
+  EXPECT_FALSE(ar3::Move_vetoing_mesh_3<Mesh_with_void_accepts_move>);
 }
 
 }  // namespace

@@ -1,9 +1,14 @@
 // Anisotropic_remeshing_3 — the C++20 concepts the algorithms are written against.
 //
-// A wrong type fails at the call with the concept's name in the first error
-// line. doc/concepts.md documents every requirement one by one. No model is
-// included here: the models (Tet_mesh_3.h, backends/) include this file and
-// check themselves against it.
+// Remeshable_mesh_3, its three named refinements for the optional members the
+// operators call when a model has them (Cavity_vetoing_mesh_3,
+// Cavity_observing_mesh_3, Move_vetoing_mesh_3), and Metric_field_3. A wrong
+// type fails at the call with the concept's name in the first error line.
+// doc/concepts.md documents every requirement one by one, with the models. No
+// model is included here, directly or not (this file includes only the shared
+// vocabulary, mesh_vocabulary.h): the models (Tet_mesh_3.h, backends/) include
+// this file and are checked against it. The concept of a surface geometry,
+// Surface_geometry_3, is in geometry/analytic_surface_3.h for now.
 #ifndef ANISOTROPIC_REMESHING_3_CONCEPTS_H
 #define ANISOTROPIC_REMESHING_3_CONCEPTS_H
 
@@ -14,9 +19,12 @@
 #include <concepts>
 #include <cstddef>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace Anisotropic_remeshing_3 {
+
+struct New_tet;  // a tet a cavity creates (operators/cavity.h)
 
 /// A tetrahedral mesh the operators can change in place.
 ///
@@ -64,6 +72,36 @@ concept Remeshable_mesh_3 = requires(M& m, const M& cm, Index v, Index t, int i,
   { cm.shell(v, v, out, t) };
   // renumbering between passes
   { m.compact() } -> std::convertible_to<std::vector<Index>>;
+};
+
+/// A Remeshable_mesh_3 that may refuse a cavity: `accepts_cavity(old_tets,
+/// new_tets, renamed)` is asked by Cavity::plan once the plan was found
+/// conforming in the domain (the tets removed, those that replace them
+/// (New_tet, operators/cavity.h), and the collapsed pair (a, b) or
+/// invalid_index twice); false refuses the operation, nothing being changed
+/// yet. For a mesh embedded in more than the domain (the CGAL backend keeps
+/// the cells outside it), which must follow a change of the domain boundary.
+template <class M>
+concept Cavity_vetoing_mesh_3 = Remeshable_mesh_3<M> && requires(const M& cm, std::span<const Index> old_tets,
+                                                                 std::span<const New_tet> new_tets,
+                                                                 std::pair<Index, Index> renamed) {
+  { cm.accepts_cavity(old_tets, new_tets, renamed) } -> std::convertible_to<bool>;
+};
+
+/// A Remeshable_mesh_3 told when a cavity is committed: `cavity_committed()`
+/// is called at the end of Cavity::commit, when the domain holds the new tets
+/// (the CGAL backend then updates the cells outside the domain).
+template <class M>
+concept Cavity_observing_mesh_3 = Remeshable_mesh_3<M> && requires(M& m) {
+  { m.cavity_committed() };
+};
+
+/// A Remeshable_mesh_3 that may refuse moving a vertex: `accepts_move(v, p)`
+/// is asked by the smoothing (and the boundary repair) before set_point(v, p);
+/// false refuses the move.
+template <class M>
+concept Move_vetoing_mesh_3 = Remeshable_mesh_3<M> && requires(const M& cm, Index v, const Vector_3& p) {
+  { cm.accepts_move(v, p) } -> std::convertible_to<bool>;
 };
 
 /// A metric field: the metric of each input vertex, and the metric at a new
