@@ -8,14 +8,15 @@
 //   plane crosses drawn as its exact polygon of intersection, coloured by its
 //   quality (or subdomain), with a colour bar.
 //
-// write_text_file() writes any of them (or JSON) atomically: a temporary file
-// renamed onto the target, as every output of the library.
+// write_text_file() (io/text_file.h, included here) writes any of them (or
+// JSON) atomically: a temporary file renamed onto the target, as every output
+// of the library.
 #ifndef ANISOTROPIC_REMESHING_3_PLOT_H
 #define ANISOTROPIC_REMESHING_3_PLOT_H
 
 #include <Anisotropic_remeshing_3/Metric_3.h>
 #include <Anisotropic_remeshing_3/error.h>
-#include <Anisotropic_remeshing_3/io/atomic_file.h>
+#include <Anisotropic_remeshing_3/io/text_file.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
 #include <Anisotropic_remeshing_3/statistics.h>
 #include <Anisotropic_remeshing_3/text_format.h>
@@ -34,14 +35,6 @@
 #include <vector>
 
 namespace Anisotropic_remeshing_3 {
-
-/// Writes `text` to `path` through a temporary file renamed onto it, so a
-/// reader never sees half a file and a failed write leaves the old one.
-inline void write_text_file(const std::string& path, const std::string& text) {
-  io::Atomic_output_file out(path);
-  out.put(text);
-  out.commit();
-}
 
 /// The coordinate axis a cutting plane is normal to.
 enum class Cut_axis { x = 0, y = 1, z = 2 };

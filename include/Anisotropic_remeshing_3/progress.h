@@ -1,5 +1,7 @@
-// Anisotropic_remeshing_3 — reporting an adaptation as it runs, and the
-// UGAWG adapt cycle that tools and benchmarks repeat.
+// Anisotropic_remeshing_3 — reporting an adaptation as it runs: progress
+// lines, phase times, the reports as JSON. (The UGAWG adapt cycle,
+// adapt_cycles(), is in adapt_cycles.h, which this header includes so that
+// its includers keep working.)
 //
 //   std::cout << pass_line_header() << '\n';
 //   Adapt_callbacks cb{.on_pass = [](const Pass_report& r) { std::cout << pass_line(r) << '\n'; }};
@@ -10,27 +12,20 @@
 // pass the splits, collapses, swaps and moves, the worst and mean quality,
 // the share of edges of unit length and the elapsed time, plus the size of
 // the mesh. Columns are fixed-width so a log reads as a table.
-//
-// The UGAWG protocol (adapt-benchmarks) alternates "evaluate the analytic
-// metric at the current vertices" and "adapt to it"; adapt() evaluates an
-// analytic field at the vertices itself, so a cycle is one call of adapt() on
-// the mesh the previous cycle produced.
 #ifndef ANISOTROPIC_REMESHING_3_PROGRESS_H
 #define ANISOTROPIC_REMESHING_3_PROGRESS_H
 
 #include <Anisotropic_remeshing_3/Metric_3.h>
 #include <Anisotropic_remeshing_3/adapt.h>
+#include <Anisotropic_remeshing_3/adapt_cycles.h>
 #include <Anisotropic_remeshing_3/concepts.h>
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
-#include <Anisotropic_remeshing_3/parallel/partitioned_adapt.h>
 #include <Anisotropic_remeshing_3/text_format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <functional>
-#include <type_traits>
 #include <span>
 #include <string>
 #include <vector>
@@ -185,38 +180,6 @@ inline std::string adapt_reports_json(std::span<const Adapt_report> reports, con
   std::string s = "[";
   for (std::size_t i = 0; i < reports.size(); ++i) s += (i ? ", " : "") + adapt_report_json(reports[i], indent);
   return s + "]";
-}
-
-/// Callbacks of adapt_cycles(): those of adapt(), told which cycle runs.
-struct Cycle_callbacks {
-  std::function<void(int cycle, const Pass_report&)> on_pass;
-  std::function<void(int cycle, int pass)> validator;  ///< throws on an invalid mesh
-  std::function<void(int cycle, const Adapt_report&)> on_cycle_end;
-};
-
-/// Runs `cycles` adapt() calls in a row on `mesh` (the UGAWG protocol): each
-/// cycle evaluates `field` at the vertices the previous one produced. Only
-/// fields that can be evaluated anywhere (analytic ones) gain from more than
-/// one cycle; a discrete field is defined on the input mesh only, so callers
-/// should run one cycle with it. `final_metrics`, when given, receives the
-/// vertex metrics of the last cycle; `vertex_fields` ride along every cycle.
-template <Remeshable_mesh_3 Mesh, Metric_field_3 Field>
-std::vector<Adapt_report> adapt_cycles(Mesh& mesh, const Field& field, const Adapt_parameters& p, int cycles,
-                                       const Cycle_callbacks& cb = {}, std::vector<Metric_3>* final_metrics = nullptr,
-                                       std::vector<Vertex_field>* vertex_fields = nullptr) {
-  if (cycles < 1) throw Error("adapt_cycles: the number of cycles must be >= 1, got " + std::to_string(cycles));
-  std::vector<Adapt_report> reports;
-  for (int c = 1; c <= cycles; ++c) {
-    Adapt_callbacks acb;
-    if (cb.on_pass) acb.on_pass = [&](const Pass_report& r) { cb.on_pass(c, r); };
-    if (cb.validator) acb.validator = [&](int pass) { cb.validator(c, pass); };
-    if constexpr (std::is_same_v<Mesh, Tet_mesh_3>)  // parts on threads when the mesh is large (parts = 1: serial)
-      reports.push_back(adapt_partitioned(mesh, field, p, acb, c == cycles ? final_metrics : nullptr, vertex_fields));
-    else
-      reports.push_back(adapt(mesh, field, p, acb, c == cycles ? final_metrics : nullptr, vertex_fields));
-    if (cb.on_cycle_end) cb.on_cycle_end(c, reports.back());
-  }
-  return reports;
 }
 
 }  // namespace Anisotropic_remeshing_3

@@ -1,5 +1,5 @@
 // Anisotropic_remeshing_3 — mesh statistics in a metric, as the UGAWG
-// benchmarks report them (adapt-benchmarks MEASURES.md), so the numbers
+// benchmarks report them (the measures of the UGAWG adapt-benchmarks), so the numbers
 // compare with published results of refine, Omega_h, mmg, EPIC, Feflo.a:
 //
 // - edge length: the end lengths l_a = √(eᵀM_a e), l_b = √(eᵀM_b e) combined
@@ -35,7 +35,7 @@ namespace Anisotropic_remeshing_3 {
 
 /// The UGAWG edge length from the two end lengths: (l_a − l_b)/ln(l_a/l_b)
 /// when |l_a − l_b| > 1e-3, else (l_a + l_b)/2. The tolerance is absolute, as
-/// in MEASURES.md and Omega_h (edge_length_from_ends of Metric_3.h uses a
+/// in the UGAWG measures and Omega_h (edge_length_from_ends of Metric_3.h uses a
 /// relative one); the two agree to ~1e-7 relative on unit-range edges.
 /// A zero end length (degenerate metric or edge) takes the mean.
 inline double ugawg_edge_length(double la, double lb) {
