@@ -4,6 +4,9 @@
 // and one split, collapse, edge removal and smoothing move on a jittered grid
 // (10³ cubes) with the analytic UGAWG linear metric. The operators change the
 // mesh, so each of their iterations works on a fresh copy (copy time excluded).
+// With OpenCASCADE (AR3_HAVE_OCCT): a CAD projection onto a face of each kind
+// (Cad_model_3::project_on_face), points near the face in a random order and,
+// for the B-spline face (the warm-started search), along a walk.
 #include <Anisotropic_remeshing_3/Tet_mesh_3.h>
 #include <Anisotropic_remeshing_3/adapt.h>
 #include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
@@ -14,6 +17,13 @@
 #include <type_traits>
 
 #include "test_meshes.h"
+
+#ifdef AR3_HAVE_OCCT
+#include <Anisotropic_remeshing_3/geometry/cad_geometry_3.h>
+
+#include <BRepPrimAPI_MakeSphere.hxx>
+#include <BRepPrimAPI_MakeTorus.hxx>
+#endif
 
 namespace {
 using namespace Anisotropic_remeshing_3;
@@ -131,6 +141,85 @@ void BM_smooth_vertex(benchmark::State& state) {
   });
 }
 BENCHMARK(BM_smooth_vertex);
+
+#ifdef AR3_HAVE_OCCT
+// One face of each kind: (model, face). From the repository's models where
+// they have one (trimmed faces: the trim polygon works), else primitives.
+struct Cad_face {
+  std::shared_ptr<const Cad_model_3> model;
+  int face = 0;
+};
+Cad_face cad_face(const std::string& kind) {
+  static const std::string data = AR3_DATA_DIR;
+  static const auto cube_cylinder = std::make_shared<const Cad_model_3>(Cad_model_3::read(data + "/cube-cylinder.step"));
+  static const auto cone = std::make_shared<const Cad_model_3>(Cad_model_3::read(data + "/cone-cone.step"));
+  static const auto wing = std::make_shared<const Cad_model_3>(Cad_model_3::read(data + "/wing-in-box.step"));
+  static const auto sphere = std::make_shared<const Cad_model_3>(BRepPrimAPI_MakeSphere(1.0).Shape(), "sphere");
+  static const auto torus = std::make_shared<const Cad_model_3>(BRepPrimAPI_MakeTorus(1.0, 0.3).Shape(), "torus");
+  for (const auto& m : {cube_cylinder, cone, wing, sphere, torus})
+    for (int f = 1; f <= m->face_count(); ++f) {
+      if (m->face_kind(f) != kind) continue;
+      // A plane trimmed by a curve, not a rectangle: the one with a circle edge.
+      bool curved = false;
+      for (int e : m->face_edges(f)) curved = curved || m->edge_kind(e) == "circle";
+      if (kind == "plane" && !curved) continue;
+      return {m, f};
+    }
+  throw Error("micro_benchmarks: no " + kind + " face");
+}
+// 1024 points within 1 % of the model's diagonal of face points, the face's
+// (u, v) box widened by 10 % (some outside the trim: the boundary search);
+// `walk`: successive points 1 % of the box apart, as the engine projects.
+std::vector<Vector_3> cad_points(const Cad_face& c, bool walk) {
+  std::mt19937 rng(5);
+  const auto b = c.model->face_uv_bounds(c.face);
+  const double du = b[1] - b[0], dv = b[3] - b[2];
+  std::uniform_real_distribution<double> unit(0.0, 1.0), off(-1.0, 1.0);
+  std::vector<Vector_3> p;
+  double u = b[0] + 0.5 * du, v = b[2] + 0.5 * dv;
+  for (int k = 0; k < 1024; ++k) {
+    if (walk) {
+      u = std::clamp(u + 0.01 * du * off(rng), b[0] - 0.1 * du, b[1] + 0.1 * du);
+      v = std::clamp(v + 0.01 * dv * off(rng), b[2] - 0.1 * dv, b[3] + 0.1 * dv);
+    } else {
+      u = b[0] - 0.1 * du + 1.2 * du * unit(rng), v = b[2] - 0.1 * dv + 1.2 * dv * unit(rng);
+    }
+    p.push_back(c.model->face_point(c.face, u, v) + 0.01 * c.model->diagonal() * Vector_3(off(rng), off(rng), off(rng)));
+  }
+  return p;
+}
+void BM_cad_project_on_face(benchmark::State& state, const std::string& kind, bool walk) {
+  const Cad_face c = cad_face(kind);
+  const std::vector<Vector_3> p = cad_points(c, walk);
+  std::size_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(c.model->project_on_face(c.face, p[k++ % p.size()]));
+}
+BENCHMARK_CAPTURE(BM_cad_project_on_face, plane, std::string("plane"), false);
+BENCHMARK_CAPTURE(BM_cad_project_on_face, cylinder, std::string("cylinder"), false);
+BENCHMARK_CAPTURE(BM_cad_project_on_face, cone, std::string("cone"), false);
+BENCHMARK_CAPTURE(BM_cad_project_on_face, sphere, std::string("sphere"), false);
+BENCHMARK_CAPTURE(BM_cad_project_on_face, torus, std::string("torus"), false);
+BENCHMARK_CAPTURE(BM_cad_project_on_face, bspline, std::string("bspline"), false);
+BENCHMARK_CAPTURE(BM_cad_project_on_face, bspline_walk, std::string("bspline"), true);
+
+// The closed-form projection onto a line and a circle edge.
+void BM_cad_project_on_edge(benchmark::State& state, const std::string& kind) {
+  const Cad_face c = cad_face("plane");
+  int edge = 0;
+  for (int e : c.model->face_edges(c.face))
+    if (c.model->edge_kind(e) == kind) edge = e;
+  if (edge == 0) throw Error("micro_benchmarks: no " + kind + " edge");
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> off(-1.0, 1.0);
+  std::vector<Vector_3> p;
+  const Vector_3 a = c.model->vertex_point(c.model->edge_vertices(edge)[0]);
+  for (int k = 0; k < 1024; ++k) p.push_back(a + 0.2 * c.model->diagonal() * Vector_3(off(rng), off(rng), off(rng)));
+  std::size_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(c.model->project_on_edge(edge, p[k++ % p.size()]));
+}
+BENCHMARK_CAPTURE(BM_cad_project_on_edge, line, std::string("line"));
+BENCHMARK_CAPTURE(BM_cad_project_on_edge, circle, std::string("circle"));
+#endif
 
 }  // namespace
 

@@ -9,7 +9,8 @@
 //     vertices numbered as OpenCASCADE's TopExp::MapShapes does; projections
 //     onto faces (closed forms for the elementary surfaces, a warm-started
 //     local search otherwise; trimmed by the face's trim polygon), edges and
-//     vertices; principal curvatures;
+//     vertices; principal curvatures (geometry/cad_curve_projection.h: the
+//     closest point of an edge's curve, in closed form for lines and circles);
 //   - geometry/cad_association.h: the association of a mesh's boundary
 //     patches, ridges and corners with the model's faces, edges and vertices
 //     by distance (Cad_geometry_3, a model of Surface_geometry_3);

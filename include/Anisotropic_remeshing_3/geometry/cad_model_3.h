@@ -38,6 +38,7 @@
 #include <Anisotropic_remeshing_3/Metric_3.h>
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/geometry/analytic_surface_3.h>
+#include <Anisotropic_remeshing_3/geometry/cad_curve_projection.h>
 #include <Anisotropic_remeshing_3/geometry/cad_reader.h>
 
 #include <Adaptor3d_CurveOnSurface.hxx>
@@ -50,7 +51,6 @@
 #include <BRep_Tool.hxx>
 #include <Bnd_Box.hxx>
 #include <ElSLib.hxx>
-#include <Extrema_ExtPC.hxx>
 #include <Extrema_GenLocateExtPS.hxx>
 #include <GeomAPI_ProjectPointOnSurf.hxx>
 #include <Geom2dAdaptor_Curve.hxx>
@@ -160,7 +160,8 @@ class Cad_model_3 {
     r.id = e;
     try {
       OCC_CATCH_SIGNALS
-      const auto [t, q] = closest_on_curve(*d.curve, d.first, d.last, p);
+      const auto [t, q] = d.elementary ? cad_detail::closest_on_elementary_curve(*d.curve, d.first, d.last, p)
+                                       : cad_detail::closest_on_curve(*d.curve, d.first, d.last, p);
       r.u = t, r.point = q;
     } catch (const Standard_Failure& ex) {
       throw Error(source_ + ": OpenCASCADE failed projecting onto edge " + std::to_string(e) + ": " +
@@ -267,6 +268,12 @@ class Cad_model_3 {
     // curve itself (ON within uv_tolerance), else by `classifier`.
     std::vector<Trim_segment> trim;
     double trim_extent = 0.0;  // of the (u, v) box, for the near test
+    // The trim segments by horizontal strip of the (u, v) box: strip k lists
+    // every segment whose v range, widened by its slack and uv_tolerance,
+    // meets [strip_v0 + k h, strip_v0 + (k + 1) h]: the only ones a point of
+    // the strip can cross (parity) or be near (clearance).
+    std::vector<std::vector<int>> strips;
+    double strip_v0 = 0.0, strip_h = 1.0;
     // Warm start of the general search: the last projection onto this face
     // (the engine projects points near each other one after the other).
     mutable std::optional<std::pair<std::array<double, 2>, Vector_3>> last;
@@ -277,6 +284,7 @@ class Cad_model_3 {
     std::string kind;
     double first = 0.0, last = 0.0;
     bool degenerate = false;
+    bool elementary = false;  // a line or a circle with a 3D curve: closed-form projection
     std::vector<int> faces;
     std::array<int, 2> vertices{0, 0};
   };
@@ -347,6 +355,7 @@ class Cad_model_3 {
         d.curve = new BRepAdaptor_Curve(d.edge);
         d.first = d.curve->FirstParameter(), d.last = d.curve->LastParameter();
         d.kind = curve_kind(d.curve->GetType());
+        d.elementary = d.curve->Is3DCurve() && (d.curve->GetType() == GeomAbs_Line || d.curve->GetType() == GeomAbs_Circle);
       } else {
         d.kind = d.degenerate ? "degenerate" : "no curve";
       }
@@ -637,6 +646,26 @@ class Cad_model_3 {
         d.trim.push_back(sg);
       }
     }
+    build_strips(d);
+  }
+
+  /// The strip index of the trim segments (Face_data::strips): about as many
+  /// strips as the square root of the segment count (at least 1, at most 256).
+  static void build_strips(Face_data& d) {
+    d.strips.clear();
+    const int count = std::clamp(int(std::sqrt(double(d.trim.size()))), 1, 256);
+    const double tol = d.uv_tolerance;
+    d.strip_v0 = d.vmin - tol;
+    d.strip_h = std::max((d.vmax - d.vmin + 2.0 * tol) / count, 1e-300);
+    d.strips.assign(std::size_t(count), {});
+    for (std::size_t i = 0; i < d.trim.size(); ++i) {
+      const Trim_segment& sg = d.trim[i];
+      const double reach = sg.slack + tol;
+      const double lo = std::min(sg.v0, sg.v1) - reach, hi = std::max(sg.v0, sg.v1) + reach;
+      const int k0 = std::clamp(int(std::floor((lo - d.strip_v0) / d.strip_h)), 0, count - 1);
+      const int k1 = std::clamp(int(std::floor((hi - d.strip_v0) / d.strip_h)), 0, count - 1);
+      for (int k = k0; k <= k1; ++k) d.strips[std::size_t(k)].push_back(int(i));
+    }
   }
 
   /// The distance in (u, v) from (u, v) to the pcurve of segment sg (Newton
@@ -654,7 +683,7 @@ class Cad_model_3 {
     gp_Pnt2d q;
     gp_Vec2d d1, d2;
     c.D0(t, q);
-    double best = std::hypot(q.X() - u, q.Y() - v);
+    double best = std::sqrt((q.X() - u) * (q.X() - u) + (q.Y() - v) * (q.Y() - v));
     for (int it = 0; it < 8; ++it) {
       c.D2(t, q, d1, d2);
       const double rx = q.X() - u, ry = q.Y() - v;
@@ -662,7 +691,7 @@ class Cad_model_3 {
       if (!(fp > 0.0)) break;
       const double nt = std::clamp(t - f / fp, lo, hi);
       c.D0(nt, q);
-      const double e = std::hypot(q.X() - u, q.Y() - v);
+      const double e = std::sqrt((q.X() - u) * (q.X() - u) + (q.Y() - v) * (q.Y() - v));
       if (!(e < best)) break;
       best = e, t = nt;
     }
@@ -683,23 +712,32 @@ class Cad_model_3 {
       v -= period * std::floor((v - d.vmin + tol) / period);
     }
     if (u < d.umin - tol || u > d.umax + tol || v < d.vmin - tol || v > d.vmax + tol) return false;
+    // Only the segments of v's strip can cross the ray or come within their
+    // slack plus tol of (u, v) (build_strips).
+    const int strip = std::clamp(int(std::floor((v - d.strip_v0) / d.strip_h)), 0, int(d.strips.size()) - 1);
+    const std::vector<int>& near = d.strips[std::size_t(strip)];
+    // The distance from (u, v) to segment sg's chord.
+    auto chord_distance = [u, v](const Trim_segment& sg) {
+      const double du = sg.u1 - sg.u0, dv = sg.v1 - sg.v0, l2 = du * du + dv * dv;
+      const double w = l2 > 0.0 ? std::clamp(((u - sg.u0) * du + (v - sg.v0) * dv) / l2, 0.0, 1.0) : 0.0;
+      const double x = u - sg.u0 - w * du, y = v - sg.v0 - w * dv;
+      return std::sqrt(x * x + y * y);
+    };
     bool parity = false;
     double clearance = std::numeric_limits<double>::infinity();
-    for (const Trim_segment& sg : d.trim) {
+    for (int i : near) {
+      const Trim_segment& sg = d.trim[std::size_t(i)];
       if ((sg.v0 > v) != (sg.v1 > v)) {
         const double x = sg.u0 + (v - sg.v0) * (sg.u1 - sg.u0) / (sg.v1 - sg.v0);
         if (x > u) parity = !parity;
       }
-      const double du = sg.u1 - sg.u0, dv = sg.v1 - sg.v0, l2 = du * du + dv * dv;
-      const double w = l2 > 0.0 ? std::clamp(((u - sg.u0) * du + (v - sg.v0) * dv) / l2, 0.0, 1.0) : 0.0;
-      clearance = std::min(clearance, std::hypot(u - sg.u0 - w * du, v - sg.v0 - w * dv) - sg.slack);
+      clearance = std::min(clearance, chord_distance(sg) - sg.slack);
     }
     if (clearance > tol) return parity;
     // Near the trim: ON when within tol of a pcurve; else the exact classifier.
-    for (const Trim_segment& sg : d.trim) {
-      const double du = sg.u1 - sg.u0, dv = sg.v1 - sg.v0, l2 = du * du + dv * dv;
-      const double w = l2 > 0.0 ? std::clamp(((u - sg.u0) * du + (v - sg.v0) * dv) / l2, 0.0, 1.0) : 0.0;
-      if (std::hypot(u - sg.u0 - w * du, v - sg.v0 - w * dv) - sg.slack > tol) continue;
+    for (int i : near) {
+      const Trim_segment& sg = d.trim[std::size_t(i)];
+      if (chord_distance(sg) - sg.slack > tol) continue;
       if (trim_curve_distance(d, sg, u, v) <= tol) return true;
     }
     ++classifier_fallbacks_;
@@ -722,32 +760,13 @@ class Cad_model_3 {
     return s == TopAbs_IN || s == TopAbs_ON;
   }
 
-  /// The closest point to p of a curve in [t0, t1]: interior minima and end points.
-  template <class Curve>
-  static std::pair<double, Vector_3> closest_on_curve(const Curve& c, double t0, double t1, const Vector_3& p) {
-    double best_t = t0;
-    Vector_3 best = cad_detail::vec(c.Value(t0));
-    double best_d = (best - p).squaredNorm();
-    const Vector_3 end = cad_detail::vec(c.Value(t1));
-    if (const double dd = (end - p).squaredNorm(); dd < best_d) best_d = dd, best = end, best_t = t1;
-    Extrema_ExtPC x(cad_detail::pnt(p), c, t0, t1, 1e-13);
-    if (x.IsDone())
-      for (int i = 1; i <= x.NbExt(); ++i) {
-        if (!x.IsMin(i)) continue;
-        const Extrema_POnCurv& q = x.Point(i);
-        const Vector_3 y = cad_detail::vec(q.Value());
-        if (const double dd = (y - p).squaredNorm(); dd < best_d) best_d = dd, best = y, best_t = q.Parameter();
-      }
-    return {best_t, best};
-  }
-
   /// p's surface projection fell outside the face: the closest point of the
   /// face's boundary, on this face's surface (through the pcurves).
   Cad_location project_on_boundary(const Face_data& d, const Vector_3& p, const Cad_location& surface) const {
     Cad_location best = surface;
     double best_d = std::numeric_limits<double>::infinity();
     for (const Boundary_curve& b : d.boundary) {
-      const auto [t, q] = closest_on_curve(*b.curve, b.first, b.last, p);
+      const auto [t, q] = cad_detail::closest_on_curve(*b.curve, b.first, b.last, p);
       const double dd = (q - p).squaredNorm();
       if (dd >= best_d) continue;
       best_d = dd;
