@@ -47,13 +47,24 @@ record() {
   "$ar3" stats "$work/$name.mesh" "$@" --json "$work/$name.stats.json" >/dev/null
   local valid=true
   "$ar3" check "$work/$name.mesh" >/dev/null 2>&1 || valid=false
-  python3 - "$name" "$kind" "$ranks" "$work/$name" "$valid" "$load" "$out/$name.json" <<'PY'
+  python3 - "$name" "$kind" "$ranks" "$work/$name" "$valid" "$load" "$out/$name.json" "$input" <<'PY'
 import json, re, sys
-name, kind, ranks, base, valid, load, dest = sys.argv[1:]
+name, kind, ranks, base, valid, load, dest, input_mesh = sys.argv[1:]
 st = json.load(open(base + ".stats.json"))
+def refs(path):  # the patch refs of the triangles, the refs and count of the edges (ridges) of a Medit ASCII mesh
+    w = open(path).read().split()
+    def section(key, width):
+        if key not in w: return []
+        i = w.index(key); n = int(w[i + 1])
+        return [w[i + 2 + width * k + width - 1] for k in range(n)]
+    return sorted(set(section("Triangles", 4))), sorted(set(section("Edges", 3)))
+pin, rin = refs(input_mesh)
+pout, rout = refs(base + ".mesh")
 r = {"run": name, "kind": kind, "ranks": int(ranks), "valid_by_ar3_check": valid == "true",
      "tets": st["tetrahedra"], "unit_share": st["edge_length"]["unit_share"], "quality_min": st["quality"]["min"],
-     "quality_mean": st["quality"]["mean"], "volume": st["volume"], "uptime_before": load.strip()}
+     "quality_mean": st["quality"]["mean"], "volume": st["volume"], "uptime_before": load.strip(),
+     "patches_kept": pin == pout, "ridge_refs": rout}
+if rin: r["ridge_refs_kept"] = rin == rout  # else: ridges found by angle, compare ridge_refs with the serial run's
 if kind == "mpi":
     rep = json.load(open(base + ".report.json"))
     r.update({k: rep[k] for k in ("wall_seconds", "read_seconds", "adapt_seconds", "write_seconds",
@@ -70,7 +81,7 @@ if kind == "mpi":
     mig = " | rounds: " + "; ".join(f'c{x["cycle"]}r{x["round"]} {x["parts"]}p {(x["bytes_out"] + x["bytes_back"]) / 1e6:.1f} MB '
                                     f'send {x["pack_send_seconds"]:.2f} s wait {x["wait_receive_seconds"]:.2f} s' for x in r["rounds"])
 print(f'{name}: {r["tets"]} tets {r["wall_seconds"]:7.2f} s, MB per rank [{mem}], unit {100 * r["unit_share"]:6.2f} % '
-      f'qmin {r["quality_min"]:.3f} qmean {r["quality_mean"]:.3f} volume {r["volume"]!r} valid {valid}{mig}')
+      f'qmin {r["quality_min"]:.3f} qmean {r["quality_mean"]:.3f} volume {r["volume"]!r} valid {valid} patches kept {r["patches_kept"]} ridge refs {len(rout)}{mig}')
 PY
 }
 
@@ -78,6 +89,7 @@ PY
 bench() {
   local case=$1 in=$2
   shift 2
+  input=$in
   load=$(uptime)
   /usr/bin/time -v -o "$work/$case-serial.time" "$ar3" adapt "$in" "$@" --parts 1 -o "$work/$case-serial.mesh" --quiet >/dev/null
   record "$case-serial" serial 1 "${stats_args[@]}"

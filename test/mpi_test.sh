@@ -131,7 +131,8 @@ print("per-rank:", tets, "tets,", len(gv), "vertices in 2 pieces")
 PY
 
 # Errors: a rank failing ends the whole run, with its message, and no output.
-AR3_MPI_FAIL_RANK=1 run fail-rank1 nonzero "$mpiexec" -np 2 -x AR3_MPI_FAIL_RANK "$mpi" adapt cube.mesh "${metric[@]}" --parts 2 -o failed.mesh
+# (2 cycles: the 162-tet input is too coarse for parts, cycle 1 is the serial engine's)
+AR3_MPI_FAIL_RANK=1 run fail-rank1 nonzero "$mpiexec" -np 2 -x AR3_MPI_FAIL_RANK "$mpi" adapt cube.mesh "${metric[@]}" --cycles 2 --parts 2 -o failed.mesh
 grep -q "rank 1 of 2: error: a failure asked for by the test hook" fail-rank1.log || { cat fail-rank1.log; fail "no message from rank 1"; }
 printf 'MeshVersionFormatted 2\nDimension 3\nVertices\n2\n0 0 0 0\n' > bad.mesh
 run bad-input nonzero "$mpiexec" -np 2 "$mpi" adapt bad.mesh "${metric[@]}" -o failed.mesh

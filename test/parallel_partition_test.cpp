@@ -12,6 +12,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <tuple>
@@ -149,12 +151,20 @@ Adapt_parameters partitioned_parameters(int threads) {
   return p;
 }
 
+/// The 4-grid is 1 input tet thick per part: no thickness bound on a forced part count.
+Partition_parameters unbounded_parts() {
+  Partition_parameters q;
+  q.min_forced_part_tets = 0.0;
+  return q;
+}
+
 TEST(Partitioned_adapt, ValidAndKeepsWhatMustBeKept) {
   const Mesh_data input = make_grid(grid(4));
   const Invariants invariants = Invariants::of(input);
   Tet_mesh_3 mesh(input);
   const auto features = feature_lengths(mesh);
-  const auto report = adapt_partitioned(mesh, Analytic_metric_field(test_field), partitioned_parameters(2));
+  const auto report = adapt_partitioned(mesh, Analytic_metric_field(test_field), partitioned_parameters(2), {}, nullptr,
+                                        nullptr, unbounded_parts());
   ASSERT_GE(report.rounds.size(), 2u);
   EXPECT_EQ(report.rounds[0].parts, 3);
   const Mesh_data out = mesh.to_mesh_data();
@@ -168,8 +178,10 @@ TEST(Partitioned_adapt, ValidAndKeepsWhatMustBeKept) {
 
 TEST(Partitioned_adapt, OneAndTwoThreadsGiveTheSameMesh) {
   Tet_mesh_3 a(make_grid(grid(4))), b(make_grid(grid(4)));
-  adapt_partitioned(a, Analytic_metric_field(test_field), partitioned_parameters(1));
-  adapt_partitioned(b, Analytic_metric_field(test_field), partitioned_parameters(2));
+  adapt_partitioned(a, Analytic_metric_field(test_field), partitioned_parameters(1), {}, nullptr, nullptr,
+                    unbounded_parts());
+  adapt_partitioned(b, Analytic_metric_field(test_field), partitioned_parameters(2), {}, nullptr, nullptr,
+                    unbounded_parts());
   EXPECT_TRUE(same_mesh(a.to_mesh_data(), b.to_mesh_data()));
   EXPECT_GT(a.number_of_tets(), 1000u);
 }
@@ -376,7 +388,7 @@ TEST(Partitioned_adapt, CutRefinedBeforeTheFirstRound) {
 }
 
 TEST(Partitioned_adapt, SplitBandsGiveARoundThreeAndTheSameMeshOnOneAndTwoThreads) {
-  Partition_parameters q;
+  Partition_parameters q = unbounded_parts();
   q.band_piece_tets = 1500;  // the test's band is a few thousand tets: bisect it
   Tet_mesh_3 a(make_grid(grid(4))), b(make_grid(grid(4)));
   Adapt_parameters p = partitioned_parameters(1);
@@ -391,6 +403,149 @@ TEST(Partitioned_adapt, SplitBandsGiveARoundThreeAndTheSameMeshOnOneAndTwoThread
   EXPECT_TRUE(same_mesh(a.to_mesh_data(), b.to_mesh_data()));
   EXPECT_TRUE(valid_by_oracle(a.to_mesh_data()));
   EXPECT_TRUE(consistent(a));
+}
+
+/// The faces between tets of different parts (face keys, sorted).
+std::vector<Face_key> cut_faces_of(const Tet_mesh_3& m, const std::vector<int>& part) {
+  std::vector<Face_key> out;
+  for (Index t = 0; t < m.tet_capacity(); ++t) {
+    if (!m.is_tet_alive(t)) continue;
+    const auto& tv = m.tet_vertices(t);
+    for (int i = 0; i < 4; ++i) {
+      const Index n = m.neighbor(t, i);
+      if (n == invalid_index || n < t || part[n] == part[t]) continue;
+      const auto& f = tet_face_vertices[i];
+      out.push_back(face_key(tv[f[0]], tv[f[1]], tv[f[2]]));
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(Mesh_parts, CoordinateBisectionIsBalancedAndThick) {
+  const Tet_mesh_3 mesh(make_grid(grid(6)));
+  const std::vector<Metric_3> metrics = vertex_metrics(mesh);
+  const std::vector<double> weight = parallel_detail::predicted_tets(mesh, metrics);
+  double total = 0.0, largest = 0.0;
+  for (Index t = 0; t < mesh.tet_capacity(); ++t)
+    if (mesh.is_tet_alive(t)) total += weight[t], largest = std::max(largest, weight[t]);
+  for (int k : {3, 4, 5, 7, 8}) {
+    const std::vector<int> part = rcb_partition(mesh, weight, k);
+    std::vector<double> w(std::size_t(k), 0.0);
+    for (Index t = 0; t < mesh.tet_capacity(); ++t) {
+      if (!mesh.is_tet_alive(t)) continue;
+      ASSERT_GE(part[t], 0);
+      ASSERT_LT(part[t], k);
+      w[std::size_t(part[t])] += weight[t];
+    }
+    // The stated bound: within ceil(log2 k) of the largest tet weight of total / k.
+    const double bound = std::ceil(std::log2(double(k))) * largest;
+    for (int i = 0; i < k; ++i)
+      EXPECT_LE(std::abs(w[std::size_t(i)] - total / k), bound) << k << " parts, part " << i;
+    EXPECT_EQ(rcb_partition(mesh, weight, k), part) << "not deterministic";
+    EXPECT_EQ(first_partition(mesh, weight, k), part);
+  }
+  // Thick parts: 4 parts cut by about two planes of the cube, slabs by three.
+  const auto rcb_cut = cut_faces_of(mesh, rcb_partition(mesh, weight, 4));
+  const auto slab_cut = cut_faces_of(mesh, slab_partition(mesh, weight, 4));
+  EXPECT_LT(double(rcb_cut.size()), 0.8 * double(slab_cut.size()));
+  EXPECT_EQ(first_partition(mesh, weight, 2), slab_partition(mesh, weight, 2));
+}
+
+TEST(Mesh_parts, FacesFrozenInRoundOneAreInsidePartsOfRoundTwoOrThree) {
+  // Round 1: 4 parts (coordinate bisection: the cuts cross); round 2: the
+  // bands, bisected (small pieces), whose cuts cross round 1's; round 3: the
+  // bands around the vertices frozen in both, as the driver makes them.
+  const Tet_mesh_3 mesh(make_grid(grid(6)));
+  const std::vector<double> weight = parallel_detail::predicted_tets(mesh, vertex_metrics(mesh));
+  Partition_parameters q;
+  q.band_layers = 1;
+  q.band_piece_tets = 300;
+  std::vector<int> part1 = first_partition(mesh, weight, 4);
+  const std::vector<Face_key> cut1 = cut_faces_of(mesh, part1);
+  ASSERT_GT(cut1.size(), 100u);
+  auto positions = [&](const std::vector<Face_key>& faces, const std::vector<std::array<double, 3>>* within) {
+    std::vector<std::array<double, 3>> out;
+    for (const Face_key& f : faces)
+      for (Index v : f) {
+        const Point p = point_of(mesh, v);
+        if (!within || std::binary_search(within->begin(), within->end(), p)) out.push_back(p);
+      }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  };
+  const auto frozen1 = positions(cut1, nullptr);
+  std::vector<int> part2;
+  const int n2 = later_partition(mesh, frozen1, 2, q, part2);
+  ASSERT_GE(n2, 3) << "the band must be bisected for the test";
+  const std::vector<Face_key> cut2 = cut_faces_of(mesh, part2);
+  const auto frozen12 = positions(cut2, &frozen1);
+  ASSERT_FALSE(frozen12.empty()) << "the bisection's cut crosses round 1's";
+  std::vector<int> part3;
+  const int n3 = later_partition(mesh, frozen12, 3, q, part3);
+  const std::vector<Face_key> cut3 = cut_faces_of(mesh, part3);
+  EXPECT_TRUE(positions(cut3, &frozen12).empty()) << "a vertex frozen in every round";
+  // Each face of round 1's cut: inside an adapted part (not the rest) of round 2, or else of round 3.
+  std::map<Face_key, std::vector<std::pair<int, int>>> sides;
+  for (Index t = 0; t < mesh.tet_capacity(); ++t) {
+    if (!mesh.is_tet_alive(t)) continue;
+    const auto& tv = mesh.tet_vertices(t);
+    for (int i = 0; i < 4; ++i) {
+      const auto& f = tet_face_vertices[i];
+      const Face_key key = face_key(tv[f[0]], tv[f[1]], tv[f[2]]);
+      if (std::binary_search(cut1.begin(), cut1.end(), key)) sides[key].push_back({part2[t], part3[t]});
+    }
+  }
+  ASSERT_EQ(sides.size(), cut1.size());
+  std::size_t in_round2 = 0, in_round3 = 0;
+  for (const auto& [key, s] : sides) {
+    ASSERT_EQ(s.size(), 2u);
+    if (s[0].first == s[1].first && s[0].first < n2 - 1) {
+      ++in_round2;
+    } else {
+      EXPECT_EQ(s[0].second, s[1].second) << "a face frozen in rounds 1 and 2 is on round 3's cut";
+      EXPECT_LT(s[0].second, n3 - 1) << "a face frozen in rounds 1 and 2 is in round 3's rest";
+      ++in_round3;
+    }
+  }
+  EXPECT_GT(in_round2, in_round3);
+  EXPECT_GT(in_round3, 0u);
+}
+
+TEST(Partitioned_adapt, FourPartsGiveTheSamePartsAndMeshOnOneAndTwoThreads) {
+  Tet_mesh_3 a(make_grid(grid(4))), b(make_grid(grid(4)));
+  Adapt_parameters p = partitioned_parameters(1);
+  p.parts = 4;
+  p.max_passes = 4, p.optimization_passes = 1;
+  const auto ra = adapt_partitioned(a, Analytic_metric_field(test_field), p, {}, nullptr, nullptr, unbounded_parts());
+  p.threads = 2;
+  const auto rb = adapt_partitioned(b, Analytic_metric_field(test_field), p, {}, nullptr, nullptr, unbounded_parts());
+  ASSERT_EQ(ra.rounds.size(), rb.rounds.size());
+  ASSERT_GE(ra.rounds.size(), 2u);
+  EXPECT_EQ(ra.rounds[0].parts, 4);
+  for (std::size_t r = 0; r < ra.rounds.size(); ++r) {
+    EXPECT_EQ(ra.rounds[r].parts, rb.rounds[r].parts);
+    EXPECT_EQ(ra.rounds[r].adapted_tets, rb.rounds[r].adapted_tets);
+    EXPECT_EQ(ra.rounds[r].cut_faces, rb.rounds[r].cut_faces);
+  }
+  EXPECT_TRUE(same_mesh(a.to_mesh_data(), b.to_mesh_data()));
+  EXPECT_TRUE(valid_by_oracle(a.to_mesh_data()));
+  EXPECT_TRUE(consistent(a));
+}
+
+TEST(Partitioned_adapt, ForcedPartsLoweredOnATooCoarseInput) {
+  // Parts at least 3 input tets thick per axis: the 4-grid (tets about 1/4
+  // across) holds one, the 8-grid two per axis.
+  const Tet_mesh_3 coarse(make_grid(grid(4))), finer(make_grid(grid(8)));
+  EXPECT_EQ(resolution_parts(coarse, 3.0), 1);
+  EXPECT_EQ(resolution_parts(finer, 3.0), 8);
+  EXPECT_EQ(resolution_parts(finer, 0.0), std::numeric_limits<int>::max());
+  Tet_mesh_3 mesh(make_grid(grid(4)));
+  Adapt_parameters p = partitioned_parameters(1);
+  p.max_passes = 2, p.optimization_passes = 0;
+  const auto report = adapt_partitioned(mesh, Analytic_metric_field(test_field), p);
+  EXPECT_TRUE(report.rounds.empty()) << "the serial engine, no parts";
 }
 
 }  // namespace parallel_partition_test

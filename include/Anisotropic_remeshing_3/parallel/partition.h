@@ -322,6 +322,72 @@ inline std::vector<int> slab_partition(const Tet_mesh_3& mesh, std::span<const d
   return part;
 }
 
+/// Round 1 for more than two parts: recursive coordinate bisection of the
+/// tet centroids. A set of tets for k parts is cut across the longest side of
+/// its centroids' box, at the point where the `weight` (per tet, e.g. the
+/// predicted output) before it is floor(k/2)/k of the set's (a tet goes to the
+/// side holding its weight's midpoint); each side gets floor(k/2) and
+/// ceil(k/2) parts, numbered depth first. Each part's weight is within
+/// ceil(log2 k) × the largest tet weight of total/k (test). Unlike slabs, the
+/// parts of k > 2 stay thick in every direction (cuts across all three
+/// axes), so a cut is at most a few parts' faces, not k − 1 planes across the
+/// whole mesh. Deterministic: from the mesh and the weights only, ties by tet
+/// index.
+inline std::vector<int> rcb_partition(const Tet_mesh_3& mesh, std::span<const double> weight, int parts) {
+  std::vector<int> part(mesh.tet_capacity(), -1);
+  std::vector<Vector_3> centroid(mesh.tet_capacity(), Vector_3::Zero());
+  std::vector<Index> all;
+  for (Index t = 0; t < mesh.tet_capacity(); ++t)
+    if (mesh.is_tet_alive(t)) {
+      for (Index v : mesh.tet_vertices(t)) centroid[t] += 0.25 * mesh.point(v);
+      all.push_back(t);
+    }
+  struct Range {
+    std::vector<Index> tets;
+    int first, count;
+  };
+  std::vector<Range> todo;
+  todo.push_back({std::move(all), 0, std::max(parts, 1)});
+  std::vector<std::pair<double, Index>> key;
+  while (!todo.empty()) {
+    Range r = std::move(todo.back());
+    todo.pop_back();
+    if (r.count == 1 || r.tets.size() < 2) {
+      for (Index t : r.tets) part[t] = r.first;
+      continue;
+    }
+    Vector_3 lo = Vector_3::Constant(1e300), hi = Vector_3::Constant(-1e300);
+    for (Index t : r.tets) lo = lo.cwiseMin(centroid[t]), hi = hi.cwiseMax(centroid[t]);
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+      if (hi[k] - lo[k] > hi[axis] - lo[axis]) axis = k;
+    key.clear();
+    double total = 0.0;
+    for (Index t : r.tets) key.push_back({centroid[t][axis], t}), total += weight[t];
+    std::sort(key.begin(), key.end());
+    const int left_count = r.count / 2;
+    const double target = total * double(left_count) / double(r.count);
+    Range left{{}, r.first, left_count}, right{{}, r.first + left_count, r.count - left_count};
+    double sum = 0.0;
+    for (const auto& [c, t] : key) {
+      const double mid = sum + 0.5 * weight[t];
+      sum += weight[t];
+      (mid < target ? left : right).tets.push_back(t);
+    }
+    if (left.tets.empty()) left.tets.push_back(right.tets.front()), right.tets.erase(right.tets.begin());
+    if (right.tets.empty()) right.tets.push_back(left.tets.back()), left.tets.pop_back();
+    todo.push_back(std::move(right));
+    todo.push_back(std::move(left));
+  }
+  return part;
+}
+
+/// The round-1 partition of the drivers (threads and MPI alike): slabs for
+/// two parts (one cut plane), recursive coordinate bisection for more.
+inline std::vector<int> first_partition(const Tet_mesh_3& mesh, std::span<const double> weight, int parts) {
+  return parts <= 2 ? slab_partition(mesh, weight, parts) : rcb_partition(mesh, weight, parts);
+}
+
 /// Later rounds: the balls of the seed vertices (`seed[v] != 0`, so those
 /// vertices are inside, free to move), grown by `layers` layers of tets
 /// through faces, split into connected parts (through faces), numbered by

@@ -4,9 +4,11 @@
 //   auto report = adapt_partitioned(mesh, field, {.threads = 0});  // 0: all cores
 //
 // Rounds (doc/parallel.md):
-//   1. slabs across the longest axis, cut at the quantiles of the predicted
-//      output (tet volume × √det M): K parts, K from the mesh and metric size
-//      only (never from the thread count). The cut's edges longer than √2 in
+//   1. K parts balanced by the predicted output (tet volume × √det M):
+//      slabs across the longest axis for K = 2, recursive coordinate
+//      bisection for K > 2 (first_partition()); K from the mesh and metric
+//      size only (never from the thread count), a forced K lowered when the
+//      input is too coarse for parts that thick (min_forced_part_tets). The cut's edges longer than √2 in
 //      the metric are split first (on the whole mesh), so the cut each part
 //      keeps frozen is at the output's size, not the input's. Each part is a
 //      mesh of its own whose cut faces are a frozen patch
@@ -60,6 +62,15 @@ struct Partition_parameters {
   /// size from the volume and the tet count): thinner slabs would leave
   /// their whole width near a cut, for round 2 to redo.
   double min_slab_tets = 8.0;
+  /// A forced part count (Adapt_parameters::parts > 1) is lowered to what
+  /// fits parts at least this many of the input's tets thick across each cut
+  /// axis (resolution_parts(); 0: no bound). Measured: 4 forced slabs of
+  /// cube-cylinder's 952-tet input (1.5 tets thick; the UGAWG linear metric
+  /// wants 44 times more tets) made the refined cut most of the mesh and the
+  /// parts could not repair it: round 1 left 51.8 % unit edges and worst
+  /// quality 0.000, and the later cycles inherited it; on that cycle's
+  /// serial output (42 024 tets) the same 4 parts gave 0.511 and 97.97 %.
+  double min_forced_part_tets = 3.0;
   /// Layers of tets (through faces) around the balls of the last round's cut
   /// vertices (rounds >= 2). Measured on the test's 8-grid (2 parts): worst
   /// quality 0.41 with 2 layers, 0.57 with 4, 0.52 with 8; the rest of that
@@ -275,6 +286,24 @@ std::size_t refine_cut(Tet_mesh_3& mesh, std::vector<int>& part_of_tet, std::vec
 
 }  // namespace parallel_detail
 
+/// The partition of round `round` >= 2 (threads and MPI alike): bands
+/// around the vertices frozen in every round so far (`always_frozen`, their
+/// positions, sorted), those vertices inside the bands and free there; in
+/// round 2 the bands larger than q.band_piece_tets are bisected
+/// (split_large_parts), whose cuts cross round 1's along lines: round 3's
+/// bands hold them. The last part is the rest of the mesh, kept as it is.
+/// Returns the part count.
+inline int later_partition(const Tet_mesh_3& mesh, std::span<const std::array<double, 3>> always_frozen, int round,
+                           const Partition_parameters& q, std::vector<int>& part_of_tet) {
+  std::vector<std::uint8_t> seed(mesh.vertex_capacity(), 0);
+  for (Index v = 0; v < mesh.vertex_capacity(); ++v)
+    if (mesh.is_vertex_alive(v))
+      seed[v] = std::binary_search(always_frozen.begin(), always_frozen.end(), partition_detail::key_of(mesh.point(v)));
+  int parts = band_partition(mesh, std::span<const std::uint8_t>(seed), q.band_layers, part_of_tet);
+  if (round == 2) parts = split_large_parts(mesh, part_of_tet, parts, parts - 1, q.band_piece_tets);
+  return parts;
+}
+
 /// Threads for Adapt_parameters::threads (0: all cores).
 inline int resolve_threads(int threads) {
   if (threads > 0) return threads;
@@ -325,6 +354,29 @@ inline int partition_count(const Tet_mesh_3& mesh, std::span<const double> predi
   const double h = std::cbrt(6.0 * volume / double(mesh.number_of_tets()));
   const int by_resolution = std::max(1, int(std::floor((hi - lo).maxCoeff() / (q.min_slab_tets * h))));
   return std::min(by_size, by_resolution);
+}
+
+/// The most parts whose sides are at least `thickness` of the input's mean
+/// tet size (from its volume and tet count) along each axis of its bounding
+/// box: the product over the axes of floor(side / (thickness × size)), at
+/// least 1 (any count when thickness <= 0). From the mesh only.
+inline int resolution_parts(const Tet_mesh_3& mesh, double thickness) {
+  if (!(thickness > 0.0)) return std::numeric_limits<int>::max();
+  Vector_3 lo = Vector_3::Constant(1e300), hi = Vector_3::Constant(-1e300);
+  for (Index v = 0; v < mesh.vertex_capacity(); ++v)
+    if (mesh.is_vertex_alive(v)) lo = lo.cwiseMin(mesh.point(v)), hi = hi.cwiseMax(mesh.point(v));
+  double volume = 0.0;
+  for (Index t = 0; t < mesh.tet_capacity(); ++t)
+    if (mesh.is_tet_alive(t)) {
+      const auto& tv = mesh.tet_vertices(t);
+      const Vector_3 a = mesh.point(tv[0]);
+      volume += std::abs((mesh.point(tv[1]) - a).dot((mesh.point(tv[2]) - a).cross(mesh.point(tv[3]) - a))) / 6.0;
+    }
+  if (mesh.number_of_tets() == 0 || !(volume > 0.0)) return 1;
+  const double h = std::cbrt(6.0 * volume / double(mesh.number_of_tets()));
+  double n = 1.0;
+  for (int k = 0; k < 3; ++k) n *= std::max(1.0, std::floor((hi[k] - lo[k]) / (thickness * h)));
+  return int(std::min(n, 1e9));
 }
 
 /// Adapts `mesh` like adapt(), part by part on p.threads threads (see the
@@ -378,7 +430,8 @@ Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
   const bool graded = p.hgrad > 1.0;
   std::vector<Metric_3> metrics = whole_mesh_vertex_metrics(mesh, field, p, &report.gradation_sweeps);
   const std::vector<double> predicted = predicted_tets(mesh, metrics);
-  const int k1 = p.parts > 1 ? p.parts : partition_count(mesh, predicted, q);
+  const int k1 = p.parts > 1 ? std::min(p.parts, resolution_parts(mesh, q.min_forced_part_tets))
+                             : partition_count(mesh, predicted, q);
   if (k1 == 1) return adapt(mesh, field, p, cb, final_metrics, vertex_fields);
 
   // One part: the serial engine, its cut frozen, its field private.
@@ -404,7 +457,7 @@ Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
     }
   };
 
-  std::vector<int> part_of_tet = slab_partition(mesh, predicted, k1);
+  std::vector<int> part_of_tet = first_partition(mesh, predicted, k1);
   double refine_seconds = 0.0;  // counted in round 1's extraction
   if (q.cut_max_length > 0.0) {
     const auto tc = std::chrono::steady_clock::now();
@@ -427,15 +480,7 @@ Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
     Round_report rr;
     rr.round = round;
     const auto t0 = std::chrono::steady_clock::now();
-    if (round > 1) {
-      // Bands around the vertices frozen in every round so far.
-      std::vector<std::uint8_t> seed(mesh.vertex_capacity(), 0);
-      for (Index v = 0; v < mesh.vertex_capacity(); ++v)
-        if (mesh.is_vertex_alive(v))
-          seed[v] = std::binary_search(always_frozen.begin(), always_frozen.end(), partition_detail::key_of(mesh.point(v)));
-      parts = band_partition(mesh, std::span<const std::uint8_t>(seed), q.band_layers, part_of_tet);
-      if (round == 2) parts = split_large_parts(mesh, part_of_tet, parts, parts - 1, q.band_piece_tets);
-    }
+    if (round > 1) parts = later_partition(mesh, always_frozen, round, q, part_of_tet);
     const std::vector<std::vector<Index>> tets = tets_of_parts(mesh, part_of_tet, parts);
     std::vector<Mesh_part> part(static_cast<std::size_t>(parts));
     std::vector<std::size_t> all(static_cast<std::size_t>(parts));
@@ -517,8 +562,10 @@ Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
     report.rounds.push_back(rr);
     if (cb.on_pass) cb.on_pass(pr);
     if (p.validate_each_pass && cb.validator) cb.validator(round);
-    if (always_frozen.empty() ||
-        (round > 1 && double(rr.counts.splits + rr.counts.collapses) <= p.convergence_ratio * double(pr.vertices))) {
+    // Not before every vertex has been free in some round: a round that
+    // changed little still leaves the vertices frozen in all rounds so far
+    // (where the cuts cross) as they were.
+    if (always_frozen.empty()) {
       report.converged = true;
       break;
     }
