@@ -7,7 +7,7 @@
 #                   the linear metric x 4 as a .sol, one adaptation
 #
 #   [AR3=build/tools/ar3] [AR3_MPI=build/tools/ar3-mpi] benchmark/mpi_scaling.sh
-#       [--cycles N] [--parts K] [--ranks "1 2 4"] [--x4] [--out DIR]
+#       [--cycles N] [--parts K] [--ranks "1 2 4"] [--x4 | --x4-only] [--out DIR]
 #
 # Each run: wall time (the program's own), peak memory per rank (getrusage in
 # ar3-mpi), its rounds with the migration per round (parts and bytes sent and
@@ -21,6 +21,7 @@ cycles=2
 parts=4
 ranks_list="1 2 4"
 x4=0
+cc=1
 out=benchmark/results/mpi-scaling
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -28,6 +29,7 @@ while [[ $# -gt 0 ]]; do
     --parts) parts=$2; shift 2 ;;
     --ranks) ranks_list=$2; shift 2 ;;
     --x4) x4=1; shift ;;
+    --x4-only) x4=1; cc=0; shift ;;
     --out) out=$2; shift 2 ;;
     *) echo "usage: $0 [--cycles N] [--parts K] [--ranks \"1 2 4\"] [--x4] [--out DIR]" >&2; exit 2 ;;
   esac
@@ -108,7 +110,7 @@ bench() {
 }
 
 stats_args=(--ugawg linear)
-bench cube-cylinder data/cube-cylinder.mesh --ugawg linear --cycles "$cycles"
+[[ $cc == 0 ]] || bench cube-cylinder data/cube-cylinder.mesh --ugawg linear --cycles "$cycles"
 if [[ $x4 == 1 ]]; then
   "$ar3" adapt data/cube-linear-00.mesh --ugawg linear --cycles 6 -o "$work/cycle-6.mesh" --quiet --threads 1 --parts 1 >/dev/null
   python3 benchmark/ugawg_sol.py "$work/cycle-6.mesh" "$work/x4.sol" 4
