@@ -2,7 +2,8 @@
 // "Distributed (MPI)"). Needs MPI (<mpi.h>); the serial library never includes it.
 //
 // The parts are those of the threads driver (parallel/partitioned_adapt.h):
-// the same slabs, refined cuts, bands and round 3, from the mesh only. Rank 0
+// the same first parts (slabs; RCB for K > 2), refined cuts, bands and round
+// 3, from the mesh only. Rank 0
 // holds the mesh, cuts it, and sends each part (a Mesh_part: its own
 // Tet_mesh_3, cut faces as the frozen patch part_interface_patch, vertex
 // metrics and fields) to a rank; each rank adapts its parts with the serial
