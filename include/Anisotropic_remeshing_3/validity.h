@@ -51,6 +51,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -443,7 +444,9 @@ inline Validity_report check_validity(const Mesh_data& mesh, const Validity_opti
       keys.push_back(k);
     }
     std::sort(keys.begin(), keys.end(), [](const Tet_key& a, const Tet_key& b) {
-      return a.v != b.v ? a.v < b.v : a.tet < b.tet;
+      // Element by element (std::array's != and < went through memcmp and
+      // lexicographical_compare: most of this check's time). Same order.
+      return std::tie(a.v[0], a.v[1], a.v[2], a.v[3], a.tet) < std::tie(b.v[0], b.v[1], b.v[2], b.v[3], b.tet);
     });
     for (std::size_t i = 1; i < keys.size(); ++i) {
       if (keys[i].v != keys[i - 1].v) continue;
@@ -479,7 +482,7 @@ inline Validity_report check_validity(const Mesh_data& mesh, const Validity_opti
     }
     std::sort(triangle_keys.begin(), triangle_keys.end(),
               [](const Triangle_key& a, const Triangle_key& b) {
-                return a.v != b.v ? a.v < b.v : a.tri < b.tri;
+                return std::tie(a.v[0], a.v[1], a.v[2], a.tri) < std::tie(b.v[0], b.v[1], b.v[2], b.tri);
               });
     std::size_t kept = 0;
     for (std::size_t i = 0; i < triangle_keys.size(); ++i) {
@@ -521,7 +524,7 @@ inline Validity_report check_validity(const Mesh_data& mesh, const Validity_opti
       }
     }
     std::sort(faces.begin(), faces.end(), [](const Face_record& a, const Face_record& b) {
-      return a.v != b.v ? a.v < b.v : a.tet < b.tet;
+      return std::tie(a.v[0], a.v[1], a.v[2], a.tet) < std::tie(b.v[0], b.v[1], b.v[2], b.tet);
     });
 
     std::vector<std::uint8_t> matched(nf, 0);
