@@ -131,7 +131,9 @@ TEST(Mesh_tables, SideTablesSlotsAndRenumbering) {
       const Index n = before.neighbor(u, i);
       EXPECT_EQ(r.neighbor(tmap[u], i), n == invalid_index ? invalid_index : tmap[n]);
       EXPECT_EQ(r.face_patch(tmap[u], i), before.face_patch(u, i));
-      if (n != invalid_index) EXPECT_EQ(r.neighbor_index(tmap[u], tmap[n]), i);
+      if (n != invalid_index) {
+        EXPECT_EQ(r.neighbor_index(tmap[u], tmap[n]), i);
+      }
     }
   EXPECT_EQ(r.feature_edge_ref(2, 4), 9);
   EXPECT_FALSE(r.is_feature_edge(0, 6));
