@@ -333,16 +333,18 @@ inline Adapt_parameters part_parameters(const Adapt_parameters& p) {
 using Part_runner = std::function<void(std::vector<Mesh_part>& parts, const std::vector<std::size_t>& order,
                                        std::vector<Adapt_report>& reports, std::vector<double>& seconds)>;
 
-/// The part count of round 1, from the mesh and the metric only.
-inline int partition_count(const Tet_mesh_3& mesh, std::span<const double> predicted, const Partition_parameters& q) {
-  double total = 0.0;
-  for (double w : predicted) total += w;
-  const double size = std::max(total, double(mesh.number_of_tets()));
-  const int by_size = std::clamp(int(std::floor(size / q.tets_per_part)), 1, std::max(1, q.max_parts));
-  // The slabs' axis: the longest of the bounding box; the input's mean tet size.
-  Vector_3 lo = Vector_3::Constant(1e300), hi = Vector_3::Constant(-1e300);
+/// The bounding box of a mesh's vertices and its mean tet size (the cube
+/// root of 6 × volume / tets); `h` is 0 for a mesh without volume.
+struct Mesh_extent {
+  Vector_3 lo, hi;
+  double h = 0.0;
+};
+
+/// The extent of `mesh` (partition_count, resolution_parts).
+inline Mesh_extent mesh_extent(const Tet_mesh_3& mesh) {
+  Mesh_extent e{Vector_3::Constant(1e300), Vector_3::Constant(-1e300), 0.0};
   for (Index v = 0; v < mesh.vertex_capacity(); ++v)
-    if (mesh.is_vertex_alive(v)) lo = lo.cwiseMin(mesh.point(v)), hi = hi.cwiseMax(mesh.point(v));
+    if (mesh.is_vertex_alive(v)) e.lo = e.lo.cwiseMin(mesh.point(v)), e.hi = e.hi.cwiseMax(mesh.point(v));
   double volume = 0.0;
   for (Index t = 0; t < mesh.tet_capacity(); ++t)
     if (mesh.is_tet_alive(t)) {
@@ -350,8 +352,21 @@ inline int partition_count(const Tet_mesh_3& mesh, std::span<const double> predi
       const Vector_3 a = mesh.point(tv[0]);
       volume += std::abs((mesh.point(tv[1]) - a).dot((mesh.point(tv[2]) - a).cross(mesh.point(tv[3]) - a))) / 6.0;
     }
-  if (mesh.number_of_tets() == 0 || !(volume > 0.0)) return 1;
-  const double h = std::cbrt(6.0 * volume / double(mesh.number_of_tets()));
+  if (mesh.number_of_tets() > 0 && volume > 0.0) e.h = std::cbrt(6.0 * volume / double(mesh.number_of_tets()));
+  return e;
+}
+
+/// The part count of round 1, from the mesh and the metric only.
+inline int partition_count(const Tet_mesh_3& mesh, std::span<const double> predicted, const Partition_parameters& q) {
+  double total = 0.0;
+  for (double w : predicted) total += w;
+  const double size = std::max(total, double(mesh.number_of_tets()));
+  const int by_size = std::clamp(int(std::floor(size / q.tets_per_part)), 1, std::max(1, q.max_parts));
+  // The slabs' axis: the longest of the bounding box; the input's mean tet size.
+  const Mesh_extent e = mesh_extent(mesh);
+  if (!(e.h > 0.0)) return 1;
+  const Vector_3 &lo = e.lo, &hi = e.hi;
+  const double h = e.h;
   const int by_resolution = std::max(1, int(std::floor((hi - lo).maxCoeff() / (q.min_slab_tets * h))));
   return std::min(by_size, by_resolution);
 }
@@ -362,18 +377,10 @@ inline int partition_count(const Tet_mesh_3& mesh, std::span<const double> predi
 /// least 1 (any count when thickness <= 0). From the mesh only.
 inline int resolution_parts(const Tet_mesh_3& mesh, double thickness) {
   if (!(thickness > 0.0)) return std::numeric_limits<int>::max();
-  Vector_3 lo = Vector_3::Constant(1e300), hi = Vector_3::Constant(-1e300);
-  for (Index v = 0; v < mesh.vertex_capacity(); ++v)
-    if (mesh.is_vertex_alive(v)) lo = lo.cwiseMin(mesh.point(v)), hi = hi.cwiseMax(mesh.point(v));
-  double volume = 0.0;
-  for (Index t = 0; t < mesh.tet_capacity(); ++t)
-    if (mesh.is_tet_alive(t)) {
-      const auto& tv = mesh.tet_vertices(t);
-      const Vector_3 a = mesh.point(tv[0]);
-      volume += std::abs((mesh.point(tv[1]) - a).dot((mesh.point(tv[2]) - a).cross(mesh.point(tv[3]) - a))) / 6.0;
-    }
-  if (mesh.number_of_tets() == 0 || !(volume > 0.0)) return 1;
-  const double h = std::cbrt(6.0 * volume / double(mesh.number_of_tets()));
+  const Mesh_extent e = mesh_extent(mesh);
+  if (!(e.h > 0.0)) return 1;
+  const Vector_3 &lo = e.lo, &hi = e.hi;
+  const double h = e.h;
   double n = 1.0;
   for (int k = 0; k < 3; ++k) n *= std::max(1.0, std::floor((hi[k] - lo[k]) / (thickness * h)));
   return int(std::min(n, 1e9));
