@@ -7,11 +7,16 @@
 #                   the linear metric x 4 as a .sol, one adaptation
 #
 #   [AR3=build/tools/ar3] [AR3_MPI=build/tools/ar3-mpi] benchmark/mpi_scaling.sh
-#       [--cycles N] [--parts K] [--ranks "1 2 4"] [--x4 | --x4-only] [--out DIR]
+#       [--cycles N] [--parts K] [--ranks "1 2 4"] [--x4 | --x4-only] [--meshb] [--mpi-only] [--out DIR]
+#
+#   --meshb     the input converted to .meshb first, so that the ranks read it
+#               by offset (parallel/mpi_input.h); the serial and threads runs
+#               read the same .meshb
+#   --mpi-only  no serial or threads run (nor the byte comparison with them)
 #
 # Each run: wall time (the program's own), peak memory per rank (getrusage in
-# ar3-mpi), its rounds with the migration per round (parts and bytes sent and
-# back, pack+send and wait times, adapt time per rank), `ar3 stats` (UGAWG
+# ar3-mpi; also after the read and after the cycles), its rounds with the
+# migration per round (parts and bytes sent and back, pack+send and wait times, adapt time per rank), `ar3 stats` (UGAWG
 # measures), `ar3 check` (the exact validity check), `uptime` before. One JSON
 # per run in DIR (default benchmark/results/mpi-scaling).
 set -euo pipefail
@@ -22,6 +27,8 @@ parts=4
 ranks_list="1 2 4"
 x4=0
 cc=1
+meshb=0
+mpi_only=0
 out=benchmark/results/mpi-scaling
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -30,8 +37,10 @@ while [[ $# -gt 0 ]]; do
     --ranks) ranks_list=$2; shift 2 ;;
     --x4) x4=1; shift ;;
     --x4-only) x4=1; cc=0; shift ;;
+    --meshb) meshb=1; shift ;;
+    --mpi-only) mpi_only=1; shift ;;
     --out) out=$2; shift 2 ;;
-    *) echo "usage: $0 [--cycles N] [--parts K] [--ranks \"1 2 4\"] [--x4] [--out DIR]" >&2; exit 2 ;;
+    *) echo "usage: $0 [--cycles N] [--parts K] [--ranks \"1 2 4\"] [--x4 | --x4-only] [--meshb] [--mpi-only] [--out DIR]" >&2; exit 2 ;;
   esac
 done
 source benchmark/common.sh
@@ -71,6 +80,7 @@ if kind == "mpi":
     rep = json.load(open(base + ".report.json"))
     r.update({k: rep[k] for k in ("wall_seconds", "read_seconds", "adapt_seconds", "write_seconds",
                                   "peak_memory_mb_per_rank", "rounds")})
+    r.update({k: rep[k] for k in ("peak_memory_mb_per_rank_after", "read") if k in rep})
 else:
     text = open(base + ".time").read()
     h, m, s = (["0"] + re.search(r"Elapsed \(wall clock\) time.*?: ([\d:.]+)", text).group(1).split(":"))[-3:]
@@ -79,6 +89,10 @@ else:
 json.dump(r, open(dest, "w"), indent=1)
 mem = " ".join(f"{x:.0f}" for x in r["peak_memory_mb_per_rank"])
 mig = ""
+if "peak_memory_mb_per_rank_after" in r:
+    ph = r["peak_memory_mb_per_rank_after"]
+    mem += " (after the read " + " ".join(f"{x:.0f}" for x in ph["read"]) + ", after the cycles " + \
+        " ".join(f"{x:.0f}" for x in ph["adapt"]) + f'; read by offset: {r["read"]["by_offset"]})'
 if kind == "mpi":
     mig = " | rounds: " + "; ".join(f'c{x["cycle"]}r{x["round"]} {x["parts"]}p {(x["bytes_out"] + x["bytes_back"]) / 1e6:.1f} MB '
                                     f'send {x["pack_send_seconds"]:.2f} s wait {x["wait_receive_seconds"]:.2f} s' for x in r["rounds"])
@@ -92,6 +106,11 @@ bench() {
   local case=$1 in=$2
   shift 2
   input=$in
+  if [[ $meshb == 1 ]]; then
+    "$ar3" convert "$in" "$work/$case-input.meshb" >/dev/null
+    in=$work/$case-input.meshb
+  fi
+  if [[ $mpi_only == 0 ]]; then
   load=$(uptime)
   /usr/bin/time -v -o "$work/$case-serial.time" "$ar3" adapt "$in" "$@" --parts 1 -o "$work/$case-serial.mesh" --quiet >/dev/null
   record "$case-serial" serial 1 "${stats_args[@]}"
@@ -99,13 +118,18 @@ bench() {
   /usr/bin/time -v -o "$work/$case-threads1-p$parts.time" "$ar3" adapt "$in" "$@" --parts "$parts" --threads 1 \
     -o "$work/$case-threads1-p$parts.mesh" --quiet >/dev/null
   record "$case-threads1-p$parts" threads 1 "${stats_args[@]}"
+  fi
   for np in $ranks_list; do
     load=$(uptime)
     mpirun -np "$np" --oversubscribe "$mpi" adapt "$in" "$@" --parts "$parts" -o "$work/$case-mpi$np-p$parts.mesh" \
       --quiet --json "$work/$case-mpi$np-p$parts.report.json"
     record "$case-mpi$np-p$parts" mpi "$np" "${stats_args[@]}"
-    cmp -s "$work/$case-mpi$np-p$parts.mesh" "$work/$case-threads1-p$parts.mesh" &&
-      echo "  same mesh as the threads driver (--parts $parts)" || echo "  NOT the threads driver's mesh"
+    if [[ $mpi_only == 0 ]]; then
+      cmp -s "$work/$case-mpi$np-p$parts.mesh" "$work/$case-threads1-p$parts.mesh" &&
+        echo "  same mesh as the threads driver (--parts $parts)" || echo "  NOT the threads driver's mesh"
+    fi
+    cmp -s "$work/$case-mpi$np-p$parts.mesh" "$work/$case-mpi1-p$parts.mesh" &&
+      echo "  same mesh as mpirun -np 1" || echo "  NOT the mesh of mpirun -np 1 (or no -np 1 run)"
   done
 }
 

@@ -84,9 +84,13 @@ metric=(--ugawg linear --metric-scale 0.2)  # about 4 500 tets: seconds per run
 run serial 0 "$ar3" adapt cube.mesh "${metric[@]}" --cycles $cycles --parts 1 -o serial.mesh
 run threads2 0 "$ar3" adapt cube.mesh "${metric[@]}" --cycles $cycles --parts 2 --threads 1 -o threads2.mesh
 
-# -np 2, 2 parts; -np 4 --oversubscribe, 4 parts.
-run mpi2 0 "$mpiexec" -np 2 "$mpi" adapt cube.mesh "${metric[@]}" --cycles $cycles --parts 2 -o mpi2.mesh --json mpi2.json
-run mpi4 0 "$mpiexec" -np 4 --oversubscribe "$mpi" adapt cube.mesh "${metric[@]}" --cycles $cycles --parts 4 -o mpi4.mesh
+# -np 2, 2 parts; -np 4 --oversubscribe, 4 parts. The input as .meshb: each
+# rank reads its share of the tets and vertices by offset (parallel/mpi_input.h),
+# so the byte comparison with the threads driver (which read cube.mesh whole)
+# checks that the shares laid end to end are the serial read's mesh.
+run meshb 0 "$ar3" convert cube.mesh cube.meshb
+run mpi2 0 "$mpiexec" -np 2 "$mpi" adapt cube.meshb "${metric[@]}" --cycles $cycles --parts 2 -o mpi2.mesh --json mpi2.json
+run mpi4 0 "$mpiexec" -np 4 --oversubscribe "$mpi" adapt cube.meshb "${metric[@]}" --cycles $cycles --parts 4 -o mpi4.mesh --json mpi4.json
 for m in mpi2 mpi4; do
   run "check-$m" 0 "$ar3" check "$m.mesh"
   compare "$m" serial
@@ -100,6 +104,16 @@ assert all(m > 0 for m in j["peak_memory_mb_per_rank"]), j
 # Rounds of 2 parts send one to rank 1 (a round of one part, a band, stays on rank 0).
 assert j["rounds"] and all(r["parts_sent"] >= 1 and r["bytes_out"] > 1000 for r in j["rounds"] if r["parts"] >= 2), j["rounds"]
 assert any(r["parts"] >= 2 for r in j["rounds"]), j["rounds"]
+# Read by offset: the tets in shares of 162 * r / P, the per-phase peaks.
+for name, P in (("mpi2.json", 2), ("mpi4.json", 4)):
+    j = json.load(open(name))
+    rd = j["read"]
+    assert rd["by_offset"] is True and rd["tets_per_rank"] == [162 * (r + 1) // P - 162 * r // P for r in range(P)], rd
+    assert all(0 < v < 64 for v in rd["used_vertices_per_rank"]) and rd["bytes_to_rank0_per_rank"][0] == 0, rd
+    assert all(b > 0 for b in rd["bytes_to_rank0_per_rank"][1:]), rd
+    ph = j["peak_memory_mb_per_rank_after"]
+    assert all(len(ph[k]) == P for k in ("read", "adapt", "write")), ph
+    assert all(a <= b <= c for a, b, c in zip(ph["read"], ph["adapt"], ph["write"])), ph
 PY
 
 # --per-rank: pieces with global vertex numbers, on 2 ranks with the 4 parts of
@@ -139,6 +153,21 @@ run bad-input nonzero "$mpiexec" -np 2 "$mpi" adapt bad.mesh "${metric[@]}" -o f
 # The rank's line and mpirun's MPI_Abort banner come through different pipes: look for each part.
 grep -q "rank 0 of 2: error: " bad-input.log && grep -q "bad.mesh:6: vertex 2 of 2: expected its x coordinate" bad-input.log ||
   { cat bad-input.log; fail "no message naming bad.mesh"; }
+# A truncated .meshb (cut inside its Tetrahedra section): the ranks that read
+# its headers fail with the file and the section named; no output.
+python3 - <<'PY' || fail "cutting cube.meshb"
+import struct
+b = open("cube.meshb", "rb").read()
+at = 8  # version 2: int32 codes, counts and positions
+while True:
+    code, nxt = struct.unpack_from("<ii", b, at)
+    if code == 8: break  # Tetrahedra: keep its header and half of its entries
+    at = nxt
+open("trunc.meshb", "wb").write(b[:at + 12 + 81 * 20 + 7])
+PY
+run truncated nonzero "$mpiexec" -np 2 "$mpi" adapt trunc.meshb "${metric[@]}" -o failed.mesh
+grep -q "error: trunc.meshb: section Tetrahedra (keyword at byte [0-9]*): expected 162 entries .* (truncated)" truncated.log ||
+  { cat truncated.log; fail "no message naming trunc.meshb and its Tetrahedra section"; }
 run usage nonzero "$mpiexec" -np 2 "$mpi" adapt cube.mesh -o failed.mesh
 grep -q "give a metric" usage.log || { cat usage.log; fail "no usage message"; }
 ls failed* *.tmp.* 2>/dev/null && fail "a failed run left an output file"

@@ -324,7 +324,7 @@ struct Migration_report {
 };
 
 namespace mpi_detail {
-inline constexpr int tag_command = 1901, tag_parts = 1902, tag_results = 1903;
+inline constexpr int tag_command = 1901, tag_parts = 1902, tag_results = 1903, tag_input = 1904;
 inline constexpr std::int32_t command_stop = 0, command_parts = 1;
 }  // namespace mpi_detail
 

@@ -16,6 +16,7 @@
 #include <Anisotropic_remeshing_3/metric_fields/background_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/vertex_metric_field.h>
 #include <Anisotropic_remeshing_3/parallel/mpi_adapt.h>
+#include <Anisotropic_remeshing_3/parallel/mpi_input.h>
 #include <Anisotropic_remeshing_3/plot.h>
 #include <Anisotropic_remeshing_3/progress.h>
 #include <Anisotropic_remeshing_3/statistics.h>
@@ -82,12 +83,13 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
   p.keep_boundary = o.keep_boundary;
   p.max_vertex_ratio = 4.0;  // the growth guard at 4 x the predicted size, as ar3 adapt
 
-  // Rank 0 reads; every rank gets the input's boundary.
-  std::optional<Mesh_data> input;
+  // The ranks read a .meshb by offset, rank 0 any other format
+  // (parallel/mpi_input.h); rank 0 has the input; every rank gets its boundary.
+  Input_read_report read_report;
+  std::optional<Mesh_data> input = read_input(comm, o.input, read_report);
   std::vector<char> surface_bytes;
   double read_seconds = 0.0;
   if (rank == 0) {
-    input = io::read_mesh(o.input);
     throw_if_invalid(*input, o.input);
     Byte_writer w;
     put_mesh_data(w, boundary_surface(*input));
@@ -107,6 +109,7 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
     }
   }
   surface_bytes = {};
+  const std::vector<double> memory_read = gather_peak_memory_mb(comm);  // after the read (a running peak)
 
   // The field new points take in a part: the analytic metric (bounded) where
   // there is one and no gradation; else the part's own vertex metrics.
@@ -178,6 +181,8 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
     metrics = std::move(m);
   }
 
+  const std::vector<double> memory_adapt = gather_peak_memory_mb(comm);  // after the cycles
+
   // Output.
   const auto tw = std::chrono::steady_clock::now();
   Mesh_statistics stats;
@@ -246,7 +251,14 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
       << ",\n  \"input\": \"" << o.input << "\",\n  \"output\": \"" << o.output << "\",\n  \"cycles\": " << reports.size()
       << ",\n  \"wall_seconds\": " << json_number(wall) << ",\n  \"read_seconds\": " << json_number(read_seconds)
       << ",\n  \"adapt_seconds\": " << json_number(adapt_seconds) << ",\n  \"write_seconds\": " << json_number(write_seconds)
-      << ",\n  \"peak_memory_mb_per_rank\": " << json_list(memory) << ",\n  \"vertices\": " << stats.vertices
+      << ",\n  \"peak_memory_mb_per_rank\": " << json_list(memory)
+      << ",\n  \"peak_memory_mb_per_rank_after\": {\"read\": " << json_list(memory_read)
+      << ", \"adapt\": " << json_list(memory_adapt) << ", \"write\": " << json_list(memory) << "}"
+      << ",\n  \"read\": {\"by_offset\": " << (read_report.by_offset ? "true" : "false")
+      << ", \"tets_per_rank\": " << json_list(read_report.tets) << ", \"used_vertices_per_rank\": "
+      << json_list(read_report.used_vertices) << ", \"bytes_to_rank0_per_rank\": " << json_list(read_report.bytes_sent)
+      << ", \"seconds_per_rank\": " << json_list(read_report.seconds) << "}"
+      << ",\n  \"vertices\": " << stats.vertices
       << ",\n  \"tets\": " << stats.tets << ",\n  \"unit_share\": " << json_number(stats.unit_share)
       << ",\n  \"quality_min\": " << json_number(stats.quality_min) << ",\n  \"quality_mean\": "
       << json_number(stats.quality_mean) << ",\n  \"volume\": " << json_number(stats.volume) << ",\n  \"valid\": true"
