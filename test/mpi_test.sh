@@ -14,8 +14,11 @@
 #     engine (ar3 adapt --parts 1),
 #   - --per-rank: one file per rank, the global numbers cover every vertex once
 #     the tets of the pieces add up to the gathered mesh's,
-#   - a rank that fails (AR3_MPI_FAIL_RANK, or a bad input on rank 0) ends the
-#     run with a non-zero status, its message, and no output file.
+#   - the input as .meshb, read by the ranks by offset: the shares laid end to
+#     end are the serial read's mesh (the byte comparison above), the RCB of 4
+#     parts found from the shares is rank 0's rcb_partition,
+#   - a rank that fails (AR3_MPI_FAIL_RANK, a bad input on rank 0, a truncated
+#     .meshb) ends the run with a non-zero status, its message, and no output file.
 set -uo pipefail
 
 ar3=${1:?usage: mpi_test.sh AR3 SOURCE_DIR WORK_DIR}
@@ -114,6 +117,12 @@ for name, P in (("mpi2.json", 2), ("mpi4.json", 4)):
     ph = j["peak_memory_mb_per_rank_after"]
     assert all(len(ph[k]) == P for k in ("read", "adapt", "write")), ph
     assert all(a <= b <= c for a, b, c in zip(ph["read"], ph["adapt"], ph["write"])), ph
+# The RCB of 4 parts found from the shares (-np 4) is rank 0's rcb_partition, tet for
+# tet; its tets went to the ranks of their parts. None with 2 parts (slabs).
+assert json.load(open("mpi2.json"))["distributed_rcb"] is None
+rcb = json.load(open("mpi4.json"))["distributed_rcb"]
+assert rcb["parts"] == 4 and rcb["same_as_serial"] is True and rcb["differing_tets"] == 0, rcb
+assert sum(rcb["tets_held_per_rank"]) == 162 and all(t > 0 for t in rcb["tets_held_per_rank"]), rcb
 PY
 
 # --per-rank: pieces with global vertex numbers, on 2 ranks with the 4 parts of

@@ -16,8 +16,9 @@
 //   Mpi_part_runner runner(MPI_COMM_WORLD, adapt_one);  // rank 0: adapt_partitioned(..., runner.runner())
 //   serve_parts(MPI_COMM_WORLD, adapt_one);             // ranks > 0: until rank 0 calls runner.stop()
 //
-// What this is not (yet): rank 0 holds the whole mesh (it reads it and merges
-// every round); the other ranks hold only their parts.
+// What this is not (yet): rank 0 holds the whole mesh (it merges every round;
+// a .meshb input is read by the ranks by offset, parallel/mpi_input.h, but
+// laid end to end on rank 0); the other ranks hold only their parts.
 #ifndef ANISOTROPIC_REMESHING_3_PARALLEL_MPI_ADAPT_H
 #define ANISOTROPIC_REMESHING_3_PARALLEL_MPI_ADAPT_H
 
@@ -324,7 +325,8 @@ struct Migration_report {
 };
 
 namespace mpi_detail {
-inline constexpr int tag_command = 1901, tag_parts = 1902, tag_results = 1903, tag_input = 1904;
+inline constexpr int tag_command = 1901, tag_parts = 1902, tag_results = 1903, tag_input = 1904,
+                     tag_exchange = 1905;  // and 1906
 inline constexpr std::int32_t command_stop = 0, command_parts = 1;
 }  // namespace mpi_detail
 

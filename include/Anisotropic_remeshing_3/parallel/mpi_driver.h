@@ -1,5 +1,8 @@
 // Anisotropic_remeshing_3 — the whole `ar3-mpi adapt` run on every rank:
-// read (rank 0), the input's boundary to every rank (the curved surface the
+// read (a .meshb by the ranks by offset and laid end to end on rank 0, any
+// other format by rank 0: parallel/mpi_input.h; with --parts K >= 3 and an
+// analytic metric, the round-1 RCB found from the ranks' shares and checked
+// against rank 0's: parallel/mpi_partition.h), the input's boundary to every rank (the curved surface the
 // boundary vertices slide on), cycles of adapt_partitioned() with the parts
 // on the ranks (parallel/mpi_adapt.h), the exact validity check, and the
 // output (one gathered file written by rank 0, or one file per rank with the
@@ -17,6 +20,7 @@
 #include <Anisotropic_remeshing_3/metric_fields/vertex_metric_field.h>
 #include <Anisotropic_remeshing_3/parallel/mpi_adapt.h>
 #include <Anisotropic_remeshing_3/parallel/mpi_input.h>
+#include <Anisotropic_remeshing_3/parallel/mpi_partition.h>
 #include <Anisotropic_remeshing_3/plot.h>
 #include <Anisotropic_remeshing_3/progress.h>
 #include <Anisotropic_remeshing_3/statistics.h>
@@ -86,7 +90,8 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
   // The ranks read a .meshb by offset, rank 0 any other format
   // (parallel/mpi_input.h); rank 0 has the input; every rank gets its boundary.
   Input_read_report read_report;
-  std::optional<Mesh_data> input = read_input(comm, o.input, read_report);
+  Meshb_share share;
+  std::optional<Mesh_data> input = read_input(comm, o.input, read_report, &share);
   std::vector<char> surface_bytes;
   double read_seconds = 0.0;
   if (rank == 0) {
@@ -120,6 +125,66 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
     analytic = Any_metric_field_3(Analytic_metric_field([f, s](const Vector_3& x) { return s == 1.0 ? f(x) : f(x).scaled(s); }));
   }
   const bool vertex_interpolation = p.hgrad > 1.0 || !o.metric_path.empty();
+
+  // The round-1 RCB found from the shares the ranks read (parallel/mpi_partition.h),
+  // the tets sent to the ranks of their parts, checked against rank 0's
+  // rcb_partition below. Not used by the rounds yet (doc/parallel.md).
+  const bool rcb_on_shares = read_report.by_offset && o.parts >= 3 && !vertex_interpolation;
+  std::vector<std::pair<std::uint64_t, int>> rcb_parts;  // rank 0: (tet, part) of every rank
+  std::vector<double> rcb_held;                         // rank 0: tets held per rank after the exchange
+  double rcb_seconds = 0.0;
+  if (rcb_on_shares) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Bounded_metric_field<Any_metric_field_3> bounded(analytic, p.hmin, p.hmax, p.max_anisotropy);
+    const io::Meshb_points& u = share.used;
+    std::vector<double> root_det(u.ids.size());
+    for (std::size_t i = 0; i < u.ids.size(); ++i) {
+      const Vector_3 x(u.points[i][0], u.points[i][1], u.points[i][2]);
+      root_det[i] = std::sqrt(std::max(0.0, bounded.vertex_metric(Index(u.ids[i]), x).determinant()));
+    }
+    Distributed_tets dt;
+    Rank_tets mine;
+    for (std::size_t t = 0; t < share.tets.vertices.size(); ++t) {
+      std::array<std::size_t, 4> at;
+      std::array<Vector_3, 4> x;
+      std::array<double, 12> xyz;
+      for (int k = 0; k < 4; ++k) {
+        at[k] = std::size_t(std::lower_bound(u.ids.begin(), u.ids.end(), share.tets.vertices[t][k]) - u.ids.begin());
+        x[k] = Vector_3(u.points[at[k]][0], u.points[at[k]][1], u.points[at[k]][2]);
+        for (int c = 0; c < 3; ++c) xyz[3 * k + c] = u.points[at[k]][c];
+      }
+      // As rcb_partition's centroid and predicted_tets' weight, term by term.
+      Vector_3 c = Vector_3::Zero();
+      for (int k = 0; k < 4; ++k) c += 0.25 * x[k];
+      const double vol = std::abs((x[1] - x[0]).dot((x[2] - x[0]).cross(x[3] - x[0]))) / 6.0;
+      double sd = 0.0;
+      for (int k = 0; k < 4; ++k) sd += root_det[at[k]];
+      dt.id.push_back(share.tets.first + t), dt.centroid.push_back(c), dt.weight.push_back(vol * 0.25 * sd / 0.11785113019775792);
+      mine.id.push_back(share.tets.first + t), mine.vertices.push_back(share.tets.vertices[t]);
+      mine.refs.push_back(share.tets.refs[t]), mine.points.push_back(xyz);
+    }
+    mine.part = distributed_rcb(comm, dt, o.parts);
+    const Rank_tets held = exchange_tets(comm, mine);
+    rcb_seconds = parallel_detail::seconds_since(t0);
+    rcb_held = mpi_input_detail::gather_double(double(held.id.size()), comm);
+    // (tet, part) of every rank's held tets to rank 0, for the check.
+    Byte_writer w;
+    std::vector<std::pair<std::uint64_t, int>> pairs;
+    for (std::size_t i = 0; i < held.id.size(); ++i) pairs.push_back({held.id[i], held.part[i]});
+    w.put_vector(pairs);
+    if (rank == 0) {
+      rcb_parts = pairs;
+      for (int r = 1; r < ranks; ++r) {
+        const std::vector<char> bytes = receive_bytes(r, mpi_detail::tag_input, comm);
+        Byte_reader in(bytes);
+        const auto more = in.get_pairs<std::uint64_t, int>();
+        rcb_parts.insert(rcb_parts.end(), more.begin(), more.end());
+      }
+    } else {
+      send_bytes(w.bytes(), 0, mpi_detail::tag_input, comm);
+    }
+  }
+  share = Meshb_share();
   const Adapt_parameters pp = part_parameters(p);
   int parts_done = 0;
   const Part_adapter adapt_one = [&](Mesh_part& part, Adapt_report& r) {
@@ -145,6 +210,8 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
   std::vector<std::size_t> first_migration;  // per cycle: its first entry in runner.rounds()
   Mpi_part_runner runner(comm, adapt_one);
   double adapt_seconds = 0.0;
+  bool rcb_same = false;
+  std::size_t rcb_differing = 0;
   if (rank == 0) {
     mesh.emplace(*input);
     std::optional<Any_metric_field_3> field;
@@ -161,6 +228,13 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
       std::cout << "ar3-mpi: adapting " << o.input << " (" << input->points.size() << " vertices, "
                 << input->tetrahedra.size() << " tetrahedra) on " << ranks << " ranks, " << cycles << " cycle(s)\n"
                 << pass_line_header(cycles > 1) << std::endl;
+    }
+    if (rcb_on_shares) {  // the serial RCB of the same cycle-1 weights
+      const std::vector<double> w = parallel_detail::predicted_tets(*mesh, whole_mesh_vertex_metrics(*mesh, *field, p));
+      const std::vector<int> serial = rcb_partition(*mesh, w, o.parts);
+      rcb_same = rcb_parts.size() == serial.size();
+      for (const auto& [t, k] : rcb_parts)
+        if (t >= serial.size() || serial[std::size_t(t)] != k) ++rcb_differing, rcb_same = false;
     }
     input.reset();  // the mesh is in `mesh` now
     const auto ta = std::chrono::steady_clock::now();
@@ -258,6 +332,14 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
       << ", \"tets_per_rank\": " << json_list(read_report.tets) << ", \"used_vertices_per_rank\": "
       << json_list(read_report.used_vertices) << ", \"bytes_to_rank0_per_rank\": " << json_list(read_report.bytes_sent)
       << ", \"seconds_per_rank\": " << json_list(read_report.seconds) << "}"
+      << ",\n  \"distributed_rcb\": ";
+    if (rcb_on_shares)
+      j << "{\"parts\": " << o.parts << ", \"tets_held_per_rank\": " << json_list(rcb_held)
+        << ", \"same_as_serial\": " << (rcb_same ? "true" : "false") << ", \"differing_tets\": " << rcb_differing
+        << ", \"seconds_rank0\": " << json_number(rcb_seconds) << "}";
+    else
+      j << "null";
+    j
       << ",\n  \"vertices\": " << stats.vertices
       << ",\n  \"tets\": " << stats.tets << ",\n  \"unit_share\": " << json_number(stats.unit_share)
       << ",\n  \"quality_min\": " << json_number(stats.quality_min) << ",\n  \"quality_mean\": "

@@ -7,7 +7,9 @@
 // and the section in the message. The shares then go to rank 0 in rank
 // order, one at a time, which lays them end to end: the Mesh_data is
 // read_mesh()'s, entry for entry (test: mpi_test), so the run after it is
-// unchanged. Other formats are read whole by rank 0.
+// unchanged. Other formats are read whole by rank 0. The shares can stay on
+// their ranks (read_input's `keep`): ar3-mpi finds the round-1 RCB from them
+// (parallel/mpi_partition.h).
 //
 // What this is not yet: rank 0 still assembles (and then holds) the whole
 // input, because the rounds after the read (the refined cut, the merges,
@@ -68,7 +70,9 @@ inline std::vector<double> gather_double(double x, MPI_Comm comm) {
 /// The input on rank 0 (nullopt on the others): a .meshb read by the ranks
 /// by offset (file comment), any other format by rank 0 (io::read_mesh).
 /// Called on every rank. `report` is filled on rank 0.
-inline std::optional<Mesh_data> read_input(MPI_Comm comm, const std::string& path, Input_read_report& report) {
+/// With `keep`, a .meshb's share of this rank is left there (empty for other formats).
+inline std::optional<Mesh_data> read_input(MPI_Comm comm, const std::string& path, Input_read_report& report,
+                                           Meshb_share* keep = nullptr) {
   const int rank = rank_of(comm), ranks = size_of(comm);
   const auto start = std::chrono::steady_clock::now();
   std::optional<Mesh_data> mesh;
@@ -79,7 +83,7 @@ inline std::optional<Mesh_data> read_input(MPI_Comm comm, const std::string& pat
   }
   report.by_offset = true;
   const io::Meshb_layout f = io::read_meshb_layout(path);
-  const Meshb_share share = read_meshb_share(f, rank, ranks);
+  Meshb_share share = read_meshb_share(f, rank, ranks);
   const std::uint64_t v = std::uint64_t(f.count(io::medit_code::vertices));
   const std::uint64_t va = v * std::uint64_t(rank) / std::uint64_t(ranks), vb = v * std::uint64_t(rank + 1) / std::uint64_t(ranks);
   io::Meshb_points vertex_share = io::read_meshb_vertex_range(f, va, vb - va);
@@ -124,6 +128,7 @@ inline std::optional<Mesh_data> read_input(MPI_Comm comm, const std::string& pat
   report.tets = mpi_input_detail::gather_double(tets_read, comm);
   report.used_vertices = mpi_input_detail::gather_double(used, comm);
   report.bytes_sent = mpi_input_detail::gather_double(sent, comm);
+  if (keep) *keep = std::move(share);
   return mesh;
 }
 
