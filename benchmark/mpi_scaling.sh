@@ -16,9 +16,10 @@
 #
 # Each run: wall time (the program's own), peak memory per rank (getrusage in
 # ar3-mpi; also after the read and after the cycles), its rounds with the
-# migration per round (parts and bytes sent and back, pack+send and wait times, adapt time per rank), `ar3 stats` (UGAWG
-# measures), `ar3 check` (the exact validity check), `uptime` before. One JSON
-# per run in DIR (default benchmark/results/mpi-scaling).
+# migration per round (parts and bytes sent and back, pack+send and wait
+# times, adapt time per rank), `ar3 stats` (UGAWG measures), `ar3 check`
+# (the exact validity check), `uptime` before. One JSON per run in DIR
+# (default benchmark/results/mpi-scaling).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
