@@ -123,6 +123,8 @@ assert json.load(open("mpi2.json"))["distributed_rcb"] is None
 rcb = json.load(open("mpi4.json"))["distributed_rcb"]
 assert rcb["parts"] == 4 and rcb["same_as_serial"] is True and rcb["differing_tets"] == 0, rcb
 assert sum(rcb["tets_held_per_rank"]) == 162 and all(t > 0 for t in rcb["tets_held_per_rank"]), rcb
+# Each part's boundary (input boundary + cut faces) from the tets a rank holds = rank 0's count.
+assert rcb["part_boundary_faces_from_ranks"] == rcb["part_boundary_faces_serial"] > 108, rcb
 PY
 
 # --per-rank: pieces with global vertex numbers, on 2 ranks with the 4 parts of

@@ -73,6 +73,32 @@ inline std::string piece_path(const std::string& out, int rank, const std::strin
 
 }  // namespace mpi_driver_detail
 
+namespace mpi_driver_detail {
+// The faces seen once in their part (tets by vertex ids, the part of each):
+// the parts' boundaries, input boundary and cut faces alike.
+inline std::size_t part_boundary_faces(const std::vector<std::array<std::uint64_t, 4>>& tets, const std::vector<int>& part) {
+  std::vector<std::array<std::uint64_t, 4>> faces;
+  faces.reserve(4 * tets.size());
+  for (std::size_t t = 0; t < tets.size(); ++t)
+    for (int skip = 0; skip < 4; ++skip) {
+      std::array<std::uint64_t, 4> f{0, 0, 0, std::uint64_t(part[t])};
+      for (int k = 0, j = 0; k < 4; ++k)
+        if (k != skip) f[std::size_t(j++)] = tets[t][std::size_t(k)];
+      std::sort(f.begin(), f.begin() + 3);
+      faces.push_back(f);
+    }
+  std::sort(faces.begin(), faces.end());
+  std::size_t once = 0;
+  for (std::size_t i = 0; i < faces.size();) {
+    std::size_t j = i + 1;
+    while (j < faces.size() && faces[j] == faces[i]) ++j;
+    once += j - i == 1;
+    i = j;
+  }
+  return once;
+}
+}  // namespace mpi_driver_detail
+
 /// Runs on every rank of `comm`; returns the exit status (0).
 inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
   using namespace mpi_driver_detail;
@@ -132,6 +158,7 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
   const bool rcb_on_shares = read_report.by_offset && o.parts >= 3 && !vertex_interpolation;
   std::vector<std::pair<std::uint64_t, int>> rcb_parts;  // rank 0: (tet, part) of every rank
   std::vector<double> rcb_held;                         // rank 0: tets held per rank after the exchange
+  double rcb_part_faces = 0.0, rcb_part_faces_serial = 0.0;  // rank 0: the parts' boundary faces, both ways
   double rcb_seconds = 0.0;
   if (rcb_on_shares) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -167,6 +194,11 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
     const Rank_tets held = exchange_tets(comm, mine);
     rcb_seconds = parallel_detail::seconds_since(t0);
     rcb_held = mpi_input_detail::gather_double(double(held.id.size()), comm);
+    // Each part's boundary faces (the input's boundary and its cut) from the
+    // held tets alone: the faces seen once in the part, summed over the ranks.
+    double part_faces = double(part_boundary_faces(held.vertices, held.part));
+    MPI_Reduce(rank == 0 ? MPI_IN_PLACE : &part_faces, &part_faces, 1, MPI_DOUBLE, MPI_SUM, 0, comm);
+    rcb_part_faces = part_faces;
     // (tet, part) of every rank's held tets to rank 0, for the check.
     Byte_writer w;
     std::vector<std::pair<std::uint64_t, int>> pairs;
@@ -235,6 +267,9 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
       rcb_same = rcb_parts.size() == serial.size();
       for (const auto& [t, k] : rcb_parts)
         if (t >= serial.size() || serial[std::size_t(t)] != k) ++rcb_differing, rcb_same = false;
+      std::vector<std::array<std::uint64_t, 4>> tv;  // the same count on rank 0's mesh with the serial parts
+      for (const auto& t : input->tetrahedra) tv.push_back({t[0], t[1], t[2], t[3]});
+      rcb_part_faces_serial = double(part_boundary_faces(tv, serial));
     }
     input.reset();  // the mesh is in `mesh` now
     const auto ta = std::chrono::steady_clock::now();
@@ -336,6 +371,8 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
     if (rcb_on_shares)
       j << "{\"parts\": " << o.parts << ", \"tets_held_per_rank\": " << json_list(rcb_held)
         << ", \"same_as_serial\": " << (rcb_same ? "true" : "false") << ", \"differing_tets\": " << rcb_differing
+        << ", \"part_boundary_faces_from_ranks\": " << json_number(rcb_part_faces)
+        << ", \"part_boundary_faces_serial\": " << json_number(rcb_part_faces_serial)
         << ", \"seconds_rank0\": " << json_number(rcb_seconds) << "}";
     else
       j << "null";
