@@ -136,6 +136,10 @@ foreach(script ${AR3_SCRIPT_TESTS})
   endforeach()
 endforeach()
 
+# test/include_layers_test.sh reads the headers only (no ar3 run): well under
+# a second, so no head start over the unit tests.
+set_tests_properties(include_layers_test PROPERTIES TIMEOUT 60 COST 1)
+
 # ar3-mpi under mpirun (test/mpi_test.sh). CI runs as root, which OpenMPI
 # refuses unless told; OpenMPI's own allocations are reported as leaks by
 # LeakSanitizer (not ours: the sanitizer build keeps every other check on).

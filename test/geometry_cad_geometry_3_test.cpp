@@ -7,7 +7,7 @@
 #include <Anisotropic_remeshing_3/geometry/surface_distance.h>
 #include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
 #include <Anisotropic_remeshing_3/geometry/cad_geometry_3.h>
-#include <Anisotropic_remeshing_3/geometry/geometry_source.h>
+#include <Anisotropic_remeshing_3/jobs/geometry_source.h>
 #include <Anisotropic_remeshing_3/io/read_write.h>
 #include <Anisotropic_remeshing_3/operators/boundary_projection.h>
 

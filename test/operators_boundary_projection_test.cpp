@@ -1,7 +1,9 @@
-// Tests of operators/boundary_projection.h: the Hermite curve, ridge tangents,
+// Tests of operators/boundary_projection.h (and of geometry/hermite_curve.h,
+// geometry/boundary_projector.h): the Hermite curve, ridge tangents,
 // projection on two surfaces, the type-erased geometry and vertex normals.
 #include <Anisotropic_remeshing_3/Tet_mesh_3.h>
 #include <Anisotropic_remeshing_3/geometry/analytic_surface_3.h>
+#include <Anisotropic_remeshing_3/geometry/hermite_curve.h>
 #include <Anisotropic_remeshing_3/metric_fields/surface_metric.h>
 #include <Anisotropic_remeshing_3/operators/boundary_projection.h>
 
@@ -16,15 +18,15 @@ using namespace Anisotropic_remeshing_3;
 
 TEST(BoundaryProjection, HermiteInterpolatesItsEnds) {
   const Vector_3 x0(0, 0, 0), x1(1, 0, 0), t0(1, 1, 0), t1(1, -1, 0);
-  EXPECT_EQ(projection_detail::hermite(x0, t0, x1, t1, 0.0), x0);
-  EXPECT_LT((projection_detail::hermite(x0, t0, x1, t1, 1.0) - x1).norm(), 1e-15);
+  EXPECT_EQ(hermite(x0, t0, x1, t1, 0.0), x0);
+  EXPECT_LT((hermite(x0, t0, x1, t1, 1.0) - x1).norm(), 1e-15);
   // At s = 1/2 the curve is eq. 9's mid-edge point: (x0 + x1)/2 + (t0 − t1)/8.
-  const Vector_3 m = projection_detail::hermite(x0, t0, x1, t1, 0.5);
+  const Vector_3 m = hermite(x0, t0, x1, t1, 0.5);
   EXPECT_LT((m - Vector_3(0.5, 0.25, 0)).norm(), 1e-15);
   const Vector_3 n0(-1, 1, 0), n1(1, 1, 0);  // normals of a circle through x0, x1
   const Vector_3 h = surface_detail::hermite_midpoint(x0, n0.normalized(), x1, n1.normalized());
   const Vector_3 e = x1 - x0;
-  EXPECT_LT((projection_detail::hermite(x0, surface_detail::hermite_tangent(e, n0.normalized()), x1,
+  EXPECT_LT((hermite(x0, surface_detail::hermite_tangent(e, n0.normalized()), x1,
                                         surface_detail::hermite_tangent(e, n1.normalized()), 0.5) -
              h).norm(),
             1e-15);
@@ -39,7 +41,7 @@ TEST(BoundaryProjection, HermiteOnACircleIsCloseToIt) {
   const Vector_3 x0(std::cos(-a), std::sin(-a), 0), x1(std::cos(a), std::sin(a), 0);
   const double chord = (x1 - x0).norm();
   const Vector_3 t0 = Vector_3(-std::sin(-a), std::cos(-a), 0) * chord, t1 = Vector_3(-std::sin(a), std::cos(a), 0) * chord;
-  const Vector_3 m = projection_detail::hermite(x0, t0, x1, t1, 0.5);
+  const Vector_3 m = hermite(x0, t0, x1, t1, 0.5);
   EXPECT_NEAR(m[0], std::cos(a) + 0.5 * std::sin(a) * std::sin(a), 1e-15);
   EXPECT_NEAR(m[1], 0.0, 1e-15);
   EXPECT_LT(1.0 - m.norm(), 6e-4);

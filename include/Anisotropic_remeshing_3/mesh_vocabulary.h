@@ -1,8 +1,9 @@
 // Anisotropic_remeshing_3 — the vocabulary every part shares, below everything
 // else: indices (mesh_data.h), points (Metric_3.h), vertex classes, the
-// "no patch" id, the local face table of a tetrahedron, and edge and face
-// keys. The concepts (concepts.h), the models (Tet_mesh_3.h, the CGAL
-// backend, a user's mesh) and the operators are written in these terms.
+// "no patch" id, the local face table of a tetrahedron, edge and face keys,
+// and a tet to create (New_tet). The concepts (concepts.h), the models
+// (Tet_mesh_3.h, the CGAL backend, a user's mesh) and the operators are
+// written in these terms.
 #ifndef ANISOTROPIC_REMESHING_3_MESH_VOCABULARY_H
 #define ANISOTROPIC_REMESHING_3_MESH_VOCABULARY_H
 
@@ -39,6 +40,16 @@ inline Face_key face_key(Index a, Index b, Index c) {
   if (a > b) std::swap(a, b);
   return {a, b, c};
 }
+
+/// A tet to create: its vertices, subdomain, and the patch of each face
+/// (no_patch: take it from the matching cavity face, or none). What
+/// Cavity::plan (operators/cavity.h) takes, and what a mesh's optional
+/// accepts_cavity() member is shown (the CGAL backend).
+struct New_tet {
+  std::array<Index, 4> vertices;
+  int subdomain = 0;
+  std::array<int, 4> patch = {no_patch, no_patch, no_patch, no_patch};
+};
 
 }  // namespace Anisotropic_remeshing_3
 

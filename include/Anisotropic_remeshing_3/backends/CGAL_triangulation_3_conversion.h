@@ -11,7 +11,7 @@
 #include <Anisotropic_remeshing_3/concepts.h>
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
-#include <Anisotropic_remeshing_3/operators/cavity.h>
+#include <Anisotropic_remeshing_3/mesh_vocabulary.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_3.h>

@@ -18,7 +18,7 @@
 #include <Anisotropic_remeshing_3/Tet_mesh_3.h>
 #include <Anisotropic_remeshing_3/adapt.h>
 #include <Anisotropic_remeshing_3/boundary_layers.h>
-#include <Anisotropic_remeshing_3/geometry/geometry_source.h>
+#include <Anisotropic_remeshing_3/jobs/geometry_source.h>
 #include <Anisotropic_remeshing_3/geometry/surface_distance.h>
 #include <Anisotropic_remeshing_3/io/local_parameters.h>
 #include <Anisotropic_remeshing_3/io/read_write.h>

@@ -7,7 +7,7 @@
 #ifndef ANISOTROPIC_REMESHING_3_JOBS_DISTANCE_JOB_H
 #define ANISOTROPIC_REMESHING_3_JOBS_DISTANCE_JOB_H
 
-#include <Anisotropic_remeshing_3/geometry/geometry_source.h>
+#include <Anisotropic_remeshing_3/jobs/geometry_source.h>
 #include <Anisotropic_remeshing_3/geometry/surface_distance.h>
 #include <Anisotropic_remeshing_3/jobs/metric_source.h>
 

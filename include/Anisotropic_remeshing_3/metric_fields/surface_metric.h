@@ -29,6 +29,7 @@
 #include <Anisotropic_remeshing_3/Metric_3.h>
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/geometry/analytic_surface_3.h>
+#include <Anisotropic_remeshing_3/geometry/hermite_curve.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
 
 #include <Eigen/Cholesky>
@@ -94,19 +95,6 @@ struct Boundary_geometry {
 namespace surface_detail {
 
 inline Vector_3 point(const Mesh_data& m, Index v) { return {m.points[v][0], m.points[v][1], m.points[v][2]}; }
-
-/// The tangent direction of e at a point of normal n, scaled to ‖e‖ (eq. 9's r).
-inline Vector_3 hermite_tangent(const Vector_3& e, const Vector_3& n) {
-  const Vector_3 t = e - e.dot(n) * n;
-  const double l = t.norm();
-  return l > 0.0 ? Vector_3(t * (e.norm() / l)) : e;
-}
-
-/// The Hermite mid-edge point of eq. 9 at t = ½ between (x1, n1) and (x2, n2).
-inline Vector_3 hermite_midpoint(const Vector_3& x1, const Vector_3& n1, const Vector_3& x2, const Vector_3& n2) {
-  const Vector_3 e = x2 - x1;
-  return 0.5 * (x1 + x2) + (hermite_tangent(e, n1) - hermite_tangent(e, n2)) / 8.0;
-}
 
 }  // namespace surface_detail
 

@@ -23,6 +23,7 @@
 #include <Anisotropic_remeshing_3/Metric_3.h>
 #include <Anisotropic_remeshing_3/concepts.h>
 #include <Anisotropic_remeshing_3/geometry/analytic_surface_3.h>
+#include <Anisotropic_remeshing_3/geometry/boundary_projector.h>
 
 #include <Eigen/Dense>
 
@@ -35,40 +36,6 @@
 
 namespace Anisotropic_remeshing_3 {
 
-/// Any model of Surface_geometry_3 behind one type (the engine is not a
-/// template over the geometry). Holds a reference: the geometry must outlive it.
-class Boundary_projector {
- public:
-  Boundary_projector() = default;
-  /// A geometry may also know its ridges: `g.project_ridge(patch_a, patch_b,
-  /// p)` -> std::optional<Vector_3>, the closest point on the curve where the
-  /// two patches meet (a CAD model's shared edges). Ridge points then go
-  /// there directly instead of by alternating projections onto both patches.
-  template <Surface_geometry_3 G>
-  explicit Boundary_projector(const G& g)
-      : has_([&g](int patch) { return bool(g.has_patch(patch)); }),
-        project_([&g](int patch, const Vector_3& p) { return Surface_projection(g.project(patch, p)); }) {
-    if constexpr (requires(int a, const Vector_3& p) {
-                    { g.project_ridge(a, a, p) } -> std::convertible_to<std::optional<Vector_3>>;
-                  })
-      ridge_ = [&g](int a, int b, const Vector_3& p) { return std::optional<Vector_3>(g.project_ridge(a, b, p)); };
-  }
-  bool has_patch(int patch) const { return has_ && has_(patch); }
-  Surface_projection project(int patch, const Vector_3& p) const { return project_(patch, p); }
-  bool knows_ridges() const { return bool(ridge_); }
-  /// The closest point on the ridge between patches a and b; nullopt when
-  /// the geometry does not know it.
-  std::optional<Vector_3> project_ridge(int a, int b, const Vector_3& p) const {
-    return ridge_ ? ridge_(a, b, p) : std::nullopt;
-  }
-
- private:
-  std::function<bool(int)> has_;
-  std::function<Surface_projection(int, const Vector_3&)> project_;
-  std::function<std::optional<Vector_3>(int, int, const Vector_3&)> ridge_;
-};
-static_assert(Surface_geometry_3<Boundary_projector>);
-
 namespace projection_detail {
 
 /// Unit normals within this of each other are "the same plane".
@@ -78,12 +45,6 @@ inline bool parallel(const Vector_3& a, const Vector_3& b, double tol = planar_t
   const double na = a.norm(), nb = b.norm();
   if (!(na > 0.0) || !(nb > 0.0)) return false;
   return std::abs(a.dot(b)) >= (1.0 - tol) * na * nb;
-}
-
-/// Value at s of the cubic Hermite curve from x0 (tangent t0) to x1 (tangent t1).
-inline Vector_3 hermite(const Vector_3& x0, const Vector_3& t0, const Vector_3& x1, const Vector_3& t1, double s) {
-  const double s2 = s * s, s3 = s2 * s;
-  return (2 * s3 - 3 * s2 + 1) * x0 + (s3 - 2 * s2 + s) * t0 + (-2 * s3 + 3 * s2) * x1 + (s3 - s2) * t1;
 }
 
 }  // namespace projection_detail

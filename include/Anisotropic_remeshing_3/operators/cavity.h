@@ -10,8 +10,8 @@
 #ifndef ANISOTROPIC_REMESHING_3_OPERATORS_CAVITY_H
 #define ANISOTROPIC_REMESHING_3_OPERATORS_CAVITY_H
 
-#include <Anisotropic_remeshing_3/Tet_mesh_3.h>
 #include <Anisotropic_remeshing_3/concepts.h>
+#include <Anisotropic_remeshing_3/mesh_vocabulary.h>
 
 #include <algorithm>
 #include <array>
@@ -19,14 +19,6 @@
 #include <vector>
 
 namespace Anisotropic_remeshing_3 {
-
-/// A tet to create: its vertices, subdomain, and the patch of each face
-/// (no_patch: take it from the matching cavity face, or none).
-struct New_tet {
-  std::array<Index, 4> vertices;
-  int subdomain = 0;
-  std::array<int, 4> patch = {no_patch, no_patch, no_patch, no_patch};
-};
 
 class Cavity {
  public:

@@ -3,7 +3,7 @@
 #ifndef ANISOTROPIC_REMESHING_3_OPERATORS_SPLIT_EDGE_H
 #define ANISOTROPIC_REMESHING_3_OPERATORS_SPLIT_EDGE_H
 
-#include <Anisotropic_remeshing_3/metric_fields/surface_metric.h>
+#include <Anisotropic_remeshing_3/geometry/hermite_curve.h>
 #include <Anisotropic_remeshing_3/operators/boundary_projection.h>
 #include <Anisotropic_remeshing_3/operators/cavity.h>
 #include <Anisotropic_remeshing_3/operators/remeshing_context.h>

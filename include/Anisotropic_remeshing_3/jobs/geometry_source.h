@@ -1,12 +1,13 @@
 // Anisotropic_remeshing_3 — the geometry named by --geometry FILE, whatever
-// its kind, behind the one Boundary_projector the engine uses.
-#ifndef ANISOTROPIC_REMESHING_3_GEOMETRY_GEOMETRY_SOURCE_H
-#define ANISOTROPIC_REMESHING_3_GEOMETRY_GEOMETRY_SOURCE_H
+// its kind, behind the one Boundary_projector the engine uses. In jobs/, not
+// geometry/: it reads files of every kind (a surface mesh through io/).
+#ifndef ANISOTROPIC_REMESHING_3_JOBS_GEOMETRY_SOURCE_H
+#define ANISOTROPIC_REMESHING_3_JOBS_GEOMETRY_SOURCE_H
 
+#include <Anisotropic_remeshing_3/geometry/boundary_projector.h>
 #include <Anisotropic_remeshing_3/geometry/geometry_file.h>
 #include <Anisotropic_remeshing_3/geometry/reference_surface_3.h>
 #include <Anisotropic_remeshing_3/io/read_write.h>
-#include <Anisotropic_remeshing_3/operators/boundary_projection.h>
 #ifdef AR3_HAVE_OCCT
 #include <Anisotropic_remeshing_3/geometry/cad_geometry_3.h>
 #endif
