@@ -12,7 +12,8 @@
 // and data/cube-cylinder.mesh is positive under it (checked by
 // test/predicates_test.cpp).
 //
-// orientation() and is_positive() are exact: they use the filtered predicate
+// orientation() and is_positive() are exact (the only orientation predicate of
+// the library: the operators' context and the CGAL backend call it too): they use the filtered predicate
 // of CGAL::Exact_predicates_inexact_constructions_kernel (a fast floating
 // point evaluation with a certified error bound, falling back to exact
 // arithmetic only when that bound cannot decide), so nearly flat tetrahedra
@@ -21,6 +22,8 @@
 // decide validity — near degeneracy its sign can be wrong.
 #ifndef ANISOTROPIC_REMESHING_3_PREDICATES_H
 #define ANISOTROPIC_REMESHING_3_PREDICATES_H
+
+#include <Anisotropic_remeshing_3/Metric_3.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
@@ -44,6 +47,13 @@ inline CGAL::Orientation orientation(const std::array<double, 3>& a, const std::
                                      const std::array<double, 3>& c, const std::array<double, 3>& d) {
   return CGAL::orientation(to_kernel_point(a), to_kernel_point(b), to_kernel_point(c),
                            to_kernel_point(d));
+}
+
+/// The same predicate on points as the engine holds them (Vector_3): the
+/// same kernel, the same doubles, so the same answer.
+inline CGAL::Orientation orientation(const Vector_3& a, const Vector_3& b, const Vector_3& c, const Vector_3& d) {
+  return CGAL::orientation(Kernel_point_3(a[0], a[1], a[2]), Kernel_point_3(b[0], b[1], b[2]),
+                           Kernel_point_3(c[0], c[1], c[2]), Kernel_point_3(d[0], d[1], d[2]));
 }
 
 /// True iff (a, b, c, d) is strictly positive, exactly (a flat tetrahedron is not).

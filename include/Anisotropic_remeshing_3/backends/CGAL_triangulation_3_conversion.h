@@ -119,7 +119,7 @@ void build_triangulation(const Mesh_data& data, Tr& tr, int subdomain_of_ref_0 =
     std::array<Vector_3, 4> q;
     for (int k = 0; k < 4; ++k)
       q[k] = internal::cgal_backend::to_vector(k == ix ? apex->point() : x.cell->vertex(k)->point());
-    if (apex != inf && internal::cgal_backend::orientation(q[0], q[1], q[2], q[3]) == CGAL::POSITIVE)
+    if (apex != inf && Anisotropic_remeshing_3::orientation(q[0], q[1], q[2], q[3]) == CGAL::POSITIVE)
       throw Error("build_triangulation: the tetrahedra do not fill their convex hull (the outer boundary is not convex)");
   }
   // Surface patch indices of the given triangles, on both sides.
@@ -166,7 +166,7 @@ bool is_valid_triangulation(const Tr& tr, std::string* message = nullptr) {
   for (auto c = tr.finite_cells_begin(); c != tr.finite_cells_end(); ++c, ++k) {
     std::array<Vector_3, 4> q;
     for (int i = 0; i < 4; ++i) q[i] = internal::cgal_backend::to_vector(c->vertex(i)->point());
-    if (internal::cgal_backend::orientation(q[0], q[1], q[2], q[3]) != CGAL::POSITIVE)
+    if (Anisotropic_remeshing_3::orientation(q[0], q[1], q[2], q[3]) != CGAL::POSITIVE)
       return fail("finite cell " + std::to_string(k + 1) + " is not positively oriented");
   }
   for (auto v = tr.finite_vertices_begin(); v != tr.finite_vertices_end(); ++v)

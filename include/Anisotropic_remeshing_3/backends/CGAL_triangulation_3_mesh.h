@@ -12,6 +12,7 @@
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
 #include <Anisotropic_remeshing_3/mesh_vocabulary.h>
+#include <Anisotropic_remeshing_3/predicates.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_3.h>
@@ -41,11 +42,6 @@ Vector_3 to_vector(const P& p) {
     return Vector_3(CGAL::to_double(p.point().x()), CGAL::to_double(p.point().y()), CGAL::to_double(p.point().z()));
   else
     return Vector_3(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
-}
-
-inline CGAL::Orientation orientation(const Vector_3& a, const Vector_3& b, const Vector_3& c, const Vector_3& d) {
-  using P = CGAL::Exact_predicates_inexact_constructions_kernel::Point_3;
-  return CGAL::orientation(P(a[0], a[1], a[2]), P(b[0], b[1], b[2]), P(c[0], c[1], c[2]), P(d[0], d[1], d[2]));
 }
 
 /// A facet named by its three vertices (addresses, sorted).
@@ -225,7 +221,7 @@ class Triangulation_3_mesh : public internal::Mesh_tables_3 {
       if (tr_.is_infinite(c) || is_domain_cell(tr_, c)) continue;
       std::array<Vector_3, 4> q;
       for (int k = 0; k < 4; ++k) q[k] = c->vertex(k) == h ? p : point_of(c->vertex(k));
-      if (internal::cgal_backend::orientation(q[0], q[1], q[2], q[3]) != CGAL::POSITIVE) return false;
+      if (Anisotropic_remeshing_3::orientation(q[0], q[1], q[2], q[3]) != CGAL::POSITIVE) return false;
     }
     return true;
   }
@@ -524,7 +520,7 @@ class Triangulation_3_mesh : public internal::Mesh_tables_3 {
     const Vertex_handle inf = tr_.infinite_vertex();
     for (const auto& v : cells) {
       if (v[0] == inf || v[1] == inf || v[2] == inf || v[3] == inf) continue;
-      if (internal::cgal_backend::orientation(point_of(v[0]), point_of(v[1]), point_of(v[2]), point_of(v[3])) !=
+      if (Anisotropic_remeshing_3::orientation(point_of(v[0]), point_of(v[1]), point_of(v[2]), point_of(v[3])) !=
           CGAL::POSITIVE)
         return false;
     }

@@ -10,6 +10,7 @@
 #include <Anisotropic_remeshing_3/concepts.h>
 #include <Anisotropic_remeshing_3/operators/boundary_projection.h>
 #include <Anisotropic_remeshing_3/operators/quality_acceptance.h>
+#include <Anisotropic_remeshing_3/predicates.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
@@ -220,9 +221,9 @@ class Remeshing_context {
     auto pt = [&](int i) -> Vector_3 { return v[i] == moved ? p : Vector_3(mesh_.point(v[i])); };  // by value: point() may return one
     return orientation(pt(0), pt(1), pt(2), pt(3)) == CGAL::POSITIVE;
   }
+  /// The library's one orientation predicate (predicates.h).
   static CGAL::Orientation orientation(const Vector_3& a, const Vector_3& b, const Vector_3& c, const Vector_3& d) {
-    using P = Kernel::Point_3;
-    return CGAL::orientation(P(a[0], a[1], a[2]), P(b[0], b[1], b[2]), P(c[0], c[1], c[2]), P(d[0], d[1], d[2]));
+    return Anisotropic_remeshing_3::orientation(a, b, c, d);
   }
 
   /// Makes room for per-vertex data of a new vertex index.
