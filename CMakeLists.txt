@@ -17,6 +17,9 @@ include(CMakePackageConfigHelpers)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(Threads REQUIRED)
+# The reports' JSON (statistics_json(), adapt_report_json(), ...): nlohmann-json,
+# header-only (Debian nlohmann-json3-dev).
+find_package(nlohmann_json 3 REQUIRED)
 
 # OpenCASCADE (Debian's libocct-* packages): STEP, IGES and BRep models as the
 # true geometry (geometry/cad_geometry_3.h). Optional: ON by default when the
@@ -133,7 +136,8 @@ target_compile_features(Anisotropic_remeshing_3 INTERFACE cxx_std_20)
 target_include_directories(Anisotropic_remeshing_3 INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(Anisotropic_remeshing_3 INTERFACE Eigen3::Eigen CGAL::CGAL Threads::Threads)
+target_link_libraries(Anisotropic_remeshing_3 INTERFACE Eigen3::Eigen CGAL::CGAL Threads::Threads
+                      nlohmann_json::nlohmann_json)
 
 install(TARGETS Anisotropic_remeshing_3 EXPORT Anisotropic_remeshing_3Targets)
 install(DIRECTORY include/Anisotropic_remeshing_3 DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

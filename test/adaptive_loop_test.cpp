@@ -7,8 +7,12 @@
 #include "test_meshes.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
 
 using namespace Anisotropic_remeshing_3;
 using namespace ar3_test;
@@ -131,4 +135,49 @@ TEST(AdaptiveLoop, BadInputIsAnError) {
   q.lp.error = 1e-3;
   q.uniform = true;  // a uniform mesh is defined by its complexity
   EXPECT_THROW(adaptive_loop(input, u, q), Error);
+}
+
+// The cycle's JSON (nlohmann-json): the keys in the order ar3's loop report
+// and the scripts know, the adapt() report inside with its passes and rounds,
+// NaN written as null (JSON has none), reals that read back exactly.
+TEST(AdaptiveLoop, CycleJsonKeysNullsAndRoundTrip) {
+  Loop_cycle_report r;
+  r.cycle = 2;
+  r.vertices = 64;
+  r.l2_error = 0.1 + 0.2;
+  r.linf_error = std::numeric_limits<double>::quiet_NaN();
+  r.adapt.passes.resize(2);
+  r.adapt.passes[1].pass = 1;
+  r.adapt.passes[1].counts.splits = 7;
+  r.adapt.rounds.resize(1);
+  r.adapt.rounds[0].parts = 4;
+  const std::string text = loop_cycle_json(r);
+  const auto j = nlohmann::ordered_json::parse(text);
+  std::vector<std::string> keys;
+  for (const auto& item : j.items()) keys.push_back(item.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"cycle", "input_vertices", "vertices", "tets", "target_complexity",
+                                            "metric_complexity", "adapted_complexity", "l2_error", "linf_error",
+                                            "transfer_error", "transfer_fallbacks", "seconds_metric", "seconds_adapt",
+                                            "seconds_interpolate", "seconds_error", "statistics", "adapt"}))
+      << text;
+  EXPECT_EQ(j["cycle"], 2);
+  EXPECT_EQ(j["l2_error"].get<double>(), 0.1 + 0.2);
+  EXPECT_TRUE(j["linf_error"].is_null()) << text;
+  EXPECT_EQ(j["statistics"]["vertices"], 0);
+  const auto& a = j["adapt"];
+  keys.clear();
+  for (const auto& item : a.items()) keys.push_back(item.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"seconds", "converged", "gradation_sweeps", "first_relaxation", "total",
+                                            "threads", "rounds", "passes"}))
+      << text;
+  ASSERT_EQ(a["passes"].size(), 2u);
+  EXPECT_EQ(a["passes"][1]["pass"], 1);
+  EXPECT_EQ(a["passes"][1]["counts"]["splits"], 7);
+  EXPECT_EQ(a["rounds"][0]["parts"], 4);
+  // The reports of several cycles: an array of the same objects.
+  const std::vector<Adapt_report> reports{r.adapt, r.adapt};
+  const auto all = nlohmann::ordered_json::parse(adapt_reports_json(reports));
+  ASSERT_TRUE(all.is_array());
+  EXPECT_EQ(all.size(), 2u);
+  EXPECT_EQ(all[1], a);
 }

@@ -8,7 +8,10 @@
 #include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include <iterator>
+#include <limits>
 #include <set>
 #include <string>
 
@@ -518,4 +521,41 @@ TEST_F(Layer_prism_files, HybridMeshKeepsItsPrismsThroughAnAdaptation) {
   EXPECT_EQ(prisms_by_points(adapted), prisms_by_points(file));
   const Validity_report v = check_validity(io::read_mesh(path("adapted.mesh")));
   EXPECT_TRUE(v.valid()) << v.summary();
+}
+
+// The layer run's JSON record (boundary_layers/layer_measures.h, through
+// nlohmann-json): valid JSON whatever the input's name and the stop reasons
+// hold (quotes, backslashes), the keys in the order benchmark/boundary_layers.sh
+// and ar3's report know, a NaN measure written as null.
+TEST(BoundaryLayers, JsonRecordKeysEscapesAndNulls) {
+  Boundary_layer_report r;
+  r.layers_requested = 10;
+  r.layers_complete = 9;
+  r.columns = 5;
+  r.stops.push_back({.layer = 10, .reason = "column \"7\" would invert a tet"});
+  r.stops.push_back({.layer = 3, .reason = "odd \\ reason"});
+  Boundary_layer_measures m;
+  m.worst_height_error = std::numeric_limits<double>::quiet_NaN();
+  Wall_column_measures w;
+  w.full_columns = 159;
+  Boundary_layer_law law;
+  law.h0 = 1e-3;
+  const std::string text = boundary_layer_json("dir \"a\"\\in.mesh", r, m, w, law, true);
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n');
+  const auto j = nlohmann::ordered_json::parse(text);
+  EXPECT_EQ(j["input"], "dir \"a\"\\in.mesh");
+  EXPECT_EQ(j.begin().key(), "input");
+  EXPECT_EQ((++j.begin()).key(), "h0");
+  EXPECT_EQ(j["h0"].get<double>(), 1e-3);
+  EXPECT_EQ(j["layers_complete"], 9);
+  EXPECT_EQ(j["stops"], 2);
+  EXPECT_EQ(j["full_columns"], 3);
+  EXPECT_TRUE(j["worst_height_error"].is_null()) << text;
+  EXPECT_EQ(j["stop_reasons"]["a tet of the mesh above would invert, layer 10"], 1) << text;
+  EXPECT_EQ(j["stop_reasons"]["odd \\ reason, layer 3"], 1) << text;
+  EXPECT_EQ(j["wall_columns"]["full_columns"], 159);
+  EXPECT_EQ(j["valid"], true);
+  EXPECT_EQ(std::prev(j.end()).key(), "valid");
+  EXPECT_EQ(nlohmann::ordered_json::parse(wall_column_json(w)), j["wall_columns"]);
 }

@@ -10,6 +10,7 @@
 #include <Anisotropic_remeshing_3/io/read_write.h>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -285,9 +286,20 @@ TEST(SurfaceDistance, TextAndJson) {
                           "\"centroids\"", "\"midpoints\"", "\"count\"", "\"max\"", "\"mean\"", "\"ambiguous\"",
                           "\"worst_triangle\"", "\"total\""})
     EXPECT_NE(j.find(key), std::string::npos) << key << " in " << j;
-  EXPECT_NE(j.find("{\"patch\": 1, \"triangles\": 2, \"vertices\": {\"count\": 4"), std::string::npos) << j;
+  const auto parsed = nlohmann::ordered_json::parse(j);
+  const auto& first = parsed["patches"][0];
+  std::vector<std::string> keys;
+  for (const auto& item : first.items()) keys.push_back(item.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"patch", "triangles", "vertices", "centroids", "midpoints", "ambiguous",
+                                            "worst_triangle"}))
+      << j;
+  EXPECT_EQ(first["patch"], 1) << j;
+  EXPECT_EQ(first["triangles"], 2) << j;
+  EXPECT_EQ(first["vertices"]["count"], 4) << j;
+  EXPECT_EQ(first["centroids"]["count"], 2) << j;
+  EXPECT_EQ(first["centroids"]["max"].get<double>(), r.patches[0].centroids.max) << j;  // round trip
   EXPECT_EQ(j.find("\"patch\": 3"), std::string::npos) << j;
-  EXPECT_NE(j.find("\"centroids\": {\"count\": 2, \"max\": "), std::string::npos) << j;
+  EXPECT_FALSE(parsed["total"].contains("patch")) << j;
   EXPECT_FALSE(parses("{\"a\": 1,}"));  // the checker does reject bad JSON
   EXPECT_FALSE(parses("{\"a\": 1"));
 }

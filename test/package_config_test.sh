@@ -62,6 +62,7 @@ cat > "$work_dir/consumer/main.cpp" <<'CPP'
 // A user's program: one tetrahedron, no boundary triangles given.
 #include <Anisotropic_remeshing_3/Metric_3.h>
 #include <Anisotropic_remeshing_3/Tet_mesh_3.h>
+#include <Anisotropic_remeshing_3/statistics.h>
 
 #include <iostream>
 
@@ -80,6 +81,9 @@ int main() {
   std::cout << "vertices " << mesh.number_of_vertices() << ", tets " << mesh.number_of_tets()
             << ", boundary faces " << boundary_faces << ", corners " << corners << ", feature edges "
             << mesh.feature_edges().size() << ", edge length " << length << "\n";
+  // The reports are nlohmann-json values: the package brings that dependency.
+  const nlohmann::ordered_json stats = compute_statistics(data, std::vector<Metric_3>(4, Metric_3()));
+  std::cout << "statistics: tetrahedra " << stats["tetrahedra"] << ", edges " << stats["edges"] << "\n";
 }
 CPP
 
@@ -99,6 +103,7 @@ cmake --build "$work_dir/consumer-build" -j "$jobs"
 section "run the consumer"
 output=$("$work_dir/consumer-build/consumer")
 echo "$output"
-expected="vertices 4, tets 1, boundary faces 4, corners 4, feature edges 6, edge length 2"
+expected="vertices 4, tets 1, boundary faces 4, corners 4, feature edges 6, edge length 2
+statistics: tetrahedra 1, edges 6"
 [[ "$output" == "$expected" ]] || fail "consumer printed '$output', expected '$expected'"
 echo "package_config_test: OK"

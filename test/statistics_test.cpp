@@ -6,6 +6,7 @@
 #include <Anisotropic_remeshing_3/statistics.h>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cctype>
 #include <cmath>
@@ -443,6 +444,14 @@ TEST(Statistics, JsonParsesAndHasTheKeys) {
   const std::size_t at = json.find(key);
   ASSERT_NE(at, std::string::npos);
   EXPECT_EQ(std::stod(json.substr(at + key.size())), s.quality_mean);
+  // nlohmann-json: the keys in the order the scripts know, reals that read back.
+  const auto parsed = nlohmann::ordered_json::parse(json);
+  std::vector<std::string> keys;
+  for (const auto& item : parsed.items()) keys.push_back(item.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"vertices", "tetrahedra", "edges", "inverted_tetrahedra", "volume",
+                                            "metric_volume", "subdomains", "quality", "edge_length"}));
+  EXPECT_EQ(parsed["edge_length"]["unit_share"].get<double>(), s.unit_share);
+  EXPECT_EQ(parsed["quality"]["histogram"]["counts"].size(), std::size_t(Mesh_statistics::quality_bins));
   EXPECT_FALSE(Json_checker("{\"a\": [1, 2,]}").valid());  // the checker does reject bad JSON
   EXPECT_FALSE(Json_checker("{\"a\": nan}").valid());
 }

@@ -1,5 +1,6 @@
 // Tests of text_format.h: extensions, JSON numbers (shortest text that reads
-// back exactly; null for NaN and Inf), JSON strings and XML escaping.
+// back exactly; null for NaN and Inf), the text of a JSON document and XML
+// escaping.
 #include <Anisotropic_remeshing_3/text_format.h>
 
 #include <gtest/gtest.h>
@@ -38,11 +39,30 @@ TEST(Text_format, JsonNumberIsShortestAndReadsBackExactly) {
   }
 }
 
-TEST(Text_format, JsonStringEscapesQuotesBackslashesAndControls) {
-  EXPECT_EQ(text::json_string("plain"), "\"plain\"");
-  EXPECT_EQ(text::json_string("a\"b\\c"), "\"a\\\"b\\\\c\"");
-  EXPECT_EQ(text::json_string("line\nnext\t\x01"), "\"line\\u000anext\\u0009\\u0001\"");
-  EXPECT_EQ(text::json_string("caf\xc3\xa9"), "\"caf\xc3\xa9\"");  // UTF-8 passes through
+TEST(Text_format, JsonTextRoundTripsNullsNonFiniteAndEscapes) {
+  using Json = nlohmann::ordered_json;
+  Json j = Json::object();
+  j["b"] = 0.1;  // keys in the order they were set, not sorted
+  j["a"] = std::numeric_limits<double>::quiet_NaN();
+  j["inf"] = -std::numeric_limits<double>::infinity();
+  j["s"] = "a\"b\\c\nd\x01";
+  j["n"] = std::size_t(279);
+  const std::string text = text::json_text(j);
+  EXPECT_EQ(text,
+            "{\n  \"b\": 0.1,\n  \"a\": null,\n  \"inf\": null,\n  \"s\": \"a\\\"b\\\\c\\nd\\u0001\",\n"
+            "  \"n\": 279\n}");
+  EXPECT_EQ(Json::parse(text)["s"], "a\"b\\c\nd\x01");
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> mantissa(-1.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-300, 300);
+  for (int i = 0; i < 2000; ++i) {
+    const double x = std::ldexp(mantissa(rng), exponent(rng));
+    const Json back = Json::parse(text::json_text(Json{{"x", x}}));
+    EXPECT_EQ(back["x"].get<double>(), x) << text::json_text(Json{{"x", x}});
+  }
+  // A file name that is not UTF-8 is written (U+FFFD), not thrown on.
+  const std::string bad = text::json_text(Json{{"input", std::string("mesh\xff.mesh")}});
+  EXPECT_NE(bad.find("mesh\xef\xbf\xbd.mesh"), std::string::npos) << bad;
 }
 
 TEST(Text_format, XmlEscapesTheFiveSpecialCharacters) {

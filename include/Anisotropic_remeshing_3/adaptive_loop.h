@@ -33,6 +33,8 @@
 #include <Anisotropic_remeshing_3/solution_interpolation.h>
 #include <Anisotropic_remeshing_3/statistics.h>
 
+#include <nlohmann/json.hpp>
+
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -186,29 +188,32 @@ inline std::string loop_cycle_line(const Loop_cycle_report& r) {
                 100.0 * r.statistics.unit_share, r.statistics.quality_min, seconds);
 }
 
-/// One cycle as a JSON object (with its adapt() report and statistics).
-inline std::string loop_cycle_json(const Loop_cycle_report& r, const std::string& indent = "") {
-  using internal::progress::json_number;
-  const std::string in = indent + "  ";
-  std::string s = "{\n";
-  s += in + "\"cycle\": " + std::to_string(r.cycle) + ",\n";
-  s += in + "\"input_vertices\": " + std::to_string(r.input_vertices) + ",\n";
-  s += in + "\"vertices\": " + std::to_string(r.vertices) + ",\n";
-  s += in + "\"tets\": " + std::to_string(r.tets) + ",\n";
-  s += in + "\"target_complexity\": " + json_number(r.target_complexity) + ",\n";
-  s += in + "\"metric_complexity\": " + json_number(r.metric_complexity) + ",\n";
-  s += in + "\"adapted_complexity\": " + json_number(r.adapted_complexity) + ",\n";
-  s += in + "\"l2_error\": " + json_number(r.l2_error) + ",\n";
-  s += in + "\"linf_error\": " + json_number(r.linf_error) + ",\n";
-  s += in + "\"transfer_error\": " + json_number(r.transfer_error) + ",\n";
-  s += in + "\"transfer_fallbacks\": " + std::to_string(r.transfer.fallback_calls) + ",\n";
-  s += in + "\"seconds_metric\": " + json_number(r.seconds_metric) + ",\n";
-  s += in + "\"seconds_adapt\": " + json_number(r.seconds_adapt) + ",\n";
-  s += in + "\"seconds_interpolate\": " + json_number(r.seconds_interpolate) + ",\n";
-  s += in + "\"seconds_error\": " + json_number(r.seconds_error) + ",\n";
-  s += in + "\"statistics\": " + statistics_json(r.statistics) + ",\n";
-  s += in + "\"adapt\": " + adapt_report_json(r.adapt, in) + "\n";
-  return s + indent + "}";
+/// One cycle as a JSON object, with its adapt() report and statistics
+/// (nlohmann-json: `nlohmann::ordered_json j = cycle;`).
+inline void to_json(nlohmann::ordered_json& j, const Loop_cycle_report& r) {
+  j = nlohmann::ordered_json::object();
+  j["cycle"] = r.cycle;
+  j["input_vertices"] = r.input_vertices;
+  j["vertices"] = r.vertices;
+  j["tets"] = r.tets;
+  j["target_complexity"] = r.target_complexity;
+  j["metric_complexity"] = r.metric_complexity;
+  j["adapted_complexity"] = r.adapted_complexity;
+  j["l2_error"] = r.l2_error;
+  j["linf_error"] = r.linf_error;
+  j["transfer_error"] = r.transfer_error;
+  j["transfer_fallbacks"] = r.transfer.fallback_calls;
+  j["seconds_metric"] = r.seconds_metric;
+  j["seconds_adapt"] = r.seconds_adapt;
+  j["seconds_interpolate"] = r.seconds_interpolate;
+  j["seconds_error"] = r.seconds_error;
+  j["statistics"] = r.statistics;
+  j["adapt"] = r.adapt;
+}
+
+/// The text of to_json(r) (text_format::json_text: indented by 2).
+inline std::string loop_cycle_json(const Loop_cycle_report& r) {
+  return text_format::json_text(nlohmann::ordered_json(r));
 }
 
 }  // namespace Anisotropic_remeshing_3

@@ -23,6 +23,8 @@
 #include <Anisotropic_remeshing_3/mesh_data.h>
 #include <Anisotropic_remeshing_3/text_format.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -58,21 +60,19 @@ inline std::string format(const char* fmt, auto... args) {
 /// infinite hmax) are not numbers in JSON, so they become null.
 using Anisotropic_remeshing_3::text_format::json_number;
 
-inline std::string json_counts(const Operation_counts& c) {
-  return "{\"splits\": " + std::to_string(c.splits) + ", \"collapses\": " + std::to_string(c.collapses) +
-         ", \"edge_swaps\": " + std::to_string(c.edge_swaps) + ", \"face_swaps\": " + std::to_string(c.face_swaps) +
-         ", \"moves\": " + std::to_string(c.moves) + ", \"rejected\": " + std::to_string(c.rejected) +
-         ", \"projections\": " + std::to_string(c.projections) +
-         ", \"projections_refused\": " + std::to_string(c.projections_refused) + "}";
+/// The counts of operations as a JSON object.
+inline nlohmann::ordered_json json_counts(const Operation_counts& c) {
+  return {{"splits", c.splits},       {"collapses", c.collapses}, {"edge_swaps", c.edge_swaps},
+          {"face_swaps", c.face_swaps}, {"moves", c.moves},         {"rejected", c.rejected},
+          {"projections", c.projections}, {"projections_refused", c.projections_refused}};
 }
 
-inline std::string json_phases(const Phase_times& t, std::size_t metric_evaluations) {
-  return "{\"metric\": " + json_number(t.metric) + ", \"gradation\": " + json_number(t.gradation) +
-         ", \"collapse\": " + json_number(t.collapse) + ", \"split\": " + json_number(t.split) +
-         ", \"swap\": " + json_number(t.swap) + ", \"smooth\": " + json_number(t.smooth) +
-         ", \"projection\": " + json_number(t.projection) + ", \"validity\": " + json_number(t.validity) +
-         ", \"report\": " + json_number(t.report) + ", \"renumber\": " + json_number(t.renumber) +
-         ", \"metric_evaluations\": " + std::to_string(metric_evaluations) + "}";
+/// The time per phase and the metric evaluations as a JSON object.
+inline nlohmann::ordered_json json_phases(const Phase_times& t, std::size_t metric_evaluations) {
+  return {{"metric", t.metric},       {"gradation", t.gradation},   {"collapse", t.collapse},
+          {"split", t.split},         {"swap", t.swap},             {"smooth", t.smooth},
+          {"projection", t.projection}, {"validity", t.validity},   {"report", t.report},
+          {"renumber", t.renumber},   {"metric_evaluations", metric_evaluations}};
 }
 
 }  // namespace internal::progress
@@ -135,51 +135,60 @@ inline std::string pass_line(const Pass_report& r, int cycle = 0) {
                 r.worst_quality, r.mean_quality, 100.0 * r.unit_share, r.vertices, r.tets, r.seconds);
 }
 
-/// The report of one adapt() call as a JSON object: totals, convergence and
-/// one object per pass.
-inline std::string adapt_report_json(const Adapt_report& r, const std::string& indent = "") {
+/// The report of one adapt() call as a JSON object (nlohmann-json:
+/// `nlohmann::ordered_json j = report;`): totals, convergence, the rounds of a
+/// partitioned run and one object per pass.
+inline void to_json(nlohmann::ordered_json& j, const Adapt_report& r) {
+  using Json = nlohmann::ordered_json;
   using internal::progress::json_counts;
-  using internal::progress::json_number;
-  std::string s = "{\n";
-  const std::string in = indent + "  ";
-  s += in + "\"seconds\": " + json_number(r.seconds) + ",\n";
-  s += in + "\"converged\": " + (r.converged ? "true" : "false") + ",\n";
-  s += in + "\"gradation_sweeps\": " + std::to_string(r.gradation_sweeps) + ",\n";
-  s += in + "\"first_relaxation\": " + json_number(r.first_relaxation) + ",\n";
-  if (r.profiled) s += in + "\"phases\": " + internal::progress::json_phases(r.phases, r.metric_evaluations) + ",\n";
-  s += in + "\"total\": " + json_counts(r.total) + ",\n";
+  j = Json::object();
+  j["seconds"] = r.seconds;
+  j["converged"] = r.converged;
+  j["gradation_sweeps"] = r.gradation_sweeps;
+  j["first_relaxation"] = r.first_relaxation;
+  if (r.profiled) j["phases"] = internal::progress::json_phases(r.phases, r.metric_evaluations);
+  j["total"] = json_counts(r.total);
   if (!r.rounds.empty()) {
-    s += in + "\"threads\": " + std::to_string(r.threads) + ",\n" + in + "\"rounds\": [";
-    for (std::size_t i = 0; i < r.rounds.size(); ++i) {
-      const Round_report& x = r.rounds[i];
-      s += (i ? ",\n" : "\n") + in + "  {\"round\": " + std::to_string(x.round) + ", \"parts\": " + std::to_string(x.parts) +
-           ", \"adapted_tets\": " + std::to_string(x.adapted_tets) + ", \"cut_faces\": " + std::to_string(x.cut_faces) +
-           ", \"counts\": " + json_counts(x.counts) + ", \"seconds\": " + json_number(x.seconds) +
-           ", \"extract_seconds\": " + json_number(x.extract_seconds) + ", \"adapt_seconds\": " + json_number(x.adapt_seconds) +
-           ", \"merge_seconds\": " + json_number(x.merge_seconds) + ", \"part_seconds_sum\": " + json_number(x.part_seconds_sum) +
-           ", \"part_seconds_max\": " + json_number(x.part_seconds_max) + "}";
-    }
-    s += "\n" + in + "],\n";
+    j["threads"] = r.threads;
+    Json rounds = Json::array();
+    for (const Round_report& x : r.rounds)
+      rounds.push_back(Json{{"round", x.round},
+                            {"parts", x.parts},
+                            {"adapted_tets", x.adapted_tets},
+                            {"cut_faces", x.cut_faces},
+                            {"counts", json_counts(x.counts)},
+                            {"seconds", x.seconds},
+                            {"extract_seconds", x.extract_seconds},
+                            {"adapt_seconds", x.adapt_seconds},
+                            {"merge_seconds", x.merge_seconds},
+                            {"part_seconds_sum", x.part_seconds_sum},
+                            {"part_seconds_max", x.part_seconds_max}});
+    j["rounds"] = std::move(rounds);
   }
-  s += in + "\"passes\": [";
-  for (std::size_t i = 0; i < r.passes.size(); ++i) {
-    const Pass_report& p = r.passes[i];
-    s += (i ? ",\n" : "\n") + in + "  {\"pass\": " + std::to_string(p.pass) +
-         ", \"optimization\": " + (p.optimization ? "true" : "false") + ", \"counts\": " + json_counts(p.counts) +
-         ", \"vertices\": " + std::to_string(p.vertices) + ", \"tets\": " + std::to_string(p.tets) +
-         ", \"worst_quality\": " + json_number(p.worst_quality) + ", \"mean_quality\": " + json_number(p.mean_quality) +
-         ", \"unit_share\": " + json_number(p.unit_share) + ", \"seconds\": " + json_number(p.seconds) + "}";
-  }
-  s += (r.passes.empty() ? "]\n" : "\n" + in + "]\n");
-  s += indent + "}";
-  return s;
+  Json passes = Json::array();
+  for (const Pass_report& p : r.passes)
+    passes.push_back(Json{{"pass", p.pass},
+                          {"optimization", p.optimization},
+                          {"counts", json_counts(p.counts)},
+                          {"vertices", p.vertices},
+                          {"tets", p.tets},
+                          {"worst_quality", p.worst_quality},
+                          {"mean_quality", p.mean_quality},
+                          {"unit_share", p.unit_share},
+                          {"seconds", p.seconds}});
+  j["passes"] = std::move(passes);
 }
 
-/// Several reports (one per cycle) as a JSON array.
-inline std::string adapt_reports_json(std::span<const Adapt_report> reports, const std::string& indent = "") {
-  std::string s = "[";
-  for (std::size_t i = 0; i < reports.size(); ++i) s += (i ? ", " : "") + adapt_report_json(reports[i], indent);
-  return s + "]";
+/// The text of to_json(r) (text_format::json_text: indented by 2).
+inline std::string adapt_report_json(const Adapt_report& r) {
+  return text_format::json_text(nlohmann::ordered_json(r));
+}
+
+/// Several reports (one per cycle) as the text of a JSON array.
+inline std::string adapt_reports_json(std::span<const Adapt_report> reports) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (const Adapt_report& r : reports) a.push_back(r);
+  return text_format::json_text(a);
 }
 
 }  // namespace Anisotropic_remeshing_3

@@ -19,6 +19,8 @@
 #include <Anisotropic_remeshing_3/mesh_data.h>
 #include <Anisotropic_remeshing_3/text_format.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -416,81 +418,56 @@ inline std::string format_statistics(const Mesh_statistics& s) {
 
 // ---- JSON -------------------------------------------------------------------------
 
-namespace statistics_detail {
-
-using Anisotropic_remeshing_3::text_format::json_number;
-
-template <std::size_t N>
-std::string json_counts(const std::array<std::size_t, N>& counts) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < N; ++i) {
-    if (i) s += ", ";
-    s += std::to_string(counts[i]);
-  }
-  return s + "]";
+/// The statistics as one JSON object (nlohmann-json: `nlohmann::ordered_json
+/// j = s;`): keys in snake_case, counts as integers, reals in their shortest
+/// round-trip form, NaN and infinities as null. Histograms give their bin
+/// lower bounds next to the counts.
+inline void to_json(nlohmann::ordered_json& j, const Mesh_statistics& s) {
+  using Json = nlohmann::ordered_json;
+  Json lengths_lower = Json::array(), quality_lower = Json::array(), subdomains = Json::array();
+  for (int i = 0; i < Mesh_statistics::length_bins; ++i) lengths_lower.push_back(Mesh_statistics::length_bin_lower(i));
+  for (int i = 0; i < Mesh_statistics::quality_bins; ++i)
+    quality_lower.push_back(Mesh_statistics::quality_bin_lower(i));
+  for (const Subdomain_volume& d : s.subdomains)
+    subdomains.push_back(Json{{"ref", d.ref}, {"tetrahedra", d.tets}, {"volume", d.volume}});
+  j = Json::object();
+  j["vertices"] = s.vertices;
+  j["tetrahedra"] = s.tets;
+  j["edges"] = s.edges;
+  j["inverted_tetrahedra"] = s.inverted_tets;
+  j["volume"] = s.volume;
+  j["metric_volume"] = s.metric_volume;
+  j["subdomains"] = std::move(subdomains);
+  Json& q = j["quality"];
+  q["measure"] = "ugawg_mean_ratio";
+  q["min"] = s.quality_min;
+  q["mean"] = s.quality_mean;
+  q["max"] = s.quality_max;
+  q["negative"] = s.quality_negative;
+  q["undefined"] = s.quality_undefined;
+  q["histogram"] = Json{{"bin_width", Mesh_statistics::quality_bin_width},
+                        {"lower_bounds", std::move(quality_lower)},
+                        {"counts", s.quality_histogram}};
+  Json& l = j["edge_length"];
+  l["measure"] = "ugawg";
+  l["min"] = s.length_min;
+  l["mean"] = s.length_mean;
+  l["max"] = s.length_max;
+  l["unit_range"] = Json::array({unit_length_min, unit_length_max});
+  l["short"] = s.edges_short;
+  l["unit"] = s.edges_unit;
+  l["long"] = s.edges_long;
+  l["unit_share"] = s.unit_share;
+  l["undefined"] = s.length_undefined;
+  l["histogram"] = Json{{"bin_width", Mesh_statistics::length_bin_width},
+                        {"lower_bounds", std::move(lengths_lower)},
+                        {"last_bin_open", true},
+                        {"counts", s.length_histogram}};
 }
 
-}  // namespace statistics_detail
-
-/// The statistics as one JSON object (keys in snake_case, counts as
-/// integers, reals in their shortest round-trip form, never NaN or Inf).
-/// Histograms give their bin lower bounds next to the counts.
+/// The text of to_json(s) (text_format::json_text: indented by 2).
 inline std::string statistics_json(const Mesh_statistics& s) {
-  using namespace statistics_detail;
-  const auto n = [](std::size_t x) { return std::to_string(x); };
-  const auto r = json_number;
-  auto list = [](int count, auto item) {
-    std::string out = "[";
-    for (int i = 0; i < count; ++i) {
-      if (i) out += ", ";
-      out += item(i);
-    }
-    return out + "]";
-  };
-  const std::string lengths_lower =
-      list(Mesh_statistics::length_bins, [&](int i) { return r(Mesh_statistics::length_bin_lower(i)); });
-  const std::string quality_lower =
-      list(Mesh_statistics::quality_bins, [&](int i) { return r(Mesh_statistics::quality_bin_lower(i)); });
-  const std::string subdomains = list(static_cast<int>(s.subdomains.size()), [&](int i) {
-    const Subdomain_volume& d = s.subdomains[static_cast<std::size_t>(i)];
-    return "{\"ref\": " + std::to_string(d.ref) + ", \"tetrahedra\": " + n(d.tets) + ", \"volume\": " + r(d.volume) +
-           "}";
-  });
-
-  std::string j = "{\n";
-  j += "  \"vertices\": " + n(s.vertices) + ",\n";
-  j += "  \"tetrahedra\": " + n(s.tets) + ",\n";
-  j += "  \"edges\": " + n(s.edges) + ",\n";
-  j += "  \"inverted_tetrahedra\": " + n(s.inverted_tets) + ",\n";
-  j += "  \"volume\": " + r(s.volume) + ",\n";
-  j += "  \"metric_volume\": " + r(s.metric_volume) + ",\n";
-  j += "  \"subdomains\": " + subdomains + ",\n";
-  j += "  \"quality\": {\n";
-  j += "    \"measure\": \"ugawg_mean_ratio\",\n";
-  j += "    \"min\": " + r(s.quality_min) + ",\n";
-  j += "    \"mean\": " + r(s.quality_mean) + ",\n";
-  j += "    \"max\": " + r(s.quality_max) + ",\n";
-  j += "    \"negative\": " + n(s.quality_negative) + ",\n";
-  j += "    \"undefined\": " + n(s.quality_undefined) + ",\n";
-  j += "    \"histogram\": {\"bin_width\": " + r(Mesh_statistics::quality_bin_width) + ", \"lower_bounds\": " +
-       quality_lower + ", \"counts\": " + json_counts(s.quality_histogram) + "}\n";
-  j += "  },\n";
-  j += "  \"edge_length\": {\n";
-  j += "    \"measure\": \"ugawg\",\n";
-  j += "    \"min\": " + r(s.length_min) + ",\n";
-  j += "    \"mean\": " + r(s.length_mean) + ",\n";
-  j += "    \"max\": " + r(s.length_max) + ",\n";
-  j += "    \"unit_range\": [" + r(unit_length_min) + ", " + r(unit_length_max) + "],\n";
-  j += "    \"short\": " + n(s.edges_short) + ",\n";
-  j += "    \"unit\": " + n(s.edges_unit) + ",\n";
-  j += "    \"long\": " + n(s.edges_long) + ",\n";
-  j += "    \"unit_share\": " + r(s.unit_share) + ",\n";
-  j += "    \"undefined\": " + n(s.length_undefined) + ",\n";
-  j += "    \"histogram\": {\"bin_width\": " + r(Mesh_statistics::length_bin_width) + ", \"lower_bounds\": " +
-       lengths_lower + ", \"last_bin_open\": true, \"counts\": " + json_counts(s.length_histogram) + "}\n";
-  j += "  }\n";
-  j += "}";
-  return j;
+  return text_format::json_text(nlohmann::ordered_json(s));
 }
 
 }  // namespace Anisotropic_remeshing_3

@@ -1,14 +1,16 @@
 // Anisotropic_remeshing_3 — the small text helpers every writer and report
-// shares: a file's extension, JSON numbers and strings, XML escaping. One copy
-// each (there were three json_number, five lower_extension and two XML
-// escapers that disagreed on ').
+// shares: a file's extension, numbers as JSON writes them, the text of a JSON
+// document (the reports are nlohmann::ordered_json values), XML escaping.
+// One copy each (there were three json_number, five lower_extension and two
+// XML escapers that disagreed on ').
 #ifndef ANISOTROPIC_REMESHING_3_TEXT_FORMAT_H
 #define ANISOTROPIC_REMESHING_3_TEXT_FORMAT_H
+
+#include <nlohmann/json.hpp>
 
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -30,23 +32,13 @@ inline std::string json_number(double x) {
   return std::string(text, r.ptr);
 }
 
-/// s as a JSON string: quoted, with " and \ escaped and control characters
-/// as \u00XX.
-inline std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
-      out += b;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
+/// The text of a report: `j` indented by 2, keys in their order (an
+/// ordered_json keeps the order they were set in), reals in their shortest
+/// round-trip form, NaN and infinities as null (JSON has neither), bytes of
+/// a string that are not UTF-8 (a file name) replaced by U+FFFD instead of
+/// throwing.
+inline std::string json_text(const nlohmann::ordered_json& j) {
+  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 /// s with &, <, >, " and ' escaped for XML (attribute values and text).

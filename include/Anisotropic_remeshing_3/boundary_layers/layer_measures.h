@@ -8,6 +8,9 @@
 #include <Anisotropic_remeshing_3/boundary_layers/layer_report.h>
 #include <Anisotropic_remeshing_3/boundary_layers/layer_operations.h>
 #include <Anisotropic_remeshing_3/io/prism_layers.h>
+#include <Anisotropic_remeshing_3/text_format.h>
+
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <array>
@@ -259,17 +262,22 @@ inline std::string wall_column_summary(const Wall_column_measures& w, const Boun
   return o.str();
 }
 
+/// The wall columns' figures as a JSON object (nlohmann-json:
+/// `nlohmann::ordered_json j = w;`).
+inline void to_json(nlohmann::ordered_json& j, const Wall_column_measures& w) {
+  j = {{"body_vertices", w.body_vertices}, {"ridge_vertices", w.ridge_vertices},
+       {"full_columns", w.full_columns},   {"mean_cells", w.mean_cells},
+       {"median_first_height", w.median_first_height}, {"no_first_cell", w.no_first_cell},
+       {"layer_vertices", w.layer_vertices}};
+}
+
+/// The text of to_json(w) (text_format::json_text: indented by 2).
 inline std::string wall_column_json(const Wall_column_measures& w) {
-  std::ostringstream j;
-  j.precision(12);
-  j << "{\"body_vertices\": " << w.body_vertices << ", \"ridge_vertices\": " << w.ridge_vertices << ", \"full_columns\": " << w.full_columns
-    << ", \"mean_cells\": " << w.mean_cells << ", \"median_first_height\": " << w.median_first_height
-    << ", \"no_first_cell\": " << w.no_first_cell << ", \"layer_vertices\": " << w.layer_vertices << "}";
-  return j.str();
+  return text_format::json_text(nlohmann::ordered_json(w));
 }
 
 /// The stops counted by reason (the text before its first ':' or number) and layer, as a JSON object.
-inline std::string stop_reasons_json(const Boundary_layer_report& r) {
+inline nlohmann::ordered_json stop_reasons_json(const Boundary_layer_report& r) {
   std::map<std::string, std::size_t> count;
   for (const auto& s : r.stops) {
     std::string why = s.reason;
@@ -281,44 +289,59 @@ inline std::string stop_reasons_json(const Boundary_layer_report& r) {
     else if (why.find("tapered") != std::string::npos) why = "tapered next to a stopped column";
     count[why + ", layer " + std::to_string(s.layer)]++;
   }
-  std::string j = "{";
-  for (const auto& [why, n] : count) j += (j.size() > 1 ? ", \"" : "\"") + why + "\": " + std::to_string(n);
-  return j + "}";
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const auto& [why, n] : count) j[why] = n;
+  return j;
 }
 
-/// The JSON record of a layer run (benchmark/boundary_layers.sh).
+/// The JSON record of a layer run (benchmark/boundary_layers.sh), as text
+/// (text_format::json_text, and a newline).
 inline std::string boundary_layer_json(const std::string& input, const Boundary_layer_report& r,
                                        const Boundary_layer_measures& m, const Wall_column_measures& w,
                                        const Boundary_layer_law& law, bool valid) {
-  std::ostringstream j;
-  j.precision(12);
   std::size_t on_edge = 0, in_star = 0;
   for (std::size_t k = 0; k < r.inserted.size(); ++k) on_edge += r.split_on_edge[k], in_star += r.inserted_in_star[k];
-  std::string escaped;
-  for (char c : input) escaped += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
-  j << "{\n  \"input\": \"" << escaped << "\",\n  \"h0\": " << law.h0 << ",\n  \"growth\": " << law.growth
-    << ",\n  \"layers_requested\": " << r.layers_requested << ",\n  \"layers_complete\": " << r.layers_complete
-    << ",\n  \"columns\": " << r.columns << ",\n  \"vertices_before\": " << r.vertices_before
-    << ",\n  \"vertices_after\": " << r.vertices_after << ",\n  \"tets_before\": " << r.tets_before
-    << ",\n  \"tets_after\": " << r.tets_after << ",\n  \"swaps\": " << r.swaps << ",\n  \"seconds\": " << r.seconds
-    << ",\n  \"split_on_edge\": " << on_edge << ",\n  \"inserted_in_star\": " << in_star
-    << ",\n  \"pushed_rounds\": " << r.pushed_rounds << ",\n  \"layer_tets\": " << r.layer_tets
-    << ",\n  \"layer_quality_min\": " << r.layer_quality_min << ",\n  \"layer_quality_mean\": " << r.layer_quality_mean
-    << ",\n  \"layer_tets_below_0_1\": " << r.layer_tets_below_0_1
-    << ",\n  \"columns_measured\": " << m.columns_measured << ",\n  \"heights_within_20_percent\": " << m.heights_within
-    << ",\n  \"worst_height_error\": " << m.worst_height_error << ",\n  \"column_edges\": " << m.column_edges
-    << ",\n  \"column_edges_within_15_degrees\": " << m.column_edges_aligned
-    << ",\n  \"worst_column_angle_degrees\": " << m.worst_column_angle_degrees << ",\n  \"stops\": " << r.stops.size()
-    << ",\n  \"full_columns\": " << r.columns - r.stops.size() << ",\n  \"body_edges_split\": " << r.body_edges_split
-    << ",\n  \"prisms\": " << m.prisms << ",\n  \"prism_aspect_median\": " << m.prism_aspect_median
-    << ",\n  \"prism_aspect_max\": " << m.prism_aspect_max << ",\n  \"prism_skew_mean_degrees\": " << m.prism_skew_mean_degrees
-    << ",\n  \"prism_skew_p99_degrees\": " << m.prism_skew_p99_degrees
-    << ",\n  \"prism_skew_max_degrees\": " << m.prism_skew_max_degrees
-    << ",\n  \"largest_step_layers\": " << m.largest_step_layers << ",\n  \"steps_over_one_layer\": " << m.steps_over_one_layer
-    << ",\n  \"stop_reasons\": " << stop_reasons_json(r)
-    << ",\n  \"wall_columns\": " << wall_column_json(w)
-    << ",\n  \"valid\": " << (valid ? "true" : "false") << "\n}\n";
-  return j.str();
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  j["input"] = input;
+  j["h0"] = law.h0;
+  j["growth"] = law.growth;
+  j["layers_requested"] = r.layers_requested;
+  j["layers_complete"] = r.layers_complete;
+  j["columns"] = r.columns;
+  j["vertices_before"] = r.vertices_before;
+  j["vertices_after"] = r.vertices_after;
+  j["tets_before"] = r.tets_before;
+  j["tets_after"] = r.tets_after;
+  j["swaps"] = r.swaps;
+  j["seconds"] = r.seconds;
+  j["split_on_edge"] = on_edge;
+  j["inserted_in_star"] = in_star;
+  j["pushed_rounds"] = r.pushed_rounds;
+  j["layer_tets"] = r.layer_tets;
+  j["layer_quality_min"] = r.layer_quality_min;
+  j["layer_quality_mean"] = r.layer_quality_mean;
+  j["layer_tets_below_0_1"] = r.layer_tets_below_0_1;
+  j["columns_measured"] = m.columns_measured;
+  j["heights_within_20_percent"] = m.heights_within;
+  j["worst_height_error"] = m.worst_height_error;
+  j["column_edges"] = m.column_edges;
+  j["column_edges_within_15_degrees"] = m.column_edges_aligned;
+  j["worst_column_angle_degrees"] = m.worst_column_angle_degrees;
+  j["stops"] = r.stops.size();
+  j["full_columns"] = r.columns - r.stops.size();
+  j["body_edges_split"] = r.body_edges_split;
+  j["prisms"] = m.prisms;
+  j["prism_aspect_median"] = m.prism_aspect_median;
+  j["prism_aspect_max"] = m.prism_aspect_max;
+  j["prism_skew_mean_degrees"] = m.prism_skew_mean_degrees;
+  j["prism_skew_p99_degrees"] = m.prism_skew_p99_degrees;
+  j["prism_skew_max_degrees"] = m.prism_skew_max_degrees;
+  j["largest_step_layers"] = m.largest_step_layers;
+  j["steps_over_one_layer"] = m.steps_over_one_layer;
+  j["stop_reasons"] = stop_reasons_json(r);
+  j["wall_columns"] = w;
+  j["valid"] = valid;
+  return text_format::json_text(j) + "\n";
 }
 
 }  // namespace Anisotropic_remeshing_3

@@ -27,6 +27,8 @@
 #include <Anisotropic_remeshing_3/mesh_data.h>
 #include <Anisotropic_remeshing_3/text_format.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -97,7 +99,6 @@ inline void merge(Distance_summary& into, const Distance_summary& s) {
   into.count = n;
 }
 
-using Anisotropic_remeshing_3::text_format::json_number;
 
 /// x in %.3e, for the text report.
 inline std::string short_number(double x) {
@@ -106,18 +107,22 @@ inline std::string short_number(double x) {
   return text;
 }
 
-inline std::string summary_json(const Distance_summary& s) {
-  return "{\"count\": " + std::to_string(s.count) + ", \"max\": " + json_number(s.max) +
-         ", \"mean\": " + json_number(s.mean) + "}";
+/// A summary as a JSON object.
+inline nlohmann::ordered_json summary_json(const Distance_summary& s) {
+  return {{"count", s.count}, {"max", s.max}, {"mean", s.mean}};
 }
 
-inline std::string patch_json(const Patch_surface_distance& p, bool with_id) {
-  std::string j = "{";
-  if (with_id) j += "\"patch\": " + std::to_string(p.patch) + ", ";
-  j += "\"triangles\": " + std::to_string(p.triangles) + ", \"vertices\": " + summary_json(p.vertices) +
-       ", \"centroids\": " + summary_json(p.centroids) + ", \"midpoints\": " + summary_json(p.midpoints) +
-       ", \"ambiguous\": " + std::to_string(p.ambiguous) + ", \"worst_triangle\": " +
-       (p.worst_triangle == invalid_index ? std::string("null") : std::to_string(p.worst_triangle)) + "}";
+/// A patch's figures as a JSON object (with its id when `with_id`).
+inline nlohmann::ordered_json patch_json(const Patch_surface_distance& p, bool with_id) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  if (with_id) j["patch"] = p.patch;
+  j["triangles"] = p.triangles;
+  j["vertices"] = summary_json(p.vertices);
+  j["centroids"] = summary_json(p.centroids);
+  j["midpoints"] = summary_json(p.midpoints);
+  j["ambiguous"] = p.ambiguous;
+  if (p.worst_triangle == invalid_index) j["worst_triangle"] = nullptr;
+  else j["worst_triangle"] = p.worst_triangle;
   return j;
 }
 
@@ -229,7 +234,7 @@ inline std::string surface_distance_text(const Surface_distance_report& r) {
   return s;
 }
 
-/// The report as one JSON object:
+/// The report as one JSON object (nlohmann-json: `nlohmann::ordered_json j = report;`):
 ///   {"mesh": {"vertices": N, "tetrahedra": N, "triangles": N},
 ///    "patches": [{"patch": ID, "triangles": N,
 ///                 "vertices":  {"count": N, "max": D, "mean": D},
@@ -237,15 +242,19 @@ inline std::string surface_distance_text(const Surface_distance_report& r) {
 ///                 "ambiguous": N, "worst_triangle": I | null}, ...],
 ///    "total": {the same keys without "patch"}}
 /// Reals in their shortest round-trip form; worst_triangle is 0-based.
-inline std::string surface_distance_json(const Surface_distance_report& r) {
+inline void to_json(nlohmann::ordered_json& j, const Surface_distance_report& r) {
   using surface_distance_detail::patch_json;
-  std::string j = "{\n  \"mesh\": {\"vertices\": " + std::to_string(r.mesh_vertices) +
-                  ", \"tetrahedra\": " + std::to_string(r.mesh_tetrahedra) +
-                  ", \"triangles\": " + std::to_string(r.mesh_triangles) + "},\n  \"patches\": [";
-  for (std::size_t i = 0; i < r.patches.size(); ++i) j += std::string(i ? ",\n" : "\n") + "    " + patch_json(r.patches[i], true);
-  j += r.patches.empty() ? "],\n" : "\n  ],\n";
-  j += "  \"total\": " + patch_json(r.total, false) + "\n}";
-  return j;
+  j = nlohmann::ordered_json::object();
+  j["mesh"] = {{"vertices", r.mesh_vertices}, {"tetrahedra", r.mesh_tetrahedra}, {"triangles", r.mesh_triangles}};
+  nlohmann::ordered_json patches = nlohmann::ordered_json::array();
+  for (const Patch_surface_distance& p : r.patches) patches.push_back(patch_json(p, true));
+  j["patches"] = std::move(patches);
+  j["total"] = patch_json(r.total, false);
+}
+
+/// The text of to_json(r) (text_format::json_text: indented by 2).
+inline std::string surface_distance_json(const Surface_distance_report& r) {
+  return text_format::json_text(nlohmann::ordered_json(r));
 }
 
 /// A boundary vertex off its patch's geometry (vertices_off_geometry()).

@@ -19,7 +19,10 @@
 #include <Anisotropic_remeshing_3/plot.h>
 #include <Anisotropic_remeshing_3/progress.h>
 #include <Anisotropic_remeshing_3/statistics.h>
+#include <Anisotropic_remeshing_3/text_format.h>
 #include <Anisotropic_remeshing_3/validity.h>
+
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <cstdlib>
@@ -47,17 +50,12 @@ struct Mpi_adapt_options {
 
 namespace mpi_driver_detail {
 
+/// x in %.9g (null when not finite), for the progress lines.
 inline std::string json_number(double x) {
   if (!std::isfinite(x)) return "null";
   char b[64];
   std::snprintf(b, sizeof b, "%.9g", x);
   return b;
-}
-
-inline std::string json_list(const std::vector<double>& v) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_number(v[i]);
-  return s + "]";
 }
 
 inline std::string piece_path(const std::string& out, int rank, const std::string& extension) {
@@ -241,39 +239,58 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
               << std::endl;
   }
   if (!o.json.empty()) {
-    std::ostringstream j;
-    j << "{\n  \"program\": \"ar3-mpi\",\n  \"ranks\": " << ranks << ",\n  \"parts_option\": " << o.parts
-      << ",\n  \"input\": \"" << o.input << "\",\n  \"output\": \"" << o.output << "\",\n  \"cycles\": " << reports.size()
-      << ",\n  \"wall_seconds\": " << json_number(wall) << ",\n  \"read_seconds\": " << json_number(read_seconds)
-      << ",\n  \"adapt_seconds\": " << json_number(adapt_seconds) << ",\n  \"write_seconds\": " << json_number(write_seconds)
-      << ",\n  \"peak_memory_mb_per_rank\": " << json_list(memory) << ",\n  \"vertices\": " << stats.vertices
-      << ",\n  \"tets\": " << stats.tets << ",\n  \"unit_share\": " << json_number(stats.unit_share)
-      << ",\n  \"quality_min\": " << json_number(stats.quality_min) << ",\n  \"quality_mean\": "
-      << json_number(stats.quality_mean) << ",\n  \"volume\": " << json_number(stats.volume) << ",\n  \"valid\": true"
-      << ",\n  \"rounds\": [";
-    bool first = true;
+    using Json = nlohmann::ordered_json;
+    Json j = Json::object();
+    j["program"] = "ar3-mpi";
+    j["ranks"] = ranks;
+    j["parts_option"] = o.parts;
+    j["input"] = o.input;
+    j["output"] = o.output;
+    j["cycles"] = reports.size();
+    j["wall_seconds"] = wall;
+    j["read_seconds"] = read_seconds;
+    j["adapt_seconds"] = adapt_seconds;
+    j["write_seconds"] = write_seconds;
+    j["peak_memory_mb_per_rank"] = memory;
+    j["vertices"] = stats.vertices;
+    j["tets"] = stats.tets;
+    j["unit_share"] = stats.unit_share;
+    j["quality_min"] = stats.quality_min;
+    j["quality_mean"] = stats.quality_mean;
+    j["volume"] = stats.volume;
+    j["valid"] = true;
+    Json rounds = Json::array();
     for (std::size_t c = 0; c < reports.size(); ++c)
       for (std::size_t i = 0; i < reports[c].rounds.size(); ++i) {
         const Round_report& x = reports[c].rounds[i];
-        j << (first ? "\n" : ",\n") << "    {\"cycle\": " << c + 1 << ", \"round\": " << x.round << ", \"parts\": " << x.parts
-          << ", \"adapted_tets\": " << x.adapted_tets << ", \"cut_faces\": " << x.cut_faces
-          << ", \"seconds\": " << json_number(x.seconds) << ", \"extract_seconds\": " << json_number(x.extract_seconds)
-          << ", \"adapt_seconds\": " << json_number(x.adapt_seconds) << ", \"merge_seconds\": " << json_number(x.merge_seconds)
-          << ", \"part_seconds_sum\": " << json_number(x.part_seconds_sum) << ", \"part_seconds_max\": "
-          << json_number(x.part_seconds_max) << ", \"splits\": " << x.counts.splits << ", \"collapses\": " << x.counts.collapses;
+        Json round = {{"cycle", c + 1},
+                      {"round", x.round},
+                      {"parts", x.parts},
+                      {"adapted_tets", x.adapted_tets},
+                      {"cut_faces", x.cut_faces},
+                      {"seconds", x.seconds},
+                      {"extract_seconds", x.extract_seconds},
+                      {"adapt_seconds", x.adapt_seconds},
+                      {"merge_seconds", x.merge_seconds},
+                      {"part_seconds_sum", x.part_seconds_sum},
+                      {"part_seconds_max", x.part_seconds_max},
+                      {"splits", x.counts.splits},
+                      {"collapses", x.counts.collapses}};
         const std::size_t k = first_migration[c] + i;
         if (k < runner.rounds().size()) {
           const Migration_report& mr = runner.rounds()[k];
-          j << ", \"parts_sent\": " << mr.parts_sent << ", \"bytes_out\": " << mr.bytes_out << ", \"bytes_back\": "
-            << mr.bytes_back << ", \"pack_send_seconds\": " << json_number(mr.pack_send_seconds)
-            << ", \"rank0_adapt_seconds\": " << json_number(mr.local_adapt_seconds) << ", \"wait_receive_seconds\": "
-            << json_number(mr.wait_receive_seconds) << ", \"rank_adapt_seconds\": " << json_list(mr.rank_adapt_seconds);
+          round["parts_sent"] = mr.parts_sent;
+          round["bytes_out"] = mr.bytes_out;
+          round["bytes_back"] = mr.bytes_back;
+          round["pack_send_seconds"] = mr.pack_send_seconds;
+          round["rank0_adapt_seconds"] = mr.local_adapt_seconds;
+          round["wait_receive_seconds"] = mr.wait_receive_seconds;
+          round["rank_adapt_seconds"] = mr.rank_adapt_seconds;
         }
-        j << "}";
-        first = false;
+        rounds.push_back(std::move(round));
       }
-    j << "\n  ]\n}\n";
-    write_text_file(o.json, j.str());
+    j["rounds"] = std::move(rounds);
+    write_text_file(o.json, text_format::json_text(j) + "\n");
   }
   return 0;
 }
