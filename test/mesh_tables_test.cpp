@@ -1,6 +1,7 @@
 // Tests of mesh_tables.h: the neighbourhood walks over any model (ball_of,
 // shell_of) and the side tables of a storage-only model (Mesh_side_tables_3:
-// slots, concept members, renumbering), on meshes whose answers are known.
+// slots, concept members, renumbering) and the one ridge table both kinds of
+// tables hold, on meshes whose answers are known.
 #include <Anisotropic_remeshing_3/Tet_mesh_3.h>
 #include <Anisotropic_remeshing_3/boundary_classification.h>
 #include <Anisotropic_remeshing_3/mesh_tables.h>
@@ -138,6 +139,41 @@ TEST(Mesh_tables, SideTablesSlotsAndRenumbering) {
   EXPECT_EQ(r.feature_edge_ref(2, 4), 9);
   EXPECT_FALSE(r.is_feature_edge(0, 6));
   EXPECT_EQ(r.feature_edges.size(), before.feature_edges.size() - 1);
+}
+
+// The one ridge table both kinds of tables use: lookups in either order of
+// the ends, the reference (0 off the table), and a renumbering that drops the
+// ridges at a removed vertex; the side tables and Tet_mesh_3 answer the same.
+TEST(Mesh_tables, RidgeTableSharedByBothTables) {
+  Ridge_table r;
+  r[edge_key(4, 1)] = 7;
+  r[edge_key(2, 3)] = 0;
+  r[edge_key(0, 4)] = 5;
+  EXPECT_TRUE(is_ridge(r, 1, 4));
+  EXPECT_TRUE(is_ridge(r, 4, 1));
+  EXPECT_FALSE(is_ridge(r, 1, 2));
+  EXPECT_EQ(ridge_ref(r, 1, 4), 7);
+  EXPECT_EQ(ridge_ref(r, 3, 2), 0);
+  EXPECT_EQ(ridge_ref(r, 0, 1), 0);
+  // Vertex 0 removed; 1 -> 2, 2 -> 0, 3 -> 1, 4 -> 3.
+  const std::vector<Index> vmap{invalid_index, 2, 0, 1, 3};
+  const Ridge_table n = renumbered_ridges(r, vmap);
+  EXPECT_EQ(n.size(), 2u);
+  EXPECT_EQ(ridge_ref(n, 2, 3), 7);
+  EXPECT_TRUE(is_ridge(n, 0, 1));
+  EXPECT_FALSE(is_ridge(n, 3, 0));  // (0, 4) went with vertex 0
+  Mesh_side_tables_3 side;
+  side.feature_edges = r;
+  EXPECT_EQ(side.feature_edge_ref(4, 1), 7);
+  EXPECT_TRUE(side.is_feature_edge(0, 4));
+  // A Tet_mesh_3's table: the cube's 12 ridges, each found from both ends.
+  const Tet_mesh_3 cube(ar3_test::make_grid({.n = 1}));
+  ASSERT_EQ(cube.feature_edges().size(), 12u);
+  for (const auto& [key, ref] : cube.feature_edges()) {
+    const Index a = Index(key >> 32), b = Index(key & 0xffffffffu);
+    EXPECT_TRUE(cube.is_feature_edge(b, a));
+    EXPECT_EQ(cube.feature_edge_ref(b, a), ridge_ref(cube.feature_edges(), a, b));
+  }
 }
 
 }  // namespace mesh_tables_test

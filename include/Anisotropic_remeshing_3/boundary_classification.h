@@ -98,10 +98,7 @@ class Boundary_classifier {
       if (neighbors_[t][i] == n) return i;
     return -1;
   }
-  int feature_edge_ref(Vertex a, Vertex b) const {
-    auto it = feature_edges_.find(edge_key(a, b));
-    return it == feature_edges_.end() ? 0 : it->second;
-  }
+  int feature_edge_ref(Vertex a, Vertex b) const { return ridge_ref(feature_edges_, a, b); }
 
   /// Face adjacency in O(n log n): sort the 4n face keys, match equal neighbours.
   void build_adjacency() {
@@ -375,7 +372,7 @@ class Boundary_classifier {
   std::vector<std::array<int, 4>>& face_patch_;
   std::vector<Vertex_class>& vertex_class_;
   std::vector<Tet>& vertex_tet_;
-  std::unordered_map<std::uint64_t, int>& feature_edges_;
+  Ridge_table& feature_edges_;
 };
 
 }  // namespace internal

@@ -4,6 +4,8 @@
 //   (`ball`, `shell`) as functions of any mesh that answers the concept's
 //   reading side (tet_vertices, neighbor, incident_tet, local_index,
 //   is_tet_alive, tet_capacity); a model forwards its ball() and shell() to them.
+// - Ridge_table and its operations (is_ridge, ridge_ref, renumbered_ridges):
+//   the one ridge table both kinds of tables below hold.
 // - Mesh_side_tables_3: what a model keeps beside its coordinates and
 //   connectivity (adjacency, face patches, vertex classes, incident tets, live
 //   flags, free slots, ridges), filled by classify_boundary()
@@ -101,6 +103,30 @@ void shell_of(const M& mesh, Index a, Index b, std::vector<Index>& out, Index hi
   }
 }
 
+/// The ridges of a mesh (feature edges): edge_key(a, b) -> the ridge's
+/// reference. One table type and one set of operations for every model
+/// (Mesh_side_tables_3 and internal::Mesh_tables_3 hold one and forward to
+/// these).
+using Ridge_table = std::unordered_map<std::uint64_t, int>;
+
+/// (a, b) is a ridge of `r`.
+inline bool is_ridge(const Ridge_table& r, Index a, Index b) { return r.count(edge_key(a, b)) != 0; }
+/// The reference of ridge (a, b), 0 when (a, b) is not a ridge.
+inline int ridge_ref(const Ridge_table& r, Index a, Index b) {
+  const auto it = r.find(edge_key(a, b));
+  return it == r.end() ? 0 : it->second;
+}
+/// The ridges of `r` in a new vertex numbering: `vmap` old-to-new
+/// (invalid_index for a removed vertex, whose ridges are dropped).
+inline Ridge_table renumbered_ridges(const Ridge_table& r, const std::vector<Index>& vmap) {
+  Ridge_table out;
+  for (const auto& [key, ref] : r) {
+    const Index a = vmap[Index(key >> 32)], b = vmap[Index(key & 0xffffffffu)];
+    if (a != invalid_index && b != invalid_index) out[edge_key(a, b)] = ref;
+  }
+  return out;
+}
+
 /// The side tables of a mesh whose coordinates and connectivity are kept
 /// elsewhere (a solver's arrays): per vertex its class, one incident tet and
 /// a live flag; per tet its 4 neighbours and 4 face patches; the free slots;
@@ -115,7 +141,7 @@ struct Mesh_side_tables_3 {
   std::vector<std::array<Index, 4>> neighbors;     ///< per tet slot; neighbour i across face i
   std::vector<std::array<int, 4>> face_patches;    ///< per tet slot; no_patch inside a subdomain
   std::vector<Index> free_vertices, free_tets;     ///< dead slots, reused first
-  std::unordered_map<std::uint64_t, int> feature_edges;  ///< ridges: edge_key(a, b) -> reference
+  Ridge_table feature_edges;                       ///< ridges: edge_key(a, b) -> reference
 
   // The members of Remeshable_mesh_3 these tables answer, so that a model
   // deriving from them writes only its storage (examples/user_mesh.cpp).
@@ -183,12 +209,9 @@ struct Mesh_side_tables_3 {
   void release_tet(Index t) { free_tets.push_back(t); }
 
   /// (a, b) is a ridge.
-  bool is_feature_edge(Index a, Index b) const { return feature_edges.count(edge_key(a, b)) != 0; }
+  bool is_feature_edge(Index a, Index b) const { return is_ridge(feature_edges, a, b); }
   /// The reference of ridge (a, b), 0 when (a, b) is not a ridge.
-  int feature_edge_ref(Index a, Index b) const {
-    auto it = feature_edges.find(edge_key(a, b));
-    return it == feature_edges.end() ? 0 : it->second;
-  }
+  int feature_edge_ref(Index a, Index b) const { return ridge_ref(feature_edges, a, b); }
   /// Makes (a, b) a ridge of reference `ref`.
   void add_feature_edge(Index a, Index b, int ref) { feature_edges[edge_key(a, b)] = ref; }
   /// (a, b) is no ridge any more.
@@ -215,13 +238,8 @@ struct Mesh_side_tables_3 {
       for (int i = 0; i < 4; ++i) nbr[tmap[t]][i] = neighbors[t][i] == invalid_index ? invalid_index : tmap[neighbors[t][i]];
       patches[tmap[t]] = face_patches[t];
     }
-    std::unordered_map<std::uint64_t, int> features;
-    for (const auto& [key, ref] : feature_edges) {
-      const Index a = vmap[Index(key >> 32)], b = vmap[Index(key & 0xffffffffu)];
-      if (a != invalid_index && b != invalid_index) features[edge_key(a, b)] = ref;
-    }
     vertex_classes = std::move(classes), incident_tets = std::move(incident), vertex_alive.assign(nv, 1);
-    neighbors = std::move(nbr), face_patches = std::move(patches), feature_edges = std::move(features);
+    neighbors = std::move(nbr), face_patches = std::move(patches), feature_edges = renumbered_ridges(feature_edges, vmap);
     free_vertices.clear(), free_tets.clear();
   }
 };
@@ -276,14 +294,11 @@ class Mesh_tables_3 {
   }
 
   // ---- features -----------------------------------------------------------------
-  bool is_feature_edge(Vertex a, Vertex b) const { return feature_edges_.count(edge_key(a, b)) != 0; }
-  int feature_edge_ref(Vertex a, Vertex b) const {
-    auto it = feature_edges_.find(edge_key(a, b));
-    return it == feature_edges_.end() ? 0 : it->second;
-  }
+  bool is_feature_edge(Vertex a, Vertex b) const { return is_ridge(feature_edges_, a, b); }
+  int feature_edge_ref(Vertex a, Vertex b) const { return ridge_ref(feature_edges_, a, b); }
   void add_feature_edge(Vertex a, Vertex b, int ref) { feature_edges_[edge_key(a, b)] = ref; }
   void remove_feature_edge(Vertex a, Vertex b) { feature_edges_.erase(edge_key(a, b)); }
-  const std::unordered_map<std::uint64_t, int>& feature_edges() const { return feature_edges_; }
+  const Ridge_table& feature_edges() const { return feature_edges_; }
 
   // ---- neighbourhoods -------------------------------------------------------------
 
@@ -411,12 +426,7 @@ class Mesh_tables_3 {
         if (n != invalid_index) n = tmap[n];
     free_tets_.clear();
     marks_.assign(tets_.size(), 0);
-    std::unordered_map<std::uint64_t, int> features;
-    for (const auto& [key, ref] : feature_edges_) {
-      const Index a = vmap[Index(key >> 32)], b = vmap[Index(key & 0xffffffffu)];
-      if (a != invalid_index && b != invalid_index) features[edge_key(a, b)] = ref;  // else at a removed vertex
-    }
-    feature_edges_ = std::move(features);
+    feature_edges_ = renumbered_ridges(feature_edges_, vmap);  // those at a removed vertex dropped
     return vmap;
   }
   /// The tables as plain records (see Tet_mesh_3::to_mesh_data), the vertex
@@ -487,7 +497,7 @@ class Mesh_tables_3 {
   std::vector<int> subdomain_;
   std::vector<Tet> free_tets_;
 
-  std::unordered_map<std::uint64_t, int> feature_edges_;
+  Ridge_table feature_edges_;
 
   mutable std::vector<std::uint8_t> marks_;  // all 0 between calls of ball()
   mutable std::vector<Tet> scratch_ball_;
