@@ -34,8 +34,15 @@ struct Mesh_without_compact : ar3::Tet_mesh_3 {
 struct Mesh_with_wrong_tet_vertices : ar3::Tet_mesh_3 {
   int tet_vertices(ar3::Index) const { return 0; }
 };
-struct Field_without_interpolate {
+/// The concept before point evaluation with a hint: metrics per vertex number.
+struct Field_with_vertex_metric {
   ar3::Metric_3 vertex_metric(ar3::Index, const ar3::Vector_3&) const { return {}; }
+  ar3::Metric_3 interpolate(const ar3::Vector_3&, std::span<const ar3::Metric_3>, std::span<const double>) const {
+    return {};
+  }
+};
+struct Field_without_interpolate {
+  ar3::Metric_3 metric(const ar3::Vector_3&, ar3::Location_hint&) const { return {}; }
 };
 
 static_assert(ar3::Remeshable_mesh_3<ar3::Tet_mesh_3>);
@@ -48,6 +55,7 @@ static_assert(!ar3::Remeshable_mesh_3<int>);
 static_assert(ar3::Metric_field_3<ar3::Analytic_metric_field<ar3::Metric_3 (*)(const ar3::Vector_3&)>>);
 static_assert(ar3::Metric_field_3<ar3::Vertex_metric_field>);
 static_assert(!ar3::Metric_field_3<Field_without_interpolate>);
+static_assert(!ar3::Metric_field_3<Field_with_vertex_metric>);
 // The named refinements for the optional members: the CGAL backend has all
 // three (its mesh is embedded in the triangulation's exterior), Tet_mesh_3 none.
 static_assert(ar3::Cavity_vetoing_mesh_3<ar3::Triangulation_3_mesh<Remeshing_tr>>);

@@ -6,6 +6,7 @@
 #include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/any_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/background_metric_field.h>
+#include <Anisotropic_remeshing_3/metric_fields/vertex_metric_field.h>
 #include <Anisotropic_remeshing_3/parallel/partitioned_adapt.h>
 
 #include "test_meshes.h"
@@ -24,9 +25,9 @@ using namespace ar3_test;
 /// that a shared copy would show.
 struct Counting_field {
   mutable int calls = 0;
-  Metric_3 vertex_metric(Index, const Vector_3&) const { return Metric_3::isotropic(1.0 + calls++); }
+  Metric_3 metric(const Vector_3&, Location_hint&) const { return Metric_3::isotropic(1.0 + calls++); }
   Metric_3 interpolate(const Vector_3& p, std::span<const Metric_3>, std::span<const double>) const {
-    return vertex_metric(0, p);
+    return metric_at(*this, p);
   }
 };
 
@@ -56,7 +57,7 @@ TEST(Any_metric_field_3, AnswersAsTheFieldItHolds) {
   const double w[1] = {1.0};
   for (Index v = 0; v < m.points.size(); v += 5) {
     const Vector_3 p = vec(m.points[v]);
-    EXPECT_EQ(any.vertex_metric(v, p).matrix(), background.vertex_metric(v, p).matrix()) << v;
+    EXPECT_EQ(metric_at_vertex(any, v, p).matrix(), metric_at_vertex(background, v, p).matrix()) << v;
     const Vector_3 q = p + Vector_3(0.01, -0.02, 0.015);
     EXPECT_EQ(any.interpolate(q, corners, w).matrix(), background.interpolate(q, corners, w).matrix()) << v;
   }
@@ -65,22 +66,45 @@ TEST(Any_metric_field_3, AnswersAsTheFieldItHolds) {
 TEST(Any_metric_field_3, ACopyHoldsItsOwnFieldAndCrefARefersToOne) {
   Any_metric_field_3 a{Counting_field{}};
   const Vector_3 p = Vector_3::Zero();
-  EXPECT_DOUBLE_EQ(size_of(a.vertex_metric(0, p)), 1.0);
-  EXPECT_DOUBLE_EQ(size_of(a.vertex_metric(0, p)), 2.0);
+  EXPECT_DOUBLE_EQ(size_of(metric_at(a, p)), 1.0);
+  EXPECT_DOUBLE_EQ(size_of(metric_at(a, p)), 2.0);
   const Any_metric_field_3 b = a;  // a copy of the field after two calls
-  EXPECT_DOUBLE_EQ(size_of(b.vertex_metric(0, p)), 3.0);
-  EXPECT_DOUBLE_EQ(size_of(b.vertex_metric(0, p)), 4.0);
-  EXPECT_DOUBLE_EQ(size_of(a.vertex_metric(0, p)), 3.0);  // untouched by b's calls
+  EXPECT_DOUBLE_EQ(size_of(metric_at(b, p)), 3.0);
+  EXPECT_DOUBLE_EQ(size_of(metric_at(b, p)), 4.0);
+  EXPECT_DOUBLE_EQ(size_of(metric_at(a, p)), 3.0);  // untouched by b's calls
   a = b;
-  EXPECT_DOUBLE_EQ(size_of(a.vertex_metric(0, p)), 5.0);
-  EXPECT_DOUBLE_EQ(size_of(b.vertex_metric(0, p)), 5.0);
+  EXPECT_DOUBLE_EQ(size_of(metric_at(a, p)), 5.0);
+  EXPECT_DOUBLE_EQ(size_of(metric_at(b, p)), 5.0);
 
   const Counting_field shared;
   const Any_metric_field_3 r(std::cref(shared));
   const Any_metric_field_3 r2 = r;  // copies the reference
-  r.vertex_metric(0, p);
+  metric_at(r, p);
   r2.interpolate(p, {}, {});
   EXPECT_EQ(shared.calls, 2);
+}
+
+TEST(Any_metric_field_3, AVertexFieldWithoutAVertexHintThrows) {
+  // Vertex_metric_field knows its metrics at vertices only: the vertex hint
+  // gives metrics[v], held directly or through Any_metric_field_3; no vertex
+  // (or one past the metrics) is an Error that says what is missing.
+  const Vertex_metric_field field({Metric_3::isotropic(1.0), Metric_3::isotropic(0.5)});
+  const Any_metric_field_3 any(field);
+  const Vector_3 p(0.3, 0.2, 0.1);
+  EXPECT_DOUBLE_EQ(size_of(metric_at_vertex(field, 1, p)), 0.5);
+  EXPECT_DOUBLE_EQ(size_of(metric_at_vertex(any, 0, p)), 1.0);
+  auto message = [](auto&& evaluate) -> std::string {
+    try {
+      evaluate();
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "no throw";
+  };
+  Location_hint none;
+  EXPECT_NE(message([&] { field.metric(p, none); }).find("no vertex in the hint"), std::string::npos);
+  EXPECT_NE(message([&] { any.metric(p, none); }).find("no vertex in the hint"), std::string::npos);
+  EXPECT_THROW(metric_at_vertex(any, 2, p), Error);
 }
 
 TEST(Any_metric_field_3, AdaptMakesTheSameMeshAsWithTheFieldItself) {

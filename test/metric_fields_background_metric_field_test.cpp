@@ -40,7 +40,7 @@ TEST(BackgroundMetricField, VerticesInsideAndOutside) {
   const Metric_3 unused[1] = {Metric_3()};
   const double w[1] = {1.0};
   for (Index v = 0; v < m.points.size(); ++v) {
-    EXPECT_LT((field.vertex_metric(v, vec(m.points[v])).matrix() - metrics[v].matrix()).norm(), 1e-12);
+    EXPECT_LT((metric_at_vertex(field, v, vec(m.points[v])).matrix() - metrics[v].matrix()).norm(), 1e-12);
     const Metric_3 at_vertex = field.interpolate(vec(m.points[v]), unused, w);
     EXPECT_LT((at_vertex.matrix() - metrics[v].matrix()).norm(), 1e-9 * metrics[v].matrix().norm()) << v;
   }
@@ -57,7 +57,62 @@ TEST(BackgroundMetricField, VerticesInsideAndOutside) {
   const Background_metric_field fresh(m, metrics);
   EXPECT_LT((fresh.interpolate(outside, unused, w).matrix() - fresh.interpolate(closest, unused, w).matrix()).norm(),
             1e-9 * fresh.interpolate(closest, unused, w).matrix().norm());
-  EXPECT_GE(fresh.stats().outside, 1u);
+  Interpolation_stats stats;
+  Location_hint hint;
+  EXPECT_FALSE(fresh.locate(outside, hint, stats).inside);
+  EXPECT_GE(stats.outside, 1u);
+}
+
+TEST(BackgroundMetricField, AGoodAWrongAndNoCellHintGiveTheSameMetric) {
+  // p inside tet 7 with barycentric coordinates (0.1, 0.2, 0.3, 0.4): by hand,
+  // M(p) = exp(sum_c lambda_c log M_c) over the tet's corners, whatever the
+  // hint's cell; the hint then names tet 7, and a walk from it is one step.
+  const Mesh_data m = make_grid({.n = 3, .jitter = 0.3});
+  const std::vector<Metric_3> metrics = metrics_at(m, sample_metric);
+  const Background_metric_field field(m, metrics);
+  const auto& t = m.tetrahedra[7];
+  const double lambda[4] = {0.1, 0.2, 0.3, 0.4};
+  Vector_3 p = Vector_3::Zero();
+  Symmetric_3 log_sum;
+  for (int c = 0; c < 4; ++c) p += lambda[c] * vec(m.points[t[c]]), log_sum += lambda[c] * metrics[t[c]].log();
+  const Matrix_3 expected = Metric_3::exp(log_sum).matrix();
+  const double tolerance = 1e-9 * expected.norm();
+  const Index far_tet = Index(m.tetrahedra.size() - 1);
+  ASSERT_NE(far_tet, 7u);
+
+  Location_hint empty;  // no cell, no vertex
+  EXPECT_LT((field.metric(p, empty).matrix() - expected).norm(), tolerance);
+  EXPECT_EQ(empty.cell, 7u);  // updated: where p was found
+  EXPECT_NE(empty.cell_owner, nullptr);
+
+  Location_hint good = empty;
+  EXPECT_LT((field.metric(p, good).matrix() - expected).norm(), tolerance);
+  EXPECT_EQ(good.cell, 7u);
+  Interpolation_stats stats;
+  field.locate(p, good, stats);
+  EXPECT_EQ(stats.walk_steps, 1u);  // the good cell is used: found at once
+
+  Location_hint wrong = empty;
+  wrong.cell = far_tet;  // this field's numbering, the wrong tet
+  EXPECT_LT((field.metric(p, wrong).matrix() - expected).norm(), tolerance);
+  EXPECT_EQ(wrong.cell, 7u);
+
+  Location_hint foreign;  // a cell another field set: ignored
+  foreign.cell = 7, foreign.cell_owner = &foreign;
+  EXPECT_LT((field.metric(p, foreign).matrix() - expected).norm(), tolerance);
+  EXPECT_NE(foreign.cell_owner, static_cast<const void*>(&foreign));
+  Location_hint past_the_end = empty;
+  past_the_end.cell = Index(m.tetrahedra.size() + 100);
+  EXPECT_LT((field.metric(p, past_the_end).matrix() - expected).norm(), tolerance);
+  EXPECT_EQ(past_the_end.cell, 7u);
+
+  // A vertex hint is used where p is that vertex's point (the exact metric),
+  // not elsewhere (p is then located).
+  Location_hint at_vertex = Location_hint::at_vertex(t[0]);
+  EXPECT_EQ(field.metric(vec(m.points[t[0]]), at_vertex).matrix(), metrics[t[0]].matrix());
+  EXPECT_LT((field.metric(p, at_vertex).matrix() - expected).norm(), tolerance);
+  // interpolate() (no hint) answers the same.
+  EXPECT_LT((field.interpolate(p, {}, {}).matrix() - expected).norm(), tolerance);
 }
 
 TEST(BackgroundMetricField, AdaptSeesOneUnchangingField) {

@@ -123,7 +123,7 @@ TEST(BoundaryLayerMetric, FieldOnTheSphere) {
   // At a vertex: the size along its normal is h_n(Φ).
   std::size_t checked = 0;
   for (Index v = 0; v < mesh.vertex_capacity(); ++v) {
-    const Metric_3 m = field.vertex_metric(v, mesh.point(v));
+    const Metric_3 m = metric_at_vertex(field, v, mesh.point(v));
     ASSERT_TRUE(m.is_spd()) << v;
     if (map.phi[v] > law.thickness()) {
       expect_near(m, Metric_3::isotropic(0.5), 1e-15);
@@ -147,7 +147,7 @@ TEST(BoundaryLayerMetric, FieldOnTheSphere) {
   std::vector<Metric_3> metrics;
   std::vector<Vector_3> points;
   for (Index v = 0; v < mesh.vertex_capacity(); ++v) {
-    metrics.push_back(both.vertex_metric(v, mesh.point(v)));
+    metrics.push_back(metric_at_vertex(both, v, mesh.point(v)));
     points.push_back(mesh.point(v));
     EXPECT_LE(metrics.back().sizes()[0], 0.1 * (1 + 1e-9));
   }

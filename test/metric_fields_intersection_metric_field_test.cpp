@@ -24,7 +24,7 @@ TEST(Intersection_metric_field, IsInsideBothFields) {
   static_assert(ar3::Metric_field_3<decltype(both)>);
   for (double z : {0.0, 0.3, 0.5, 0.9}) {
     const ar3::Vector_3 p(0.4, 0.3, z);
-    const ar3::Metric_3 m = both.vertex_metric(0, p);
+    const ar3::Metric_3 m = ar3::metric_at(both, p);
     const double scale = m.matrix().norm();
     EXPECT_GE(loewner_margin(m, f1(p)), -1e-10 * scale);
     EXPECT_GE(loewner_margin(m, f2(p)), -1e-10 * scale);
@@ -38,7 +38,7 @@ TEST(Intersection_metric_field, DiagonalFieldsGiveTheLargestEigenvalues) {
   ar3::Vertex_metric_field a({ar3::Metric_3::diagonal(1.0, 0.1, 0.5)});
   ar3::Vertex_metric_field b({ar3::Metric_3::diagonal(0.2, 1.0, 0.5)});
   ar3::Intersection_metric_field both(a, b);
-  const ar3::Metric_3 m = both.vertex_metric(0, ar3::Vector_3::Zero());
+  const ar3::Metric_3 m = ar3::metric_at_vertex(both, 0, ar3::Vector_3::Zero());
   const ar3::Vector_3 expected(1.0 / (0.2 * 0.2), 1.0 / (0.1 * 0.1), 1.0 / (0.5 * 0.5));
   EXPECT_NEAR(m.tensor().xx(), expected[0], 1e-10 * expected[0]);
   EXPECT_NEAR(m.tensor().yy(), expected[1], 1e-10 * expected[1]);
@@ -51,6 +51,6 @@ TEST(Intersection_metric_field, WithItselfIsItself) {
       Eigen::AngleAxisd(0.7, ar3::Vector_3(1, 2, 3).normalized()).toRotationMatrix(), ar3::Vector_3(1.0, 0.01, 0.1));
   ar3::Vertex_metric_field a({m});
   ar3::Intersection_metric_field both(a, a);
-  const ar3::Metric_3 r = both.vertex_metric(0, ar3::Vector_3::Zero());
+  const ar3::Metric_3 r = ar3::metric_at_vertex(both, 0, ar3::Vector_3::Zero());
   EXPECT_NEAR((r.matrix() - m.matrix()).norm(), 0.0, 1e-9 * m.matrix().norm());
 }

@@ -98,7 +98,7 @@ TEST(Local_size_field, ClampsByThePlaceOfEachVertex) {
   p.subdomains[1] = {.hmin = 0.15, .hmax = 0.25};
   p.subdomains[2] = {.hmin = 2.0};
   const Local_size_field field(unit, mesh, p);
-  auto at = [&](Index v) { return field.vertex_metric(v, mesh.point(v)); };
+  auto at = [&](Index v) { return metric_at_vertex(field, v, mesh.point(v)); };
   // Inside subdomain 1: its hmax 0.25 (λ = 16); inside subdomain 2: its hmin 2 (λ = 1/4).
   expect_isotropic(at(grid_vertex(1, 2, 2)), 16.0, "inside subdomain 1");
   expect_isotropic(at(grid_vertex(3, 2, 2)), 0.25, "inside subdomain 2");

@@ -682,7 +682,7 @@ Adapt_report adapt(Mesh& mesh, const Field& field, const Adapt_parameters& p = {
     {
       internal::Phase_timer t(p.profile, report.phases.metric);
       for (Index v = 0; v < mesh.vertex_capacity(); ++v)
-        if (mesh.is_vertex_alive(v)) metrics[v] = bounded.vertex_metric(v, mesh.point(v)), points[v] = mesh.point(v);
+        if (mesh.is_vertex_alive(v)) metrics[v] = metric_at_vertex(bounded, v, mesh.point(v)), points[v] = mesh.point(v);
     }
     {
       internal::Phase_timer t(p.profile, report.phases.gradation);

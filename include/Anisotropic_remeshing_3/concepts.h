@@ -14,6 +14,7 @@
 
 #include <Anisotropic_remeshing_3/Metric_3.h>
 #include <Anisotropic_remeshing_3/mesh_vocabulary.h>
+#include <Anisotropic_remeshing_3/metric_fields/location_hint.h>
 
 #include <array>
 #include <concepts>
@@ -104,14 +105,18 @@ concept Move_vetoing_mesh_3 = Remeshable_mesh_3<M> && requires(const M& cm, Inde
   { cm.accepts_move(v, p) } -> std::convertible_to<bool>;
 };
 
-/// A metric field: the metric of each input vertex, and the metric at a new
-/// point given the simplex (edge or tet) that contains it, its corner metrics
-/// and barycentric weights. Analytic fields evaluate at the point; discrete
-/// fields interpolate in the Log-Euclidean sense.
+/// A metric field: the metric at any point p, given what the caller knows
+/// about p (a Location_hint, metric_fields/location_hint.h: the vertex at p,
+/// a cell to start a point location from, which a discrete field updates),
+/// and the metric at a new point given the simplex (edge or tet) that
+/// contains it, its corner metrics and barycentric weights. Analytic fields
+/// evaluate at the point; discrete fields locate it in their own mesh, or
+/// interpolate the corners in the Log-Euclidean sense. A field keeps no
+/// mutable state: the hint is the caller's.
 template <class F>
-concept Metric_field_3 = requires(const F& f, Index v, const Vector_3& p, std::span<const Metric_3> corners,
-                                  std::span<const double> weights) {
-  { f.vertex_metric(v, p) } -> std::convertible_to<Metric_3>;
+concept Metric_field_3 = requires(const F& f, const Vector_3& p, Location_hint& hint,
+                                  std::span<const Metric_3> corners, std::span<const double> weights) {
+  { f.metric(p, hint) } -> std::convertible_to<Metric_3>;
   { f.interpolate(p, corners, weights) } -> std::convertible_to<Metric_3>;
 };
 

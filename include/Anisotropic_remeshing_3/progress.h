@@ -33,7 +33,7 @@
 namespace Anisotropic_remeshing_3 {
 
 /// The metric of `field` at every point of `mesh` (vertex i gets
-/// field.vertex_metric(i, point i)), e.g. to write an analytic field as a
+/// field.metric(point i) with vertex i as the hint), e.g. to write an analytic field as a
 /// .sol or to measure a mesh against it.
 template <Metric_field_3 Field>
 std::vector<Metric_3> metrics_at_vertices(const Field& field, const Mesh_data& mesh) {
@@ -41,7 +41,7 @@ std::vector<Metric_3> metrics_at_vertices(const Field& field, const Mesh_data& m
   m.reserve(mesh.points.size());
   for (std::size_t i = 0; i < mesh.points.size(); ++i) {
     const auto& p = mesh.points[i];
-    m.push_back(field.vertex_metric(Index(i), Vector_3(p[0], p[1], p[2])));
+    m.push_back(metric_at_vertex(field, Index(i), Vector_3(p[0], p[1], p[2])));
   }
   return m;
 }

@@ -255,7 +255,7 @@ double move_vertex_towards(Context& ctx, Index v, const Vector_3& target) {
       }
     if (!positive) continue;
     mesh.set_point(v, p);
-    ctx.set_metric(v, ctx.field().vertex_metric(v, p));
+    ctx.set_metric(v, metric_at_vertex(ctx.field(), v, p));
     ++ctx.counts().moves;
     return f;
   }

@@ -267,7 +267,7 @@ inline Job_metric_field make_metric_field(Adapt_job& job, const Mesh_data& input
       for (std::size_t v = 0; v < sm.size(); ++v) sm[v] = intersection(parts.solution->metrics()[v], sm[v]);
       parts.solution.emplace(input, std::move(sm));
     } else {
-      parts.surface.emplace(Background_metric_field(input, std::move(sm)).located());
+      parts.surface.emplace(input, std::move(sm));
     }
     if (geometry) p.hausd = report.hausdorff;  // the engine's geometric split check (adapt.h)
     text << "surface metric: Hausdorff tolerance " << report.hausdorff << " (input surface deviation "
@@ -308,7 +308,7 @@ double predicted_tets(const Field& field, const Mesh_data& input, const Adapt_pa
   const Bounded_metric_field bounded(field, p.hmin, p.hmax, p.max_anisotropy);
   std::vector<Metric_3> m(input.points.size());
   for (Index v = 0; v < m.size(); ++v)
-    m[v] = bounded.vertex_metric(v, Vector_3(input.points[v][0], input.points[v][1], input.points[v][2]));
+    m[v] = metric_at_vertex(bounded, v, Vector_3(input.points[v][0], input.points[v][1], input.points[v][2]));
   const double complexity = metric_complexity(input, m);
   const double tets = complexity / 0.11785113019775792;  // the regular unit tet's volume
   if (!(tets <= max_elements)) {

@@ -6,6 +6,7 @@
 #include <Anisotropic_remeshing_3/Metric_3.h>
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
+#include <Anisotropic_remeshing_3/metric_fields/location_hint.h>
 
 #include <cmath>
 #include <functional>
@@ -22,7 +23,8 @@ class Analytic_metric_field {
  public:
   explicit Analytic_metric_field(F f) : f_(std::move(f)) {}
   Metric_3 operator()(const Vector_3& p) const { return f_(p); }
-  Metric_3 vertex_metric(Index, const Vector_3& p) const { return f_(p); }
+  /// M(p); the hint is not needed.
+  Metric_3 metric(const Vector_3& p, Location_hint&) const { return f_(p); }
   /// interpolate() ignores the corners and weights (smoothing then needs no host tet).
   static constexpr bool ignores_corners = true;
   Metric_3 interpolate(const Vector_3& p, std::span<const Metric_3>, std::span<const double>) const {

@@ -13,10 +13,11 @@
 // evaluation, small beside the evaluation itself (a point location, a
 // Log-Euclidean mean, or an analytic formula with a 3 × 3 product).
 //
-// Value semantics: a copy is a deep copy of the field it holds (the partitioned
-// driver gives each part its own copy, so a field with a mutable walk hint, such
-// as Background_metric_field, is never shared by two threads). To hold a field
-// by reference instead (it must then outlive every copy), pass std::cref(field).
+// Value semantics: a copy is a deep copy of the field it holds (fields keep no
+// mutable state: the walk hint of a discrete field is the caller's
+// Location_hint, so copies and threads never share one). To hold a field by
+// reference instead (it must then outlive every copy), pass std::cref(field)
+// or Metric_field_ref(field).
 //
 // Only the two functions of the concept are forwarded. The optional hooks of a
 // field (metric_at_split, metric_at_move, with_field: local parameters) are
@@ -48,7 +49,7 @@ class Any_metric_field_3 {
       : impl_(std::make_unique<Model<std::reference_wrapper<const F>>>(field)) {}
 
   /// The partitioned driver copies the field for each part (the field held
-  /// may keep a walk hint per copy).
+  /// may be a user's field with state of its own).
   static constexpr bool copied_per_part = true;
 
   Any_metric_field_3(const Any_metric_field_3& o) : impl_(o.impl_ ? o.impl_->clone() : nullptr) {}
@@ -59,7 +60,7 @@ class Any_metric_field_3 {
   }
   Any_metric_field_3& operator=(Any_metric_field_3&&) noexcept = default;
 
-  Metric_3 vertex_metric(Index v, const Vector_3& p) const { return impl_->vertex_metric(v, p); }
+  Metric_3 metric(const Vector_3& p, Location_hint& hint) const { return impl_->metric(p, hint); }
   Metric_3 interpolate(const Vector_3& p, std::span<const Metric_3> corners, std::span<const double> weights) const {
     return impl_->interpolate(p, corners, weights);
   }
@@ -68,7 +69,7 @@ class Any_metric_field_3 {
   struct Interface {
     virtual ~Interface() = default;
     virtual std::unique_ptr<Interface> clone() const = 0;
-    virtual Metric_3 vertex_metric(Index v, const Vector_3& p) const = 0;
+    virtual Metric_3 metric(const Vector_3& p, Location_hint& hint) const = 0;
     virtual Metric_3 interpolate(const Vector_3& p, std::span<const Metric_3> c, std::span<const double> w) const = 0;
   };
   template <class F>
@@ -83,7 +84,7 @@ class Any_metric_field_3 {
     template <class A>
     explicit Model(A&& a) : f(std::forward<A>(a)) {}
     std::unique_ptr<Interface> clone() const override { return std::make_unique<Model>(f); }
-    Metric_3 vertex_metric(Index v, const Vector_3& p) const override { return get(f).vertex_metric(v, p); }
+    Metric_3 metric(const Vector_3& p, Location_hint& hint) const override { return get(f).metric(p, hint); }
     Metric_3 interpolate(const Vector_3& p, std::span<const Metric_3> c, std::span<const double> w) const override {
       return get(f).interpolate(p, c, w);
     }

@@ -195,8 +195,11 @@ class Boundary_layer_metric_field {
     return exact_normal(map_.points[v], map_.nearest[v]);
   }
 
-  Metric_3 vertex_metric(Index v, const Vector_3& p) const {
-    if (map_.is_near(v) && map_.points[v] == p)
+  /// At vertex `hint.vertex` of the distance map's mesh, when p is its point,
+  /// from the map; elsewhere at(p).
+  Metric_3 metric(const Vector_3& p, Location_hint& hint) const {
+    const Index v = hint.vertex;
+    if (v < map_.points.size() && map_.is_near(v) && map_.points[v] == p)
       return boundary_layer_metric(map_.phi[v], vertex_normal(v), body_point_metric(map_.nearest[v]), law_, hmax_);
     return at(p);
   }
@@ -257,7 +260,7 @@ std::vector<Metric_3> boundary_layer_metric_at_vertices(const Mesh& mesh, std::s
   const Boundary_layer_metric_field field(body, map, law, hmax);
   std::vector<Metric_3> m(mesh.vertex_capacity(), Metric_3::isotropic(hmax));
   for (Index v = 0; v < m.size(); ++v)
-    if (mesh.is_vertex_alive(v)) m[v] = field.vertex_metric(v, mesh.point(v));
+    if (mesh.is_vertex_alive(v)) m[v] = metric_at_vertex(field, v, mesh.point(v));
   return m;
 }
 
@@ -266,7 +269,7 @@ template <Remeshable_mesh_3 Mesh>
 std::vector<Metric_3> boundary_layer_vertex_metrics(const Mesh& mesh, const Boundary_layer_metric_field& field) {
   std::vector<Metric_3> m(mesh.vertex_capacity(), Metric_3::isotropic(field.hmax()));
   for (Index v = 0; v < m.size(); ++v)
-    if (mesh.is_vertex_alive(v)) m[v] = field.vertex_metric(v, mesh.point(v));
+    if (mesh.is_vertex_alive(v)) m[v] = metric_at_vertex(field, v, mesh.point(v));
   return m;
 }
 

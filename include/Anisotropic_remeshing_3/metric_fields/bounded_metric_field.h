@@ -40,7 +40,7 @@ class Bounded_metric_field {
   }
   /// The wrapped field's interpolate() ignores corners and weights.
   static constexpr bool ignores_corners = requires { requires Field::ignores_corners; };
-  Metric_3 vertex_metric(Index v, const Vector_3& p) const { return bound(f_.vertex_metric(v, p)); }
+  Metric_3 metric(const Vector_3& p, Location_hint& hint) const { return bound(f_.metric(p, hint)); }
   Metric_3 interpolate(const Vector_3& p, std::span<const Metric_3> c, std::span<const double> w) const {
     if (!timer_) return bound(f_.interpolate(p, c, w));
     const auto t0 = std::chrono::steady_clock::now();

@@ -28,8 +28,12 @@ class Intersection_metric_field {
  public:
   Intersection_metric_field(const Field1& f1, const Field2& f2) : f1_(f1), f2_(f2) {}
 
-  Metric_3 vertex_metric(Index v, const Vector_3& p) const {
-    return intersection(f1_.vertex_metric(v, p), f2_.vertex_metric(v, p));
+  /// Both fields at p; the hint's cell is the first field's (the second
+  /// one starts from a copy of the hint, and its cell is not kept).
+  Metric_3 metric(const Vector_3& p, Location_hint& hint) const {
+    Location_hint second = hint;
+    const Metric_3 m1 = f1_.metric(p, hint);
+    return intersection(m1, f2_.metric(p, second));
   }
   /// The corner metrics given are those of the intersection; each field
   /// interpolates them (a discrete field's own values are not kept at new

@@ -165,10 +165,13 @@ class Local_size_field {
     parameters.check();
   }
 
-  /// The metric of vertex v, clamped by the bounds of its place in the mesh.
-  Metric_3 vertex_metric(Index v, const Vector_3& x) const {
-    const Metric_3 m = f_.vertex_metric(v, x);
-    if (!sized_) return clamp_sizes(m, global());
+  /// The metric at x; at vertex `hint.vertex` of the mesh, clamped by the
+  /// bounds of its place there, elsewhere by the global bounds.
+  Metric_3 metric(const Vector_3& x, Location_hint& hint) const {
+    const Index v = hint.vertex;
+    const Metric_3 m = f_.metric(x, hint);
+    if (!sized_ || v == invalid_index || v >= mesh_.vertex_capacity() || !mesh_.is_vertex_alive(v))
+      return clamp_sizes(m, global());
     auto& s = scratch();
     mesh_.ball(v, s.tets);
     vertex_place(mesh_, v, std::span<const Index>(s.tets), s.patches, s.subdomains);

@@ -6,6 +6,7 @@
 #include <Anisotropic_remeshing_3/Metric_3.h>
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/mesh_data.h>
+#include <Anisotropic_remeshing_3/metric_fields/location_hint.h>
 
 #include <span>
 #include <string>
@@ -58,7 +59,18 @@ class Vertex_metric_field {
   std::size_t size() const { return metrics_.size(); }
   const std::vector<Metric_3>& metrics() const { return metrics_; }
 
-  Metric_3 vertex_metric(Index v, const Vector_3&) const { return metrics_.at(v); }
+  /// The metric of vertex `hint.vertex` (p is not read). The field is known
+  /// at vertices only: without a vertex hint, or one past the metrics, it
+  /// throws an Error saying so.
+  Metric_3 metric(const Vector_3&, Location_hint& hint) const {
+    if (hint.vertex == invalid_index)
+      throw Error("vertex metric field: a metric asked at a point that is not a vertex (no vertex in the hint); "
+                  "this field is known at its vertices only");
+    if (hint.vertex >= metrics_.size())
+      throw Error("vertex metric field: no metric for vertex " + std::to_string(hint.vertex + 1) + " (" +
+                  std::to_string(metrics_.size()) + " metrics)");
+    return metrics_[hint.vertex];
+  }
   Metric_3 interpolate(const Vector_3&, std::span<const Metric_3> corners, std::span<const double> weights) const {
     return log_euclidean_interpolation(corners, weights);
   }

@@ -59,7 +59,7 @@ class Remeshing_context {
     const std::size_t n = mesh.vertex_capacity();
     metric_.resize(n), sqrt_det_.resize(n);
     for (Index v = 0; v < n; ++v)
-      if (mesh.is_vertex_alive(v)) set_metric(v, field.vertex_metric(v, mesh.point(v)));
+      if (mesh.is_vertex_alive(v)) set_metric(v, metric_at_vertex(field, v, mesh.point(v)));
   }
 
   Mesh& mesh() { return mesh_; }

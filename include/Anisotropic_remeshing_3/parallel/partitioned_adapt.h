@@ -109,7 +109,9 @@ template <class Interpolator>
 class Part_metric_field {
  public:
   Part_metric_field(const Interpolator& f, std::span<const Metric_3> metrics) : f_(f), metrics_(metrics) {}
-  Metric_3 vertex_metric(Index v, const Vector_3&) const {
+  Metric_3 metric(const Vector_3&, Location_hint& hint) const {
+    const Index v = hint.vertex;
+    if (v == invalid_index) throw Error("partitioned adapt: a part's field is known at the part's vertices only");
     if (v >= metrics_.size()) throw Error("partitioned adapt: no metric for part vertex " + std::to_string(v + 1));
     return metrics_[v];
   }
@@ -404,7 +406,7 @@ std::vector<Metric_3> whole_mesh_vertex_metrics(const Tet_mesh_3& mesh, const Fi
   const Bounded_metric_field<Field> bounded(field, p.hmin, p.hmax, p.max_anisotropy);
   std::vector<Metric_3> metrics(mesh.vertex_capacity());
   for (Index v = 0; v < mesh.vertex_capacity(); ++v)
-    if (mesh.is_vertex_alive(v)) metrics[v] = bounded.vertex_metric(v, mesh.point(v));
+    if (mesh.is_vertex_alive(v)) metrics[v] = metric_at_vertex(bounded, v, mesh.point(v));
   if (p.hgrad > 1.0) {
     std::vector<Vector_3> points(mesh.vertex_capacity(), Vector_3::Zero());
     for (Index v = 0; v < mesh.vertex_capacity(); ++v)
