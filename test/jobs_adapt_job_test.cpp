@@ -121,8 +121,7 @@ TEST_F(AdaptJob, BuildsTheFieldTheRequestAsksFor) {
   const Vector_3 p(0.3, 0.4, 0.5);
   {
     j.metric.ugawg_case = "linear", j.cycles = 3;
-    jobs::Field_parts parts;
-    const Job_metric_field f = make_metric_field(j, input, mesh, nullptr, nullptr, parts);
+    const Job_metric_field f = make_metric_field(j, input, mesh, nullptr, nullptr);
     EXPECT_EQ(f.cycles, 3);
     const Metric_3 expected = ugawg::by_name("linear")(p), got = f.field.interpolate(p, {}, {});
     EXPECT_NEAR((got.matrix() - expected.matrix()).norm(), 0.0, 1e-12 * expected.matrix().norm());
@@ -133,16 +132,14 @@ TEST_F(AdaptJob, BuildsTheFieldTheRequestAsksFor) {
     io::write_solution(path("m.sol"), to_solution(m));
     Adapt_job s = job();
     s.metric = {.solution_path = path("m.sol"), .scale = 4.0};
-    jobs::Field_parts parts;
-    const Job_metric_field f = make_metric_field(s, input, mesh, nullptr, nullptr, parts);
+    const Job_metric_field f = make_metric_field(s, input, mesh, nullptr, nullptr);
     EXPECT_EQ(f.cycles, 1);
     EXPECT_NEAR(f.field.interpolate(p, {}, {}).matrix()(0, 0), 4.0 / (0.25 * 0.25), 1e-9);
   }
   {
     // No metric: the identity.
     Adapt_job none = job();
-    jobs::Field_parts parts;
-    const Job_metric_field f = make_metric_field(none, input, mesh, nullptr, nullptr, parts);
+    const Job_metric_field f = make_metric_field(none, input, mesh, nullptr, nullptr);
     EXPECT_NEAR((f.field.interpolate(p, {}, {}).matrix() - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-15);
   }
   {
@@ -150,11 +147,16 @@ TEST_F(AdaptJob, BuildsTheFieldTheRequestAsksFor) {
     Adapt_job h = job();
     h.hausd = 0.01;
     check_adapt_job(h);
-    jobs::Field_parts parts;
-    const Job_metric_field f = make_metric_field(h, input, mesh, nullptr, nullptr, parts);
+    const Job_metric_field f = make_metric_field(h, input, mesh, nullptr, nullptr);
     EXPECT_NEAR(h.params.hmax, 0.1 * std::sqrt(3.0), 1e-12);
     EXPECT_NE(f.description.find("surface metric: Hausdorff tolerance 0.01"), std::string::npos);
-    EXPECT_TRUE(parts.surface.has_value());
+    // The field holds its surface metric (nothing else is kept): on the
+    // cube's flat faces and in its volume, hmax⁻² I.
+    for (Index v : {Index(0), Index(input.points.size() / 2)}) {
+      const Vector_3 x(input.points[v][0], input.points[v][1], input.points[v][2]);
+      const Matrix_3 expected = Metric_3::isotropic(h.params.hmax).matrix();
+      EXPECT_NEAR((metric_at_vertex(f.field, v, x).matrix() - expected).norm(), 0.0, 1e-9 * expected.norm()) << v;
+    }
   }
 }
 

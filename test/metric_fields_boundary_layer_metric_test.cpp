@@ -3,6 +3,7 @@
 // laws, eq. 11 and the field on the sphere in a box, bad input.
 #include <Anisotropic_remeshing_3/io/read_write.h>
 #include <Anisotropic_remeshing_3/metric_fields/boundary_layer_metric.h>
+#include <Anisotropic_remeshing_3/metric_fields/bounded_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/gradation.h>
 #include <Anisotropic_remeshing_3/metric_fields/intersection_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
@@ -10,6 +11,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <string>
 
 using namespace Anisotropic_remeshing_3;
@@ -97,10 +100,12 @@ TEST(BoundaryLayerMetric, Equation11) {
 TEST(BoundaryLayerMetric, FieldOnTheSphere) {
   const Tet_mesh_3& mesh = sphere_in_box();
   const int body_id[] = {7};
-  const Body_surface body(mesh, body_id);
-  const Distance_map map = distance_map(mesh, body);
+  const auto body_ptr = std::make_shared<const Body_surface>(mesh, body_id);
+  const Body_surface& body = *body_ptr;
+  const auto map_ptr = std::make_shared<const Distance_map>(distance_map(mesh, body));
+  const Distance_map& map = *map_ptr;
   const Boundary_layer_law law{Boundary_layer_law::Kind::geometric, 0.01, 1.2, 10};
-  const Boundary_layer_metric_field field(body, map, law, 0.5);
+  const Boundary_layer_metric_field field(body_ptr, map_ptr, law, 0.5);
   static_assert(Metric_field_3<Boundary_layer_metric_field>);
 
   // M_P by hand at one body vertex.
@@ -157,8 +162,48 @@ TEST(BoundaryLayerMetric, FieldOnTheSphere) {
   EXPECT_GE(gradate(metrics, points, unique_edges(data.tetrahedra), {.beta = 1.1}), 1);
   for (const Metric_3& m : metrics) EXPECT_TRUE(m.is_spd());
 
-  EXPECT_THROW(Boundary_layer_metric_field(body, map, law, 0.0), Error);
-  EXPECT_THROW(Boundary_layer_metric_field(body, map, Boundary_layer_law{Boundary_layer_law::Kind::geometric, 0.0, 1.2, 1}, 1.0), Error);
+  EXPECT_THROW(Boundary_layer_metric_field(body_ptr, map_ptr, law, 0.0), Error);
+  EXPECT_THROW(Boundary_layer_metric_field(body_ptr, map_ptr, Boundary_layer_law{Boundary_layer_law::Kind::geometric, 0.0, 1.2, 1}, 1.0), Error);
+}
+
+namespace {
+/// A boundary-layer field, intersected and bounded, whose body and distance
+/// map exist only inside this function: the field holds them (it referred
+/// to them before, and this returned a field of dangling references).
+auto returned_boundary_layer_field(const Tet_mesh_3& mesh, const Boundary_layer_law& law) {
+  const int body_id[] = {7};
+  auto body = std::make_shared<const Body_surface>(mesh, body_id);
+  auto map = std::make_shared<const Distance_map>(distance_map(mesh, *body));
+  return Bounded_metric_field(
+      Intersection_metric_field(Boundary_layer_metric_field(std::move(body), std::move(map), law, 0.5),
+                                Analytic_metric_field([](const Vector_3&) { return Metric_3::isotropic(0.2); })),
+      0.0, std::numeric_limits<double>::infinity(), 0.0);
+}
+}  // namespace
+
+TEST(BoundaryLayerMetric, AFieldBuiltInAFunctionHoldsWhatItCombines) {
+  const Tet_mesh_3& mesh = sphere_in_box();
+  const Boundary_layer_law law{Boundary_layer_law::Kind::geometric, 0.01, 1.2, 10};
+  const auto returned = returned_boundary_layer_field(mesh, law);
+  const int body_id[] = {7};
+  const Body_surface body(mesh, body_id);
+  // At vertices and at new points: the layer's metric ∩ 0.2⁻² I, as built here.
+  std::size_t finer = 0;
+  for (Index v = 0; v < mesh.vertex_capacity(); v += 7) {
+    const Metric_3 m = metric_at_vertex(returned, v, mesh.point(v));
+    const Body_closest_point c = body.closest(mesh.point(v));
+    ASSERT_TRUE(m.is_spd()) << v;
+    EXPECT_LE(m.sizes().maxCoeff(), 0.2 * (1 + 1e-9)) << v;
+    if (c.distance < law.thickness() && law.normal_size(c.distance) < 0.2) ++finer;
+    const Vector_3 x = mesh.point(v) + Vector_3(1e-3, -2e-3, 1.5e-3);
+    const Body_closest_point cx = body.closest(x);
+    const Metric_3 mx = returned.interpolate(x, {}, {});
+    if (cx.distance > 1e-6 && cx.distance < law.thickness())
+      EXPECT_NEAR(1.0 / mx.length((x - cx.point).normalized()), std::min(0.2, law.normal_size(cx.distance)),
+                  1e-7 * 0.2)
+          << v;
+  }
+  EXPECT_GT(finer, 0u);
 }
 
 TEST(BoundaryLayerMetric, PatchIdLists) {

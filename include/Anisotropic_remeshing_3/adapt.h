@@ -674,7 +674,7 @@ Adapt_report adapt(Mesh& mesh, const Field& field, const Adapt_parameters& p = {
   Adapt_report report;
   Metric_field_timer field_timer;
   Metric_field_timer* timer = p.profile ? &field_timer : nullptr;
-  Bounded_metric_field<Field> bounded(field, p.hmin, p.hmax, p.max_anisotropy, timer);
+  Bounded_metric_field bounded{Metric_field_ref(field), p.hmin, p.hmax, p.max_anisotropy, timer};
   if (p.hgrad > 1.0) {
     // Grade the vertex metrics, then carry them as a discrete field.
     std::vector<Metric_3> metrics(mesh.vertex_capacity());
@@ -695,11 +695,11 @@ Adapt_report adapt(Mesh& mesh, const Field& field, const Adapt_parameters& p = {
     Vertex_metric_field graded(std::move(metrics));
     if constexpr (requires { field.with_field(graded); }) {  // local parameters: clamped again after gradation
       const auto local = field.with_field(graded);
-      Bounded_metric_field<std::decay_t<decltype(local)>> timed(local, 0.0, std::numeric_limits<double>::infinity(), 0.0, timer);
+      Bounded_metric_field timed{Metric_field_ref(local), 0.0, std::numeric_limits<double>::infinity(), 0.0, timer};
       return internal::run_passes(mesh, timed, p, cb, start, std::move(report), final_metrics, vertex_fields, timer);
     }
     // Unbounded (the graded metrics are bounded already); the wrapper only times.
-    Bounded_metric_field<Vertex_metric_field> timed(graded, 0.0, std::numeric_limits<double>::infinity(), 0.0, timer);
+    Bounded_metric_field timed{Metric_field_ref(graded), 0.0, std::numeric_limits<double>::infinity(), 0.0, timer};
     return internal::run_passes(mesh, timed, p, cb, start, std::move(report), final_metrics, vertex_fields, timer);
   }
   return internal::run_passes(mesh, bounded, p, cb, start, std::move(report), final_metrics, vertex_fields, timer);

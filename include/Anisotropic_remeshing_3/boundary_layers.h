@@ -109,9 +109,11 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
   }
   if (opt.method == Boundary_layer_method::prisms && opt.split_body_edges)
     r.body_edges_split = split_interior_body_edges(mesh, opt, hmax);
-  const Body_surface body(mesh, opt.body);
-  const Distance_map map = distance_map(mesh, body);
-  const Boundary_layer_metric_field field(body, map, opt.law, hmax);
+  const auto body_ptr = std::make_shared<const Body_surface>(mesh, opt.body);
+  const Body_surface& body = *body_ptr;
+  const auto map_ptr = std::make_shared<const Distance_map>(distance_map(mesh, body));
+  const Distance_map& map = *map_ptr;
+  const Boundary_layer_metric_field field(body_ptr, map_ptr, opt.law, hmax);
   Remeshing_context<Mesh, Boundary_layer_metric_field> ctx(mesh, field);
   Cavity cavity;
   const double cos_max = std::cos(opt.max_angle_degrees * std::numbers::pi / 180.0);

@@ -96,7 +96,7 @@ Adapt_report adapt_above_boundary_layers(Tet_mesh_3& mesh, const Field& field, c
   if (p.hmin < 0.0 || !(p.hmax > 0.0) || p.hmin > p.hmax)
     throw Error("adapt: sizes must satisfy 0 <= hmin <= hmax, got hmin = " + std::to_string(p.hmin) +
                 ", hmax = " + std::to_string(p.hmax));
-  const Bounded_metric_field<Field> bounded(field, p.hmin, p.hmax, p.max_anisotropy);
+  const Bounded_metric_field bounded{Metric_field_ref(field), p.hmin, p.hmax, p.max_anisotropy};
   const bool graded = p.hgrad > 1.0;
   Adapt_report report;
   std::vector<Metric_3> metrics = whole_mesh_vertex_metrics(mesh, field, p, &report.gradation_sweeps);

@@ -273,9 +273,11 @@ template <Remeshable_mesh_3 Mesh>
 std::size_t split_interior_body_edges(Mesh& mesh, const Boundary_layer_options& opt, double hmax, int rounds = 4) {
   std::size_t split = 0;
   for (int round = 0; round < rounds; ++round) {
-    const Body_surface body(mesh, opt.body);
-    const Distance_map map = distance_map(mesh, body);
-    const Boundary_layer_metric_field field(body, map, opt.law, hmax);
+    const auto body_ptr = std::make_shared<const Body_surface>(mesh, opt.body);
+    const Body_surface& body = *body_ptr;
+    const auto map_ptr = std::make_shared<const Distance_map>(distance_map(mesh, body));
+    const Distance_map& map = *map_ptr;
+    const Boundary_layer_metric_field field(body_ptr, map_ptr, opt.law, hmax);
     Remeshing_context<Mesh, Boundary_layer_metric_field> ctx(mesh, field);
     Cavity cavity;
     std::vector<std::uint8_t> on_body(mesh.vertex_capacity(), 0);

@@ -198,26 +198,23 @@ struct Job_metric_field {
   std::string description{};  ///< the lines the job prints about its metric, before adapting
 };
 
-namespace jobs {
-
-/// What make_metric_field() keeps alive for the field (the distance map, the body, the located fields).
-struct Field_parts {
-  std::optional<Background_metric_field> solution, surface;
-  std::optional<Body_surface> body{};
-  std::optional<Distance_map> distance{};
-  std::optional<Boundary_layer_metric_field> boundary_layer{};
-};
-
-}  // namespace jobs
-
 /// The field `job` asks for on `input` (its mesh `mesh`, its geometry `geometry`
-/// if any). `job.params.hmax` gets the surface metric's default (a tenth of the
-/// diagonal) when only --hausd sets the sizes. `parts` holds what the field refers to.
+/// if any, its local parameters `local` for the per-patch hausd): the one
+/// function where the command line's request becomes a field. The result
+/// holds everything it needs (nothing refers to the arguments once it is
+/// made). `job.params.hmax` gets the surface metric's default (a tenth of the
+/// diagonal) when only --hausd sets the sizes; `job.params.hausd` the surface
+/// tolerance when a geometry is given. Local size bounds are not in the field:
+/// they need the mesh being adapted (run_adapt_job wraps the field in a
+/// Local_size_field on it).
 inline Job_metric_field make_metric_field(Adapt_job& job, const Mesh_data& input, const Tet_mesh_3& mesh,
-                                          const Geometry_file* geometry, const Local_parameters* local,
-                                          jobs::Field_parts& parts) {
+                                          const Geometry_file* geometry, const Local_parameters* local) {
   Adapt_parameters& p = job.params;
   std::ostringstream text;
+  struct {
+    std::optional<Background_metric_field> solution, surface;
+    std::optional<Boundary_layer_metric_field> boundary_layer;
+  } parts;
   // A .sol metric is known at the input vertices: new and moved points take it
   // located in the input mesh (not from their changing neighbours).
   if (!job.metric.solution_path.empty())
@@ -277,10 +274,10 @@ inline Job_metric_field make_metric_field(Adapt_job& job, const Mesh_data& input
   }
   // --boundary-layer: M_bl from the input's body patches, at any point.
   if (job.boundary_layer) {
-    parts.body.emplace(mesh, parse_patch_ids(job.body));
-    parts.distance.emplace(distance_map(mesh, *parts.body));
+    auto body = std::make_shared<const Body_surface>(mesh, parse_patch_ids(job.body));
+    auto distance = std::make_shared<const Distance_map>(distance_map(mesh, *body));
     const double hmax = std::isfinite(p.hmax) ? p.hmax : detail::bounding_box_diagonal(input);
-    parts.boundary_layer.emplace(*parts.body, *parts.distance, job.layer_law, hmax);
+    parts.boundary_layer.emplace(std::move(body), std::move(distance), job.layer_law, hmax);
     const Boundary_layer_law& law = job.layer_law;
     text << "boundary-layer metric (eq. 11) on patches " << job.body << ": h0 " << law.h0 << ", growth " << law.growth
          << ", " << law.layers << " layers, thickness " << law.thickness() << ", hmax " << parts.boundary_layer->hmax()
@@ -290,13 +287,13 @@ inline Job_metric_field make_metric_field(Adapt_job& job, const Mesh_data& input
   const int cycles = job.cycles;
   auto made = [&](Any field, int n) { return Job_metric_field{std::move(field), n, text.str()}; };
   if (parts.boundary_layer && parts.solution)
-    return made(Any(Intersection_metric_field(*parts.boundary_layer, *parts.solution)), 1);
-  if (parts.boundary_layer) return made(Any(std::cref(*parts.boundary_layer)), cycles);
-  if (parts.solution) return made(Any(*parts.solution), 1);  // a copy: its own walk hint
+    return made(Any(Intersection_metric_field(std::move(*parts.boundary_layer), std::move(*parts.solution))), 1);
+  if (parts.boundary_layer) return made(Any(std::move(*parts.boundary_layer)), cycles);
+  if (parts.solution) return made(Any(std::move(*parts.solution)), 1);
   if (!job.metric.ugawg_case.empty() && parts.surface)
-    return made(Any(Intersection_metric_field(analytic_metric(job.metric), *parts.surface)), cycles);
+    return made(Any(Intersection_metric_field(analytic_metric(job.metric), std::move(*parts.surface))), cycles);
   if (!job.metric.ugawg_case.empty()) return made(Any(analytic_metric(job.metric)), cycles);
-  if (parts.surface) return made(Any(*parts.surface), cycles);
+  if (parts.surface) return made(Any(std::move(*parts.surface)), cycles);
   return made(Any(Analytic_metric_field([](const Vector_3&) { return Metric_3(); })), cycles);
 }
 
@@ -305,7 +302,7 @@ namespace jobs {
 /// Refuses a metric whose complexity asks for more than `max_elements` tets (before any work).
 template <class Field>
 double predicted_tets(const Field& field, const Mesh_data& input, const Adapt_parameters& p, double max_elements) {
-  const Bounded_metric_field bounded(field, p.hmin, p.hmax, p.max_anisotropy);
+  const Bounded_metric_field bounded{Metric_field_ref(field), p.hmin, p.hmax, p.max_anisotropy};
   std::vector<Metric_3> m(input.points.size());
   for (Index v = 0; v < m.size(); ++v)
     m[v] = metric_at_vertex(bounded, v, Vector_3(input.points[v][0], input.points[v][1], input.points[v][2]));
@@ -396,9 +393,8 @@ inline Adapt_job_result run_adapt_job(Adapt_job job, std::ostream& log) {
     p.initial_surface = &*initial_projector;
   }
   Tet_mesh_3 mesh(input, job.classification);
-  jobs::Field_parts parts;
   const Job_metric_field metric =
-      make_metric_field(job, input, mesh, geometry ? &*geometry : nullptr, local ? &*local : nullptr, parts);
+      make_metric_field(job, input, mesh, geometry ? &*geometry : nullptr, local ? &*local : nullptr);
 
   const bool quiet = job.quiet;
   if (!quiet) {

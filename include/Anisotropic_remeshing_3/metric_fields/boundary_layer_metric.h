@@ -38,12 +38,14 @@
 #include <Anisotropic_remeshing_3/concepts.h>
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/metric_fields/distance_map.h>
+#include <Anisotropic_remeshing_3/metric_fields/location_hint.h>
 
 #include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -162,11 +164,11 @@ inline Metric_3 boundary_layer_metric(double phi, const Vector_3& n, const Metri
 /// the vertex metrics (gradation.h) as with any field.
 class Boundary_layer_metric_field {
  public:
-  /// `body` and `map` must outlive the field. hmax > 0 caps every size and is
-  /// the size beyond the layer.
-  Boundary_layer_metric_field(const Body_surface& body, const Distance_map& map, const Boundary_layer_law& law,
-                              double hmax)
-      : body_(body), map_(map), law_(law), hmax_(hmax), log_mp_(body_vertex_log_metrics(body)) {
+  /// The body and its distance map are shared (held by the field and its
+  /// copies; not null). hmax > 0 caps every size and is the size beyond the layer.
+  Boundary_layer_metric_field(std::shared_ptr<const Body_surface> body, std::shared_ptr<const Distance_map> map,
+                              const Boundary_layer_law& law, double hmax)
+      : body_(std::move(body)), map_(std::move(map)), law_(law), hmax_(hmax), log_mp_(body_vertex_log_metrics(*body_)) {
     law.check();
     if (!(hmax > 0.0) || !std::isfinite(hmax))
       throw Error("boundary layer: hmax must be a positive number, got " + std::to_string(hmax));
@@ -174,14 +176,14 @@ class Boundary_layer_metric_field {
 
   const Boundary_layer_law& law() const { return law_; }
   double hmax() const { return hmax_; }
-  const Body_surface& body() const { return body_; }
-  const Distance_map& distance_map() const { return map_; }
+  const Body_surface& body() const { return *body_; }
+  const Distance_map& distance_map() const { return *map_; }
 
   /// M_P at body vertex v.
   Metric_3 body_vertex_metric(Index v) const { return Metric_3::exp(log_mp_.at(v)); }
   /// M_P at a body point: Log-Euclidean interpolation of its triangle's vertex metrics.
   Metric_3 body_point_metric(const Body_closest_point& c) const {
-    const auto& t = body_.triangles()[c.triangle];
+    const auto& t = body_->triangles()[c.triangle];
     Symmetric_3 s{{0, 0, 0, 0, 0, 0}};
     for (int i = 0; i < 3; ++i) s += c.barycentric[i] * log_mp_[t[i]];
     return Metric_3::exp(s);
@@ -190,24 +192,24 @@ class Boundary_layer_metric_field {
   /// The unit direction of ∇Φ at vertex v (the L2 projection; where it
   /// vanishes, the exact direction, or the nearest triangle's normal).
   Vector_3 vertex_normal(Index v) const {
-    const Vector_3 g = map_.gradient[v];
+    const Vector_3 g = map_->gradient[v];
     if (g.norm() > 1e-12) return g.normalized();
-    return exact_normal(map_.points[v], map_.nearest[v]);
+    return exact_normal(map_->points[v], map_->nearest[v]);
   }
 
   /// At vertex `hint.vertex` of the distance map's mesh, when p is its point,
   /// from the map; elsewhere at(p).
   Metric_3 metric(const Vector_3& p, Location_hint& hint) const {
     const Index v = hint.vertex;
-    if (v < map_.points.size() && map_.is_near(v) && map_.points[v] == p)
-      return boundary_layer_metric(map_.phi[v], vertex_normal(v), body_point_metric(map_.nearest[v]), law_, hmax_);
+    if (v < map_->points.size() && map_->is_near(v) && map_->points[v] == p)
+      return boundary_layer_metric(map_->phi[v], vertex_normal(v), body_point_metric(map_->nearest[v]), law_, hmax_);
     return at(p);
   }
   Metric_3 interpolate(const Vector_3& p, std::span<const Metric_3>, std::span<const double>) const { return at(p); }
 
   /// M_bl at any point, by an exact query.
   Metric_3 at(const Vector_3& p) const {
-    const Body_closest_point c = body_.closest(p);
+    const Body_closest_point c = body_->closest(p);
     if (c.distance > law_.thickness()) return Metric_3::isotropic(hmax_);
     return boundary_layer_metric(c.distance, exact_normal(p, c), body_point_metric(c), law_, hmax_);
   }
@@ -216,11 +218,11 @@ class Boundary_layer_metric_field {
   Vector_3 exact_normal(const Vector_3& p, const Body_closest_point& c) const {
     const Vector_3 d = p - c.point;
     if (d.norm() > 1e-14 * (1.0 + p.norm())) return d.normalized();
-    return body_.area_normal(c.triangle).normalized();
+    return body_->area_normal(c.triangle).normalized();
   }
 
-  const Body_surface& body_;
-  const Distance_map& map_;
+  std::shared_ptr<const Body_surface> body_;
+  std::shared_ptr<const Distance_map> map_;
   Boundary_layer_law law_;
   double hmax_;
   std::vector<Symmetric_3> log_mp_;
@@ -255,9 +257,9 @@ inline std::vector<int> parse_patch_ids(const std::string& text) {
 template <Remeshable_mesh_3 Mesh>
 std::vector<Metric_3> boundary_layer_metric_at_vertices(const Mesh& mesh, std::span<const int> body_ids,
                                                         const Boundary_layer_law& law, double hmax) {
-  const Body_surface body(mesh, body_ids);
-  const Distance_map map = distance_map(mesh, body);
-  const Boundary_layer_metric_field field(body, map, law, hmax);
+  auto body = std::make_shared<const Body_surface>(mesh, body_ids);
+  auto map = std::make_shared<const Distance_map>(distance_map(mesh, *body));
+  const Boundary_layer_metric_field field(std::move(body), std::move(map), law, hmax);
   std::vector<Metric_3> m(mesh.vertex_capacity(), Metric_3::isotropic(hmax));
   for (Index v = 0; v < m.size(); ++v)
     if (mesh.is_vertex_alive(v)) m[v] = metric_at_vertex(field, v, mesh.point(v));

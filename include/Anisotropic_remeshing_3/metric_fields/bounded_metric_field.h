@@ -7,6 +7,7 @@
 
 #include <Anisotropic_remeshing_3/Metric_3.h>
 #include <Anisotropic_remeshing_3/concepts.h>
+#include <Anisotropic_remeshing_3/metric_fields/metric_field_ref.h>
 
 #include <chrono>
 #include <cmath>
@@ -28,12 +29,17 @@ struct Metric_field_timer {
 };
 
 /// When `timer` is given, the time spent in the field is added to it (profiling).
+/// The field bounded is held by value: `Bounded_metric_field(std::move(f), ...)`
+/// owns it, `Bounded_metric_field(Metric_field_ref(f), ...)` refers to it.
 template <Metric_field_3 Field>
 class Bounded_metric_field {
  public:
   using Timer = Metric_field_timer;
-  Bounded_metric_field(const Field& f, double hmin, double hmax, double ratio, Timer* timer = nullptr)
-      : f_(f), hmin_(hmin), hmax_(hmax), ratio_(ratio), timer_(timer) {}
+  /// Holds `f` (moved in).
+  Bounded_metric_field(Field f, double hmin, double hmax, double ratio, Timer* timer = nullptr)
+      : f_(std::move(f)), hmin_(hmin), hmax_(hmax), ratio_(ratio), timer_(timer) {}
+  /// The field bounded.
+  const Field& field() const { return f_; }
   Metric_3 bound(const Metric_3& m) const {
     if (hmin_ <= 0.0 && !std::isfinite(hmax_) && ratio_ <= 0.0) return m;
     return m.bounded(hmin_ > 0.0 ? hmin_ : 1e-300, std::isfinite(hmax_) ? hmax_ : 1e300, ratio_);
@@ -64,7 +70,7 @@ class Bounded_metric_field {
   }
 
  private:
-  const Field& f_;
+  Field f_;
   double hmin_, hmax_, ratio_;
   Timer* timer_;
 };

@@ -7,26 +7,24 @@
 
 #include <Anisotropic_remeshing_3/concepts.h>
 #include <Anisotropic_remeshing_3/metric_fields/background_metric_field.h>
-
-#include <type_traits>
+#include <Anisotropic_remeshing_3/metric_fields/metric_field_ref.h>
 
 #include <span>
+#include <utility>
 
 namespace Anisotropic_remeshing_3 {
-
-/// How an intersection holds a field: a Background_metric_field by value (a
-/// cheap copy of shared, read-only state plus its own walk hint, so a copy of
-/// the intersection can interpolate on another thread), any other by reference.
-template <class F>
-using Intersection_member = std::conditional_t<std::is_same_v<F, Background_metric_field>, F, const F&>;
 
 /// M(x) = M1(x) ∩ M2(x). At new points each field answers on its own terms
 /// (analytic fields evaluate, discrete ones interpolate their own vertex
 /// values, kept here per vertex), and the answers are intersected.
+/// Both fields are held by value (moved in; Metric_field_ref(f) to refer to one).
 template <Metric_field_3 Field1, Metric_field_3 Field2>
 class Intersection_metric_field {
  public:
-  Intersection_metric_field(const Field1& f1, const Field2& f2) : f1_(f1), f2_(f2) {}
+  /// Holds `f1` and `f2`.
+  Intersection_metric_field(Field1 f1, Field2 f2) : f1_(std::move(f1)), f2_(std::move(f2)) {}
+  const Field1& first() const { return f1_; }
+  const Field2& second() const { return f2_; }
 
   /// Both fields at p; the hint's cell is the first field's (the second
   /// one starts from a copy of the hint, and its cell is not kept).
@@ -43,8 +41,8 @@ class Intersection_metric_field {
   }
 
  private:
-  Intersection_member<Field1> f1_;
-  Intersection_member<Field2> f2_;
+  Field1 f1_;
+  Field2 f2_;
 };
 
 }  // namespace Anisotropic_remeshing_3

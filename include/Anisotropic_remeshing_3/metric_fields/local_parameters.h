@@ -31,14 +31,17 @@
 #include <Anisotropic_remeshing_3/Metric_3.h>
 #include <Anisotropic_remeshing_3/concepts.h>
 #include <Anisotropic_remeshing_3/error.h>
+#include <Anisotropic_remeshing_3/metric_fields/metric_field_ref.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace Anisotropic_remeshing_3 {
@@ -156,13 +159,19 @@ void edge_place(const Mesh& mesh, Index a, Index b, std::span<const Index> shell
 
 /// `field` with its sizes clamped by the local parameters at every vertex of
 /// `mesh` (the mesh adapt() works on: it is read, never changed, here) and at
-/// every new vertex. `field`, `mesh` and `parameters` must outlive it.
+/// every new vertex. The field and the parameters are held (the field by
+/// value, Metric_field_ref(f) to refer to one; the parameters shared by
+/// copies); `mesh` is referred to and must outlive it.
 template <Metric_field_3 Field, Remeshable_mesh_3 Mesh>
 class Local_size_field {
  public:
-  Local_size_field(const Field& field, const Mesh& mesh, const Local_parameters& parameters)
-      : f_(field), mesh_(mesh), p_(parameters), sized_(parameters.has_size_bounds()) {
-    parameters.check();
+  /// Holds `field` and `parameters` (checked); refers to `mesh`.
+  Local_size_field(Field field, const Mesh& mesh, Local_parameters parameters)
+      : Local_size_field(std::move(field), mesh, std::make_shared<const Local_parameters>(std::move(parameters))) {}
+  /// The same with parameters shared with other fields (not null).
+  Local_size_field(Field field, const Mesh& mesh, std::shared_ptr<const Local_parameters> parameters)
+      : f_(std::move(field)), mesh_(&mesh), p_(std::move(parameters)), sized_(p_->has_size_bounds()) {
+    p_->check();
   }
 
   /// The metric at x; at vertex `hint.vertex` of the mesh, clamped by the
@@ -170,12 +179,12 @@ class Local_size_field {
   Metric_3 metric(const Vector_3& x, Location_hint& hint) const {
     const Index v = hint.vertex;
     const Metric_3 m = f_.metric(x, hint);
-    if (!sized_ || v == invalid_index || v >= mesh_.vertex_capacity() || !mesh_.is_vertex_alive(v))
+    if (!sized_ || v == invalid_index || v >= mesh_->vertex_capacity() || !mesh_->is_vertex_alive(v))
       return clamp_sizes(m, global());
     auto& s = scratch();
-    mesh_.ball(v, s.tets);
-    vertex_place(mesh_, v, std::span<const Index>(s.tets), s.patches, s.subdomains);
-    return clamp_sizes(m, local_size_bounds(p_, s.patches, s.subdomains));
+    mesh_->ball(v, s.tets);
+    vertex_place(*mesh_, v, std::span<const Index>(s.tets), s.patches, s.subdomains);
+    return clamp_sizes(m, local_size_bounds(*p_, s.patches, s.subdomains));
   }
   /// Without a place (a caller other than the engine's operators): the global bounds.
   Metric_3 interpolate(const Vector_3& x, std::span<const Metric_3> c, std::span<const double> w) const {
@@ -189,7 +198,7 @@ class Local_size_field {
     if (!sized_) return clamp_sizes(m, global());
     auto& s = scratch();
     edge_place(mesh, a, b, shell, s.patches, s.subdomains);
-    return clamp_sizes(m, local_size_bounds(p_, s.patches, s.subdomains));
+    return clamp_sizes(m, local_size_bounds(*p_, s.patches, s.subdomains));
   }
   /// The metric of vertex v moved to x (smooth_vertex.h); `ball` is v's ball.
   template <class M>
@@ -199,16 +208,16 @@ class Local_size_field {
     if (!sized_) return clamp_sizes(m, global());
     auto& s = scratch();
     vertex_place(mesh, v, ball, s.patches, s.subdomains);
-    return clamp_sizes(m, local_size_bounds(p_, s.patches, s.subdomains));
+    return clamp_sizes(m, local_size_bounds(*p_, s.patches, s.subdomains));
   }
   /// The same local clamp around another field (adapt() with hgrad > 1: the
-  /// graded vertex metrics); `inner` must outlive the result.
+  /// graded vertex metrics), referred to: `inner` must outlive the result.
   template <Metric_field_3 Inner>
-  Local_size_field<Inner, Mesh> with_field(const Inner& inner) const {
-    return Local_size_field<Inner, Mesh>(inner, mesh_, p_);
+  Local_size_field<Metric_field_ref<Inner>, Mesh> with_field(const Inner& inner) const {
+    return Local_size_field<Metric_field_ref<Inner>, Mesh>(Metric_field_ref(inner), *mesh_, p_);
   }
 
-  const Local_parameters& parameters() const { return p_; }
+  const Local_parameters& parameters() const { return *p_; }
 
  private:
   struct Scratch {
@@ -219,11 +228,11 @@ class Local_size_field {
     static thread_local Scratch s;
     return s;
   }
-  Size_bounds global() const { return {p_.hmin, p_.hmax}; }
+  Size_bounds global() const { return {p_->hmin, p_->hmax}; }
 
-  const Field& f_;
-  const Mesh& mesh_;
-  const Local_parameters& p_;
+  Field f_;
+  const Mesh* mesh_;
+  std::shared_ptr<const Local_parameters> p_;
   bool sized_;
 };
 

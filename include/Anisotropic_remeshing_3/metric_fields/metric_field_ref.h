@@ -2,7 +2,10 @@
 // said so where it is used.
 //
 //   Bounded_metric_field own(std::move(field), hmin, hmax, ratio);       // holds the field
-//   Bounded_metric_field view(Metric_field_ref(field), hmin, hmax, ratio);  // refers to it
+//   Bounded_metric_field view{Metric_field_ref(field), hmin, hmax, ratio};  // refers to it
+//
+// (Braces: with parentheses, `T view(Metric_field_ref(field), ...)` would
+// declare a function whose first parameter is named field.)
 //
 // The combining fields (Bounded_metric_field, Intersection_metric_field,
 // Local_size_field, Any_metric_field_3) hold what they combine by value, so a

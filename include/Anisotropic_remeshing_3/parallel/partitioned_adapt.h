@@ -403,7 +403,7 @@ inline int resolution_parts(const Tet_mesh_3& mesh, double thickness) {
 template <Metric_field_3 Field>
 std::vector<Metric_3> whole_mesh_vertex_metrics(const Tet_mesh_3& mesh, const Field& field, const Adapt_parameters& p,
                                                 std::size_t* sweeps = nullptr) {
-  const Bounded_metric_field<Field> bounded(field, p.hmin, p.hmax, p.max_anisotropy);
+  const Bounded_metric_field bounded{Metric_field_ref(field), p.hmin, p.hmax, p.max_anisotropy};
   std::vector<Metric_3> metrics(mesh.vertex_capacity());
   for (Index v = 0; v < mesh.vertex_capacity(); ++v)
     if (mesh.is_vertex_alive(v)) metrics[v] = metric_at_vertex(bounded, v, mesh.point(v));
@@ -435,7 +435,7 @@ Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
                 ", hmax = " + std::to_string(p.hmax));
   const auto start = std::chrono::steady_clock::now();
   Adapt_report report;
-  const Bounded_metric_field<Field> bounded(field, p.hmin, p.hmax, p.max_anisotropy);
+  const Bounded_metric_field bounded{Metric_field_ref(field), p.hmin, p.hmax, p.max_anisotropy};
   const bool graded = p.hgrad > 1.0;
   std::vector<Metric_3> metrics = whole_mesh_vertex_metrics(mesh, field, p, &report.gradation_sweeps);
   const std::vector<double> predicted = predicted_tets(mesh, metrics);
