@@ -276,7 +276,6 @@ std::size_t split_interior_body_edges(Mesh& mesh, const Boundary_layer_options& 
     const auto body_ptr = std::make_shared<const Body_surface>(mesh, opt.body);
     const Body_surface& body = *body_ptr;
     const auto map_ptr = std::make_shared<const Distance_map>(distance_map(mesh, body));
-    const Distance_map& map = *map_ptr;
     const Boundary_layer_metric_field field(body_ptr, map_ptr, opt.law, hmax);
     Remeshing_context<Mesh, Boundary_layer_metric_field> ctx(mesh, field);
     Cavity cavity;

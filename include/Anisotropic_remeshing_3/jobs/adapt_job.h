@@ -11,7 +11,9 @@
 //   std::cout << adapt_job_summary(job, r);
 //
 // make_metric_field() is the one place where a request becomes a field: every
-// combination is an Any_metric_field_3, so the engine is instantiated once.
+// combination is an Any_metric_field_3, so the engine is instantiated once,
+// and the field owns what it is made of (the background meshes, the body and
+// its distance map), so it can be kept, copied or returned on its own.
 #ifndef ANISOTROPIC_REMESHING_3_JOBS_ADAPT_JOB_H
 #define ANISOTROPIC_REMESHING_3_JOBS_ADAPT_JOB_H
 
@@ -44,6 +46,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <sstream>
@@ -192,6 +195,7 @@ inline void check_adapt_job(Adapt_job& job) {
 /// metric (a .sol located in the input, a UGAWG case, the identity), the
 /// surface metric of --hausd, the boundary-layer metric, and their
 /// intersections. `cycles` says how many cycles the field allows (a .sol: 1).
+/// Self-contained: it refers to nothing make_metric_field() was given.
 struct Job_metric_field {
   Any_metric_field_3 field;
   int cycles = 1;

@@ -23,7 +23,9 @@ class Intersection_metric_field {
  public:
   /// Holds `f1` and `f2`.
   Intersection_metric_field(Field1 f1, Field2 f2) : f1_(std::move(f1)), f2_(std::move(f2)) {}
+  /// The first field held.
   const Field1& first() const { return f1_; }
+  /// The second field held.
   const Field2& second() const { return f2_; }
 
   /// Both fields at p; the hint's cell is the first field's (the second
