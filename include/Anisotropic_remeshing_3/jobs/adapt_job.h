@@ -11,7 +11,9 @@
 //   std::cout << adapt_job_summary(job, r);
 //
 // make_metric_field() is the one place where a request becomes a field: every
-// combination is an Any_metric_field_3, so the engine is instantiated once.
+// combination is an Any_metric_field_3, so the engine is instantiated once,
+// and the field owns what it is made of (the background meshes, the body and
+// its distance map), so it can be kept, copied or returned on its own.
 #ifndef ANISOTROPIC_REMESHING_3_JOBS_ADAPT_JOB_H
 #define ANISOTROPIC_REMESHING_3_JOBS_ADAPT_JOB_H
 
@@ -44,6 +46,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <sstream>
@@ -192,32 +195,30 @@ inline void check_adapt_job(Adapt_job& job) {
 /// metric (a .sol located in the input, a UGAWG case, the identity), the
 /// surface metric of --hausd, the boundary-layer metric, and their
 /// intersections. `cycles` says how many cycles the field allows (a .sol: 1).
+/// Self-contained: it refers to nothing make_metric_field() was given.
 struct Job_metric_field {
   Any_metric_field_3 field;
   int cycles = 1;
   std::string description{};  ///< the lines the job prints about its metric, before adapting
 };
 
-namespace jobs {
-
-/// What make_metric_field() keeps alive for the field (the distance map, the body, the located fields).
-struct Field_parts {
-  std::optional<Background_metric_field> solution, surface;
-  std::optional<Body_surface> body{};
-  std::optional<Distance_map> distance{};
-  std::optional<Boundary_layer_metric_field> boundary_layer{};
-};
-
-}  // namespace jobs
-
 /// The field `job` asks for on `input` (its mesh `mesh`, its geometry `geometry`
-/// if any). `job.params.hmax` gets the surface metric's default (a tenth of the
-/// diagonal) when only --hausd sets the sizes. `parts` holds what the field refers to.
+/// if any, its local parameters `local` for the per-patch hausd): the one
+/// function where the command line's request becomes a field. The result
+/// holds everything it needs (nothing refers to the arguments once it is
+/// made). `job.params.hmax` gets the surface metric's default (a tenth of the
+/// diagonal) when only --hausd sets the sizes; `job.params.hausd` the surface
+/// tolerance when a geometry is given. Local size bounds are not in the field:
+/// they need the mesh being adapted (run_adapt_job wraps the field in a
+/// Local_size_field on it).
 inline Job_metric_field make_metric_field(Adapt_job& job, const Mesh_data& input, const Tet_mesh_3& mesh,
-                                          const Geometry_file* geometry, const Local_parameters* local,
-                                          jobs::Field_parts& parts) {
+                                          const Geometry_file* geometry, const Local_parameters* local) {
   Adapt_parameters& p = job.params;
   std::ostringstream text;
+  struct {
+    std::optional<Background_metric_field> solution, surface;
+    std::optional<Boundary_layer_metric_field> boundary_layer;
+  } parts;
   // A .sol metric is known at the input vertices: new and moved points take it
   // located in the input mesh (not from their changing neighbours).
   if (!job.metric.solution_path.empty())
@@ -267,7 +268,7 @@ inline Job_metric_field make_metric_field(Adapt_job& job, const Mesh_data& input
       for (std::size_t v = 0; v < sm.size(); ++v) sm[v] = intersection(parts.solution->metrics()[v], sm[v]);
       parts.solution.emplace(input, std::move(sm));
     } else {
-      parts.surface.emplace(Background_metric_field(input, std::move(sm)).located());
+      parts.surface.emplace(input, std::move(sm));
     }
     if (geometry) p.hausd = report.hausdorff;  // the engine's geometric split check (adapt.h)
     text << "surface metric: Hausdorff tolerance " << report.hausdorff << " (input surface deviation "
@@ -277,10 +278,10 @@ inline Job_metric_field make_metric_field(Adapt_job& job, const Mesh_data& input
   }
   // --boundary-layer: M_bl from the input's body patches, at any point.
   if (job.boundary_layer) {
-    parts.body.emplace(mesh, parse_patch_ids(job.body));
-    parts.distance.emplace(distance_map(mesh, *parts.body));
+    auto body = std::make_shared<const Body_surface>(mesh, parse_patch_ids(job.body));
+    auto distance = std::make_shared<const Distance_map>(distance_map(mesh, *body));
     const double hmax = std::isfinite(p.hmax) ? p.hmax : detail::bounding_box_diagonal(input);
-    parts.boundary_layer.emplace(*parts.body, *parts.distance, job.layer_law, hmax);
+    parts.boundary_layer.emplace(std::move(body), std::move(distance), job.layer_law, hmax);
     const Boundary_layer_law& law = job.layer_law;
     text << "boundary-layer metric (eq. 11) on patches " << job.body << ": h0 " << law.h0 << ", growth " << law.growth
          << ", " << law.layers << " layers, thickness " << law.thickness() << ", hmax " << parts.boundary_layer->hmax()
@@ -290,13 +291,13 @@ inline Job_metric_field make_metric_field(Adapt_job& job, const Mesh_data& input
   const int cycles = job.cycles;
   auto made = [&](Any field, int n) { return Job_metric_field{std::move(field), n, text.str()}; };
   if (parts.boundary_layer && parts.solution)
-    return made(Any(Intersection_metric_field(*parts.boundary_layer, *parts.solution)), 1);
-  if (parts.boundary_layer) return made(Any(std::cref(*parts.boundary_layer)), cycles);
-  if (parts.solution) return made(Any(*parts.solution), 1);  // a copy: its own walk hint
+    return made(Any(Intersection_metric_field(std::move(*parts.boundary_layer), std::move(*parts.solution))), 1);
+  if (parts.boundary_layer) return made(Any(std::move(*parts.boundary_layer)), cycles);
+  if (parts.solution) return made(Any(std::move(*parts.solution)), 1);
   if (!job.metric.ugawg_case.empty() && parts.surface)
-    return made(Any(Intersection_metric_field(analytic_metric(job.metric), *parts.surface)), cycles);
+    return made(Any(Intersection_metric_field(analytic_metric(job.metric), std::move(*parts.surface))), cycles);
   if (!job.metric.ugawg_case.empty()) return made(Any(analytic_metric(job.metric)), cycles);
-  if (parts.surface) return made(Any(*parts.surface), cycles);
+  if (parts.surface) return made(Any(std::move(*parts.surface)), cycles);
   return made(Any(Analytic_metric_field([](const Vector_3&) { return Metric_3(); })), cycles);
 }
 
@@ -305,10 +306,10 @@ namespace jobs {
 /// Refuses a metric whose complexity asks for more than `max_elements` tets (before any work).
 template <class Field>
 double predicted_tets(const Field& field, const Mesh_data& input, const Adapt_parameters& p, double max_elements) {
-  const Bounded_metric_field bounded(field, p.hmin, p.hmax, p.max_anisotropy);
+  const Bounded_metric_field bounded{Metric_field_ref(field), p.hmin, p.hmax, p.max_anisotropy};
   std::vector<Metric_3> m(input.points.size());
   for (Index v = 0; v < m.size(); ++v)
-    m[v] = bounded.vertex_metric(v, Vector_3(input.points[v][0], input.points[v][1], input.points[v][2]));
+    m[v] = metric_at_vertex(bounded, v, Vector_3(input.points[v][0], input.points[v][1], input.points[v][2]));
   const double complexity = metric_complexity(input, m);
   const double tets = complexity / 0.11785113019775792;  // the regular unit tet's volume
   if (!(tets <= max_elements)) {
@@ -396,9 +397,8 @@ inline Adapt_job_result run_adapt_job(Adapt_job job, std::ostream& log) {
     p.initial_surface = &*initial_projector;
   }
   Tet_mesh_3 mesh(input, job.classification);
-  jobs::Field_parts parts;
   const Job_metric_field metric =
-      make_metric_field(job, input, mesh, geometry ? &*geometry : nullptr, local ? &*local : nullptr, parts);
+      make_metric_field(job, input, mesh, geometry ? &*geometry : nullptr, local ? &*local : nullptr);
 
   const bool quiet = job.quiet;
   if (!quiet) {

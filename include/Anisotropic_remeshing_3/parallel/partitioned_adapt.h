@@ -109,7 +109,9 @@ template <class Interpolator>
 class Part_metric_field {
  public:
   Part_metric_field(const Interpolator& f, std::span<const Metric_3> metrics) : f_(f), metrics_(metrics) {}
-  Metric_3 vertex_metric(Index v, const Vector_3&) const {
+  Metric_3 metric(const Vector_3&, Location_hint& hint) const {
+    const Index v = hint.vertex;
+    if (v == invalid_index) throw Error("partitioned adapt: a part's field is known at the part's vertices only");
     if (v >= metrics_.size()) throw Error("partitioned adapt: no metric for part vertex " + std::to_string(v + 1));
     return metrics_[v];
   }
@@ -401,10 +403,10 @@ inline int resolution_parts(const Tet_mesh_3& mesh, double thickness) {
 template <Metric_field_3 Field>
 std::vector<Metric_3> whole_mesh_vertex_metrics(const Tet_mesh_3& mesh, const Field& field, const Adapt_parameters& p,
                                                 std::size_t* sweeps = nullptr) {
-  const Bounded_metric_field<Field> bounded(field, p.hmin, p.hmax, p.max_anisotropy);
+  const Bounded_metric_field bounded{Metric_field_ref(field), p.hmin, p.hmax, p.max_anisotropy};
   std::vector<Metric_3> metrics(mesh.vertex_capacity());
   for (Index v = 0; v < mesh.vertex_capacity(); ++v)
-    if (mesh.is_vertex_alive(v)) metrics[v] = bounded.vertex_metric(v, mesh.point(v));
+    if (mesh.is_vertex_alive(v)) metrics[v] = metric_at_vertex(bounded, v, mesh.point(v));
   if (p.hgrad > 1.0) {
     std::vector<Vector_3> points(mesh.vertex_capacity(), Vector_3::Zero());
     for (Index v = 0; v < mesh.vertex_capacity(); ++v)
@@ -433,7 +435,7 @@ Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
                 ", hmax = " + std::to_string(p.hmax));
   const auto start = std::chrono::steady_clock::now();
   Adapt_report report;
-  const Bounded_metric_field<Field> bounded(field, p.hmin, p.hmax, p.max_anisotropy);
+  const Bounded_metric_field bounded{Metric_field_ref(field), p.hmin, p.hmax, p.max_anisotropy};
   const bool graded = p.hgrad > 1.0;
   std::vector<Metric_3> metrics = whole_mesh_vertex_metrics(mesh, field, p, &report.gradation_sweeps);
   const std::vector<double> predicted = predicted_tets(mesh, metrics);
