@@ -42,14 +42,14 @@ int main(int argc, char** argv) {
     };
     ar3::Analytic_metric_field field(shell_metric);
 
-    ar3::Adapt_callbacks progress;
-    progress.on_pass = [](const ar3::Pass_report& r) {
+    ar3::Adapt_parameters parameters{.max_passes = 8, .keep_metrics = true};
+    parameters.on_pass = [](const ar3::Pass_report& r) {
       std::printf("pass %2d: %zu splits, %zu collapses, %zu swaps, %zu moves; worst %.3f mean %.3f; unit %.1f %%\n",
                   r.pass, r.counts.splits, r.counts.collapses, r.counts.swaps(), r.counts.moves, r.worst_quality,
                   r.mean_quality, 100.0 * r.unit_share);
     };
     std::vector<ar3::Metric_3> metrics;
-    for (int cycle = 0; cycle < 2; ++cycle) ar3::adapt(mesh, field, {.max_passes = 8}, progress, &metrics);
+    for (int cycle = 0; cycle < 2; ++cycle) metrics = ar3::adapt(mesh, field, parameters).metrics;
 
     const ar3::Mesh_data result = mesh.to_mesh_data();
     std::cout << ar3::format_statistics(ar3::compute_statistics(result, metrics));

@@ -242,11 +242,6 @@ TEST(Adapt, SmallRunWithGradationAndBounds) {
   Tet_mesh_3 mesh(make_grid(o));
   const Invariants invariants = Invariants::of(mesh.to_mesh_data());
   int validated = 0;
-  Adapt_callbacks cb;
-  cb.validator = [&](int) {
-    ++validated;
-    ASSERT_TRUE(valid_by_oracle(mesh.to_mesh_data()));
-  };
   const Adapt_report r = adapt(mesh, Analytic_metric_field(varying_metric),
                                {.max_passes = 4,
                                 .optimization_passes = 1,
@@ -254,8 +249,12 @@ TEST(Adapt, SmallRunWithGradationAndBounds) {
                                 .hmin = 0.08,
                                 .hmax = 0.4,
                                 .max_anisotropy = 4.0,
-                                .validate_each_pass = true},
-                               cb);
+                                .validate_each_pass = true,
+                                .validator =
+                                    [&](int) {
+                                      ++validated;
+                                      ASSERT_TRUE(valid_by_oracle(mesh.to_mesh_data()));
+                                    }});
   EXPECT_EQ(validated, int(r.passes.size()));
   EXPECT_GT(r.total.splits, 0u);
   const Mesh_data after = mesh.to_mesh_data();
@@ -341,6 +340,116 @@ TEST(Adapt, ChangeClockRevisitsOnlyWhatChanged) {
   EXPECT_TRUE(clock.changed_since(1, s1));   // was 2
   EXPECT_TRUE(clock.rebuilt_since(4, s1));   // was 7
   EXPECT_FALSE(clock.changed_since(2, s1));  // was 1
+}
+
+}  // namespace
+
+namespace {
+
+// The visitor (Adapt_parameters::visitor, operators/adapt_visitor.h): a
+// user's value per vertex rides along through the hooks alone. The value is
+// linear in space (1 + x + 2y + 3z), which the hooks' weights keep exact at
+// every split and move on a mesh with planar sides; each hook is called once
+// per operation counted in the report; and the library's own vertex-field
+// transfer, driven by the same hook calls, gives bit for bit the same values.
+double linear_value(const Vector_3& p) { return 1.0 + p[0] + 2.0 * p[1] + 3.0 * p[2]; }
+
+struct Linear_value_visitor : Adapt_visitor {
+  explicit Linear_value_visitor(const Tet_mesh_3& m) : mesh(m) {
+    value.resize(m.vertex_capacity());
+    for (Index v = 0; v < m.vertex_capacity(); ++v) value[v] = linear_value(m.point(v));
+  }
+  const Tet_mesh_3& mesh;
+  std::vector<double> value;
+  std::size_t splits = 0, before_collapses = 0, collapses = 0, swaps = 0, moves = 0, renumbers = 0;
+  std::size_t bad_hooks = 0;  // a hook called with a dead vertex or tet, or with weights not summing to 1
+  double worst_error = 0.0;   // |carried - exact| where a split or move put a vertex
+
+  double carried(std::span<const Index> src, std::span<const double> w) {
+    double s = 0.0, sum = 0.0;
+    for (std::size_t i = 0; i < src.size(); ++i) s += w[i] * value.at(src[i]), sum += w[i];
+    if (std::abs(sum - 1.0) > 1e-12) ++bad_hooks;
+    return s;
+  }
+  void put(Index v, double x) {
+    if (v >= value.size()) value.resize(v + 1, std::nan(""));
+    value[v] = x;
+    if (!mesh.is_vertex_alive(v)) ++bad_hooks;
+    worst_error = std::max(worst_error, std::abs(x - linear_value(mesh.point(v))));
+  }
+  void after_split(Index v, std::span<const Index> src, std::span<const double> w) override {
+    ++splits;
+    put(v, carried(src, w));
+  }
+  void after_move(Index v, std::span<const Index> src, std::span<const double> w) override {
+    ++moves;
+    put(v, carried(src, w));
+  }
+  void before_collapse(Index removed, Index kept) override {
+    ++before_collapses;
+    if (!mesh.is_vertex_alive(removed) || !mesh.is_vertex_alive(kept)) ++bad_hooks;
+  }
+  void after_collapse(Index removed, Index kept) override {
+    ++collapses;
+    if (mesh.is_vertex_alive(removed) || !mesh.is_vertex_alive(kept)) ++bad_hooks;
+  }
+  void after_swap(std::span<const Index> tets) override {
+    ++swaps;
+    for (Index t : tets)
+      if (!mesh.is_tet_alive(t)) ++bad_hooks;
+  }
+  void after_renumber(std::span<const Index> old_to_new) override {
+    ++renumbers;
+    std::vector<double> v(mesh.vertex_capacity(), std::nan(""));
+    for (Index i = 0; i < old_to_new.size() && i < value.size(); ++i)
+      if (old_to_new[i] != invalid_index) v.at(old_to_new[i]) = value[i];
+    value = std::move(v);
+  }
+};
+
+TEST(Adapt, VisitorCarriesAUsersLinearValueExactly) {
+  const Grid_options o{.n = 3};
+  Tet_mesh_3 reference(make_grid(o)), mesh(make_grid(o));
+  const Analytic_metric_field field(varying_metric);
+  const Adapt_parameters p{.max_passes = 4, .optimization_passes = 1};
+  const Adapt_report plain = adapt(reference, field, p);
+
+  Linear_value_visitor visitor(mesh);
+  Vertex_field linear{.components = 1, .values = visitor.value};
+  Adapt_parameters q = p;
+  q.visitor = &visitor;
+  q.vertex_fields = std::span<const Vertex_field>(&linear, 1);
+  const Adapt_result r = adapt(mesh, field, q);
+
+  // The visitor watches: the same mesh as without it.
+  EXPECT_EQ(r.total.splits, plain.total.splits);
+  EXPECT_EQ(r.total.moves, plain.total.moves);
+  EXPECT_TRUE(same_mesh(mesh.to_mesh_data(), reference.to_mesh_data()));
+  // One call per operation of each kind.
+  ASSERT_GT(r.total.splits, 0u);
+  ASSERT_GT(r.total.collapses, 0u);
+  ASSERT_GT(r.total.swaps(), 0u);
+  ASSERT_GT(r.total.moves, 0u);
+  EXPECT_EQ(visitor.splits, r.total.splits);
+  EXPECT_EQ(visitor.collapses, r.total.collapses);
+  EXPECT_EQ(visitor.before_collapses, r.total.collapses);
+  EXPECT_EQ(visitor.swaps, r.total.swaps());
+  EXPECT_EQ(visitor.moves, r.total.moves);
+  EXPECT_GE(visitor.renumbers, 1u);
+  EXPECT_EQ(visitor.bad_hooks, 0u);
+  // Exact where it was put, and at every vertex of the result (final numbering).
+  EXPECT_LT(visitor.worst_error, 1e-12);
+  ASSERT_EQ(visitor.value.size(), mesh.vertex_capacity());
+  ASSERT_EQ(r.vertex_fields.size(), 1u);
+  ASSERT_EQ(r.vertex_fields[0].values.size(), mesh.vertex_capacity());
+  double worst = 0.0;
+  std::size_t differ = 0;
+  for (Index v = 0; v < mesh.vertex_capacity(); ++v) {
+    worst = std::max(worst, std::abs(visitor.value[v] - linear_value(mesh.point(v))));
+    differ += visitor.value[v] != r.vertex_fields[0].values[v];
+  }
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_EQ(differ, 0u) << "the built-in transfer and the visitor are the same mechanism";
 }
 
 }  // namespace

@@ -35,6 +35,13 @@ using Tr = CGAL::Tetrahedral_remeshing::Remeshing_triangulation_3<K>;
 using Mesh = Triangulation_3_mesh<Tr>;
 
 static_assert(Remeshable_mesh_3<Mesh>);
+// The three optional refinements the operators ask for by name (concepts.h):
+// the adapter models all three (its cells outside the domain follow every
+// change of the boundary), Tet_mesh_3 none.
+static_assert(Cavity_vetoing_mesh_3<Mesh>);
+static_assert(Cavity_observing_mesh_3<Mesh>);
+static_assert(Move_vetoing_mesh_3<Mesh>);
+static_assert(!Cavity_vetoing_mesh_3<Tet_mesh_3> && !Cavity_observing_mesh_3<Tet_mesh_3> && !Move_vetoing_mesh_3<Tet_mesh_3>);
 
 // Mesh_3's types: a regular triangulation of weighted points, surface patch
 // indices that are pairs of subdomain indices.
@@ -42,6 +49,8 @@ using Mesh_domain = CGAL::Labeled_mesh_domain_3<K>;
 using C3t3_triangulation = CGAL::Mesh_triangulation_3<Mesh_domain, CGAL::Default, CGAL::Sequential_tag>::type;
 using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<C3t3_triangulation>;
 static_assert(Remeshable_mesh_3<Mesh_complex_3_mesh<C3t3>>);
+static_assert(Cavity_vetoing_mesh_3<Mesh_complex_3_mesh<C3t3>> && Cavity_observing_mesh_3<Mesh_complex_3_mesh<C3t3>> &&
+              Move_vetoing_mesh_3<Mesh_complex_3_mesh<C3t3>>);
 
 const std::string backend_cube_linear = std::string(AR3_DATA_DIR) + "/cube-linear-00.mesh";
 
@@ -144,8 +153,10 @@ TEST(CGAL_triangulation_3, SameTemplatesSameResultAsTetMesh3InPlace) {
   // cells for them): the same operations need them off on both.
   Adapt_parameters p = cube_parameters;
   p.boundary_swaps = false;
-  const Adapt_report r = adapt(mesh, field, p, {}, &metrics);
-  const Adapt_report rr = adapt(reference, field, p, {}, &reference_metrics);
+  p.keep_metrics = true;
+  Adapt_result r = adapt(mesh, field, p);
+  Adapt_result rr = adapt(reference, field, p);
+  metrics = std::move(r.metrics), reference_metrics = std::move(rr.metrics);
   ASSERT_EQ(r.passes.size(), rr.passes.size());
   for (std::size_t k = 0; k < r.passes.size(); ++k) {
     EXPECT_EQ(r.passes[k].counts.splits, rr.passes[k].counts.splits) << "pass " << k + 1;
@@ -395,16 +406,15 @@ TEST(CGAL_triangulation_3, ValidAfterEveryPassWithJitterAndExterior) {
     }
     Mesh mesh(tr);
     int checked = 0;
-    Adapt_callbacks cb;
-    cb.validator = [&](int pass) {
+    Adapt_parameters p{.max_passes = 4, .optimization_passes = 1, .validate_each_pass = true};
+    p.validator = [&](int pass) {
       std::string why;
       if (!is_valid_triangulation(tr, &why)) throw Error("pass " + std::to_string(pass) + ": " + why);
       const Validity_report r = check_validity(triangulation_to_mesh_data(tr));
       if (!r.valid()) throw Error("pass " + std::to_string(pass) + ": " + r.summary());
       ++checked;
     };
-    EXPECT_NO_THROW(adapt(mesh, Analytic_metric_field(varying_metric),
-                          {.max_passes = 4, .optimization_passes = 1, .validate_each_pass = true}, cb))
+    EXPECT_NO_THROW(adapt(mesh, Analytic_metric_field(varying_metric), p))
         << "seed " << seed;
     EXPECT_EQ(checked, 5) << "seed " << seed;
     EXPECT_TRUE(patch_indices_consistent(tr)) << "seed " << seed;

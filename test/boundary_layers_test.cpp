@@ -417,7 +417,7 @@ TEST(BoundaryLayers, LayersKeptThroughAFollowingAdaptation) {
   p.max_passes = 3;
   for (int cycle = 1; cycle <= 2; ++cycle) {
     Frozen_layers_report fr;
-    adapt_above_boundary_layers(mesh, coarse, p, nullptr, nullptr, &fr);
+    adapt_above_boundary_layers(mesh, coarse, p, &fr);
     EXPECT_EQ(fr.layer_tets, layer_tets);
     EXPECT_GT(fr.interface_faces, 0u);
     EXPECT_EQ(layer_tet_points(mesh), before) << "cycle " << cycle;
@@ -510,7 +510,7 @@ TEST_F(Layer_prism_files, HybridMeshKeepsItsPrismsThroughAnAdaptation) {
   Adapt_parameters p;
   p.max_passes = 2;
   Frozen_layers_report fr;
-  adapt_above_boundary_layers(mesh, coarse, p, nullptr, nullptr, &fr);
+  adapt_above_boundary_layers(mesh, coarse, p, &fr);
   EXPECT_EQ(fr.layer_tets, 3 * prisms);
   EXPECT_NE(mesh.number_of_tets(), tets_before);
   io::write_mesh(path("adapted.mesh"), mesh.to_mesh_data(), w);

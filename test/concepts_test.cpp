@@ -1,6 +1,8 @@
 // Tests of concepts.h: which types model Remeshable_mesh_3, its named
 // refinements (Cavity_vetoing_mesh_3, Cavity_observing_mesh_3,
-// Move_vetoing_mesh_3) and Metric_field_3.
+// Move_vetoing_mesh_3), Metric_field_3 and the field's optional hooks
+// (Split_placing_metric_field_3, Move_placing_metric_field_3,
+// Rewrapping_metric_field_3).
 // A type missing one requirement is rejected (the compile-time error it gets
 // at a call of adapt() is tested by concepts_compile_fail.sh).
 #include <Anisotropic_remeshing_3/Tet_mesh_3.h>
@@ -8,6 +10,8 @@
 #include <Anisotropic_remeshing_3/backends/CGAL_triangulation_3.h>
 #include <Anisotropic_remeshing_3/concepts.h>
 #include <Anisotropic_remeshing_3/metric_fields/analytic_metric_field.h>
+#include <Anisotropic_remeshing_3/metric_fields/bounded_metric_field.h>
+#include <Anisotropic_remeshing_3/metric_fields/local_parameters.h>
 #include <Anisotropic_remeshing_3/metric_fields/vertex_metric_field.h>
 
 #include <CGAL/Tetrahedral_remeshing/Remeshing_triangulation_3.h>
@@ -66,6 +70,18 @@ struct Mesh_with_void_accepts_move : ar3::Tet_mesh_3 {
   void accepts_move(ar3::Index, const ar3::Vector_3&) const {}
 };
 static_assert(!ar3::Move_vetoing_mesh_3<Mesh_with_void_accepts_move>);
+// The field's optional hooks: local parameters have all three, and keep the
+// two placing ones through the engine's bounds; an analytic field none.
+using Analytic = ar3::Analytic_metric_field<ar3::Metric_3 (*)(const ar3::Vector_3&)>;
+using Local = ar3::Local_size_field<Analytic, ar3::Tet_mesh_3>;
+static_assert(ar3::Split_placing_metric_field_3<Local, ar3::Tet_mesh_3>);
+static_assert(ar3::Move_placing_metric_field_3<Local, ar3::Tet_mesh_3>);
+static_assert(ar3::Rewrapping_metric_field_3<Local, ar3::Vertex_metric_field>);
+static_assert(ar3::Split_placing_metric_field_3<ar3::Bounded_metric_field<Local>, ar3::Tet_mesh_3>);
+static_assert(ar3::Move_placing_metric_field_3<ar3::Bounded_metric_field<Local>, ar3::Tet_mesh_3>);
+static_assert(!ar3::Split_placing_metric_field_3<Analytic, ar3::Tet_mesh_3>);
+static_assert(!ar3::Move_placing_metric_field_3<ar3::Bounded_metric_field<Analytic>, ar3::Tet_mesh_3>);
+static_assert(!ar3::Rewrapping_metric_field_3<Analytic, ar3::Vertex_metric_field>);
 
 TEST(Concepts, ModelsAndNonModels) {
   EXPECT_TRUE(ar3::Remeshable_mesh_3<ar3::Tet_mesh_3>);

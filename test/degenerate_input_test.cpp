@@ -30,12 +30,11 @@ Adapt_report adapt_checked(const Mesh_data& data, const Field& field, Adapt_para
   Tet_mesh_3 mesh(data);
   const Invariants invariants = Invariants::of(mesh.to_mesh_data());
   std::vector<std::string> problems;
-  Adapt_callbacks cb;
-  cb.validator = checking_validator(mesh, invariants, problems);
+  p.validator = checking_validator(mesh, invariants, problems);
   p.validate_each_pass = true;
   Adapt_report report;
   try {
-    report = adapt(mesh, Analytic_metric_field(std::cref(field)), p, cb);
+    report = adapt(mesh, Analytic_metric_field(std::cref(field)), p);
   } catch (const std::exception& e) {
     ADD_FAILURE() << "adapt threw: " << e.what();
   }

@@ -76,10 +76,10 @@ TEST(BackgroundMetricField, AdaptSeesOneUnchangingField) {
   const double complexity = metric_complexity(m, metrics, Complexity_quadrature::log_euclidean);
   const Background_metric_field field(m, metrics);
   Tet_mesh_3 mesh(m);
-  std::vector<Metric_3> final_metrics;
   Adapt_parameters p;
   p.max_passes = 8;
-  adapt(mesh, field, p, {}, &final_metrics);
+  p.keep_metrics = true;
+  const std::vector<Metric_3> final_metrics = adapt(mesh, field, p).metrics;
   std::vector<Index> old_to_new;
   const Mesh_data d = mesh.to_mesh_data(&old_to_new);
   EXPECT_TRUE(valid_by_oracle(d));

@@ -163,8 +163,7 @@ TEST(Partitioned_adapt, ValidAndKeepsWhatMustBeKept) {
   const Invariants invariants = Invariants::of(input);
   Tet_mesh_3 mesh(input);
   const auto features = feature_lengths(mesh);
-  const auto report = adapt_partitioned(mesh, Analytic_metric_field(test_field), partitioned_parameters(2), {}, nullptr,
-                                        nullptr, unbounded_parts());
+  const auto report = adapt_partitioned(mesh, Analytic_metric_field(test_field), partitioned_parameters(2), unbounded_parts());
   ASSERT_GE(report.rounds.size(), 2u);
   EXPECT_EQ(report.rounds[0].parts, 3);
   const Mesh_data out = mesh.to_mesh_data();
@@ -178,10 +177,8 @@ TEST(Partitioned_adapt, ValidAndKeepsWhatMustBeKept) {
 
 TEST(Partitioned_adapt, OneAndTwoThreadsGiveTheSameMesh) {
   Tet_mesh_3 a(make_grid(grid(4))), b(make_grid(grid(4)));
-  adapt_partitioned(a, Analytic_metric_field(test_field), partitioned_parameters(1), {}, nullptr, nullptr,
-                    unbounded_parts());
-  adapt_partitioned(b, Analytic_metric_field(test_field), partitioned_parameters(2), {}, nullptr, nullptr,
-                    unbounded_parts());
+  adapt_partitioned(a, Analytic_metric_field(test_field), partitioned_parameters(1), unbounded_parts());
+  adapt_partitioned(b, Analytic_metric_field(test_field), partitioned_parameters(2), unbounded_parts());
   EXPECT_TRUE(same_mesh(a.to_mesh_data(), b.to_mesh_data()));
   EXPECT_GT(a.number_of_tets(), 1000u);
 }
@@ -199,9 +196,8 @@ TEST(Partitioned_adapt, FormerCutsAreInsideLaterPartsAndFreeThere) {
   p.frozen_patches = {part_interface_patch};
   for (int i = 0; i < k; ++i) {
     parts.push_back(extract_part(mesh, part_of, i, tets[std::size_t(i)], metrics));
-    std::vector<Metric_3> out;
-    adapt(parts.back().mesh, Analytic_metric_field(test_field), p, {}, &out);
-    parts.back().metrics = out;
+    p.keep_metrics = true;
+    parts.back().metrics = adapt(parts.back().mesh, Analytic_metric_field(test_field), p).metrics;
   }
   Merged_parts merged;
   Tet_mesh_3 round1 = merge_parts(parts, mesh, merged);
@@ -241,9 +237,8 @@ TEST(Partitioned_adapt, FormerCutsAreInsideLaterPartsAndFreeThere) {
   for (int i = 0; i < n; ++i) {
     parts.push_back(extract_part(round1, part_of, i, tets[std::size_t(i)], merged.metrics));
     if (i + 1 == n) continue;  // the rest, kept
-    std::vector<Metric_3> out;
-    adapt(parts.back().mesh, Analytic_metric_field(test_field), p, {}, &out);
-    parts.back().metrics = out;
+    p.keep_metrics = true;
+    parts.back().metrics = adapt(parts.back().mesh, Analytic_metric_field(test_field), p).metrics;
   }
   Merged_parts merged2;
   const Tet_mesh_3 round2 = merge_parts(parts, round1, merged2);
@@ -394,9 +389,9 @@ TEST(Partitioned_adapt, SplitBandsGiveARoundThreeAndTheSameMeshOnOneAndTwoThread
   Adapt_parameters p = partitioned_parameters(1);
   p.parts = 2;
   p.max_passes = 4, p.optimization_passes = 1;  // the rounds are what is tested: fewer passes, a faster test
-  const auto ra = adapt_partitioned(a, Analytic_metric_field(test_field), p, {}, nullptr, nullptr, q);
+  const auto ra = adapt_partitioned(a, Analytic_metric_field(test_field), p, q);
   p.threads = 2;
-  const auto rb = adapt_partitioned(b, Analytic_metric_field(test_field), p, {}, nullptr, nullptr, q);
+  const auto rb = adapt_partitioned(b, Analytic_metric_field(test_field), p, q);
   ASSERT_EQ(ra.rounds.size(), 3u) << "the bisection's cut crosses round 1's: a third round around it";
   EXPECT_GE(ra.rounds[1].parts, 2);
   EXPECT_LT(ra.rounds[2].adapted_tets, ra.rounds[1].adapted_tets);
@@ -518,9 +513,9 @@ TEST(Partitioned_adapt, FourPartsGiveTheSamePartsAndMeshOnOneAndTwoThreads) {
   Adapt_parameters p = partitioned_parameters(1);
   p.parts = 4;
   p.max_passes = 4, p.optimization_passes = 1;
-  const auto ra = adapt_partitioned(a, Analytic_metric_field(test_field), p, {}, nullptr, nullptr, unbounded_parts());
+  const auto ra = adapt_partitioned(a, Analytic_metric_field(test_field), p, unbounded_parts());
   p.threads = 2;
-  const auto rb = adapt_partitioned(b, Analytic_metric_field(test_field), p, {}, nullptr, nullptr, unbounded_parts());
+  const auto rb = adapt_partitioned(b, Analytic_metric_field(test_field), p, unbounded_parts());
   ASSERT_EQ(ra.rounds.size(), rb.rounds.size());
   ASSERT_GE(ra.rounds.size(), 2u);
   EXPECT_EQ(ra.rounds[0].parts, 4);

@@ -1,6 +1,6 @@
 // Soak test of adapt.h: many small adaptations, each with a random initial
 // mesh, a random smooth metric field and random parameters, the mesh checked
-// after every pass (Adapt_callbacks::validator with validate_each_pass) and
+// after every pass (Adapt_parameters::validator with validate_each_pass) and
 // at the end. stress_test.cpp runs 100 larger cases of one kind of field at
 // fixed parameters; this one runs many more, smaller ones, and varies what
 // stress_test keeps fixed: the mesh (grid size, points moved, 1 to 3
@@ -136,11 +136,10 @@ TEST(Soak, RandomMeshesFieldsAndParameters) {
     const Invariants invariants = Invariants::of(before);
     const auto features = feature_lengths(mesh);
     std::vector<std::string> problems;
-    Adapt_callbacks cb;
-    cb.validator = checking_validator(mesh, invariants, problems);
+    p.validator = checking_validator(mesh, invariants, problems);
     Adapt_report report;
     try {
-      report = adapt(mesh, Analytic_metric_field(std::cref(field)), p, cb);
+      report = adapt(mesh, Analytic_metric_field(std::cref(field)), p);
     } catch (const std::exception& e) {
       problems.push_back(std::string("adapt threw: ") + e.what());
     }

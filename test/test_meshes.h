@@ -390,7 +390,7 @@ inline Metric_3 varying_metric(const Vector_3& p) {
 // ---- appended for the soak and degenerate-input tests (issue 8) -----------------
 namespace ar3_test {
 
-/// A validator for Adapt_callbacks::validator that checks the mesh after
+/// A validator for Adapt_parameters::validator that checks the mesh after
 /// every pass (with Adapt_parameters::validate_each_pass): the validity
 /// oracle (every tet positive by the exact predicate, conformity, manifold
 /// boundary...) and the invariants (patch ids, every patch's area, every

@@ -47,7 +47,7 @@
 
 namespace Anisotropic_remeshing_3 {
 
-// Adapt_parameters, the reports and Adapt_callbacks: adapt_parameters.h;
+// Adapt_parameters, the reports and Adapt_result: adapt_parameters.h;
 // Bounded_metric_field: metric_fields/bounded_metric_field.h.
 
 namespace internal {
@@ -403,7 +403,7 @@ void project_boundary_vertices(Context& ctx, Change_clock* clock = nullptr) {
           break;
         }
       if (!positive) continue;
-      if constexpr (requires { mesh.accepts_move(v, p); })
+      if constexpr (Move_vetoing_mesh_3<std::remove_cvref_t<decltype(mesh)>>)
         if (!mesh.accepts_move(v, p)) continue;
       mesh.set_point(v, p);
       if (clock) touch_ball(ctx, *clock);
@@ -464,9 +464,8 @@ inline double first_relaxation(const Adapt_parameters& p, double unit_share) {
 }
 
 template <class Mesh, class Field>
-Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& p, const Adapt_callbacks& cb,
-                        std::chrono::steady_clock::time_point start, Adapt_report report,
-                        std::vector<Metric_3>* final_metrics, std::vector<Vertex_field>* vertex_fields,
+Adapt_result run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& p,
+                        std::chrono::steady_clock::time_point start, Adapt_result report,
                         Metric_field_timer* field_timer = nullptr) {
   const bool prof = p.profile;
   Phase_times& times = report.phases;
@@ -477,13 +476,14 @@ Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
     context.emplace(mesh, field);
   }
   auto& ctx = *context;
-  if (vertex_fields) {
-    for (const Vertex_field& f : *vertex_fields)
+  if (!p.vertex_fields.empty()) {
+    for (const Vertex_field& f : p.vertex_fields)
       if (f.components < 1 || f.values.size() < mesh.vertex_capacity() * std::size_t(f.components))
         throw Error("adapt: a vertex field needs " + std::to_string(f.components) + " value(s) per vertex for " +
                     std::to_string(mesh.vertex_capacity()) + " vertices, got " + std::to_string(f.values.size()));
-    ctx.vertex_fields() = std::move(*vertex_fields);
+    ctx.vertex_fields().assign(p.vertex_fields.begin(), p.vertex_fields.end());  // the one copy of the inputs
   }
+  ctx.set_visitor(p.visitor);
   ctx.set_geometry(p.geometry);
   ctx.set_initial_surface(p.initial_surface);
   ctx.set_keep_boundary(p.keep_boundary);
@@ -520,10 +520,10 @@ Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
     }
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     report.passes.push_back(r);
-    if (cb.on_pass) cb.on_pass(r);
-    if (p.validate_each_pass && cb.validator) {
+    if (p.on_pass) p.on_pass(r);
+    if (p.validate_each_pass && p.validator) {
       Phase_timer timer(prof, times.validity);
-      cb.validator(pass);
+      p.validator(pass);
     }
     return r;
   };
@@ -636,26 +636,24 @@ Adapt_report run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
     times.metric += field_timer->seconds;
     report.metric_evaluations = field_timer->calls;
   }
-  if (final_metrics) {
-    final_metrics->assign(ctx.metrics().begin(), ctx.metrics().begin() + mesh.vertex_capacity());
-  }
-  if (vertex_fields) {
-    *vertex_fields = std::move(ctx.vertex_fields());
-    for (Vertex_field& f : *vertex_fields) f.values.resize(mesh.vertex_capacity() * std::size_t(f.components), 0.0);
+  if (p.keep_metrics) report.metrics.assign(ctx.metrics().begin(), ctx.metrics().begin() + mesh.vertex_capacity());
+  if (!p.vertex_fields.empty()) {
+    report.vertex_fields = std::move(ctx.vertex_fields());
+    for (Vertex_field& f : report.vertex_fields) f.values.resize(mesh.vertex_capacity() * std::size_t(f.components), 0.0);
   }
   return report;
 }
 
 }  // namespace internal
 
-/// Adapts `mesh` in place to `field`. `final_metrics`, when given, receives
-/// the metric at every vertex of the result (in the mesh's final numbering).
-/// `vertex_fields`, when given, holds fields at the vertices of the input
-/// (solutions): they ride along, linearly interpolated at new and moved
-/// vertices, and hold the values at the vertices of the result on return.
+/// Adapts `mesh` in place to `field`: the one entry point. Every optional
+/// input is in `p` (Adapt_parameters: the numbers, the progress and validity
+/// callbacks, the solution fields at the input's vertices, the visitor); the
+/// result is the report and the outputs `p` asks for (Adapt_result: the
+/// metric at every vertex of the result with p.keep_metrics, the solution
+/// fields at its vertices), in the mesh's final numbering.
 template <Remeshable_mesh_3 Mesh, Metric_field_3 Field>
-Adapt_report adapt(Mesh& mesh, const Field& field, const Adapt_parameters& p = {}, const Adapt_callbacks& cb = {},
-                   std::vector<Metric_3>* final_metrics = nullptr, std::vector<Vertex_field>* vertex_fields = nullptr) {
+Adapt_result adapt(Mesh& mesh, const Field& field, const Adapt_parameters& p = {}) {
   if (p.max_passes < 0 || p.optimization_passes < 0) throw Error("adapt: pass counts must be >= 0");
   if (!(p.hausd >= 0.0)) throw Error("adapt: hausd must be >= 0, got " + std::to_string(p.hausd));
   if (p.relative_tolerance < 1.0)
@@ -671,7 +669,7 @@ Adapt_report adapt(Mesh& mesh, const Field& field, const Adapt_parameters& p = {
                   std::to_string(p.threads) + " asks for more: only Tet_mesh_3 is adapted by parts on threads "
                   "(parallel/partitioned_adapt.h); give threads = 1 (or 0)");
   const auto start = std::chrono::steady_clock::now();
-  Adapt_report report;
+  Adapt_result report;
   Metric_field_timer field_timer;
   Metric_field_timer* timer = p.profile ? &field_timer : nullptr;
   Bounded_metric_field<Field> bounded(field, p.hmin, p.hmax, p.max_anisotropy, timer);
@@ -693,16 +691,16 @@ Adapt_report adapt(Mesh& mesh, const Field& field, const Adapt_parameters& p = {
           gradate(metrics, points, unique_edges(tets), {.beta = p.hgrad, .law = p.gradation_law});
     }
     Vertex_metric_field graded(std::move(metrics));
-    if constexpr (requires { field.with_field(graded); }) {  // local parameters: clamped again after gradation
+    if constexpr (Rewrapping_metric_field_3<Field, Vertex_metric_field>) {  // local parameters: clamped again after gradation
       const auto local = field.with_field(graded);
       Bounded_metric_field<std::decay_t<decltype(local)>> timed(local, 0.0, std::numeric_limits<double>::infinity(), 0.0, timer);
-      return internal::run_passes(mesh, timed, p, cb, start, std::move(report), final_metrics, vertex_fields, timer);
+      return internal::run_passes(mesh, timed, p, start, std::move(report), timer);
     }
     // Unbounded (the graded metrics are bounded already); the wrapper only times.
     Bounded_metric_field<Vertex_metric_field> timed(graded, 0.0, std::numeric_limits<double>::infinity(), 0.0, timer);
-    return internal::run_passes(mesh, timed, p, cb, start, std::move(report), final_metrics, vertex_fields, timer);
+    return internal::run_passes(mesh, timed, p, start, std::move(report), timer);
   }
-  return internal::run_passes(mesh, bounded, p, cb, start, std::move(report), final_metrics, vertex_fields, timer);
+  return internal::run_passes(mesh, bounded, p, start, std::move(report), timer);
 }
 
 /// Any other argument types: a compile error whose first line names the
@@ -710,8 +708,7 @@ Adapt_report adapt(Mesh& mesh, const Field& field, const Adapt_parameters& p = {
 /// requirement fails), instead of "no matching function for call to adapt".
 template <class Mesh, class Field>
   requires(!Remeshable_mesh_3<Mesh> || !Metric_field_3<Field>)
-Adapt_report adapt(Mesh&, const Field&, const Adapt_parameters& = {}, const Adapt_callbacks& = {},
-                   std::vector<Metric_3>* = nullptr, std::vector<Vertex_field>* = nullptr) {
+Adapt_result adapt(Mesh&, const Field&, const Adapt_parameters& = {}) {
   static_assert(Remeshable_mesh_3<Mesh>,
                 "adapt(): the mesh type does not model the concept Remeshable_mesh_3 (concepts.h, doc/concepts.md)");
   static_assert(Metric_field_3<Field>,

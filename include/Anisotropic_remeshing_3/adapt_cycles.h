@@ -24,7 +24,8 @@
 
 namespace Anisotropic_remeshing_3 {
 
-/// Callbacks of adapt_cycles(): those of adapt(), told which cycle runs.
+/// Callbacks of adapt_cycles(): those of adapt() (Adapt_parameters::on_pass,
+/// validator, which they replace when set), told which cycle runs.
 struct Cycle_callbacks {
   std::function<void(int cycle, const Pass_report&)> on_pass;
   std::function<void(int cycle, int pass)> validator;  ///< throws on an invalid mesh
@@ -36,23 +37,34 @@ struct Cycle_callbacks {
 /// fields that can be evaluated anywhere (analytic ones) gain from more than
 /// one cycle; a discrete field is defined on the input mesh only, so callers
 /// should run one cycle with it. `final_metrics`, when given, receives the
-/// vertex metrics of the last cycle; `vertex_fields` ride along every cycle.
+/// vertex metrics of the last cycle; `vertex_fields` ride along every cycle
+/// (in: at the input's vertices, out: at the result's; without them, those
+/// of p.vertex_fields ride along).
 template <Remeshable_mesh_3 Mesh, Metric_field_3 Field>
 std::vector<Adapt_report> adapt_cycles(Mesh& mesh, const Field& field, const Adapt_parameters& p, int cycles,
                                        const Cycle_callbacks& cb = {}, std::vector<Metric_3>* final_metrics = nullptr,
                                        std::vector<Vertex_field>* vertex_fields = nullptr) {
   if (cycles < 1) throw Error("adapt_cycles: the number of cycles must be >= 1, got " + std::to_string(cycles));
   std::vector<Adapt_report> reports;
+  std::vector<Vertex_field> carried =
+      vertex_fields ? *vertex_fields : std::vector<Vertex_field>(p.vertex_fields.begin(), p.vertex_fields.end());
   for (int c = 1; c <= cycles; ++c) {
-    Adapt_callbacks acb;
-    if (cb.on_pass) acb.on_pass = [&](const Pass_report& r) { cb.on_pass(c, r); };
-    if (cb.validator) acb.validator = [&](int pass) { cb.validator(c, pass); };
+    Adapt_parameters q = p;
+    if (cb.on_pass) q.on_pass = [&](const Pass_report& r) { cb.on_pass(c, r); };
+    if (cb.validator) q.validator = [&](int pass) { cb.validator(c, pass); };
+    q.keep_metrics = final_metrics && c == cycles;
+    q.vertex_fields = carried;
+    Adapt_result r;
     if constexpr (std::is_same_v<Mesh, Tet_mesh_3>)  // parts on threads when the mesh is large (parts = 1: serial)
-      reports.push_back(adapt_partitioned(mesh, field, p, acb, c == cycles ? final_metrics : nullptr, vertex_fields));
+      r = adapt_partitioned(mesh, field, q);
     else
-      reports.push_back(adapt(mesh, field, p, acb, c == cycles ? final_metrics : nullptr, vertex_fields));
+      r = adapt(mesh, field, q);
+    if (q.keep_metrics) *final_metrics = std::move(r.metrics);
+    if (!carried.empty()) carried = std::move(r.vertex_fields);
+    reports.push_back(std::move(r));
     if (cb.on_cycle_end) cb.on_cycle_end(c, reports.back());
   }
+  if (vertex_fields) *vertex_fields = std::move(carried);
   return reports;
 }
 

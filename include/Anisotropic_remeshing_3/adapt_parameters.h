@@ -1,11 +1,12 @@
 // Anisotropic_remeshing_3 — what adapt() (adapt.h) is asked and what it
 // reports: Adapt_parameters (every default the documented one), the reports
 // per pass, per round of the partitioned driver and per call, the time per
-// phase, and the hooks (Adapt_callbacks).
+// phase, and what adapt() returns (Adapt_result: the report and the outputs).
 #ifndef ANISOTROPIC_REMESHING_3_ADAPT_PARAMETERS_H
 #define ANISOTROPIC_REMESHING_3_ADAPT_PARAMETERS_H
 
 #include <Anisotropic_remeshing_3/metric_fields/gradation.h>
+#include <Anisotropic_remeshing_3/operators/adapt_visitor.h>
 #include <Anisotropic_remeshing_3/operators/boundary_projection.h>
 #include <Anisotropic_remeshing_3/operators/remeshing_context.h>  // Operation_counts
 
@@ -20,6 +21,57 @@
 #include <vector>
 
 namespace Anisotropic_remeshing_3 {
+
+/// Wall time per phase of adapt() (seconds), when Adapt_parameters::profile is set.
+struct Phase_times {
+  double metric = 0.0;      ///< metric evaluation: vertex metrics at the start, the field at new and moved points (inside the other phases too)
+  double gradation = 0.0;   ///< grading the vertex metrics (hgrad > 1)
+  double collapse = 0.0, split = 0.0, swap = 0.0, smooth = 0.0;
+  double projection = 0.0;  ///< boundary vertices onto the true geometry
+  double validity = 0.0;    ///< the validator callback
+  double report = 0.0;      ///< edge lists, quality summaries, progress lines
+  double renumber = 0.0;    ///< Morton renumbering
+};
+
+/// What one pass did and how the mesh stands after it.
+struct Pass_report {
+  int pass = 0;
+  bool optimization = false;
+  int parts = 0;  ///< a round of the partitioned driver: the parts it adapted (0: a pass of adapt())
+  Operation_counts counts;
+  std::size_t vertices = 0, tets = 0;
+  double worst_quality = 0.0, mean_quality = 0.0;
+  double unit_share = 0.0;  ///< share of edges with length in [1/√2, √2]
+  double seconds = 0.0;     ///< elapsed since the start of adapt()
+};
+
+/// One round of the partitioned driver (parallel/partitioned_adapt.h).
+struct Round_report {
+  int round = 0;
+  int parts = 0;                   ///< parts adapted in this round
+  std::size_t adapted_tets = 0;    ///< tets in those parts (at the start of the round)
+  std::size_t cut_faces = 0;       ///< frozen cut faces, counted from each side
+  Operation_counts counts;
+  double seconds = 0.0;            ///< the whole round (wall)
+  double extract_seconds = 0.0, adapt_seconds = 0.0, merge_seconds = 0.0;  ///< its steps (wall)
+  double part_seconds_sum = 0.0, part_seconds_max = 0.0;  ///< adapt() of the parts: their sum and the longest
+};
+
+/// What adapt() did: per pass, in total, and how long it took.
+struct Adapt_report {
+  std::vector<Pass_report> passes;
+  std::vector<Round_report> rounds;  ///< partitioned driver: one per round (then `passes` has one per round too)
+  int threads = 1;                   ///< threads the parts ran on
+  Operation_counts total;
+  double seconds = 0.0;
+  bool converged = false;
+  std::size_t gradation_sweeps = 0;
+  std::string stopped;  ///< why the growth guard stopped the size passes (empty: it did not)
+  double first_relaxation = 0.0;  ///< q_r of the first size pass
+  bool profiled = false;          ///< `phases` was measured
+  Phase_times phases;
+  std::size_t metric_evaluations = 0;  ///< field evaluations at new and moved points (when profiled)
+};
 
 /// Parameters of adapt(); every default is the documented one.
 struct Adapt_parameters {
@@ -104,62 +156,35 @@ struct Adapt_parameters {
   double optimization_gain = 1e-3;
   double smooth_min_gain = 0.0;  ///< a move must raise the worst quality of its ball by more than this
   bool profile = false;  ///< time the phases (Adapt_report::phases); a little overhead on metric evaluations
+
+  // ---- the inputs that are not numbers (CGAL's named parameters) ----
+  /// Called with each pass's report as it ends (a line of progress); the
+  /// partitioned driver calls it once per round.
+  std::function<void(const Pass_report&)> on_pass{};
+  /// Called after each pass when validate_each_pass is set; throws on an invalid mesh.
+  std::function<void(int pass)> validator{};
+  /// Fields at the vertices of the input (solutions), `values` indexed by the
+  /// input's vertex indices. Not owned: adapt() copies them once when it
+  /// starts (so they must only live until then); they ride along, linearly
+  /// interpolated at new and moved vertices, and Adapt_result::vertex_fields
+  /// holds them at the vertices of the result.
+  std::span<const Vertex_field> vertex_fields{};
+  /// Return the metric at every vertex of the result (Adapt_result::metrics).
+  bool keep_metrics = false;
+  /// Hooks around every split, collapse, swap and move (operators/adapt_visitor.h);
+  /// null: none. Not owned; must outlive adapt(). Vertex indices are the
+  /// mesh's own, so the partitioned driver refuses a visitor when it cuts
+  /// the mesh into parts (parts = 1 runs the serial engine).
+  Adapt_visitor* visitor = nullptr;
 };
 
-/// Wall time per phase of adapt() (seconds), when Adapt_parameters::profile is set.
-struct Phase_times {
-  double metric = 0.0;      ///< metric evaluation: vertex metrics at the start, the field at new and moved points (inside the other phases too)
-  double gradation = 0.0;   ///< grading the vertex metrics (hgrad > 1)
-  double collapse = 0.0, split = 0.0, swap = 0.0, smooth = 0.0;
-  double projection = 0.0;  ///< boundary vertices onto the true geometry
-  double validity = 0.0;    ///< the validator callback
-  double report = 0.0;      ///< edge lists, quality summaries, progress lines
-  double renumber = 0.0;    ///< Morton renumbering
-};
-
-/// What one pass did and how the mesh stands after it.
-struct Pass_report {
-  int pass = 0;
-  bool optimization = false;
-  int parts = 0;  ///< a round of the partitioned driver: the parts it adapted (0: a pass of adapt())
-  Operation_counts counts;
-  std::size_t vertices = 0, tets = 0;
-  double worst_quality = 0.0, mean_quality = 0.0;
-  double unit_share = 0.0;  ///< share of edges with length in [1/√2, √2]
-  double seconds = 0.0;     ///< elapsed since the start of adapt()
-};
-
-/// One round of the partitioned driver (parallel/partitioned_adapt.h).
-struct Round_report {
-  int round = 0;
-  int parts = 0;                   ///< parts adapted in this round
-  std::size_t adapted_tets = 0;    ///< tets in those parts (at the start of the round)
-  std::size_t cut_faces = 0;       ///< frozen cut faces, counted from each side
-  Operation_counts counts;
-  double seconds = 0.0;            ///< the whole round (wall)
-  double extract_seconds = 0.0, adapt_seconds = 0.0, merge_seconds = 0.0;  ///< its steps (wall)
-  double part_seconds_sum = 0.0, part_seconds_max = 0.0;  ///< adapt() of the parts: their sum and the longest
-};
-
-struct Adapt_report {
-  std::vector<Pass_report> passes;
-  std::vector<Round_report> rounds;  ///< partitioned driver: one per round (then `passes` has one per round too)
-  int threads = 1;                   ///< threads the parts ran on
-  Operation_counts total;
-  double seconds = 0.0;
-  bool converged = false;
-  std::size_t gradation_sweeps = 0;
-  std::string stopped;  ///< why the growth guard stopped the size passes (empty: it did not)
-  double first_relaxation = 0.0;  ///< q_r of the first size pass
-  bool profiled = false;          ///< `phases` was measured
-  Phase_times phases;
-  std::size_t metric_evaluations = 0;  ///< field evaluations at new and moved points (when profiled)
-};
-
-/// Hooks: a line of progress per pass, and an optional validity check.
-struct Adapt_callbacks {
-  std::function<void(const Pass_report&)> on_pass;
-  std::function<void(int pass)> validator;  ///< throws on an invalid mesh
+/// What adapt() returns: its report (the Adapt_report members), and the
+/// outputs asked for by Adapt_parameters, in the result's final numbering.
+struct Adapt_result : Adapt_report {
+  /// The metric at every vertex of the result (Adapt_parameters::keep_metrics; else empty).
+  std::vector<Metric_3> metrics;
+  /// Adapt_parameters::vertex_fields at the vertices of the result (empty without them).
+  std::vector<Vertex_field> vertex_fields;
 };
 
 }  // namespace Anisotropic_remeshing_3

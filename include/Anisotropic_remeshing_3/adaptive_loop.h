@@ -124,14 +124,15 @@ inline Loop_result adaptive_loop(const Mesh_data& input, const Scalar_field_3& u
 
     t0 = std::chrono::steady_clock::now();
     Tet_mesh_3 working(mesh);
-    Adapt_callbacks acb;
-    if (cb.on_pass) acb.on_pass = [&](const Pass_report& pr) { cb.on_pass(c, pr); };
-    if (cb.validator) acb.validator = [&](int pass) { cb.validator(c, pass, working); };
-    std::vector<Metric_3> final_metrics;
-    if (q.background_metric)
-      r.adapt = adapt(working, Background_metric_field(mesh, std::move(metrics)), q.adapt, acb, &final_metrics);
-    else
-      r.adapt = adapt(working, Vertex_metric_field(std::move(metrics)), q.adapt, acb, &final_metrics);
+    Adapt_parameters ap = q.adapt;
+    if (cb.on_pass) ap.on_pass = [&](const Pass_report& pr) { cb.on_pass(c, pr); };
+    if (cb.validator) ap.validator = [&](int pass) { cb.validator(c, pass, working); };
+    ap.keep_metrics = true;
+    Adapt_result adapted_result = q.background_metric
+                                      ? adapt(working, Background_metric_field(mesh, std::move(metrics)), ap)
+                                      : adapt(working, Vertex_metric_field(std::move(metrics)), ap);
+    const std::vector<Metric_3> final_metrics = std::move(adapted_result.metrics);
+    r.adapt = std::move(adapted_result);
     std::vector<Index> old_to_new;
     Mesh_data adapted = working.to_mesh_data(&old_to_new);
     std::vector<Metric_3> adapted_metrics(adapted.points.size());

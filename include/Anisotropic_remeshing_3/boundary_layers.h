@@ -477,7 +477,7 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
         ctx.set_metric(v, field.at(mesh.point(v)));
         const Index src[1] = {c.top};
         const double w[1] = {1.0};
-        ctx.interpolate_fields(v, src, w);
+        ctx.after_split(v, src, w);
         mark_layer_vertex(v);
         column_edges[edge_key(c.top, v)] = 1;
         c.top = v;

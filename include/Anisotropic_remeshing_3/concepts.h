@@ -115,6 +115,48 @@ concept Metric_field_3 = requires(const F& f, Index v, const Vector_3& p, std::s
   { f.interpolate(p, corners, weights) } -> std::convertible_to<Metric_3>;
 };
 
+// ---- optional hooks of a metric field, asked for by the operators ----
+
+/// A Metric_field_3 that wants the place of the vertex a split makes:
+/// `f.metric_at_split(mesh, a, b, shell, x, ends, weights)` (edge (a, b) of
+/// `mesh`, the tets around it, the new point x, the two end metrics and their
+/// weights) gives its metric, instead of `interpolate(x, ends, weights)`
+/// (split_edge(), operators/split_edge.h). E.g. Local_size_field
+/// (metric_fields/local_parameters.h): the size bounds of the patches and
+/// subdomains around the new vertex.
+template <class F, class M>
+concept Split_placing_metric_field_3 =
+    Metric_field_3<F> && Remeshable_mesh_3<M> &&
+    requires(const F& f, const M& cm, Index a, std::span<const Index> tets, const Vector_3& x,
+             std::span<const Metric_3> corners, std::span<const double> weights) {
+      { f.metric_at_split(cm, a, a, tets, x, corners, weights) } -> std::convertible_to<Metric_3>;
+    };
+
+/// A Metric_field_3 that wants the place of a moved vertex:
+/// `f.metric_at_move(mesh, v, ball, x, corners, weights)` (v's ball, its new
+/// point x, the corner metrics of the old tet holding x and the barycentric
+/// weights) gives its metric, instead of `interpolate(x, corners, weights)`
+/// (the smoothing's trial move, operators/smooth_vertex.h). The field is
+/// never asked `vertex_metric(v, x)` for a moved vertex: that names an input
+/// vertex, which a discrete field answers from its own data.
+template <class F, class M>
+concept Move_placing_metric_field_3 =
+    Metric_field_3<F> && Remeshable_mesh_3<M> &&
+    requires(const F& f, const M& cm, Index v, std::span<const Index> tets, const Vector_3& x,
+             std::span<const Metric_3> corners, std::span<const double> weights) {
+      { f.metric_at_move(cm, v, tets, x, corners, weights) } -> std::convertible_to<Metric_3>;
+    };
+
+/// A Metric_field_3 that can wrap another field `g` the same way it wraps its
+/// own: `f.with_field(g)` is a Metric_field_3 (holding a reference to g).
+/// adapt() with gradation (Adapt_parameters::hgrad > 1) carries the graded
+/// vertex metrics as a field G and asks for `with_field` so that local size
+/// bounds are applied again after gradation (Local_size_field).
+template <class F, class G>
+concept Rewrapping_metric_field_3 = Metric_field_3<F> && Metric_field_3<G> && requires(const F& f, const G& g) {
+  { f.with_field(g) } -> Metric_field_3;
+};
+
 }  // namespace Anisotropic_remeshing_3
 
 #endif

@@ -4,7 +4,7 @@
 // its includers keep working.)
 //
 //   std::cout << pass_line_header() << '\n';
-//   Adapt_callbacks cb{.on_pass = [](const Pass_report& r) { std::cout << pass_line(r) << '\n'; }};
+//   Cycle_callbacks cb{.on_pass = [](int, const Pass_report& r) { std::cout << pass_line(r) << '\n'; }};
 //   auto reports = adapt_cycles(mesh, Analytic_metric_field(ugawg::linear), {.max_passes = 10}, 2, cb);
 //   std::ofstream("report.json") << adapt_reports_json(reports);
 //

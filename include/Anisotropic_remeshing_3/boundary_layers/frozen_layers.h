@@ -81,27 +81,29 @@ struct Frozen_layers_report {
 /// mechanism of the partitioned driver's part interfaces. The layers' points,
 /// tets and references come out unchanged. Without layer tets it is adapt().
 /// The metric is evaluated (bounded, graded over the whole mesh when
-/// p.hgrad > 1) at the vertices first, as by the partitioned driver.
+/// p.hgrad > 1) at the vertices first, as by the partitioned driver. Takes
+/// and returns what adapt() does (p.vertex_fields ride along, the layers'
+/// values unchanged; Adapt_result::metrics with p.keep_metrics).
 template <Metric_field_3 Field>
-Adapt_report adapt_above_boundary_layers(Tet_mesh_3& mesh, const Field& field, const Adapt_parameters& p = {},
-                                         std::vector<Metric_3>* final_metrics = nullptr,
-                                         std::vector<Vertex_field>* vertex_fields = nullptr,
+Adapt_result adapt_above_boundary_layers(Tet_mesh_3& mesh, const Field& field, const Adapt_parameters& p = {},
                                          Frozen_layers_report* frozen = nullptr) {
   std::vector<int> part_of_tet(mesh.tet_capacity(), 1);
   std::size_t layer_tets = 0;
   for (Index t = 0; t < mesh.tet_capacity(); ++t)
     if (mesh.is_tet_alive(t) && is_boundary_layer_tet(mesh, t)) part_of_tet[t] = 0, ++layer_tets;
   if (frozen) frozen->layer_tets = layer_tets;
-  if (!layer_tets) return adapt(mesh, field, p, {}, final_metrics, vertex_fields);
+  if (!layer_tets) return adapt(mesh, field, p);
+  if (p.visitor) throw Error("adapt: a visitor (Adapt_parameters::visitor) is not called above boundary layers");
   if (p.hmin < 0.0 || !(p.hmax > 0.0) || p.hmin > p.hmax)
     throw Error("adapt: sizes must satisfy 0 <= hmin <= hmax, got hmin = " + std::to_string(p.hmin) +
                 ", hmax = " + std::to_string(p.hmax));
   const Bounded_metric_field<Field> bounded(field, p.hmin, p.hmax, p.max_anisotropy);
   const bool graded = p.hgrad > 1.0;
-  Adapt_report report;
+  Adapt_result report;
   std::vector<Metric_3> metrics = whole_mesh_vertex_metrics(mesh, field, p, &report.gradation_sweeps);
   const std::vector<std::vector<Index>> tets = tets_of_parts(mesh, part_of_tet, 2);
-  const std::vector<Vertex_field>* fields = vertex_fields && !vertex_fields->empty() ? vertex_fields : nullptr;
+  const std::vector<Vertex_field> input_fields(p.vertex_fields.begin(), p.vertex_fields.end());
+  const std::vector<Vertex_field>* fields = input_fields.empty() ? nullptr : &input_fields;
   std::vector<Mesh_part> part(2);
   for (int k = 0; k < 2; ++k) part[std::size_t(k)] = extract_part(mesh, part_of_tet, k, tets[std::size_t(k)], metrics, fields);
   part[0].adapt = false;
@@ -112,22 +114,23 @@ Adapt_report adapt_above_boundary_layers(Tet_mesh_3& mesh, const Field& field, c
   pp.frozen_patches.push_back(part_interface_patch);
   std::sort(pp.frozen_patches.begin(), pp.frozen_patches.end());
   pp.frozen_patches.erase(std::unique(pp.frozen_patches.begin(), pp.frozen_patches.end()), pp.frozen_patches.end());
-  std::vector<Metric_3> out;
-  std::vector<Vertex_field>* part_fields = part[1].fields.empty() ? nullptr : &part[1].fields;
+  pp.keep_metrics = true, pp.vertex_fields = part[1].fields;
+  pp.on_pass = p.on_pass, pp.validator = p.validator;
   auto run_with = [&](const auto& interpolator) {
     const parallel_detail::Part_metric_field<std::decay_t<decltype(interpolator)>> pf(interpolator, part[1].metrics);
-    const Adapt_report r = adapt(part[1].mesh, pf, pp, {}, &out, part_fields);
     const std::size_t sweeps = report.gradation_sweeps;
-    report = r;
+    report = adapt(part[1].mesh, pf, pp);
     report.gradation_sweeps += sweeps;
   };
   if (graded) run_with(Vertex_metric_field());
   else run_with(bounded);
-  part[1].metrics = std::move(out);
+  part[1].metrics = std::move(report.metrics);
+  if (fields) part[1].fields = std::move(report.vertex_fields);
   Merged_parts merged;
   mesh = merge_parts(part, mesh, merged);
-  if (final_metrics) *final_metrics = std::move(merged.metrics);
-  if (fields) *vertex_fields = std::move(merged.fields);
+  report.metrics.clear(), report.vertex_fields.clear();
+  if (p.keep_metrics) report.metrics = std::move(merged.metrics);
+  if (fields) report.vertex_fields = std::move(merged.fields);
   return report;
 }
 

@@ -113,7 +113,7 @@ Index split_edge_at(Context& ctx, Cavity& cavity, Index a, Index b, const Vector
   const double w[2] = {1.0 - s, s};
   const Metric_3 corners[2] = {ctx.metric(a), ctx.metric(b)};
   ctx.set_metric(v, ctx.field().interpolate(p, corners, w));
-  ctx.interpolate_fields(v, src, w);
+  ctx.after_split(v, src, w);
   ++ctx.counts().splits;
   return v;
 }
@@ -231,7 +231,7 @@ Index insert_in_star(Context& ctx, Cavity& cavity, Index from, const Vector_3& p
   for (double& b : bary) b /= sum;
   const Metric_3 corners[4] = {ctx.metric(hv[0]), ctx.metric(hv[1]), ctx.metric(hv[2]), ctx.metric(hv[3])};
   ctx.set_metric(v, ctx.field().interpolate(p, corners, bary));
-  ctx.interpolate_fields(v, src, bary);
+  ctx.after_split(v, src, bary);
   ++ctx.counts().splits;
   return v;
 }

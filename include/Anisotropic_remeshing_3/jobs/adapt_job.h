@@ -448,8 +448,13 @@ inline Adapt_job_result run_adapt_job(Adapt_job job, std::ostream& log) {
       // Layers marked by `ar3 layers` (doc/boundary_layers.md): kept frozen, the mesh above adapted.
       for (int c = 1; c <= cycles; ++c) {
         Frozen_layers_report fr;
-        result.reports.push_back(
-            adapt_above_boundary_layers(mesh, field, q, c == cycles ? &final_metrics : nullptr, fields, &fr));
+        Adapt_parameters qc = q;
+        qc.keep_metrics = c == cycles;
+        if (fields) qc.vertex_fields = vertex_fields;
+        Adapt_result r = adapt_above_boundary_layers(mesh, field, qc, &fr);
+        if (c == cycles) final_metrics = std::move(r.metrics);
+        if (fields) vertex_fields = std::move(r.vertex_fields);
+        result.reports.push_back(std::move(r));
         if (!quiet)
           log << "cycle " << c << ": " << fr.layer_tets << " boundary-layer tets kept, " << fr.interface_faces
               << " faces between them and the mesh above frozen\n";

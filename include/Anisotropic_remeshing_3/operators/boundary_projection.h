@@ -35,6 +35,14 @@
 
 namespace Anisotropic_remeshing_3 {
 
+/// A Surface_geometry_3 that also knows its ridges: `g.project_ridge(a, b,
+/// p)` -> std::optional<Vector_3>, the closest point to p on the curve where
+/// patches a and b meet (a CAD model's shared edges; nullopt when unknown).
+template <class G>
+concept Ridge_projecting_geometry_3 = Surface_geometry_3<G> && requires(const G& g, int a, const Vector_3& p) {
+  { g.project_ridge(a, a, p) } -> std::convertible_to<std::optional<Vector_3>>;
+};
+
 /// Any model of Surface_geometry_3 behind one type (the engine is not a
 /// template over the geometry). Holds a reference: the geometry must outlive it.
 class Boundary_projector {
@@ -48,9 +56,7 @@ class Boundary_projector {
   explicit Boundary_projector(const G& g)
       : has_([&g](int patch) { return bool(g.has_patch(patch)); }),
         project_([&g](int patch, const Vector_3& p) { return Surface_projection(g.project(patch, p)); }) {
-    if constexpr (requires(int a, const Vector_3& p) {
-                    { g.project_ridge(a, a, p) } -> std::convertible_to<std::optional<Vector_3>>;
-                  })
+    if constexpr (Ridge_projecting_geometry_3<G>)
       ridge_ = [&g](int a, int b, const Vector_3& p) { return std::optional<Vector_3>(g.project_ridge(a, b, p)); };
   }
   bool has_patch(int patch) const { return has_ && has_(patch); }

@@ -21,6 +21,7 @@
 #include <Anisotropic_remeshing_3/operators/collapse_edge.h>
 
 #include <algorithm>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -43,7 +44,7 @@ Boundary_repair repair_off_surface_vertex(Context& ctx, Index v, const Vector_3&
     mesh.ball(w, b);
     for (Index t : b)
       if (!ctx.is_positive_with(mesh.tet_vertices(t), w, p)) return false;
-    if constexpr (requires { mesh.accepts_move(w, p); })
+    if constexpr (Move_vetoing_mesh_3<std::remove_cvref_t<decltype(mesh)>>)
       if (!mesh.accepts_move(w, p)) return false;
     return true;
   };

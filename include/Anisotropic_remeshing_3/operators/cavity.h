@@ -117,7 +117,7 @@ class Cavity {
     // A backend whose mesh is embedded in more than the domain (a CGAL
     // triangulation keeps cells outside it) may refuse a change of the
     // domain boundary it cannot follow there (optional, see doc/concepts.md).
-    if constexpr (requires { mesh.accepts_cavity(std::span<const Index>(old_), std::span<const New_tet>(new_), renamed); })
+    if constexpr (Cavity_vetoing_mesh_3<Mesh>)
       if (!mesh.accepts_cavity(std::span<const Index>(old_), std::span<const New_tet>(new_), renamed)) return false;
     return true;
   }
@@ -156,7 +156,7 @@ class Cavity {
             if (it == invalid_index || !mesh.is_tet_alive(it) || !contains(mesh.tet_vertices(it), v))
               mesh.set_incident_tet(v, f->tet);
           }
-    if constexpr (requires { mesh.cavity_committed(); }) mesh.cavity_committed();  // optional, as accepts_cavity
+    if constexpr (Cavity_observing_mesh_3<Mesh>) mesh.cavity_committed();  // optional, as accepts_cavity
     return created_;
   }
 

@@ -219,6 +219,7 @@ bool collapse_edge(Context& ctx, Cavity& cavity, Index a, Index b, const Collaps
         }
       }
   if (!cavity.plan(mesh, ctx.ball, created, {a, b})) return ++ctx.counts().rejected, false;
+  ctx.before_collapse(a, b);
   cavity.commit(mesh);
   // Ridges through a now go through b.
   if (mesh.vertex_class(a) == Vertex_class::ridge) {
@@ -231,6 +232,7 @@ bool collapse_edge(Context& ctx, Cavity& cavity, Index a, Index b, const Collaps
       }
   }
   mesh.remove_vertex(a);
+  ctx.after_collapse(a, b);
   ++ctx.counts().collapses;
   return true;
 }

@@ -1,13 +1,15 @@
 // Anisotropic_remeshing_3 — the state every local operator shares: the mesh,
 // the metric field, the metric at each vertex (with its logarithm and √det,
-// computed once per vertex per change), the acceptance tolerances, vertex
-// fields that ride along, and reusable scratch buffers (no heap allocation in
-// the inner loop once they have grown).
+// computed once per vertex per change), the acceptance tolerances, the
+// visitors the operators call (the vertex fields that ride along, the
+// user's), and reusable scratch buffers (no heap allocation in the inner
+// loop once they have grown).
 #ifndef ANISOTROPIC_REMESHING_3_OPERATORS_REMESHING_CONTEXT_H
 #define ANISOTROPIC_REMESHING_3_OPERATORS_REMESHING_CONTEXT_H
 
 #include <Anisotropic_remeshing_3/Metric_3.h>
 #include <Anisotropic_remeshing_3/concepts.h>
+#include <Anisotropic_remeshing_3/operators/adapt_visitor.h>
 #include <Anisotropic_remeshing_3/operators/boundary_projection.h>
 #include <Anisotropic_remeshing_3/operators/quality_acceptance.h>
 
@@ -48,6 +50,45 @@ struct Operation_counts {
 struct Vertex_field {
   int components = 1;
   std::vector<double> values;  // vertex_capacity * components
+};
+
+/// The library's own model of Adapt_visitor: Vertex_fields carried to new and
+/// moved vertices by the hooks' weights (Σ w_i values(source_i)), and
+/// renumbered with the mesh.
+class Vertex_field_transfer final : public Adapt_visitor {
+ public:
+  std::vector<Vertex_field>& fields() { return fields_; }
+  bool empty() const { return fields_.empty(); }
+  void after_split(Index v, std::span<const Index> src, std::span<const double> w) override { interpolate(v, src, w); }
+  void after_move(Index v, std::span<const Index> src, std::span<const double> w) override { interpolate(v, src, w); }
+  void after_renumber(std::span<const Index> old_to_new) override {
+    std::size_t n = 0;
+    for (Index x : old_to_new)
+      if (x != invalid_index) n = std::max<std::size_t>(n, x + 1);
+    for (Vertex_field& f : fields_) {
+      std::vector<double> values(n * f.components);
+      for (Index v = 0; v < old_to_new.size(); ++v)
+        if (old_to_new[v] != invalid_index && std::size_t(v + 1) * f.components <= f.values.size())
+          std::copy_n(f.values.begin() + std::size_t(v) * f.components, f.components,
+                      values.begin() + std::size_t(old_to_new[v]) * f.components);
+      f.values = std::move(values);
+    }
+  }
+
+ private:
+  /// Field values at v := Σ w_i values(src_i).
+  void interpolate(Index v, std::span<const Index> src, std::span<const double> w) {
+    for (Vertex_field& f : fields_) {
+      const std::size_t need = std::size_t(v + 1) * f.components;
+      if (f.values.size() < need) f.values.resize(std::max(need, f.values.size() * 3 / 2), 0.0);
+      for (int c = 0; c < f.components; ++c) {
+        double s = 0.0;
+        for (std::size_t i = 0; i < src.size(); ++i) s += w[i] * f.values[std::size_t(src[i]) * f.components + c];
+        f.values[std::size_t(v) * f.components + c] = s;
+      }
+    }
+  }
+  std::vector<Vertex_field> fields_;
 };
 
 template <Remeshable_mesh_3 Mesh, Metric_field_3 Field>
@@ -129,20 +170,30 @@ class Remeshing_context {
       if (mesh_.is_vertex_alive(v)) set_metric(v, m[v]);
   }
 
-  // ---- vertex fields ------------------------------------------------------------
-  std::vector<Vertex_field>& vertex_fields() { return fields_; }
-  bool has_vertex_fields() const { return !fields_.empty(); }
-  /// Field values at v := Σ w_i values(src_i).
-  void interpolate_fields(Index v, std::span<const Index> src, std::span<const double> w) {
-    for (Vertex_field& f : fields_) {
-      const std::size_t need = std::size_t(v + 1) * f.components;
-      if (f.values.size() < need) f.values.resize(std::max(need, f.values.size() * 3 / 2), 0.0);
-      for (int c = 0; c < f.components; ++c) {
-        double s = 0.0;
-        for (std::size_t i = 0; i < src.size(); ++i) s += w[i] * f.values[std::size_t(src[i]) * f.components + c];
-        f.values[std::size_t(v) * f.components + c] = s;
-      }
-    }
+  // ---- visitors: the vertex fields that ride along, and the user's ---------------
+  std::vector<Vertex_field>& vertex_fields() { return transfer_.fields(); }
+  bool has_vertex_fields() const { return !transfer_.empty(); }
+  /// The user's visitor (Adapt_parameters::visitor; null: none).
+  void set_visitor(Adapt_visitor* v) { visitor_ = v; }
+  Adapt_visitor* visitor() const { return visitor_; }
+  /// The hooks the operators call (Adapt_visitor): each goes to the vertex
+  /// field transfer (when there are fields), then to the user's visitor.
+  void after_split(Index v, std::span<const Index> src, std::span<const double> w) {
+    if (!transfer_.empty()) transfer_.after_split(v, src, w);
+    if (visitor_) visitor_->after_split(v, src, w);
+  }
+  void after_move(Index v, std::span<const Index> src, std::span<const double> w) {
+    if (!transfer_.empty()) transfer_.after_move(v, src, w);
+    if (visitor_) visitor_->after_move(v, src, w);
+  }
+  void before_collapse(Index removed, Index kept) {
+    if (visitor_) visitor_->before_collapse(removed, kept);
+  }
+  void after_collapse(Index removed, Index kept) {
+    if (visitor_) visitor_->after_collapse(removed, kept);
+  }
+  void after_swap(std::span<const Index> new_tets) {
+    if (visitor_) visitor_->after_swap(new_tets);
   }
 
   // ---- metric measures ----------------------------------------------------------
@@ -232,7 +283,8 @@ class Remeshing_context {
     metric_.resize(cap), sqrt_det_.resize(cap, 0.0);
   }
 
-  /// After Mesh::compact(): permutes per-vertex data by the old-to-new map.
+  /// After Mesh::compact(): permutes per-vertex data by the old-to-new map
+  /// (and tells the visitors).
   void renumber(const std::vector<Index>& old_to_new) {
     std::size_t n = 0;
     for (Index x : old_to_new)
@@ -249,14 +301,8 @@ class Remeshing_context {
         if (old_to_new[v] != invalid_index) fz[old_to_new[v]] = frozen_[v];
       frozen_ = std::move(fz);
     }
-    for (Vertex_field& f : fields_) {
-      std::vector<double> values(n * f.components);
-      for (Index v = 0; v < old_to_new.size(); ++v)
-        if (old_to_new[v] != invalid_index && std::size_t(v + 1) * f.components <= f.values.size())
-          std::copy_n(f.values.begin() + std::size_t(v) * f.components, f.components,
-                      values.begin() + std::size_t(old_to_new[v]) * f.components);
-      f.values = std::move(values);
-    }
+    if (!transfer_.empty()) transfer_.after_renumber(old_to_new);
+    if (visitor_) visitor_->after_renumber(old_to_new);
   }
 
   /// The vertices of `tets` other than `skip_a` and `skip_b`, each once, in
@@ -284,7 +330,8 @@ class Remeshing_context {
   const Field& field_;
   std::vector<Metric_3> metric_;
   std::vector<double> sqrt_det_;
-  std::vector<Vertex_field> fields_;
+  Vertex_field_transfer transfer_;
+  Adapt_visitor* visitor_ = nullptr;
   Quality_acceptance acceptance_;
   Operation_counts counts_;
   const Boundary_projector* geometry_ = nullptr;

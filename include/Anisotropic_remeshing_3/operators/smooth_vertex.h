@@ -270,8 +270,9 @@ bool smooth_vertex(Context& ctx, Index v, const Smooth_options& opt = {}) {
     Index host = invalid_index;
     std::array<double, 4> w{};
     double best_min = -1e300;
-    constexpr bool any_host = requires { requires std::remove_cvref_t<decltype(ctx.field())>::ignores_corners; } &&
-                              !requires { ctx.field().metric_at_move(mesh, v, std::span<const Index>(ctx.ball), p, std::array<Metric_3, 4>{}, w); };
+    using Field = std::remove_cvref_t<decltype(ctx.field())>;
+    using Mesh = std::remove_cvref_t<decltype(mesh)>;
+    constexpr bool any_host = requires { requires Field::ignores_corners; } && !Move_placing_metric_field_3<Field, Mesh>;
     if (any_host && !ctx.has_vertex_fields() && mesh.vertex_class(v) == Vertex_class::interior) host = ctx.ball.front(), best_min = 0.0, w = {0.25, 0.25, 0.25, 0.25};
     else for (Index t : ctx.ball) {
       const auto tv = mesh.tet_vertices(t);
@@ -292,7 +293,7 @@ bool smooth_vertex(Context& ctx, Index v, const Smooth_options& opt = {}) {
                                              ctx.metric(hv[3])};
     // A field that wants the vertex's place (local parameters: metric_fields/local_parameters.h).
     const Metric_3 m = [&] {
-      if constexpr (requires { ctx.field().metric_at_move(mesh, v, std::span<const Index>(ctx.ball), p, corners, w); })
+      if constexpr (Move_placing_metric_field_3<Field, Mesh>)
         return ctx.field().metric_at_move(mesh, v, std::span<const Index>(ctx.ball), p, corners, w);
       else
         return ctx.field().interpolate(p, corners, w);
@@ -317,14 +318,14 @@ bool smooth_vertex(Context& ctx, Index v, const Smooth_options& opt = {}) {
       }
     if (!positive) continue;
     // Optional: a backend with cells outside the domain checks them too.
-    if constexpr (requires { mesh.accepts_move(v, p); })
+    if constexpr (Move_vetoing_mesh_3<Mesh>)
       if (!mesh.accepts_move(v, p)) continue;
     mesh.set_point(v, p);
     ctx.set_metric(v, m);
     const Index src[4] = {hv[0], hv[1], hv[2], hv[3]};
     // Fields at v: interpolated at the new place from the host tet (v's own
     // old value takes part when v is a corner of the host).
-    ctx.interpolate_fields(v, src, w);
+    ctx.after_move(v, src, w);
     ++ctx.counts().moves;
     return true;
   }

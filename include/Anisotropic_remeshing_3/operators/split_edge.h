@@ -132,7 +132,7 @@ Index split_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = in
     const Metric_3 ends[2] = {ctx.metric(a), ctx.metric(b)};
     const double w[2] = {1.0 - s, s};
     // A field that wants the new vertex's place (local parameters: metric_fields/local_parameters.h).
-    if constexpr (requires { ctx.field().metric_at_split(mesh, a, b, std::span<const Index>(ctx.shell), curved, ends, w); })
+    if constexpr (Split_placing_metric_field_3<std::remove_cvref_t<decltype(ctx.field())>, std::remove_cvref_t<decltype(mesh)>>)
       return ctx.field().metric_at_split(mesh, a, b, std::span<const Index>(ctx.shell), curved, ends, w);
     return ctx.field().interpolate(curved, ends, w);
   }();
@@ -199,7 +199,7 @@ Index split_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = in
   ctx.set_metric(v, ms);
   const Index src[2] = {a, b};
   const double w[2] = {1.0 - s, s};
-  ctx.interpolate_fields(v, src, w);
+  ctx.after_split(v, src, w);
   if (ridge) {
     const int ref = mesh.feature_edge_ref(a, b);
     mesh.remove_feature_edge(a, b);

@@ -151,6 +151,7 @@ bool remove_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = in
   const bool positive = emit_ring_triangulation(ctx, a, b, ring, rt, mesh.subdomain(ctx.shell[0]), no_patch, created);
   if (!positive || !cavity.plan(mesh, ctx.shell, created)) return ++ctx.counts().rejected, false;
   cavity.commit(mesh);
+  ctx.after_swap(cavity.created());
   ++ctx.counts().edge_swaps;
   return true;
 }
@@ -301,6 +302,7 @@ bool swap_boundary_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hi
     if (!cavity.plan(mesh, ctx.shell, created, {invalid_index, invalid_index}, patch))
       return ++ctx.counts().rejected, false;
     cavity.commit(mesh);
+    ctx.after_swap(cavity.created());
     ++ctx.counts().edge_swaps;
     return true;
   }
@@ -313,6 +315,7 @@ bool swap_boundary_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hi
   const bool positive = emit_ring_triangulation(ctx, a, b, ring, rt, mesh.subdomain(ctx.shell[0]), patch, created);
   if (!positive || !cavity.plan(mesh, ctx.shell, created)) return ++ctx.counts().rejected, false;
   cavity.commit(mesh);
+  ctx.after_swap(cavity.created());
   ++ctx.counts().edge_swaps;
   return true;
 }
@@ -347,6 +350,7 @@ bool swap_face(Context& ctx, Cavity& cavity, Index t, int i) {
   const Index pair[2] = {t, u};
   if (!cavity.plan(mesh, pair, created)) return ++ctx.counts().rejected, false;
   cavity.commit(mesh);
+  ctx.after_swap(cavity.created());
   ++ctx.counts().face_swaps;
   return true;
 }

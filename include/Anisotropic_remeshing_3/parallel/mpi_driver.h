@@ -162,11 +162,13 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
     input.reset();  // the mesh is in `mesh` now
     const auto ta = std::chrono::steady_clock::now();
     for (int c = 1; c <= cycles; ++c) {
-      Adapt_callbacks cb;
-      if (!o.quiet) cb.on_pass = [&](const Pass_report& r) { std::cout << pass_line(r, cycles > 1 ? c : 0) << std::endl; };
+      Adapt_parameters pc = p;
+      if (!o.quiet) pc.on_pass = [&](const Pass_report& r) { std::cout << pass_line(r, cycles > 1 ? c : 0) << std::endl; };
+      pc.keep_metrics = c == cycles;
       first_migration.push_back(runner.rounds().size());
-      reports.push_back(adapt_partitioned(*mesh, *field, p, cb, c == cycles ? &metrics : nullptr, nullptr,
-                                          Partition_parameters{}, runner.runner()));
+      Adapt_result cycle = adapt_partitioned(*mesh, *field, pc, Partition_parameters{}, runner.runner());
+      if (c == cycles) metrics = std::move(cycle.metrics);
+      reports.push_back(std::move(cycle));
     }
     adapt_seconds = parallel_detail::seconds_since(ta);
     runner.stop();

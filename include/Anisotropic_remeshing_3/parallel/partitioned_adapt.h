@@ -127,11 +127,13 @@ class Part_metric_field {
 /// become its final ones. The same on threads and on MPI ranks.
 template <class Interpolator>
 void adapt_part_with(Mesh_part& part, const Interpolator& interpolator, const Adapt_parameters& pp, Adapt_report& r) {
-  std::vector<Metric_3> out;
-  std::vector<Vertex_field>* fields = part.fields.empty() ? nullptr : &part.fields;
   const Part_metric_field<Interpolator> pf(interpolator, part.metrics);
-  r = adapt(part.mesh, pf, pp, {}, &out, fields);
-  part.metrics = std::move(out);
+  Adapt_parameters pk = pp;
+  pk.keep_metrics = true, pk.vertex_fields = part.fields;
+  Adapt_result out = adapt(part.mesh, pf, pk);
+  part.metrics = std::move(out.metrics);
+  if (!part.fields.empty()) part.fields = std::move(out.vertex_fields);
+  r = std::move(out);
 }
 
 /// A Boundary_projector behind a mutex (projections from several threads).
@@ -320,6 +322,7 @@ inline Adapt_parameters part_parameters(const Adapt_parameters& p) {
   Adapt_parameters pp = p;
   pp.hgrad = 0.0, pp.hmin = 0.0, pp.hmax = std::numeric_limits<double>::infinity(), pp.max_anisotropy = 0.0;
   pp.parts = 1, pp.validate_each_pass = false;
+  pp.on_pass = {}, pp.validator = {}, pp.vertex_fields = {}, pp.keep_metrics = true, pp.visitor = nullptr;
   pp.frozen_patches.push_back(part_interface_patch);
   std::sort(pp.frozen_patches.begin(), pp.frozen_patches.end());
   pp.frozen_patches.erase(std::unique(pp.frozen_patches.begin(), pp.frozen_patches.end()), pp.frozen_patches.end());
@@ -388,6 +391,8 @@ inline int resolution_parts(const Tet_mesh_3& mesh, double thickness) {
 
 /// Adapts `mesh` like adapt(), part by part on p.threads threads (see the
 /// file comment). With one part (a small mesh, or p.parts == 1) it is adapt().
+/// The same inputs (Adapt_parameters, the vertex fields and callbacks in it)
+/// and the same Adapt_result as adapt(); `q` and `runner` are its own.
 /// Adapt_report::passes holds one entry per round (pass = round number),
 /// Adapt_report::rounds the round figures. With a true geometry
 /// (p.geometry) the parts run one at a time: geometry/cad_geometry_3.h is
@@ -422,12 +427,17 @@ std::vector<Metric_3> whole_mesh_vertex_metrics(const Tet_mesh_3& mesh, const Fi
 /// place of the threads (the MPI driver, parallel/mpi_adapt.h: the parts on
 /// ranks); the parts, their order and everything else are the same.
 template <Metric_field_3 Field>
-Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt_parameters& p = {},
-                               const Adapt_callbacks& cb = {}, std::vector<Metric_3>* final_metrics = nullptr,
-                               std::vector<Vertex_field>* vertex_fields = nullptr,
+Adapt_result adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt_parameters& p = {},
                                const Partition_parameters& q = {}, const Part_runner& runner = {}) {
   using namespace parallel_detail;
-  if (p.parts == 1) return adapt(mesh, field, p, cb, final_metrics, vertex_fields);
+  if (p.parts == 1) return adapt(mesh, field, p);
+  if (p.visitor) throw Error("adapt: a visitor (Adapt_parameters::visitor) needs the serial engine (parts = 1)");
+  // The inputs and outputs adapt() has in p and Adapt_result, as this driver uses them.
+  Adapt_result result;
+  std::vector<Vertex_field> carried(p.vertex_fields.begin(), p.vertex_fields.end());
+  std::vector<Vertex_field>* vertex_fields = carried.empty() ? nullptr : &carried;
+  std::vector<Metric_3>* final_metrics = p.keep_metrics ? &result.metrics : nullptr;
+  const Adapt_parameters& cb = p;
   if (p.hmin < 0.0 || !(p.hmax > 0.0) || p.hmin > p.hmax)
     throw Error("adapt: sizes must satisfy 0 <= hmin <= hmax, got hmin = " + std::to_string(p.hmin) +
                 ", hmax = " + std::to_string(p.hmax));
@@ -439,7 +449,7 @@ Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
   const std::vector<double> predicted = predicted_tets(mesh, metrics);
   const int k1 = p.parts > 1 ? std::min(p.parts, resolution_parts(mesh, q.min_forced_part_tets))
                              : partition_count(mesh, predicted, q);
-  if (k1 == 1) return adapt(mesh, field, p, cb, final_metrics, vertex_fields);
+  if (k1 == 1) return adapt(mesh, field, p);
 
   // One part: the serial engine, its cut frozen, its field private.
   Adapt_parameters pp = part_parameters(p);
@@ -594,7 +604,9 @@ Adapt_report adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
   if (final_metrics) *final_metrics = std::move(m);
   report.threads = threads;
   report.seconds = seconds_since(start);
-  return report;
+  static_cast<Adapt_report&>(result) = std::move(report);
+  result.vertex_fields = std::move(carried);
+  return result;
 }
 
 }  // namespace Anisotropic_remeshing_3
