@@ -7,7 +7,8 @@
 # would have collided with the branches in flight); every new file goes in it.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-files=(tools/*.cpp tools/*.h include/Anisotropic_remeshing_3/jobs/*.h test/jobs_*_test.cpp)
+files=(tools/*.cpp tools/*.h include/Anisotropic_remeshing_3/jobs/*.h test/jobs_*_test.cpp
+  include/Anisotropic_remeshing_3/operators/adapt_visitor.h)
 command -v clang-format > /dev/null || { echo "format.sh: clang-format is not installed (scripts/install-deps.sh)" >&2; exit 1; }
 if [[ "${1:-}" == --check ]]; then
   bad=()

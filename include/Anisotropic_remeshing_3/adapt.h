@@ -396,15 +396,7 @@ void project_boundary_vertices(Context& ctx, Change_clock* clock = nullptr) {
         break;
       }
       const Vector_3 p = fraction == 1.0 ? *target : Vector_3(x + fraction * (*target - x));
-      bool positive = true;
-      for (Index t : ctx.ball)
-        if (!ctx.is_positive_with(mesh.tet_vertices(t), v, p)) {
-          positive = false;
-          break;
-        }
-      if (!positive) continue;
-      if constexpr (Move_vetoing_mesh_3<std::remove_cvref_t<decltype(mesh)>>)
-        if (!mesh.accepts_move(v, p)) continue;
+      if (!move_keeps_ball_valid(ctx, v, p)) continue;  // smooth_vertex.h: the one trial move
       mesh.set_point(v, p);
       if (clock) touch_ball(ctx, *clock);
       if (fraction == 1.0) ++ctx.counts().projections;

@@ -10,6 +10,8 @@
 #include <Anisotropic_remeshing_3/operators/boundary_projection.h>
 #include <Anisotropic_remeshing_3/operators/cavity.h>
 #include <Anisotropic_remeshing_3/operators/remeshing_context.h>
+#include <Anisotropic_remeshing_3/operators/smooth_vertex.h>
+#include <Anisotropic_remeshing_3/operators/split_edge.h>
 #include <Anisotropic_remeshing_3/operators/swap_edge.h>
 
 #include <algorithm>
@@ -70,52 +72,16 @@ inline bool body_vertex_normal(const Body_surface& body, std::span<const Index> 
   return smooth;
 }
 
-/// Splits interior edge (a, b) with the new vertex at p (on the segment, or
-/// anywhere the star of p over the shell's boundary is positive: a split
-/// and a move in one cavity). Returns the new vertex,
-/// or invalid_index when the edge is on the boundary or a new tet would not
-/// be positive (exact predicates) or not conform. No quality check: the
-/// layer's swaps follow.
+/// Splits interior edge (a, b) with the new vertex at p by the engine's split
+/// (split_edge() with Split_options::at, no quality rule: the layer's swaps
+/// follow). Returns the new vertex, or invalid_index when the edge is on the
+/// boundary (then `on_boundary`) or a new tet would not be positive (exact
+/// predicates) or not conform.
 template <class Context>
 Index split_edge_at(Context& ctx, Cavity& cavity, Index a, Index b, const Vector_3& p, bool& on_boundary) {
-  auto& mesh = ctx.mesh();
   on_boundary = edge_on_boundary(ctx, a, b);
   if (on_boundary || ctx.shell.empty()) return invalid_index;
-  static thread_local std::vector<New_tet> halves;
-  halves.clear();
-  const Index m = invalid_index - 1;
-  for (Index t : ctx.shell) {
-    const auto tv = mesh.tet_vertices(t);
-    const int ia = mesh.local_index(t, a), ib = mesh.local_index(t, b);
-    for (int half = 0; half < 2; ++half) {
-      New_tet nt;
-      nt.vertices = tv;
-      nt.vertices[half == 0 ? ia : ib] = m;
-      nt.subdomain = mesh.subdomain(t);
-      for (int i = 0; i < 4; ++i) nt.patch[i] = mesh.face_patch(t, i);
-      nt.patch[half == 0 ? ib : ia] = no_patch;
-      if (!ctx.is_positive_with(nt.vertices, m, p)) return ++ctx.counts().rejected, invalid_index;
-      halves.push_back(nt);
-    }
-  }
-  const Index v = mesh.add_vertex(p, Vertex_class::interior);
-  for (New_tet& nt : halves)
-    for (Index& x : nt.vertices)
-      if (x == m) x = v;
-  if (!cavity.plan(mesh, ctx.shell, halves)) {
-    mesh.remove_vertex(v);
-    return ++ctx.counts().rejected, invalid_index;
-  }
-  cavity.commit(mesh);
-  const Vector_3 ab = mesh.point(b) - mesh.point(a);
-  const double s = std::clamp((p - mesh.point(a)).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-  const Index src[2] = {a, b};
-  const double w[2] = {1.0 - s, s};
-  const Metric_3 corners[2] = {ctx.metric(a), ctx.metric(b)};
-  ctx.set_metric(v, ctx.field().interpolate(p, corners, w));
-  ctx.after_split(v, src, w);
-  ++ctx.counts().splits;
-  return v;
+  return split_edge(ctx, cavity, a, b, ctx.shell.front(), {.at = p, .check_quality = false});
 }
 
 /// How far the ray from T (vertex `top`) along unit n goes inside the ball of
@@ -236,9 +202,11 @@ Index insert_in_star(Context& ctx, Cavity& cavity, Index from, const Vector_3& p
   return v;
 }
 
-/// Moves interior vertex v towards `target` (fractions 1, ½, ¼) if every tet
-/// of its ball stays positive (exact predicates). Returns the fraction
-/// reached (0: not moved).
+/// Moves interior vertex v towards `target` (fractions 1, ½, ¼) by the
+/// engine's trial move (operators/smooth_vertex.h: every tet of its ball
+/// stays positive by exact predicates, and a Move_vetoing_mesh_3 accepts;
+/// the metric at the new place from the old tet holding it, the visitors
+/// told). Returns the fraction reached (0: not moved).
 template <class Context>
 double move_vertex_towards(Context& ctx, Index v, const Vector_3& target) {
   auto& mesh = ctx.mesh();
@@ -247,16 +215,26 @@ double move_vertex_towards(Context& ctx, Index v, const Vector_3& target) {
   const Vector_3 x = mesh.point(v);
   for (double f : {1.0, 0.5, 0.25}) {
     const Vector_3 p = x + f * (target - x);
-    bool positive = true;
-    for (Index t : ctx.ball)
-      if (!ctx.is_positive_with(mesh.tet_vertices(t), v, p)) {
-        positive = false;
-        break;
-      }
-    if (!positive) continue;
-    mesh.set_point(v, p);
-    ctx.set_metric(v, ctx.field().vertex_metric(v, p));
-    ++ctx.counts().moves;
+    if (!move_keeps_ball_valid(ctx, v, p)) continue;
+    // Every ball tet stays positive: p is in the ball, in the tet where its
+    // barycentric weights are all (nearly) non-negative.
+    Index host = invalid_index;
+    std::array<double, 4> w{};
+    double best_min = -1e300;
+    for (Index t : ctx.ball) {
+      const auto tv = mesh.tet_vertices(t);
+      const auto wt = barycentric(p, mesh.point(tv[0]), mesh.point(tv[1]), mesh.point(tv[2]), mesh.point(tv[3]));
+      const double mn = std::min({wt[0], wt[1], wt[2], wt[3]});
+      if (mn > best_min) best_min = mn, host = t, w = wt;
+      if (mn >= 0.0) break;
+    }
+    if (host == invalid_index) continue;
+    double sum = 0.0;
+    for (double& wi : w) wi = std::max(0.0, wi), sum += wi;
+    if (!(sum > 0.0)) continue;
+    for (double& wi : w) wi /= sum;
+    const std::array<Index, 4> hv = mesh.tet_vertices(host);
+    commit_move(ctx, v, p, moved_vertex_metric(ctx, v, p, hv, w), hv, w);
     return f;
   }
   return 0.0;

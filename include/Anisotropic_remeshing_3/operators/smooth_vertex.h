@@ -208,6 +208,51 @@ std::optional<Vector_3> project_move(const Context& ctx, const Curved_move& c, c
   return project_on(c.surfaces[0], g, p);
 }
 
+/// The trial move's check, shared by the smoothing, the projection of boundary
+/// vertices (adapt.h) and the boundary layers: moving v to p keeps every tet
+/// of its ball (ctx.ball) positive (exact predicates), and a mesh that may
+/// refuse moves (Move_vetoing_mesh_3) accepts it.
+template <class Context>
+bool move_keeps_ball_valid(Context& ctx, Index v, const Vector_3& p) {
+  auto& mesh = ctx.mesh();
+  for (Index t : ctx.ball)
+    if (!ctx.is_positive_with(mesh.tet_vertices(t), v, p)) return false;
+  // Optional: a backend with cells outside the domain checks them too.
+  if constexpr (Move_vetoing_mesh_3<std::remove_cvref_t<decltype(mesh)>>)
+    if (!mesh.accepts_move(v, p)) return false;
+  return true;
+}
+
+/// The metric of v moved to p, which lies in the old tet with vertices `hv`
+/// at barycentric weights `w`: the field's metric_at_move when it wants the
+/// place (Move_placing_metric_field_3), else its interpolation of the
+/// corners. Never `vertex_metric(v, p)`: v names an input vertex.
+template <class Context>
+Metric_3 moved_vertex_metric(const Context& ctx, Index v, const Vector_3& p, const std::array<Index, 4>& hv,
+                             const std::array<double, 4>& w) {
+  using Field = std::remove_cvref_t<decltype(ctx.field())>;
+  using Mesh = std::remove_cvref_t<decltype(ctx.mesh())>;
+  const std::array<Metric_3, 4> corners = {ctx.metric(hv[0]), ctx.metric(hv[1]), ctx.metric(hv[2]), ctx.metric(hv[3])};
+  if constexpr (Move_placing_metric_field_3<Field, Mesh>)
+    return ctx.field().metric_at_move(ctx.mesh(), v, std::span<const Index>(ctx.ball), p, corners, w);
+  else
+    return ctx.field().interpolate(p, corners, w);
+}
+
+/// Commits the trial move of v to p (checked by move_keeps_ball_valid) with
+/// metric m: the visitors are told the old tet `hv` and the weights of p in
+/// it (Adapt_visitor::after_move), and the move is counted.
+template <class Context>
+void commit_move(Context& ctx, Index v, const Vector_3& p, const Metric_3& m, const std::array<Index, 4>& hv,
+                 const std::array<double, 4>& w) {
+  ctx.mesh().set_point(v, p);
+  ctx.set_metric(v, m);
+  // Fields at v: interpolated at the new place from the host tet (v's own
+  // old value takes part when v is a corner of the host).
+  ctx.after_move(v, hv, w);
+  ++ctx.counts().moves;
+}
+
 struct Smooth_options {
   /// Leave v when the worst tet of its ball is at least this good.
   double only_below = std::numeric_limits<double>::infinity();
@@ -288,16 +333,9 @@ bool smooth_vertex(Context& ctx, Index v, const Smooth_options& opt = {}) {
       if (!(sum > 0.0)) continue;
       for (double& wi : w) wi /= sum;
     }
-    const auto hv = mesh.tet_vertices(host);
-    const std::array<Metric_3, 4> corners = {ctx.metric(hv[0]), ctx.metric(hv[1]), ctx.metric(hv[2]),
-                                             ctx.metric(hv[3])};
+    const std::array<Index, 4> hv = mesh.tet_vertices(host);
     // A field that wants the vertex's place (local parameters: metric_fields/local_parameters.h).
-    const Metric_3 m = [&] {
-      if constexpr (Move_placing_metric_field_3<Field, Mesh>)
-        return ctx.field().metric_at_move(mesh, v, std::span<const Index>(ctx.ball), p, corners, w);
-      else
-        return ctx.field().interpolate(p, corners, w);
-    }();
+    const Metric_3 m = moved_vertex_metric(ctx, v, p, hv, w);
     const double sqrt_det = std::sqrt(std::max(0.0, m.determinant()));
     double q_new = 1e300;
     bool positive = true;
@@ -311,22 +349,8 @@ bool smooth_vertex(Context& ctx, Index v, const Smooth_options& opt = {}) {
       q_new = std::min(q_new, q);
     }
     if (!positive || !(q_new > q_beat) || !ctx.acceptance().accepts(q_old, q_new)) continue;
-    for (Index t : ctx.ball)
-      if (!ctx.is_positive_with(mesh.tet_vertices(t), v, p)) {
-        positive = false;
-        break;
-      }
-    if (!positive) continue;
-    // Optional: a backend with cells outside the domain checks them too.
-    if constexpr (Move_vetoing_mesh_3<Mesh>)
-      if (!mesh.accepts_move(v, p)) continue;
-    mesh.set_point(v, p);
-    ctx.set_metric(v, m);
-    const Index src[4] = {hv[0], hv[1], hv[2], hv[3]};
-    // Fields at v: interpolated at the new place from the host tet (v's own
-    // old value takes part when v is a corner of the host).
-    ctx.after_move(v, src, w);
-    ++ctx.counts().moves;
+    if (!move_keeps_ball_valid(ctx, v, p)) continue;
+    commit_move(ctx, v, p, m, hv, w);
     return true;
   }
   return false;

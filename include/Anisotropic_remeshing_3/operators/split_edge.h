@@ -92,10 +92,21 @@ struct Split_options {
   /// shorter than this (0: no bound); 1/√2 keeps split and collapse from
   /// undoing each other.
   double min_new_length = 0.0;
+  /// Split at this point instead of the metric middle (the boundary layers'
+  /// columns, boundary_layers/layer_operations.h): interior edges only (a
+  /// boundary or feature edge is refused), the new vertex anywhere the star
+  /// of the point over the shell's boundary is positive (a split and a move
+  /// in one cavity); its metric and the visitor's weights are those of the
+  /// point's projection on the edge.
+  std::optional<Vector_3> at{};
+  /// Apply the quality rule (Quality_acceptance); false: orientation and
+  /// conformity only (the layers' swaps follow).
+  bool check_quality = true;
 };
 
-/// Splits edge (a, b) if the result passes the orientation and quality checks.
-/// Returns the new vertex or invalid_index.
+/// Splits edge (a, b) if the result passes the orientation and quality checks
+/// (at its metric middle, or at Split_options::at). Returns the new vertex or
+/// invalid_index.
 template <class Context>
 Index split_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = invalid_index,
                  const Split_options& opt = {}) {
@@ -104,11 +115,13 @@ Index split_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = in
   if (ctx.shell.empty()) return invalid_index;
   const Vector_3 pa = mesh.point(a), pb = mesh.point(b);
   const Vector_3 e = pb - pa;
-  const double s = metric_midpoint_parameter(ctx.metric(a).length(e), ctx.metric(b).length(e));
+  const double s = opt.at ? std::clamp((*opt.at - pa).dot(e) / e.squaredNorm(), 0.0, 1.0)
+                          : metric_midpoint_parameter(ctx.metric(a).length(e), ctx.metric(b).length(e));
   // a + s (b − a): keeps exactly every coordinate the two ends share, so a
   // point on an axis-aligned plane or line stays on it.
   Vector_3 straight;
   for (int k = 0; k < 3; ++k) straight[k] = pa[k] == pb[k] ? pa[k] : pa[k] + s * (pb[k] - pa[k]);
+  if (opt.at) straight = *opt.at;
 
   // The class of the new vertex: on a ridge, on a boundary patch, or inside.
   Vertex_class cls = Vertex_class::interior;
@@ -122,7 +135,7 @@ Index split_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = in
         if (tv[i] != a && tv[i] != b && mesh.face_patch(t, i) != no_patch) cls = Vertex_class::surface;
     }
   }
-  if (cls != Vertex_class::interior && ctx.keep_boundary()) return invalid_index;
+  if (cls != Vertex_class::interior && (ctx.keep_boundary() || opt.at)) return invalid_index;
   if (cls != Vertex_class::interior && ctx.frozen(a) && ctx.frozen(b)) return invalid_index;  // maybe a frozen face's edge
   // A boundary point goes on the surface; if that would invert a tet it is
   // drawn back towards the straight point (and counted).
@@ -147,7 +160,8 @@ Index split_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = in
   // Build the two halves of every shell tet; check them before touching the mesh.
   static thread_local std::vector<New_tet> halves;
   double q_old = 1e300;
-  for (Index t : ctx.shell) q_old = std::min(q_old, ctx.tet_quality(t));
+  if (opt.check_quality)
+    for (Index t : ctx.shell) q_old = std::min(q_old, ctx.tet_quality(t));
   const Index m = invalid_index - 1;  // placeholder index of the new vertex
   const double sqrt_det_m = std::sqrt(std::max(0.0, ms.determinant()));
   Vector_3 p = curved;
@@ -170,13 +184,14 @@ Index split_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = in
         for (int i = 0; i < 4; ++i) nt.patch[i] = mesh.face_patch(t, i);
         nt.patch[half == 0 ? ib : ia] = no_patch;  // the cut face, inside the old tet
         if (!ctx.is_positive_with(nt.vertices, m, p)) positive = false;
-        else q_new = std::min(q_new, ctx.quality_with(nt.vertices, m, p, ms, sqrt_det_m));
+        else if (opt.check_quality) q_new = std::min(q_new, ctx.quality_with(nt.vertices, m, p, ms, sqrt_det_m));
         halves.push_back(nt);
       }
       if (!positive) break;
       // A straight point has no other try: once the worst new tet fails the
       // rule (q_new only falls), the split is refused as it would be at the end.
-      if (!is_curved && !ctx.acceptance().accepts(q_old, q_new)) return ++ctx.counts().rejected, invalid_index;
+      if (!is_curved && opt.check_quality && !ctx.acceptance().accepts(q_old, q_new))
+        return ++ctx.counts().rejected, invalid_index;
     }
     if (positive) {
       built = true;
@@ -185,7 +200,7 @@ Index split_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = in
     }
   }
   if (!built) return ++ctx.counts().rejected, invalid_index;
-  if (!ctx.acceptance().accepts(q_old, q_new)) return ++ctx.counts().rejected, invalid_index;
+  if (opt.check_quality && !ctx.acceptance().accepts(q_old, q_new)) return ++ctx.counts().rejected, invalid_index;
 
   const Index v = mesh.add_vertex(p, cls);
   for (New_tet& nt : halves)
