@@ -2,7 +2,8 @@
 // cube-linear case from data/cube-linear-00.mesh, checked against the
 // validity oracle and against what must be kept (volume, the six sides, the
 // twelve cube edges as feature lines, boundary points exactly on their
-// sides), and the share of unit edges it reaches; plus parameter errors.
+// sides), and the share of unit edges it reaches; plus parameter errors, and
+// the visitor (a user's linear value carried exactly, one hook call per operation).
 #include <Anisotropic_remeshing_3/Tet_mesh_3.h>
 #include <Anisotropic_remeshing_3/adapt.h>
 #include <Anisotropic_remeshing_3/geometry/analytic_surface_3.h>
