@@ -25,6 +25,7 @@ mesh_vocabulary.h         0 0
 predicates.h              0 0
 text_format.h             0 0
 quadrature.h              0 0
+metric_fields/location_hint.h 0 0
 concepts.h                1 1
 mesh_tables.h             2 2
 boundary_classification.h 2 2

@@ -160,12 +160,12 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
   double rcb_seconds = 0.0;
   if (rcb_on_shares) {
     const auto t0 = std::chrono::steady_clock::now();
-    const Bounded_metric_field<Any_metric_field_3> bounded(analytic, p.hmin, p.hmax, p.max_anisotropy);
+    const Bounded_metric_field bounded{Metric_field_ref(analytic), p.hmin, p.hmax, p.max_anisotropy};
     const io::Meshb_points& u = share.used;
     std::vector<double> root_det(u.ids.size());
     for (std::size_t i = 0; i < u.ids.size(); ++i) {
       const Vector_3 x(u.points[i][0], u.points[i][1], u.points[i][2]);
-      root_det[i] = std::sqrt(std::max(0.0, bounded.vertex_metric(Index(u.ids[i]), x).determinant()));
+      root_det[i] = std::sqrt(std::max(0.0, metric_at_vertex(bounded, Index(u.ids[i]), x).determinant()));
     }
     Distributed_tets dt;
     Rank_tets mine;
@@ -272,11 +272,13 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
     input.reset();  // the mesh is in `mesh` now
     const auto ta = std::chrono::steady_clock::now();
     for (int c = 1; c <= cycles; ++c) {
-      Adapt_callbacks cb;
-      if (!o.quiet) cb.on_pass = [&](const Pass_report& r) { std::cout << pass_line(r, cycles > 1 ? c : 0) << std::endl; };
+      Adapt_parameters pc = p;
+      if (!o.quiet) pc.on_pass = [&](const Pass_report& r) { std::cout << pass_line(r, cycles > 1 ? c : 0) << std::endl; };
+      pc.keep_metrics = c == cycles;
       first_migration.push_back(runner.rounds().size());
-      reports.push_back(adapt_partitioned(*mesh, *field, p, cb, c == cycles ? &metrics : nullptr, nullptr,
-                                          Partition_parameters{}, runner.runner()));
+      Adapt_result cycle = adapt_partitioned(*mesh, *field, pc, Partition_parameters{}, runner.runner());
+      if (c == cycles) metrics = std::move(cycle.metrics);
+      reports.push_back(std::move(cycle));
     }
     adapt_seconds = parallel_detail::seconds_since(ta);
     runner.stop();
