@@ -82,8 +82,8 @@ TEST(CadSurfaceMetric, EigenvaluesFromTheCurvatures) {
     const Vector_3 x(k.mesh.points[v][0], k.mesh.points[v][1], k.mesh.points[v][2]);
     const Vector_3 around = Vector_3(-x[1], x[0], 0).normalized(), radial = Vector_3(x[0], x[1], 0).normalized();
     const ar3::Matrix_3 M = metrics[v].matrix();
-    // Around: (κ/2)/ε = (2/2)/1e-3 = 1000; along z and normal: hmax⁻² = 100.
-    EXPECT_NEAR(around.dot(M * around), 1000.0, 1e-9 * 1000) << v;
+    // Around: (κ/2)/(γ ε) = (2/2)/(1.5e-3) = 1000/1.5; along z and normal: hmax⁻² = 100.
+    EXPECT_NEAR(around.dot(M * around), 1000.0 / 1.5, 1e-9 * 1000) << v;
     EXPECT_NEAR(M(2, 2), 100.0, 1e-9 * 100) << v;
     EXPECT_NEAR(radial.dot(M * radial), 100.0, 1e-9 * 100) << v;
   }
@@ -104,7 +104,7 @@ TEST(CadSurfaceMetric, ConeApexHasNoCurvature) {
 TEST(CadSurfaceMetric, QuadricFitAgainstTheCadCurvature) {
   // On the cylinder patch of the UGAWG tessellation, the half curvature
   // around (exactly 1 from the CAD) against the quadric fit's largest
-  // |eigenvalue| of S, and the metric's eigenvalue around against 1000.
+  // |eigenvalue| of S, and the metric's eigenvalue around against 1000/γ.
   const Case& k = cube_cylinder();
   const ar3::Boundary_geometry bg = ar3::boundary_geometry(k.mesh);
   const std::vector<ar3::Metric_3> quadric = ar3::surface_metric(k.mesh, {.hausdorff = 1e-3, .hmax = 0.1});
@@ -123,7 +123,7 @@ TEST(CadSurfaceMetric, QuadricFitAgainstTheCadCurvature) {
     worst = std::max(worst, e), sum += e, ++n;
     const Vector_3 x(k.mesh.points[v][0], k.mesh.points[v][1], k.mesh.points[v][2]);
     const Vector_3 around = Vector_3(-x[1], x[0], 0).normalized();
-    worst_metric = std::max(worst_metric, std::abs(around.dot(quadric[v].matrix() * around) - 1000.0) / 1000.0);
+    worst_metric = std::max(worst_metric, std::abs(around.dot(quadric[v].matrix() * around) * 1.5 - 1000.0) / 1000.0);
   }
   std::printf("cylinder patch, %zu vertices: quadric fit's half curvature vs the CAD's: mean relative error %.4f, "
               "max %.4f; metric eigenvalue around: max relative error %.4f\n",

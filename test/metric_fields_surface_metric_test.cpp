@@ -141,16 +141,40 @@ TEST(SurfaceMetric, SphereMetricSizesFollowTheTolerance) {
   EXPECT_EQ(report.surface_vertices, m.points.size());
   EXPECT_EQ(report.unfitted, 0u);
   EXPECT_DOUBLE_EQ(report.hausdorff, eps);
-  // Tangential eigenvalues |s|/ε = 1/(2Rε) = 250; normal hmax⁻² = 1.
+  // Tangential eigenvalues |s|/(γ ε) = 1/(2Rγε) = 250/1.5; normal hmax⁻² = 1.
   for (Index v = 0; v < m.points.size(); ++v) {
     const Vector_3 n = at(m, v).normalized();
     EXPECT_NEAR(n.dot(metric[v].matrix() * n), 1.0, 0.5) << v;
     const Vector_3 t = n.cross(Vector_3(0.3, 0.4, 0.5)).normalized();
-    EXPECT_NEAR(t.dot(metric[v].matrix() * t), 250.0, 250.0 * 0.04) << v;
+    EXPECT_NEAR(t.dot(metric[v].matrix() * t), 250.0 / 1.5, 250.0 / 1.5 * 0.04) << v;
   }
   // Halving ε doubles the tangential eigenvalues.
   const std::vector<Metric_3> finer = surface_metric(m, {.hausdorff = eps / 2, .hmax = hmax});
   EXPECT_NEAR(finer[0].eigen().values.maxCoeff() / metric[0].eigen().values.maxCoeff(), 2.0, 1e-9);
+}
+
+// The factor γ = 3/2 of the tangential eigenvalues |s|/(γ ε): on a sphere of
+// radius R (exact curvature), an equilateral triangle with its three vertices on
+// the sphere and its edges of metric length √2 (the unit bound) has its centroid
+// ε off the sphere, to leading order in h/R (the next term is r⁴/(8R³)); γ = 1
+// (eq. 10 as written) left it at 2ε/3.
+TEST(SurfaceMetric, WorstUnitTriangleCentroidIsAtTheTolerance) {
+  EXPECT_DOUBLE_EQ(surface_deviation_factor, 1.5);
+  const double radius = 2.0, eps = 1e-3, hmax = 1.0;
+  Analytic_geometry_3 g;
+  g.assign(1, Analytic_surface_3::sphere(Vector_3(0, 0, 0), radius));
+  const Mesh_data m = icosphere(2, radius);
+  const std::vector<Metric_3> metric = analytic_surface_metric(m, g, {.hausdorff = eps, .hmax = hmax});
+  const Vector_3 n = at(m, 0).normalized();
+  const Vector_3 t = n.cross(Vector_3(0.3, 0.4, 0.5)).normalized();
+  const double lambda = t.dot(metric[0].matrix() * t);
+  EXPECT_NEAR(lambda, 1.0 / (2.0 * radius * surface_deviation_factor * eps), 1e-9);
+  const double h = std::sqrt(2.0) / std::sqrt(lambda);  // Euclidean length of a √2 edge
+  const double r = h / std::sqrt(3.0);                   // the triangle's circumradius
+  const double deviation = radius - std::sqrt(radius * radius - r * r);
+  EXPECT_NEAR(deviation, eps, 1e-3 * eps);
+  EXPECT_GT(deviation, eps);  // the leading order is exact; the rest is r⁴/(8R³) > 0
+  EXPECT_LT(deviation - eps, std::pow(r, 4) / (8 * std::pow(radius, 3)) * 1.01);
 }
 
 TEST(SurfaceMetric, CylinderIsCurvedAroundAndFlatAlong) {
@@ -163,8 +187,8 @@ TEST(SurfaceMetric, CylinderIsCurvedAroundAndFlatAlong) {
     if (m.points[v][2] < 0.3 || m.points[v][2] > 1.7) continue;  // away from the open ends
     const Vector_3 n(m.points[v][0] / r, m.points[v][1] / r, 0);
     const Vector_3 around = Vector_3(0, 0, 1).cross(n);
-    // Around: |s| = 1/(2r) = 1, eigenvalue 1/ε = 1000; along the axis and normal: hmax⁻².
-    EXPECT_NEAR(around.dot(metric[v].matrix() * around), 1000.0, 1000.0 * 0.05) << v;
+    // Around: |s| = 1/(2r) = 1, eigenvalue 1/(γ ε) = 1000/1.5; along the axis and normal: hmax⁻².
+    EXPECT_NEAR(around.dot(metric[v].matrix() * around), 1000.0 / 1.5, 1000.0 / 1.5 * 0.05) << v;
     EXPECT_NEAR(metric[v].matrix()(2, 2), 1 / (hmax * hmax), 0.05 / (hmax * hmax)) << v;
     EXPECT_LT((g.stars[v][0].normal - n).norm(), 1e-3);
     ++checked;
@@ -173,7 +197,7 @@ TEST(SurfaceMetric, CylinderIsCurvedAroundAndFlatAlong) {
 }
 
 // From the exact curvature of the analytic cylinder (patch 2), the same
-// metric without the fit's error: around the axis exactly 1/ε = 1000, along
+// metric without the fit's error: around the axis exactly 1/(γ ε) = 1000/1.5, along
 // it and normal hmax⁻²; at every tube vertex, open ends included, where the
 // fit is off. A patch the geometry does not describe keeps the fit.
 TEST(SurfaceMetric, ExactCurvatureOfAnAnalyticSurface) {
@@ -188,7 +212,7 @@ TEST(SurfaceMetric, ExactCurvatureOfAnAnalyticSurface) {
   for (Index v = 0; v < m.points.size(); ++v) {
     const Vector_3 n(m.points[v][0] / r, m.points[v][1] / r, 0);
     const Vector_3 around = Vector_3(0, 0, 1).cross(n);
-    EXPECT_NEAR(around.dot(metric[v].matrix() * around), 1000.0, 1e-9) << v;
+    EXPECT_NEAR(around.dot(metric[v].matrix() * around), 1000.0 / 1.5, 1e-9) << v;
     EXPECT_NEAR(metric[v].matrix()(2, 2), 1 / (hmax * hmax), 1e-9) << v;
     EXPECT_NEAR(n.dot(metric[v].matrix() * n), 1 / (hmax * hmax), 1e-9) << v;
     ++checked;

@@ -13,10 +13,15 @@
 // σ = a u² + b v² + c uv (normal equations, Eigen's LDLT) gives
 // S = [[a, c/2], [c/2, b]], σ ≈ ½ κ (direction)² so S's eigenvalues are half the
 // principal curvatures. With a deviation ε, the tangential eigenvalues are
-// |s_k| / ε (then a chord of length h has sagitta s h²/4 = ε/4 and a triangle
-// centroid deviates by about s h²/3 = ε/3: inside ε even for edges of length √2
-// in the metric), at least hmax⁻² (flat directions end at hmax); the normal
-// eigenvalue is hmax⁻². A vertex on several patches (a ridge or a corner)
+// |s_k| / (γ ε), γ = surface_deviation_factor = 3/2: an edge of metric length L
+// then has Euclidean length h with s h² = γ ε L², its chord's sagitta is
+// s h²/4 = γ ε L²/4 and an equilateral triangle's centroid lies s h²/3 =
+// γ ε L²/3 off the surface (to leading order in h × curvature). γ = 3/2 is the
+// largest factor that keeps the centroid of a triangle whose edges are all at
+// the unit bound L = √2 within ε (its chords then within 3ε/4); eq. 10's γ = 1 (doc/design.md) left unit triangles
+// at ε/3 and made about 1.5 × the surface vertices (torus in a box,
+// doc/surfaces.md). The tangential eigenvalues are at least hmax⁻² (flat
+// directions end at hmax); the normal eigenvalue is hmax⁻². A vertex on several patches (a ridge or a corner)
 // gets the intersection of its patches' metrics; interior vertices hmax⁻² I.
 //
 // ε is the user's tolerance (`hausd`) or, when 0, the input mesh's own
@@ -307,9 +312,14 @@ struct Surface_metric_report {
   std::size_t unfitted = 0;         ///< stars with too few points for a fit (taken flat)
 };
 
+/// The factor γ of the tangential eigenvalues |s_k| / (γ ε) (the file's head):
+/// the worst unit triangle (edges of metric length √2) has its centroid at ε.
+inline constexpr double surface_deviation_factor = 1.5;
+
 /// The metric of eq. 10 from a quadric, with the sizes above:
-/// tangential eigenvalues max(|s_k| / ε, hmax⁻²) (s_k the eigenvalues of
-/// [[a, c/2], [c/2, b]]), normal hmax⁻², bounded by hmin when hmin > 0.
+/// tangential eigenvalues max(|s_k| / (γ ε), hmax⁻²) (s_k the eigenvalues of
+/// [[a, c/2], [c/2, b]], γ = surface_deviation_factor), normal hmax⁻², bounded
+/// by hmin when hmin > 0.
 inline Metric_3 quadric_metric(const Local_quadric& q, double epsilon, double hmin, double hmax) {
   const double floor = 1.0 / (hmax * hmax);
   if (!q.fitted || !(epsilon > 0.0)) return Metric_3::isotropic(hmax);
@@ -320,7 +330,7 @@ inline Metric_3 quadric_metric(const Local_quadric& q, double epsilon, double hm
   Vector_3 lambda;
   for (int k = 0; k < 2; ++k) {
     frame.col(k) = eig.eigenvectors()(0, k) * q.u + eig.eigenvectors()(1, k) * q.v;
-    lambda[k] = std::max(std::abs(eig.eigenvalues()[k]) / epsilon, floor);
+    lambda[k] = std::max(std::abs(eig.eigenvalues()[k]) / (surface_deviation_factor * epsilon), floor);
   }
   frame.col(2) = q.n;
   lambda[2] = floor;
