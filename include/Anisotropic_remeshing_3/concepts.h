@@ -142,8 +142,8 @@ concept Split_placing_metric_field_3 =
 /// point x, the corner metrics of the old tet holding x and the barycentric
 /// weights) gives its metric, instead of `interpolate(x, corners, weights)`
 /// (the smoothing's trial move, operators/smooth_vertex.h). The field is
-/// never asked `vertex_metric(v, x)` for a moved vertex: that names an input
-/// vertex, which a discrete field answers from its own data.
+/// never asked `metric(x, hint)` with a moved vertex as the hint's vertex: a
+/// discrete field answers a vertex hint from its own data at the old place.
 template <class F, class M>
 concept Move_placing_metric_field_3 =
     Metric_field_3<F> && Remeshable_mesh_3<M> &&

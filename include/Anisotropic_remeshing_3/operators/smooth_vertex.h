@@ -226,7 +226,8 @@ bool move_keeps_ball_valid(Context& ctx, Index v, const Vector_3& p) {
 /// The metric of v moved to p, which lies in the old tet with vertices `hv`
 /// at barycentric weights `w`: the field's metric_at_move when it wants the
 /// place (Move_placing_metric_field_3), else its interpolation of the
-/// corners. Never `vertex_metric(v, p)`: v names an input vertex.
+/// corners. Never `metric(p, hint)` with v as the hint's vertex: a discrete
+/// field answers a vertex hint from its data at v's old place.
 template <class Context>
 Metric_3 moved_vertex_metric(const Context& ctx, Index v, const Vector_3& p, const std::array<Index, 4>& hv,
                              const std::array<double, 4>& w) {
