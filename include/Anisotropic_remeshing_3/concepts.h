@@ -7,8 +7,9 @@
 // doc/concepts.md documents every requirement one by one, with the models. No
 // model is included here, directly or not (this file includes only the shared
 // vocabulary, mesh_vocabulary.h): the models (Tet_mesh_3.h, backends/) include
-// this file and are checked against it. The concept of a surface geometry,
-// Surface_geometry_3, is in geometry/analytic_surface_3.h for now.
+// this file and are checked against it. The surface geometries
+// (Surface_geometry_3, Ridge_projecting_geometry_3) are here too, with the one
+// type they share, Surface_projection; their models are in geometry/.
 #ifndef ANISOTROPIC_REMESHING_3_CONCEPTS_H
 #define ANISOTROPIC_REMESHING_3_CONCEPTS_H
 
@@ -19,6 +20,7 @@
 #include <array>
 #include <concepts>
 #include <cstddef>
+#include <optional>
 #include <span>
 #include <utility>
 #include <vector>
@@ -160,6 +162,32 @@ concept Move_placing_metric_field_3 =
 template <class F, class G>
 concept Rewrapping_metric_field_3 = Metric_field_3<F> && Metric_field_3<G> && requires(const F& f, const G& g) {
   { f.with_field(g) } -> Metric_field_3;
+};
+
+/// The closest point of a surface to p and the surface's unit normal there.
+struct Surface_projection {
+  Vector_3 point;
+  Vector_3 normal;
+  bool ambiguous = false;  ///< p was on an axis or at a centre: one of several closest points
+};
+
+/// A surface geometry the projection step can use: the closest point and the
+/// normal per boundary patch. Models: Analytic_geometry_3
+/// (geometry/analytic_surface_3.h), Reference_surface_3, Cad_geometry_3, the
+/// type-erased Boundary_projector (geometry/boundary_projector.h).
+template <class G>
+concept Surface_geometry_3 = requires(const G& g, int patch, const Vector_3& p) {
+  { g.has_patch(patch) } -> std::convertible_to<bool>;
+  { g.project(patch, p) } -> std::convertible_to<Surface_projection>;
+};
+
+/// A Surface_geometry_3 that also knows its ridges: `g.project_ridge(a, b,
+/// p)` -> std::optional<Vector_3>, the closest point to p on the curve where
+/// patches a and b meet (a CAD model's shared edges; nullopt when unknown).
+/// Model: Cad_geometry_3.
+template <class G>
+concept Ridge_projecting_geometry_3 = Surface_geometry_3<G> && requires(const G& g, int a, const Vector_3& p) {
+  { g.project_ridge(a, a, p) } -> std::convertible_to<std::optional<Vector_3>>;
 };
 
 }  // namespace Anisotropic_remeshing_3

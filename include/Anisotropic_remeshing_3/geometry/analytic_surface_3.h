@@ -29,6 +29,7 @@
 #define ANISOTROPIC_REMESHING_3_GEOMETRY_ANALYTIC_SURFACE_3_H
 
 #include <Anisotropic_remeshing_3/Metric_3.h>
+#include <Anisotropic_remeshing_3/concepts.h>  // Surface_projection, Surface_geometry_3
 #include <Anisotropic_remeshing_3/error.h>
 
 #include <cmath>
@@ -41,13 +42,6 @@
 
 namespace Anisotropic_remeshing_3 {
 
-/// The closest point of a surface to p and the surface's unit normal there.
-struct Surface_projection {
-  Vector_3 point;
-  Vector_3 normal;
-  bool ambiguous = false;  ///< p was on an axis or at a centre: one of several closest points
-};
-
 /// Principal curvatures at a surface point, k_max ≥ k_min, along the unit
 /// tangents d_max, d_min, with the unit normal; not `defined` at singular
 /// points (a cone's apex, an axis).
@@ -55,13 +49,6 @@ struct Surface_curvature {
   bool defined = false;
   double k_max = 0.0, k_min = 0.0;
   Vector_3 d_max = Vector_3::Zero(), d_min = Vector_3::Zero(), normal = Vector_3::Zero();
-};
-
-/// A geometry the projection step can use: closest point and normal per patch.
-template <class G>
-concept Surface_geometry_3 = requires(const G& g, int patch, const Vector_3& p) {
-  { g.has_patch(patch) } -> std::convertible_to<bool>;
-  { g.project(patch, p) } -> std::convertible_to<Surface_projection>;
 };
 
 namespace geometry_detail {

@@ -15,14 +15,6 @@
 
 namespace Anisotropic_remeshing_3 {
 
-/// A Surface_geometry_3 that also knows its ridges: `g.project_ridge(a, b,
-/// p)` -> std::optional<Vector_3>, the closest point to p on the curve where
-/// patches a and b meet (a CAD model's shared edges; nullopt when unknown).
-template <class G>
-concept Ridge_projecting_geometry_3 = Surface_geometry_3<G> && requires(const G& g, int a, const Vector_3& p) {
-  { g.project_ridge(a, a, p) } -> std::convertible_to<std::optional<Vector_3>>;
-};
-
 /// Any model of Surface_geometry_3 behind one type (the engine is not a
 /// template over the geometry). Holds a reference: the geometry must outlive it.
 class Boundary_projector {
