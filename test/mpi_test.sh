@@ -15,8 +15,11 @@
 #   - --per-rank: one file per rank, the global numbers cover every vertex once
 #     the tets of the pieces add up to the gathered mesh's,
 #   - the input as .meshb, read by the ranks by offset: the shares laid end to
-#     end are the serial read's mesh (the byte comparison above), the RCB of 4
-#     parts found from the shares is rank 0's rcb_partition,
+#     end are the serial read's mesh (the byte comparison above),
+#   - round 1 built on the ranks (a finer cube as .meshb, 4 parts): no rank
+#     holds the whole input (its parts' vertices below the input's), valid,
+#     volume 1 to 1e-12, the same mesh on 2 and 4 ranks, quality within the
+#     goals of the threads driver's with the same 4 parts,
 #   - a rank that fails (AR3_MPI_FAIL_RANK, a bad input on rank 0, a truncated
 #     .meshb) ends the run with a non-zero status, its message, and no output file.
 set -uo pipefail
@@ -52,8 +55,10 @@ run() {  # run NAME EXPECTED(0|nonzero) COMMAND...
     fail "$name: exit status $status: $*"
   fi
 }
-# compare NAME REFERENCE: stats of NAME.mesh beside REFERENCE.mesh (ar3 stats --json).
+# compare NAME REFERENCE [below]: stats of NAME.mesh beside REFERENCE.mesh (ar3 stats --json);
+# the unit share within 0.5 points (with `below`: not more than 0.5 points below).
 compare() {
+  export AR3_UNIT_SIDES=${3:-both}
   [[ -f "$2.stats.json" ]] || run "stats-$2" 0 "$ar3" stats "$2.mesh" "${metric[@]}" --json "$2.stats.json"
   run "stats-$1" 0 "$ar3" stats "$1.mesh" "${metric[@]}" --json "$1.stats.json"
   python3 - "$1" "$2" <<'PY' || fail "$1 against $2"
@@ -75,7 +80,9 @@ ok = True
 if abs(a["volume"] - 1.0) > 1e-12: print("volume", a["volume"], "is not 1 to 1e-12"); ok = False
 if a["inverted_tetrahedra"] != 0: print("inverted tets"); ok = False
 if patches(name) != patches("cube"): print("patches", sorted(patches(name)), "against", sorted(patches("cube"))); ok = False
-if abs(ua - ub) > 0.005: print("unit share differs by more than 0.5 points"); ok = False
+import os
+if ua < ub - 0.005 or (os.environ["AR3_UNIT_SIDES"] == "both" and ua > ub + 0.005):
+    print("unit share differs by more than 0.5 points"); ok = False
 if qa < qb - 0.05: print("min quality more than 0.05 below"); ok = False
 sys.exit(0 if ok else 1)
 PY
@@ -117,14 +124,36 @@ for name, P in (("mpi2.json", 2), ("mpi4.json", 4)):
     ph = j["peak_memory_mb_per_rank_after"]
     assert all(len(ph[k]) == P for k in ("read", "adapt", "write")), ph
     assert all(a <= b <= c for a, b, c in zip(ph["read"], ph["adapt"], ph["write"])), ph
-# The RCB of 4 parts found from the shares (-np 4) is rank 0's rcb_partition, tet for
-# tet; its tets went to the ranks of their parts. None with 2 parts (slabs).
-assert json.load(open("mpi2.json"))["distributed_rcb"] is None
-rcb = json.load(open("mpi4.json"))["distributed_rcb"]
-assert rcb["parts"] == 4 and rcb["same_as_serial"] is True and rcb["differing_tets"] == 0, rcb
-assert sum(rcb["tets_held_per_rank"]) == 162 and all(t > 0 for t in rcb["tets_held_per_rank"]), rcb
-# Each part's boundary (input boundary + cut faces) from the tets a rank holds = rank 0's count.
-assert rcb["part_boundary_faces_from_ranks"] == rcb["part_boundary_faces_serial"] > 108, rcb
+    # 2 parts, or 4 lowered on this 162-tet input: rank 0 lays the shares end to end.
+    assert j["distributed_round1"] is None, j["distributed_round1"]
+PY
+
+# Round 1 built on the ranks: a finer cube (one serial cycle) as .meshb, 4
+# parts on 4 and on 2 ranks, against the threads driver's 4 parts (which
+# refine the cut first: not the same mesh) and the serial engine.
+run c1 0 "$ar3" adapt cube.mesh "${metric[@]}" --cycles 1 --parts 1 -o c1.mesh
+run c1-meshb 0 "$ar3" convert c1.mesh c1.meshb
+run c1-threads4 0 "$ar3" adapt c1.mesh "${metric[@]}" --cycles 1 --parts 4 --threads 1 -o c1threads4.mesh
+run d4 0 "$mpiexec" -np 4 --oversubscribe "$mpi" adapt c1.meshb "${metric[@]}" --cycles 1 --parts 4 -o d4.mesh --json d4.json
+run d2 0 "$mpiexec" -np 2 "$mpi" adapt c1.meshb "${metric[@]}" --cycles 1 --parts 4 -o d2.mesh --json d2.json
+run check-d4 0 "$ar3" check d4.mesh
+compare d4 c1threads4 below
+cmp -s d2.mesh d4.mesh || fail "round 1 on the ranks: -np 2 and -np 4 (4 parts) gave different meshes"
+python3 - <<'PY' || fail "d4.json, d2.json"
+import json
+w = open("c1.mesh").read().split()
+nv, nt = int(w[w.index("Vertices") + 1]), int(w[w.index("Tetrahedra") + 1])
+for name, P in (("d4.json", 4), ("d2.json", 2)):
+    d = json.load(open(name))["distributed_round1"]
+    assert d is not None and d["parts"] == 4 and d["input_vertices"] == nv and d["input_tets"] == nt, d
+    assert sum(d["tets_held_per_rank"]) == nt and all(0 < t < nt for t in d["tets_held_per_rank"]), d
+    # No rank holds the whole input: its parts' vertices are fewer than the input's.
+    assert all(0 < v < nv for v in d["vertices_held_per_rank"]), d
+    # Every cut face is in two parts; with 4 parts on 4 ranks each rank has cut faces.
+    assert sum(d["cut_faces_per_rank"]) % 2 == 0 and all(c > 0 for c in d["cut_faces_per_rank"]), d
+    r = json.load(open(name))["rounds"]
+    assert r[0]["cycle"] == 1 and r[0]["round"] == 1 and r[0]["parts"] == 4 and r[0]["adapted_tets"] == nt, r[0]
+    assert len(json.load(open(name))["peak_memory_mb_per_rank_after"]["round1_on_ranks"]) == P
 PY
 
 # --per-rank: pieces with global vertex numbers, on 2 ranks with the 4 parts of
@@ -155,9 +184,9 @@ assert tets == len(gt), (tets, len(gt))
 print("per-rank:", tets, "tets,", len(gv), "vertices in 2 pieces")
 PY
 
-# Errors: a rank failing ends the whole run, with its message, and no output.
-# (2 cycles: the 162-tet input is too coarse for parts, cycle 1 is the serial engine's)
-AR3_MPI_FAIL_RANK=1 run fail-rank1 nonzero "$mpiexec" -np 2 -x AR3_MPI_FAIL_RANK "$mpi" adapt cube.mesh "${metric[@]}" --cycles 2 --parts 2 -o failed.mesh
+# Errors: a rank failing ends the whole run, with its message, and no output
+# (rank 1 fails on its first part: in the round 1 built on the ranks).
+AR3_MPI_FAIL_RANK=1 run fail-rank1 nonzero "$mpiexec" -np 2 -x AR3_MPI_FAIL_RANK "$mpi" adapt c1.meshb "${metric[@]}" --cycles 1 --parts 4 -o failed.mesh
 grep -q "rank 1 of 2: error: a failure asked for by the test hook" fail-rank1.log || { cat fail-rank1.log; fail "no message from rank 1"; }
 printf 'MeshVersionFormatted 2\nDimension 3\nVertices\n2\n0 0 0 0\n' > bad.mesh
 run bad-input nonzero "$mpiexec" -np 2 "$mpi" adapt bad.mesh "${metric[@]}" -o failed.mesh

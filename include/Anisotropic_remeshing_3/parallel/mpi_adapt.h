@@ -402,6 +402,9 @@ class Mpi_part_runner {
     }
   }
 
+  /// Records a round that ran on the ranks without this runner (the distributed round 1).
+  void add_round(Migration_report r) { rounds_.push_back(std::move(r)); }
+
   /// One entry per round that ran on the ranks, in order (every cycle).
   const std::vector<Migration_report>& rounds() const { return rounds_; }
 

@@ -21,6 +21,7 @@
 #include <Anisotropic_remeshing_3/parallel/mpi_adapt.h>
 #include <Anisotropic_remeshing_3/parallel/mpi_input.h>
 #include <Anisotropic_remeshing_3/parallel/mpi_partition.h>
+#include <Anisotropic_remeshing_3/parallel/mpi_round1.h>
 #include <Anisotropic_remeshing_3/plot.h>
 #include <Anisotropic_remeshing_3/progress.h>
 #include <Anisotropic_remeshing_3/statistics.h>
@@ -55,14 +56,6 @@ struct Mpi_adapt_options {
 
 namespace mpi_driver_detail {
 
-/// x in %.9g (null when not finite), for the progress lines.
-inline std::string json_number(double x) {
-  if (!std::isfinite(x)) return "null";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.9g", x);
-  return b;
-}
-
 inline std::string piece_path(const std::string& out, int rank, const std::string& extension) {
   const std::string ext = io::detail::lower_extension(out);
   const std::string stem = out.substr(0, out.size() - ext.size());
@@ -71,31 +64,6 @@ inline std::string piece_path(const std::string& out, int rank, const std::strin
 
 }  // namespace mpi_driver_detail
 
-namespace mpi_driver_detail {
-// The faces seen once in their part (tets by vertex ids, the part of each):
-// the parts' boundaries, input boundary and cut faces alike.
-inline std::size_t part_boundary_faces(const std::vector<std::array<std::uint64_t, 4>>& tets, const std::vector<int>& part) {
-  std::vector<std::array<std::uint64_t, 4>> faces;
-  faces.reserve(4 * tets.size());
-  for (std::size_t t = 0; t < tets.size(); ++t)
-    for (int skip = 0; skip < 4; ++skip) {
-      std::array<std::uint64_t, 4> f{0, 0, 0, std::uint64_t(part[t])};
-      for (int k = 0, j = 0; k < 4; ++k)
-        if (k != skip) f[std::size_t(j++)] = tets[t][std::size_t(k)];
-      std::sort(f.begin(), f.begin() + 3);
-      faces.push_back(f);
-    }
-  std::sort(faces.begin(), faces.end());
-  std::size_t once = 0;
-  for (std::size_t i = 0; i < faces.size();) {
-    std::size_t j = i + 1;
-    while (j < faces.size() && faces[j] == faces[i]) ++j;
-    once += j - i == 1;
-    i = j;
-  }
-  return once;
-}
-}  // namespace mpi_driver_detail
 
 /// Runs on every rank of `comm`; returns the exit status (0).
 inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
@@ -111,21 +79,69 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
   p.keep_boundary = o.keep_boundary;
   p.max_vertex_ratio = 4.0;  // the growth guard at 4 x the predicted size, as ar3 adapt
 
+  // The field new points take in a part: the analytic metric (bounded) where
+  // there is one and no gradation; else the part's own vertex metrics.
+  Any_metric_field_3 analytic(Analytic_metric_field([](const Vector_3&) { return Metric_3(); }));
+  if (!o.ugawg_case.empty()) {
+    const ugawg::Function f = ugawg::by_name(o.ugawg_case);
+    const double s = o.metric_scale;
+    analytic = Any_metric_field_3(Analytic_metric_field([f, s](const Vector_3& x) { return s == 1.0 ? f(x) : f(x).scaled(s); }));
+  }
+  const bool vertex_interpolation = p.hgrad > 1.0 || !o.metric_path.empty();
+  Adapt_parameters pp;  // part_parameters(p), once p has the input's surface (below)
+  int parts_done = 0;
+  const Part_adapter adapt_one = [&](Mesh_part& part, Adapt_report& r) {
+    if (rank == o.fail_rank && parts_done == 0)
+      throw Error("a failure asked for by the test hook AR3_MPI_FAIL_RANK=" + std::to_string(o.fail_rank) +
+                  " while adapting a part of " + std::to_string(part.mesh.number_of_tets()) + " tets");
+    ++parts_done;
+    if (vertex_interpolation) {
+      parallel_detail::adapt_part_with(part, Vertex_metric_field(), pp, r);
+    } else {
+      parallel_detail::adapt_part_with(part, Bounded_metric_field<Any_metric_field_3>(analytic, p.hmin, p.hmax, p.max_anisotropy),
+                                       pp, r);
+    }
+  };
+
   // The ranks read a .meshb by offset, rank 0 any other format
-  // (parallel/mpi_input.h); rank 0 has the input; every rank gets its boundary.
+  // (parallel/mpi_input.h). With --parts K >= 3 (K lowered as the threads
+  // driver lowers it on a coarse input) and an analytic metric, round 1 is
+  // built on the ranks from their shares (parallel/mpi_round1.h) and no rank
+  // holds the whole input; else rank 0 lays the shares end to end.
   Input_read_report read_report;
   Meshb_share share;
-  std::optional<Mesh_data> input = read_input(comm, o.input, read_report, &share);
+  const bool may_distribute = o.parts >= 3 && !vertex_interpolation;
+  std::optional<Mesh_data> input = read_input(comm, o.input, read_report, &share, !may_distribute);
+  int k1 = 0;
+  if (read_report.by_offset && may_distribute)
+    k1 = std::min(o.parts, distributed_resolution_parts(comm, share, Partition_parameters{}.min_forced_part_tets));
+  const bool distributed = read_report.by_offset && may_distribute && k1 >= 3;
+  if (read_report.by_offset && may_distribute && !distributed)
+    read_report.bytes_sent = mpi_input_detail::gather_double(assemble_shares(comm, share, input), comm);
+  const double input_vertices = distributed ? double(share.layout.count(io::medit_code::vertices))
+                                : rank == 0           ? double(input->points.size())
+                                                      : 0.0;
+  const double input_tets = distributed ? double(share.layout.count(io::medit_code::tetrahedra))
+                            : rank == 0           ? double(input->tetrahedra.size())
+                                                  : 0.0;
   std::vector<char> surface_bytes;
+  Input_surface given_surface;  // the distributed round 1's: the input's surface records by global id
   double read_seconds = 0.0;
   if (rank == 0) {
-    throw_if_invalid(*input, o.input);
     Byte_writer w;
-    put_mesh_data(w, boundary_surface(*input));
+    if (distributed) {
+      const Mesh_data s = io::read_meshb_surface(share.layout);
+      given_surface = input_surface(s);
+      put_mesh_data(w, boundary_surface_by_offset(share.layout, s));
+    } else {
+      throw_if_invalid(*input, o.input);
+      put_mesh_data(w, boundary_surface(*input));
+    }
     surface_bytes = std::move(w.bytes());
     read_seconds = parallel_detail::seconds_since(start);
   }
   broadcast_bytes(surface_bytes, 0, comm);
+  if (distributed) broadcast_input_surface(given_surface, comm);
   std::optional<Reference_surface_3> surface;
   std::optional<Boundary_projector> projector;
   {
@@ -138,112 +154,28 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
     }
   }
   surface_bytes = {};
+  pp = part_parameters(p);
   const std::vector<double> memory_read = gather_peak_memory_mb(comm);  // after the read (a running peak)
 
-  // The field new points take in a part: the analytic metric (bounded) where
-  // there is one and no gradation; else the part's own vertex metrics.
-  Any_metric_field_3 analytic(Analytic_metric_field([](const Vector_3&) { return Metric_3(); }));
-  if (!o.ugawg_case.empty()) {
-    const ugawg::Function f = ugawg::by_name(o.ugawg_case);
-    const double s = o.metric_scale;
-    analytic = Any_metric_field_3(Analytic_metric_field([f, s](const Vector_3& x) { return s == 1.0 ? f(x) : f(x).scaled(s); }));
-  }
-  const bool vertex_interpolation = p.hgrad > 1.0 || !o.metric_path.empty();
-
-  // The round-1 RCB found from the shares the ranks read (parallel/mpi_partition.h),
-  // the tets sent to the ranks of their parts, checked against rank 0's
-  // rcb_partition below. Not used by the rounds yet (doc/parallel.md).
-  const bool rcb_on_shares = read_report.by_offset && o.parts >= 3 && !vertex_interpolation;
-  std::vector<std::pair<std::uint64_t, int>> rcb_parts;  // rank 0: (tet, part) of every rank
-  std::vector<double> rcb_held;                         // rank 0: tets held per rank after the exchange
-  double rcb_part_faces = 0.0, rcb_part_faces_serial = 0.0;  // rank 0: the parts' boundary faces, both ways
-  double rcb_seconds = 0.0;
-  if (rcb_on_shares) {
-    const auto t0 = std::chrono::steady_clock::now();
+  std::optional<Tet_mesh_3> mesh;
+  std::optional<First_round_done> first;
+  Distributed_round1_report round1;
+  Migration_report round1_traffic;
+  if (distributed) {
     const Bounded_metric_field bounded{Metric_field_ref(analytic), p.hmin, p.hmax, p.max_anisotropy};
-    const io::Meshb_points& u = share.used;
-    std::vector<double> root_det(u.ids.size());
-    for (std::size_t i = 0; i < u.ids.size(); ++i) {
-      const Vector_3 x(u.points[i][0], u.points[i][1], u.points[i][2]);
-      root_det[i] = std::sqrt(std::max(0.0, metric_at_vertex(bounded, Index(u.ids[i]), x).determinant()));
-    }
-    Distributed_tets dt;
-    Rank_tets mine;
-    for (std::size_t t = 0; t < share.tets.vertices.size(); ++t) {
-      std::array<std::size_t, 4> at;
-      std::array<Vector_3, 4> x;
-      std::array<double, 12> xyz;
-      for (int k = 0; k < 4; ++k) {
-        at[k] = std::size_t(std::lower_bound(u.ids.begin(), u.ids.end(), share.tets.vertices[t][k]) - u.ids.begin());
-        x[k] = Vector_3(u.points[at[k]][0], u.points[at[k]][1], u.points[at[k]][2]);
-        for (int c = 0; c < 3; ++c) xyz[3 * k + c] = u.points[at[k]][c];
-      }
-      // As rcb_partition's centroid and predicted_tets' weight, term by term.
-      Vector_3 c = Vector_3::Zero();
-      for (int k = 0; k < 4; ++k) c += 0.25 * x[k];
-      const double vol = std::abs((x[1] - x[0]).dot((x[2] - x[0]).cross(x[3] - x[0]))) / 6.0;
-      double sd = 0.0;
-      for (int k = 0; k < 4; ++k) sd += root_det[at[k]];
-      dt.id.push_back(share.tets.first + t), dt.centroid.push_back(c), dt.weight.push_back(vol * 0.25 * sd / 0.11785113019775792);
-      mine.id.push_back(share.tets.first + t), mine.vertices.push_back(share.tets.vertices[t]);
-      mine.refs.push_back(share.tets.refs[t]), mine.points.push_back(xyz);
-    }
-    mine.part = distributed_rcb(comm, dt, o.parts);
-    const Rank_tets held = exchange_tets(comm, mine);
-    rcb_seconds = parallel_detail::seconds_since(t0);
-    rcb_held = mpi_input_detail::gather_double(double(held.id.size()), comm);
-    // Each part's boundary faces (the input's boundary and its cut) from the
-    // held tets alone: the faces seen once in the part, summed over the ranks.
-    double part_faces = double(part_boundary_faces(held.vertices, held.part));
-    MPI_Reduce(rank == 0 ? MPI_IN_PLACE : &part_faces, &part_faces, 1, MPI_DOUBLE, MPI_SUM, 0, comm);
-    rcb_part_faces = part_faces;
-    // (tet, part) of every rank's held tets to rank 0, for the check.
-    Byte_writer w;
-    std::vector<std::pair<std::uint64_t, int>> pairs;
-    for (std::size_t i = 0; i < held.id.size(); ++i) pairs.push_back({held.id[i], held.part[i]});
-    w.put_vector(pairs);
-    if (rank == 0) {
-      rcb_parts = pairs;
-      for (int r = 1; r < ranks; ++r) {
-        const std::vector<char> bytes = receive_bytes(r, mpi_detail::tag_input, comm);
-        Byte_reader in(bytes);
-        const auto more = in.get_pairs<std::uint64_t, int>();
-        rcb_parts.insert(rcb_parts.end(), more.begin(), more.end());
-      }
-    } else {
-      send_bytes(w.bytes(), 0, mpi_detail::tag_input, comm);
-    }
+    first = distributed_first_round(comm, share, given_surface, bounded, k1, adapt_one, mesh, round1, round1_traffic);
   }
   share = Meshb_share();
-  const Adapt_parameters pp = part_parameters(p);
-  int parts_done = 0;
-  const Part_adapter adapt_one = [&](Mesh_part& part, Adapt_report& r) {
-    if (rank == o.fail_rank && parts_done == 0)
-      throw Error("a failure asked for by the test hook AR3_MPI_FAIL_RANK=" + std::to_string(o.fail_rank) +
-                  " while adapting a part of " + std::to_string(part.mesh.number_of_tets()) + " tets");
-    ++parts_done;
-    if (vertex_interpolation) {
-      parallel_detail::adapt_part_with(part, Vertex_metric_field(), pp, r);
-    } else {
-      const Any_metric_field_3 copy = analytic;  // its own state, as the threads driver's copy per part
-      parallel_detail::adapt_part_with(part, Bounded_metric_field<Any_metric_field_3>(copy, p.hmin, p.hmax, p.max_anisotropy),
-                                       pp, r);
-    }
-  };
-
   if (rank != 0) {
     serve_parts(comm, adapt_one);
   }
-  std::optional<Tet_mesh_3> mesh;
   std::vector<Metric_3> metrics;
   std::vector<Adapt_report> reports;
   std::vector<std::size_t> first_migration;  // per cycle: its first entry in runner.rounds()
   Mpi_part_runner runner(comm, adapt_one);
   double adapt_seconds = 0.0;
-  bool rcb_same = false;
-  std::size_t rcb_differing = 0;
   if (rank == 0) {
-    mesh.emplace(*input);
+    if (!mesh) mesh.emplace(*input);
     std::optional<Any_metric_field_3> field;
     int cycles = o.cycles;
     if (!o.metric_path.empty()) {
@@ -255,19 +187,9 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
       field.emplace(analytic);
     }
     if (!o.quiet) {
-      std::cout << "ar3-mpi: adapting " << o.input << " (" << input->points.size() << " vertices, "
-                << input->tetrahedra.size() << " tetrahedra) on " << ranks << " ranks, " << cycles << " cycle(s)\n"
+      std::cout << "ar3-mpi: adapting " << o.input << " (" << input_vertices << " vertices, " << input_tets
+                << " tetrahedra" << (distributed ? ", round 1 built on the ranks" : "") << ") on " << ranks << " ranks, " << cycles << " cycle(s)\n"
                 << pass_line_header(cycles > 1) << std::endl;
-    }
-    if (rcb_on_shares) {  // the serial RCB of the same cycle-1 weights
-      const std::vector<double> w = parallel_detail::predicted_tets(*mesh, whole_mesh_vertex_metrics(*mesh, *field, p));
-      const std::vector<int> serial = rcb_partition(*mesh, w, o.parts);
-      rcb_same = rcb_parts.size() == serial.size();
-      for (const auto& [t, k] : rcb_parts)
-        if (t >= serial.size() || serial[std::size_t(t)] != k) ++rcb_differing, rcb_same = false;
-      std::vector<std::array<std::uint64_t, 4>> tv;  // the same count on rank 0's mesh with the serial parts
-      for (const auto& t : input->tetrahedra) tv.push_back({t[0], t[1], t[2], t[3]});
-      rcb_part_faces_serial = double(part_boundary_faces(tv, serial));
     }
     input.reset();  // the mesh is in `mesh` now
     const auto ta = std::chrono::steady_clock::now();
@@ -276,7 +198,10 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
       if (!o.quiet) pc.on_pass = [&](const Pass_report& r) { std::cout << pass_line(r, cycles > 1 ? c : 0) << std::endl; };
       pc.keep_metrics = c == cycles;
       first_migration.push_back(runner.rounds().size());
-      Adapt_result cycle = adapt_partitioned(*mesh, *field, pc, Partition_parameters{}, runner.runner());
+      if (c == 1 && first) runner.add_round(round1_traffic);
+      Adapt_result cycle =
+          adapt_partitioned(*mesh, *field, pc, Partition_parameters{}, runner.runner(), c == 1 && first ? &*first : nullptr);
+      if (c == 1) first.reset();
       if (c == cycles) metrics = std::move(cycle.metrics);
       reports.push_back(std::move(cycle));
     }
@@ -349,8 +274,8 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
       }
     std::cout << "ar3-mpi: " << stats.tets << " tets, " << stats.vertices << " vertices, unit edges "
               << 100.0 * stats.unit_share << " %, quality min " << stats.quality_min << " mean " << stats.quality_mean
-              << ", volume " << json_number(stats.volume) << "; " << wall << " s; peak memory per rank (MB)";
-    for (double x : memory) std::cout << " " << json_number(x);
+              << ", volume " << text_format::json_number(stats.volume) << "; " << wall << " s; peak memory per rank (MB)";
+    for (double x : memory) std::cout << " " << text_format::json_number(x);
     std::cout << "\nwrote " << (o.per_rank ? piece_path(o.output, 0, "") + " ... (" + std::to_string(ranks) + " files + .gid)" : o.output)
               << std::endl;
   }
@@ -369,21 +294,24 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
     j["write_seconds"] = write_seconds;
     j["peak_memory_mb_per_rank"] = memory;
     j["peak_memory_mb_per_rank_after"] = {{"read", memory_read}, {"adapt", memory_adapt}, {"write", memory}};
+    if (distributed) j["peak_memory_mb_per_rank_after"]["round1_on_ranks"] = round1.memory_mb;
     j["read"] = {{"by_offset", read_report.by_offset},
                  {"tets_per_rank", read_report.tets},
                  {"used_vertices_per_rank", read_report.used_vertices},
                  {"bytes_to_rank0_per_rank", read_report.bytes_sent},
                  {"seconds_per_rank", read_report.seconds}};
-    if (rcb_on_shares)
-      j["distributed_rcb"] = {{"parts", o.parts},
-                              {"tets_held_per_rank", rcb_held},
-                              {"same_as_serial", rcb_same},
-                              {"differing_tets", rcb_differing},
-                              {"part_boundary_faces_from_ranks", rcb_part_faces},
-                              {"part_boundary_faces_serial", rcb_part_faces_serial},
-                              {"seconds_rank0", rcb_seconds}};
+    if (distributed)
+      j["distributed_round1"] = {{"parts", round1.parts},
+                                 {"input_vertices", input_vertices},
+                                 {"input_tets", input_tets},
+                                 {"tets_held_per_rank", round1.tets_held},
+                                 {"vertices_held_per_rank", round1.vertices_held},
+                                 {"tets_moved_per_rank", round1.tets_moved},
+                                 {"cut_faces_per_rank", round1.cut_faces},
+                                 {"build_seconds_per_rank", round1.build_seconds},
+                                 {"tets_adapted_per_rank", round1.tets_out}};
     else
-      j["distributed_rcb"] = nullptr;
+      j["distributed_round1"] = nullptr;
     j["vertices"] = stats.vertices;
     j["tets"] = stats.tets;
     j["unit_share"] = stats.unit_share;

@@ -40,7 +40,9 @@ struct Input_read_report {
 /// This rank's share of a .meshb: tets [first, first + count) and the vertices they use.
 struct Meshb_share {
   io::Meshb_range tets;
-  io::Meshb_points used;  ///< the vertices of `tets`, by id
+  io::Meshb_points used;          ///< the vertices of `tets`, by id
+  io::Meshb_points vertex_range;  ///< the vertices [V·r/P, V·(r+1)/P) (what rank 0 lays end to end)
+  io::Meshb_layout layout;        ///< the file's sections
 };
 
 /// Reads rank `rank`'s share of the tets of `f` (of `ranks`) and the vertices they use.
@@ -67,27 +69,14 @@ inline std::vector<double> gather_double(double x, MPI_Comm comm) {
 }
 }  // namespace mpi_input_detail
 
-/// The input on rank 0 (nullopt on the others): a .meshb read by the ranks
-/// by offset (file comment), any other format by rank 0 (io::read_mesh).
-/// Called on every rank. `report` is filled on rank 0.
-/// With `keep`, a .meshb's share of this rank is left there (empty for other formats).
-inline std::optional<Mesh_data> read_input(MPI_Comm comm, const std::string& path, Input_read_report& report,
-                                           Meshb_share* keep = nullptr) {
+/// Rank 0 lays the ranks' shares of a .meshb end to end (in rank order, one
+/// message at a time): read_mesh()'s Mesh_data, entry for entry, on rank 0
+/// (nullopt on the others). Collective. Returns this rank's bytes sent.
+inline double assemble_shares(MPI_Comm comm, Meshb_share& share, std::optional<Mesh_data>& mesh) {
   const int rank = rank_of(comm), ranks = size_of(comm);
-  const auto start = std::chrono::steady_clock::now();
-  std::optional<Mesh_data> mesh;
-  if (io::detail::lower_extension(path) != ".meshb") {
-    if (rank == 0) mesh = io::read_mesh(path);
-    report.seconds = mpi_input_detail::gather_double(parallel_detail::seconds_since(start), comm);
-    return mesh;
-  }
-  report.by_offset = true;
-  const io::Meshb_layout f = io::read_meshb_layout(path);
-  Meshb_share share = read_meshb_share(f, rank, ranks);
+  const io::Meshb_layout& f = share.layout;
   const std::uint64_t v = std::uint64_t(f.count(io::medit_code::vertices));
-  const std::uint64_t va = v * std::uint64_t(rank) / std::uint64_t(ranks), vb = v * std::uint64_t(rank + 1) / std::uint64_t(ranks);
-  io::Meshb_points vertex_share = io::read_meshb_vertex_range(f, va, vb - va);
-  const double tets_read = double(share.tets.vertices.size()), used = double(share.used.ids.size());
+  io::Meshb_points& vertex_share = share.vertex_range;
   double sent = 0.0;
   if (rank == 0) {
     mesh.emplace(io::read_meshb_surface(f));
@@ -114,7 +103,7 @@ inline std::optional<Mesh_data> read_input(MPI_Comm comm, const std::string& pat
       append(p, pr, t, tr);
     }
     if (v > std::uint64_t(invalid_index))
-      throw Error(path + ": " + std::to_string(v) + " vertices: rank 0's whole mesh needs fewer than 2^32 (32-bit indices)");
+      throw Error(f.path + ": " + std::to_string(v) + " vertices: rank 0's whole mesh needs fewer than 2^32 (32-bit indices)");
   } else {
     Byte_writer w;
     w.put_vector(vertex_share.points);
@@ -122,8 +111,37 @@ inline std::optional<Mesh_data> read_input(MPI_Comm comm, const std::string& pat
     w.put_vector(share.tets.vertices);
     w.put_vector(share.tets.refs);
     sent = double(w.bytes().size());
+    vertex_share = io::Meshb_points();
     send_bytes(w.bytes(), 0, mpi_detail::tag_input, comm);
   }
+  return sent;
+}
+
+/// The input on rank 0 (nullopt on the others): a .meshb read by the ranks
+/// by offset (file comment), any other format by rank 0 (io::read_mesh).
+/// Called on every rank. `report` is filled on rank 0.
+/// With `keep`, a .meshb's share of this rank is left there (empty for other
+/// formats); with `assemble` false as well, rank 0 does not lay the shares
+/// end to end (nullopt on every rank; assemble_shares() may do it later).
+inline std::optional<Mesh_data> read_input(MPI_Comm comm, const std::string& path, Input_read_report& report,
+                                           Meshb_share* keep = nullptr, bool assemble = true) {
+  const int rank = rank_of(comm), ranks = size_of(comm);
+  const auto start = std::chrono::steady_clock::now();
+  std::optional<Mesh_data> mesh;
+  if (io::detail::lower_extension(path) != ".meshb") {
+    if (rank == 0) mesh = io::read_mesh(path);
+    report.seconds = mpi_input_detail::gather_double(parallel_detail::seconds_since(start), comm);
+    return mesh;
+  }
+  report.by_offset = true;
+  const io::Meshb_layout f = io::read_meshb_layout(path);
+  Meshb_share share = read_meshb_share(f, rank, ranks);
+  share.layout = f;
+  const std::uint64_t v = std::uint64_t(f.count(io::medit_code::vertices));
+  const std::uint64_t va = v * std::uint64_t(rank) / std::uint64_t(ranks), vb = v * std::uint64_t(rank + 1) / std::uint64_t(ranks);
+  share.vertex_range = io::read_meshb_vertex_range(f, va, vb - va);
+  const double tets_read = double(share.tets.vertices.size()), used = double(share.used.ids.size());
+  const double sent = assemble || !keep ? assemble_shares(comm, share, mesh) : 0.0;
   report.seconds = mpi_input_detail::gather_double(parallel_detail::seconds_since(start), comm);
   report.tets = mpi_input_detail::gather_double(tets_read, comm);
   report.used_vertices = mpi_input_detail::gather_double(used, comm);

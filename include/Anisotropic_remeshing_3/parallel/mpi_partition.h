@@ -184,6 +184,7 @@ struct Rank_tets {
   std::vector<std::array<std::uint64_t, 4>> vertices;
   std::vector<int> refs;
   std::vector<std::array<double, 12>> points;
+  std::vector<std::array<int, 4>> point_refs;  ///< the four vertices' refs
 };
 
 /// Sends each tet of `mine` (its part in `part`) to rank part mod P; returns
@@ -200,6 +201,8 @@ inline Rank_tets exchange_tets(MPI_Comm comm, const Rank_tets& mine) {
     const auto v = in.get_vector<std::array<std::uint64_t, 4>>();
     const auto r = in.get_vector<int>();
     const auto p = in.get_vector<std::array<double, 12>>();
+    const auto pr = in.get_vector<std::array<int, 4>>();
+    held.point_refs.insert(held.point_refs.end(), pr.begin(), pr.end());
     held.id.insert(held.id.end(), id.begin(), id.end()), held.part.insert(held.part.end(), part.begin(), part.end());
     held.vertices.insert(held.vertices.end(), v.begin(), v.end()), held.refs.insert(held.refs.end(), r.begin(), r.end());
     held.points.insert(held.points.end(), p.begin(), p.end());
@@ -208,10 +211,11 @@ inline Rank_tets exchange_tets(MPI_Comm comm, const Rank_tets& mine) {
     Rank_tets t;
     for (std::size_t i : of[std::size_t(r)]) {
       t.id.push_back(mine.id[i]), t.part.push_back(mine.part[i]), t.vertices.push_back(mine.vertices[i]);
-      t.refs.push_back(mine.refs[i]), t.points.push_back(mine.points[i]);
+      t.refs.push_back(mine.refs[i]), t.points.push_back(mine.points[i]), t.point_refs.push_back(mine.point_refs[i]);
     }
     Byte_writer& w = out[std::size_t(r)];
     w.put_vector(t.id), w.put_vector(t.part), w.put_vector(t.vertices), w.put_vector(t.refs), w.put_vector(t.points);
+    w.put_vector(t.point_refs);
   }
   // Rank by rank: send to every other (non-blocking), receive from every other.
   std::vector<MPI_Request> requests;
@@ -247,6 +251,7 @@ inline Rank_tets exchange_tets(MPI_Comm comm, const Rank_tets& mine) {
   for (std::size_t i : order) {
     sorted.id.push_back(held.id[i]), sorted.part.push_back(held.part[i]), sorted.vertices.push_back(held.vertices[i]);
     sorted.refs.push_back(held.refs[i]), sorted.points.push_back(held.points[i]);
+    sorted.point_refs.push_back(held.point_refs[i]);
   }
   return sorted;
 }

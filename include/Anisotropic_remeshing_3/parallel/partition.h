@@ -184,8 +184,15 @@ struct Merged_parts {
 };
 
 /// One mesh of the parts (each adapted or not, its metrics and fields per
-/// its current vertices). `source` is the mesh the parts were extracted from.
-inline Tet_mesh_3 merge_parts(const std::vector<Mesh_part>& parts, const Tet_mesh_3& source, Merged_parts& out) {
+/// its current vertices). `source` is the mesh the parts were extracted from,
+/// or what stands for it (the distributed round 1, parallel/mpi_round1.h):
+/// point(s), vertex_ref(s), vertex_class(s) and is_feature_edge(s, t) of the
+/// cut's source vertices. A source with a member `own_classes = true` leaves
+/// the cut vertices' classes and the feature edges between them to the merged
+/// mesh's own classification (classify_boundary).
+template <class Source = Tet_mesh_3>
+Tet_mesh_3 merge_parts(const std::vector<Mesh_part>& parts, const Source& source, Merged_parts& out) {
+  constexpr bool own_classes = requires { requires Source::own_classes; };
   using partition_detail::key_of;
   std::vector<Index> cut;
   for (const Mesh_part& p : parts)
@@ -282,9 +289,10 @@ inline Tet_mesh_3 merge_parts(const std::vector<Mesh_part>& parts, const Tet_mes
   Tet_mesh_3 merged(d);
   std::vector<std::uint64_t> drop;
   for (const auto& [key, ref] : merged.feature_edges())
-    if (!ridges.count(key)) drop.push_back(key);
+    if (!ridges.count(key) && !(own_classes && Index(key >> 32) < cut.size() && Index(key & 0xffffffffu) < cut.size()))
+      drop.push_back(key);
   for (std::uint64_t key : drop) merged.remove_feature_edge(Index(key >> 32), Index(key & 0xffffffffu));
-  for (Index v = 0; v < cls.size(); ++v) merged.set_vertex_class(v, cls[v]);
+  for (Index v = own_classes ? Index(cut.size()) : 0; v < cls.size(); ++v) merged.set_vertex_class(v, cls[v]);
   std::sort(out.cut_faces.begin(), out.cut_faces.end());
   out.cut_faces.erase(std::unique(out.cut_faces.begin(), out.cut_faces.end()), out.cut_faces.end());
   out.cut_vertices = cut.size();

@@ -425,12 +425,24 @@ std::vector<Metric_3> whole_mesh_vertex_metrics(const Tet_mesh_3& mesh, const Fi
   return metrics;
 }
 
+/// Round 1 done elsewhere (the MPI driver builds and adapts round 1's parts
+/// on the ranks that hold their tets, parallel/mpi_round1.h): the mesh given
+/// to adapt_partitioned() is then round 1's merged mesh, and this its state.
+struct First_round_done {
+  int parts = 0;                     ///< round 1's part count (>= 2)
+  std::vector<Metric_3> metrics;     ///< per vertex of the merged mesh
+  std::vector<Face_key> cut_faces;   ///< round 1's cut faces (Merged_parts::cut_faces)
+  Round_report report;               ///< round 1's figures
+};
+
 /// adapt_partitioned(): `runner`, when given, adapts each round's parts in
 /// place of the threads (the MPI driver, parallel/mpi_adapt.h: the parts on
-/// ranks); the parts, their order and everything else are the same.
+/// ranks); the parts, their order and everything else are the same. With
+/// `first`, round 1 is that one (no vertex fields then) and the rounds go on from round 2.
 template <Metric_field_3 Field>
 Adapt_result adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt_parameters& p = {},
-                               const Partition_parameters& q = {}, const Part_runner& runner = {}) {
+                               const Partition_parameters& q = {}, const Part_runner& runner = {},
+                               const First_round_done* first = nullptr) {
   using namespace parallel_detail;
   if (p.parts == 1) return adapt(mesh, field, p);
   if (p.visitor) throw Error("adapt: a visitor (Adapt_parameters::visitor) needs the serial engine (parts = 1)");
@@ -447,10 +459,12 @@ Adapt_result adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
   Adapt_report report;
   const Bounded_metric_field bounded{Metric_field_ref(field), p.hmin, p.hmax, p.max_anisotropy};
   const bool graded = p.hgrad > 1.0;
-  std::vector<Metric_3> metrics = whole_mesh_vertex_metrics(mesh, field, p, &report.gradation_sweeps);
-  const std::vector<double> predicted = predicted_tets(mesh, metrics);
-  const int k1 = p.parts > 1 ? std::min(p.parts, resolution_parts(mesh, q.min_forced_part_tets))
-                             : partition_count(mesh, predicted, q);
+  std::vector<Metric_3> metrics =
+      first ? first->metrics : whole_mesh_vertex_metrics(mesh, field, p, &report.gradation_sweeps);
+  const std::vector<double> predicted = first ? std::vector<double>() : predicted_tets(mesh, metrics);
+  const int k1 = first ? first->parts
+                 : p.parts > 1 ? std::min(p.parts, resolution_parts(mesh, q.min_forced_part_tets))
+                               : partition_count(mesh, predicted, q);
   if (k1 == 1) return adapt(mesh, field, p);
 
   // One part: the serial engine, its cut frozen, its field private.
@@ -476,9 +490,9 @@ Adapt_result adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
     }
   };
 
-  std::vector<int> part_of_tet = first_partition(mesh, predicted, k1);
+  std::vector<int> part_of_tet = first ? std::vector<int>() : first_partition(mesh, predicted, k1);
   double refine_seconds = 0.0;  // counted in round 1's extraction
-  if (q.cut_max_length > 0.0) {
+  if (q.cut_max_length > 0.0 && !first) {
     const auto tc = std::chrono::steady_clock::now();
     std::vector<Vertex_field>* cf = vertex_fields && !vertex_fields->empty() ? vertex_fields : nullptr;
     if (graded) {
@@ -499,56 +513,64 @@ Adapt_result adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
     Round_report rr;
     rr.round = round;
     const auto t0 = std::chrono::steady_clock::now();
-    if (round > 1) parts = later_partition(mesh, always_frozen, round, q, part_of_tet);
-    const std::vector<std::vector<Index>> tets = tets_of_parts(mesh, part_of_tet, parts);
-    std::vector<Mesh_part> part(static_cast<std::size_t>(parts));
-    std::vector<std::size_t> all(static_cast<std::size_t>(parts));
-    std::iota(all.begin(), all.end(), 0);
-    const std::vector<Vertex_field>* fields = vertex_fields && !vertex_fields->empty() ? vertex_fields : nullptr;
-    run_parts(threads, all, [&](std::size_t k) {
-      part[k] = extract_part(mesh, part_of_tet, int(k), tets[k], metrics, fields);
-      part[k].adapt = round == 1 || int(k) + 1 < parts;  // later rounds: the last part is the rest, kept
-    });
-    rr.extract_seconds = seconds_since(t0) + (round == 1 ? refine_seconds : 0.0);
-    // Largest first, so the workers finish together.
-    std::vector<std::size_t> order;
-    std::vector<double> weight(std::size_t(parts), 0.0);
-    for (std::size_t k = 0; k < part.size(); ++k) {
-      if (!part[k].adapt) continue;
-      order.push_back(k);
-      for (Index t : tets[k]) weight[k] += predicted.size() > t && round == 1 ? predicted[t] + 1.0 : 1.0;
-      rr.cut_faces += part[k].cut_faces;
-      rr.adapted_tets += tets[k].size();
-    }
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return weight[a] > weight[b]; });
-    rr.parts = int(order.size());
-    std::vector<Adapt_report> reports(part.size());
-    std::vector<double> part_seconds(part.size(), 0.0);
-    const auto t1 = std::chrono::steady_clock::now();
-    if (runner) {
-      runner(part, order, reports, part_seconds);
+    auto t2 = t0;
+    if (round == 1 && first) {
+      rr = first->report;
+      rr.round = 1;
+      report.total += rr.counts;
+      cut_faces = first->cut_faces;
     } else {
-      run_parts(threads, order, [&](std::size_t k) {
-        const auto s = std::chrono::steady_clock::now();
-        adapt_part(part[k], reports[k]);
-        part_seconds[k] = seconds_since(s);
+      if (round > 1) parts = later_partition(mesh, always_frozen, round, q, part_of_tet);
+      const std::vector<std::vector<Index>> tets = tets_of_parts(mesh, part_of_tet, parts);
+      std::vector<Mesh_part> part(static_cast<std::size_t>(parts));
+      std::vector<std::size_t> all(static_cast<std::size_t>(parts));
+      std::iota(all.begin(), all.end(), 0);
+      const std::vector<Vertex_field>* fields = vertex_fields && !vertex_fields->empty() ? vertex_fields : nullptr;
+      run_parts(threads, all, [&](std::size_t k) {
+        part[k] = extract_part(mesh, part_of_tet, int(k), tets[k], metrics, fields);
+        part[k].adapt = round == 1 || int(k) + 1 < parts;  // later rounds: the last part is the rest, kept
       });
+      rr.extract_seconds = seconds_since(t0) + (round == 1 ? refine_seconds : 0.0);
+      // Largest first, so the workers finish together.
+      std::vector<std::size_t> order;
+      std::vector<double> weight(std::size_t(parts), 0.0);
+      for (std::size_t k = 0; k < part.size(); ++k) {
+        if (!part[k].adapt) continue;
+        order.push_back(k);
+        for (Index t : tets[k]) weight[k] += predicted.size() > t && round == 1 ? predicted[t] + 1.0 : 1.0;
+        rr.cut_faces += part[k].cut_faces;
+        rr.adapted_tets += tets[k].size();
+      }
+      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return weight[a] > weight[b]; });
+      rr.parts = int(order.size());
+      std::vector<Adapt_report> reports(part.size());
+      std::vector<double> part_seconds(part.size(), 0.0);
+      const auto t1 = std::chrono::steady_clock::now();
+      if (runner) {
+        runner(part, order, reports, part_seconds);
+      } else {
+        run_parts(threads, order, [&](std::size_t k) {
+          const auto s = std::chrono::steady_clock::now();
+          adapt_part(part[k], reports[k]);
+          part_seconds[k] = seconds_since(s);
+        });
+      }
+      rr.adapt_seconds = seconds_since(t1);
+      for (std::size_t k : order) {
+        rr.counts += reports[k].total;
+        rr.part_seconds_sum += part_seconds[k];
+        rr.part_seconds_max = std::max(rr.part_seconds_max, part_seconds[k]);
+        report.total += reports[k].total;
+        if (report.stopped.empty() && !reports[k].stopped.empty()) report.stopped = reports[k].stopped;
+      }
+      t2 = std::chrono::steady_clock::now();
+      Merged_parts merged;
+      mesh = merge_parts(part, mesh, merged);
+      part.clear();
+      metrics = std::move(merged.metrics);
+      if (fields) *vertex_fields = std::move(merged.fields);
+      cut_faces = std::move(merged.cut_faces);
     }
-    rr.adapt_seconds = seconds_since(t1);
-    for (std::size_t k : order) {
-      rr.counts += reports[k].total;
-      rr.part_seconds_sum += part_seconds[k];
-      rr.part_seconds_max = std::max(rr.part_seconds_max, part_seconds[k]);
-      report.total += reports[k].total;
-      if (report.stopped.empty() && !reports[k].stopped.empty()) report.stopped = reports[k].stopped;
-    }
-    const auto t2 = std::chrono::steady_clock::now();
-    Merged_parts merged;
-    mesh = merge_parts(part, mesh, merged);
-    part.clear();
-    metrics = std::move(merged.metrics);
-    if (fields) *vertex_fields = std::move(merged.fields);
-    cut_faces = std::move(merged.cut_faces);
     {  // the vertices frozen in this round and every round before
       std::vector<std::array<double, 3>> now;
       for (const Face_key& f : cut_faces)
@@ -560,8 +582,10 @@ Adapt_result adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
       now.erase(std::unique(now.begin(), now.end()), now.end());
       always_frozen = std::move(now);
     }
-    rr.merge_seconds = seconds_since(t2);
-    rr.seconds = seconds_since(t0) + (round == 1 ? refine_seconds : 0.0);
+    if (!(round == 1 && first)) {
+      rr.merge_seconds = seconds_since(t2);
+      rr.seconds = seconds_since(t0) + (round == 1 ? refine_seconds : 0.0);
+    }
     // The round's line: the merged mesh's figures.
     Pass_report pr;
     pr.pass = round;
