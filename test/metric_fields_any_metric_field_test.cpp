@@ -118,8 +118,7 @@ TEST(Any_metric_field_3, AdaptMakesTheSameMeshAsWithTheFieldItself) {
   EXPECT_GT(a.number_of_tets(), 2 * input.tetrahedra.size());
 }
 
-TEST(Any_metric_field_3, ThePartitionedDriverCopiesItPerPart) {
-  static_assert(field_copied_per_part<Any_metric_field_3>);
+TEST(Any_metric_field_3, ThePartitionedDriverMakesTheSameMeshAsWithTheFieldItself) {
   const Mesh_data input = make_grid({.n = 4, .jitter = 0.2, .seed = 9});
   const Background_metric_field background(input, metrics_of(input));
   const Adapt_parameters p = few_passes(2);

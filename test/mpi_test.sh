@@ -19,7 +19,9 @@
 #   - round 1 built on the ranks (a finer cube as .meshb, 4 parts): no rank
 #     holds the whole input (its parts' vertices below the input's), valid,
 #     volume 1 to 1e-12, the same mesh on 2 and 4 ranks, quality within the
-#     goals of the threads driver's with the same 4 parts,
+#     goals of the threads driver's with the same 4 parts; with one cycle
+#     round 2 on the ranks too (the band to rank 0, the rests streamed to the
+#     output); with 2 cycles round 1 merged on rank 0 and the rounds go on there,
 #   - a rank that fails (AR3_MPI_FAIL_RANK, a bad input on rank 0, a truncated
 #     .meshb) ends the run with a non-zero status, its message, and no output file.
 set -uo pipefail
@@ -136,7 +138,10 @@ run c1-meshb 0 "$ar3" convert c1.mesh c1.meshb
 run c1-threads4 0 "$ar3" adapt c1.mesh "${metric[@]}" --cycles 1 --parts 4 --threads 1 -o c1threads4.mesh
 run d4 0 "$mpiexec" -np 4 --oversubscribe "$mpi" adapt c1.meshb "${metric[@]}" --cycles 1 --parts 4 -o d4.mesh --json d4.json
 run d2 0 "$mpiexec" -np 2 "$mpi" adapt c1.meshb "${metric[@]}" --cycles 1 --parts 4 -o d2.mesh --json d2.json
+run d2c2 0 "$mpiexec" -np 2 "$mpi" adapt c1.meshb "${metric[@]}" --cycles 2 --parts 4 -o d2c2.mesh --json d2c2.json
 run check-d4 0 "$ar3" check d4.mesh
+run check-d2c2 0 "$ar3" check d2c2.mesh
+compare d2c2 serial below
 compare d4 c1threads4 below
 cmp -s d2.mesh d4.mesh || fail "round 1 on the ranks: -np 2 and -np 4 (4 parts) gave different meshes"
 python3 - <<'PY' || fail "d4.json, d2.json"
@@ -154,6 +159,12 @@ for name, P in (("d4.json", 4), ("d2.json", 2)):
     r = json.load(open(name))["rounds"]
     assert r[0]["cycle"] == 1 and r[0]["round"] == 1 and r[0]["parts"] == 4 and r[0]["adapted_tets"] == nt, r[0]
     assert len(json.load(open(name))["peak_memory_mb_per_rank_after"]["round1_on_ranks"]) == P
+    # One cycle: round 2's band went to rank 0, the rest of each part stayed on its rank.
+    d2 = json.load(open(name))["distributed_round2"]
+    assert d2 is not None and len(d2["band_tets_per_rank"]) == P and sum(d2["band_tets_per_rank"]) > 0, d2
+    assert r[1]["round"] == 2 and r[1]["parts"] == 1 and r[1]["adapted_tets"] >= sum(d2["band_tets_per_rank"]), r[1]
+d = json.load(open("d2c2.json"))
+assert d["distributed_round1"] is not None and d["distributed_round2"] is None, d
 PY
 
 # --per-rank: pieces with global vertex numbers, on 2 ranks with the 4 parts of

@@ -135,6 +135,23 @@ inline std::string pass_line(const Pass_report& r, int cycle = 0) {
                 r.worst_quality, r.mean_quality, 100.0 * r.unit_share, r.vertices, r.tets, r.seconds);
 }
 
+/// One round of a partitioned run as a JSON object (`nlohmann::ordered_json
+/// j = round;`): the figures of Round_report, the counts as json_counts.
+inline void to_json(nlohmann::ordered_json& j, const Round_report& x) {
+  using internal::progress::json_counts;
+  j = nlohmann::ordered_json{{"round", x.round},
+                             {"parts", x.parts},
+                             {"adapted_tets", x.adapted_tets},
+                             {"cut_faces", x.cut_faces},
+                             {"counts", json_counts(x.counts)},
+                             {"seconds", x.seconds},
+                             {"extract_seconds", x.extract_seconds},
+                             {"adapt_seconds", x.adapt_seconds},
+                             {"merge_seconds", x.merge_seconds},
+                             {"part_seconds_sum", x.part_seconds_sum},
+                             {"part_seconds_max", x.part_seconds_max}};
+}
+
 /// The report of one adapt() call as a JSON object (nlohmann-json:
 /// `nlohmann::ordered_json j = report;`): totals, convergence, the rounds of a
 /// partitioned run and one object per pass.
@@ -151,18 +168,7 @@ inline void to_json(nlohmann::ordered_json& j, const Adapt_report& r) {
   if (!r.rounds.empty()) {
     j["threads"] = r.threads;
     Json rounds = Json::array();
-    for (const Round_report& x : r.rounds)
-      rounds.push_back(Json{{"round", x.round},
-                            {"parts", x.parts},
-                            {"adapted_tets", x.adapted_tets},
-                            {"cut_faces", x.cut_faces},
-                            {"counts", json_counts(x.counts)},
-                            {"seconds", x.seconds},
-                            {"extract_seconds", x.extract_seconds},
-                            {"adapt_seconds", x.adapt_seconds},
-                            {"merge_seconds", x.merge_seconds},
-                            {"part_seconds_sum", x.part_seconds_sum},
-                            {"part_seconds_max", x.part_seconds_max}});
+    for (const Round_report& x : r.rounds) rounds.push_back(Json(x));
     j["rounds"] = std::move(rounds);
   }
   Json passes = Json::array();

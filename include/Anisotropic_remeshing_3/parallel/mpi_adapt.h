@@ -248,6 +248,18 @@ inline void wait_for_message(int from, int tag, MPI_Comm comm) {
   }
 }
 
+/// MPI_Barrier without spinning (MPI_Ibarrier tested every 0.5 ms), for the
+/// ranks that wait while others adapt (as wait_for_message).
+inline void sleeping_barrier(MPI_Comm comm) {
+  MPI_Request request;
+  MPI_Ibarrier(comm, &request);
+  for (int flag = 0;;) {
+    MPI_Test(&request, &flag, MPI_STATUS_IGNORE);
+    if (flag) return;
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+}
+
 /// Point to point: the size, then the bytes in pieces of at most 1 GiB (MPI counts are int).
 inline void send_bytes(const std::vector<char>& bytes, int to, int tag, MPI_Comm comm) {
   const std::uint64_t n = bytes.size();

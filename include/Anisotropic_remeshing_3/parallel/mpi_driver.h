@@ -22,6 +22,7 @@
 #include <Anisotropic_remeshing_3/parallel/mpi_input.h>
 #include <Anisotropic_remeshing_3/parallel/mpi_partition.h>
 #include <Anisotropic_remeshing_3/parallel/mpi_round1.h>
+#include <Anisotropic_remeshing_3/parallel/mpi_round2.h>
 #include <Anisotropic_remeshing_3/plot.h>
 #include <Anisotropic_remeshing_3/progress.h>
 #include <Anisotropic_remeshing_3/statistics.h>
@@ -161,12 +162,23 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
   std::optional<First_round_done> first;
   Distributed_round1_report round1;
   Migration_report round1_traffic;
+  // One cycle, one gathered file: round 2 on the ranks too, the output
+  // streamed to rank 0 (parallel/mpi_round2.h); else rank 0 merges round 1.
+  const bool on_ranks = distributed && o.cycles == 1 && !o.per_rank;
+  std::optional<Gathered_output> gathered;
+  Distributed_round2_report round2;
   if (distributed) {
     const Bounded_metric_field bounded{Metric_field_ref(analytic), p.hmin, p.hmax, p.max_anisotropy};
-    first = distributed_first_round(comm, share, given_surface, bounded, k1, adapt_one, mesh, round1, round1_traffic);
+    Round1_parts r1 = round1_on_ranks(comm, share, given_surface, bounded, k1, adapt_one, round1);
+    const std::uint64_t v = std::uint64_t(share.layout.count(io::medit_code::vertices));
+    share = Meshb_share();
+    if (on_ranks)
+      gathered = round2_on_ranks(comm, std::move(r1), given_surface, v, Partition_parameters{}.band_layers, adapt_one, round2);
+    else
+      first = merge_round1_on_rank0(comm, std::move(r1), given_surface, mesh, round1, round1_traffic);
   }
   share = Meshb_share();
-  if (rank != 0) {
+  if (rank != 0 && !on_ranks) {
     serve_parts(comm, adapt_one);
   }
   std::vector<Metric_3> metrics;
@@ -174,7 +186,20 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
   std::vector<std::size_t> first_migration;  // per cycle: its first entry in runner.rounds()
   Mpi_part_runner runner(comm, adapt_one);
   double adapt_seconds = 0.0;
-  if (rank == 0) {
+  if (rank == 0 && on_ranks) {
+    Adapt_report r;
+    for (double x : round1.tets_held) round2.round1.adapted_tets += std::size_t(x);
+    round2.round1.extract_seconds = *std::max_element(round1.build_seconds.begin(), round1.build_seconds.end());
+    round2.round1.seconds = round2.round1.extract_seconds + round2.round1.adapt_seconds;
+    r.rounds = {round2.round1, round2.round2};
+    r.total = round2.round1.counts;
+    r.total += round2.round2.counts;
+    reports.push_back(std::move(r));
+    first_migration.push_back(0);
+    adapt_seconds = parallel_detail::seconds_since(start) - read_seconds;
+    metrics = std::move(gathered->metrics);
+  }
+  if (rank == 0 && !on_ranks) {
     if (!mesh) mesh.emplace(*input);
     std::optional<Any_metric_field_3> field;
     int cycles = o.cycles;
@@ -222,7 +247,8 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
   Mesh_statistics stats;
   std::size_t global_vertices = 0;
   if (rank == 0) {
-    const Mesh_data result = mesh->to_mesh_data();
+    const Mesh_data result = on_ranks ? std::move(gathered->mesh) : mesh->to_mesh_data();
+    gathered.reset();
     throw_if_invalid(result, "adapted mesh (an internal error: please report it; nothing was written)");
     stats = compute_statistics(result, metrics);
     global_vertices = result.points.size();
@@ -295,6 +321,7 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
     j["peak_memory_mb_per_rank"] = memory;
     j["peak_memory_mb_per_rank_after"] = {{"read", memory_read}, {"adapt", memory_adapt}, {"write", memory}};
     if (distributed) j["peak_memory_mb_per_rank_after"]["round1_on_ranks"] = round1.memory_mb;
+    if (on_ranks) j["peak_memory_mb_per_rank_after"]["round2_band_on_rank0"] = round2.memory_mb;
     j["read"] = {{"by_offset", read_report.by_offset},
                  {"tets_per_rank", read_report.tets},
                  {"used_vertices_per_rank", read_report.used_vertices},
@@ -312,6 +339,13 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
                                  {"tets_adapted_per_rank", round1.tets_out}};
     else
       j["distributed_round1"] = nullptr;
+    if (on_ranks)
+      j["distributed_round2"] = {{"band_tets_per_rank", round2.band_tets_per_rank},
+                                 {"rest_tets_per_rank", round2.rest_tets_per_rank},
+                                 {"band_seconds", round2.band_seconds},
+                                 {"gather_seconds", round2.gather_seconds}};
+    else
+      j["distributed_round2"] = nullptr;
     j["vertices"] = stats.vertices;
     j["tets"] = stats.tets;
     j["unit_share"] = stats.unit_share;
@@ -323,19 +357,8 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
     for (std::size_t c = 0; c < reports.size(); ++c)
       for (std::size_t i = 0; i < reports[c].rounds.size(); ++i) {
         const Round_report& x = reports[c].rounds[i];
-        Json round = {{"cycle", c + 1},
-                      {"round", x.round},
-                      {"parts", x.parts},
-                      {"adapted_tets", x.adapted_tets},
-                      {"cut_faces", x.cut_faces},
-                      {"seconds", x.seconds},
-                      {"extract_seconds", x.extract_seconds},
-                      {"adapt_seconds", x.adapt_seconds},
-                      {"merge_seconds", x.merge_seconds},
-                      {"part_seconds_sum", x.part_seconds_sum},
-                      {"part_seconds_max", x.part_seconds_max},
-                      {"splits", x.counts.splits},
-                      {"collapses", x.counts.collapses}};
+        Json round = {{"cycle", c + 1}};
+        round.update(Json(x));  // progress.h's Round_report object
         const std::size_t k = first_migration[c] + i;
         if (k < runner.rounds().size()) {
           const Migration_report& mr = runner.rounds()[k];

@@ -271,15 +271,25 @@ struct Distributed_round1_report {
   std::vector<double> tets_out;        ///< per rank: tets of its adapted parts
 };
 
-/// Round 1 built on the ranks (file comment): `parts` RCB parts of the input
-/// whose shares the ranks hold, `bounded` the bounded analytic metric.
-/// Collective. On rank 0 returns round 1's state and sets `merged` to its
-/// merged mesh; nullopt elsewhere. `mr` gets the round's traffic (rank 0).
+/// This rank's round-1 parts, adapted (round1_on_ranks()).
+struct Round1_parts {
+  int parts = 0;                               ///< K
+  std::vector<int> k;                          ///< the parts held here (k mod P == rank), increasing
+  std::vector<Mesh_part> built;                ///< adapted; cut_points hold the input's vertex ids
+  std::vector<std::vector<int>> cut_refs;      ///< per part: the input ref of each cut point
+  std::vector<Adapt_report> reports;
+  std::vector<double> seconds;                 ///< adapt() per part
+  std::vector<double> rank_adapt;              ///< rank 0: adapt() seconds per rank
+  double exchange_seconds = 0.0;
+  std::chrono::steady_clock::time_point start;
+};
+
+/// Round 1's parts built and adapted on the ranks that hold their tets
+/// (file comment): `parts` RCB parts of the input whose shares the ranks
+/// hold, `bounded` the bounded analytic metric. Collective.
 template <class Bounded>
-std::optional<First_round_done> distributed_first_round(MPI_Comm comm, const Meshb_share& share, const Input_surface& surface,
-                                                        const Bounded& bounded, int parts, const Part_adapter& adapt,
-                                                        std::optional<Tet_mesh_3>& merged, Distributed_round1_report& rep,
-                                                        Migration_report& mr) {
+Round1_parts round1_on_ranks(MPI_Comm comm, const Meshb_share& share, const Input_surface& surface, const Bounded& bounded,
+                             int parts, const Part_adapter& adapt, Distributed_round1_report& rep) {
   using namespace mpi_round1_detail;
   const int rank = rank_of(comm), ranks = size_of(comm);
   const auto t0 = std::chrono::steady_clock::now();
@@ -466,6 +476,7 @@ std::optional<First_round_done> distributed_first_round(MPI_Comm comm, const Mes
     adapt_seconds += seconds[q];
     tets_out += double(built[q].mesh.number_of_tets());
   }
+  sleeping_barrier(comm);  // the ranks that finish first wait without spinning
   rep.memory_mb = gather_peak_memory_mb(comm);
   rep.tets_held = mpi_input_detail::gather_double(tets_held, comm);
   rep.vertices_held = mpi_input_detail::gather_double(vertices_held, comm);
@@ -475,17 +486,36 @@ std::optional<First_round_done> distributed_first_round(MPI_Comm comm, const Mes
   rep.tets_out = mpi_input_detail::gather_double(tets_out, comm);
   const std::vector<double> rank_adapt = mpi_input_detail::gather_double(adapt_seconds, comm);
   rep.parts = parts;
+  Round1_parts out;
+  out.parts = parts, out.k = std::move(mine_parts), out.built = std::move(built), out.cut_refs = std::move(cut_refs);
+  out.reports = std::move(reports), out.seconds = std::move(seconds), out.rank_adapt = rank_adapt;
+  out.exchange_seconds = exchange_seconds, out.start = t0;
+  return out;
+}
 
-  // The adapted parts to rank 0, which merges them.
+/// Round 1 built on the ranks (round1_on_ranks), its parts merged on rank 0.
+/// Collective. On rank 0 returns round 1's state and sets `merged` to its
+/// merged mesh; nullopt elsewhere. `mr` gets the round's traffic (rank 0).
+inline std::optional<First_round_done> merge_round1_on_rank0(MPI_Comm comm, Round1_parts&& r1, const Input_surface& surface,
+                                                            std::optional<Tet_mesh_3>& merged, Distributed_round1_report& rep,
+                                                            Migration_report& mr) {
+  using namespace mpi_round1_detail;
+  const int rank = rank_of(comm), ranks = size_of(comm);
+  const int parts = r1.parts;
+  const std::vector<int>& mine_parts = r1.k;
+  std::vector<Mesh_part>& built = r1.built;
+  const auto t0 = r1.start;
+  // The adapted parts to rank 0, which merges them (its own through the
+  // same bytes, so a part is the same whichever rank adapted it).
   auto put_all = [&](Byte_writer& w) {
     w.put(std::uint64_t(built.size()));
     for (std::size_t q = 0; q < built.size(); ++q) {
       w.put(std::int32_t(mine_parts[q]));
       put_part(w, built[q]);
-      w.put_vector(cut_refs[q]);
-      w.put(reports[q].total);
-      w.put_string(reports[q].stopped);
-      w.put(seconds[q]);
+      w.put_vector(r1.cut_refs[q]);
+      w.put(r1.reports[q].total);
+      w.put_string(r1.reports[q].stopped);
+      w.put(r1.seconds[q]);
       built[q] = Mesh_part();
     }
   };
@@ -546,13 +576,13 @@ std::optional<First_round_done> distributed_first_round(MPI_Comm comm, const Mes
   rr.merge_seconds = parallel_detail::seconds_since(tm);
   for (double x : rep.tets_held) rr.adapted_tets += std::size_t(x), rep.input_tets += x;
   rr.extract_seconds = *std::max_element(rep.build_seconds.begin(), rep.build_seconds.end());
-  rr.adapt_seconds = *std::max_element(rank_adapt.begin(), rank_adapt.end());
+  rr.adapt_seconds = *std::max_element(r1.rank_adapt.begin(), r1.rank_adapt.end());
   rr.seconds = parallel_detail::seconds_since(t0);
   mr.parts = parts;
   mr.parts_sent = parts - int(mine_parts.size());
-  mr.pack_send_seconds = exchange_seconds;
-  mr.local_adapt_seconds = adapt_seconds;
-  mr.rank_adapt_seconds = rank_adapt;
+  mr.pack_send_seconds = r1.exchange_seconds;
+  mr.local_adapt_seconds = r1.rank_adapt.empty() ? 0.0 : r1.rank_adapt[0];
+  mr.rank_adapt_seconds = r1.rank_adapt;
   return first;
 }
 

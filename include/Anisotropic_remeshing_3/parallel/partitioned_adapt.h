@@ -23,8 +23,8 @@
 //      rounds (a line) get a band of their own, adapted alone; then every
 //      vertex has been free in some round and the driver stops.
 // The parts and their order depend on the mesh only; each part is adapted by
-// the serial engine on its own mesh with its own copy of the field's mutable
-// state, so `threads` changes the time, never the mesh.
+// the serial engine on its own mesh with one field shared by the parts (fields
+// keep no mutable state), so `threads` changes the time, never the mesh.
 #ifndef ANISOTROPIC_REMESHING_3_PARALLEL_PARTITIONED_ADAPT_H
 #define ANISOTROPIC_REMESHING_3_PARALLEL_PARTITIONED_ADAPT_H
 
@@ -89,17 +89,6 @@ struct Partition_parameters {
   /// parts are extracted (0: keep the input's cut).
   double cut_max_length = 1.4142135623730951;
 };
-
-/// Whether the driver gives each part a copy of the field: fields with
-/// per-copy mutable state (a walk hint) must not be shared by threads; a
-/// field type may ask for it by a member `static constexpr bool
-/// copied_per_part = true` (Any_metric_field_3, which may hold any field).
-template <class Field>
-inline constexpr bool field_copied_per_part =
-    std::is_same_v<Field, Background_metric_field> || requires { requires Field::copied_per_part; };
-template <Metric_field_3 F1, Metric_field_3 F2>
-inline constexpr bool field_copied_per_part<Intersection_metric_field<F1, F2>> =
-    std::is_same_v<F1, Background_metric_field> || std::is_same_v<F2, Background_metric_field>;
 
 namespace parallel_detail {
 
@@ -482,11 +471,8 @@ Adapt_result adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
     auto run_with = [&](const auto& interpolator) { adapt_part_with(part, interpolator, pp, r); };
     if (graded) {
       run_with(Vertex_metric_field());
-    } else if constexpr (field_copied_per_part<Field>) {
-      const Field copy = field;  // its own walk hint
-      run_with(Bounded_metric_field<Field>(copy, p.hmin, p.hmax, p.max_anisotropy));
     } else {
-      run_with(bounded);
+      run_with(bounded);  // one field for every part: fields keep no mutable state (the walk hint is the caller's)
     }
   };
 
@@ -497,10 +483,6 @@ Adapt_result adapt_partitioned(Tet_mesh_3& mesh, const Field& field, const Adapt
     std::vector<Vertex_field>* cf = vertex_fields && !vertex_fields->empty() ? vertex_fields : nullptr;
     if (graded) {
       refine_cut(mesh, part_of_tet, metrics, cf, Vertex_metric_field(), q.cut_max_length, 8, p.geometry, pp.initial_surface);
-    } else if constexpr (field_copied_per_part<Field>) {
-      const Field copy = field;
-      refine_cut(mesh, part_of_tet, metrics, cf, Bounded_metric_field<Field>(copy, p.hmin, p.hmax, p.max_anisotropy),
-                     q.cut_max_length, 8, p.geometry, pp.initial_surface);
     } else {
       refine_cut(mesh, part_of_tet, metrics, cf, bounded, q.cut_max_length, 8, p.geometry, pp.initial_surface);
     }
