@@ -142,6 +142,39 @@ TEST(Mesh_parts, ExtractAndMergeWithoutAdaptingGiveTheSameMesh) {
     EXPECT_EQ(merged.metrics[v].tensor(), test_field(back.point(v)).tensor());
 }
 
+/// A merge source without the source mesh (as ar3-mpi's distributed round 1):
+/// the cut's vertices by id, the given corners and ridges; classes from the merged mesh.
+struct Cut_vertices_only {
+  static constexpr bool own_classes = true;
+  const Tet_mesh_3* m;
+  Vector_3 point(Index s) const { return m->point(s); }
+  int vertex_ref(Index s) const { return m->vertex_ref(s); }
+  Vertex_class vertex_class(Index s) const {
+    return m->vertex_class(s) == Vertex_class::corner ? Vertex_class::corner : Vertex_class::interior;
+  }
+  bool is_feature_edge(Index a, Index b) const { return m->is_feature_edge(a, b); }
+};
+
+TEST(Mesh_parts, MergeWithTheCutsOwnClassificationGivesTheSameMesh) {
+  const Tet_mesh_3 mesh(make_grid(grid(5)));
+  const std::vector<double> weight(mesh.tet_capacity(), 1.0);
+  const int k = 4;
+  const std::vector<int> part_of = rcb_partition(mesh, weight, k);
+  const auto tets = tets_of_parts(mesh, part_of, k);
+  const std::vector<Metric_3> metrics = vertex_metrics(mesh);
+  std::vector<Mesh_part> parts;
+  for (int i = 0; i < k; ++i) parts.push_back(extract_part(mesh, part_of, i, tets[std::size_t(i)], metrics));
+  Merged_parts merged;
+  const Tet_mesh_3 back = merge_parts(parts, Cut_vertices_only{&mesh}, merged);
+  EXPECT_GT(merged.cut_vertices, 20u);
+  EXPECT_EQ(back.number_of_tets(), mesh.number_of_tets());
+  EXPECT_TRUE(canonical(back) == canonical(mesh));
+  // Without the merged mesh's own classes the cut vertices would be all interior.
+  std::size_t boundary_cut_vertices = 0;
+  for (Index v = 0; v < merged.cut_vertices; ++v) boundary_cut_vertices += back.vertex_class(v) != Vertex_class::interior;
+  EXPECT_GT(boundary_cut_vertices, 5u);
+}
+
 Adapt_parameters partitioned_parameters(int threads) {
   Adapt_parameters p;
   p.max_passes = 6;

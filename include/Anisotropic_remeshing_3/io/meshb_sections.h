@@ -12,7 +12,10 @@
 // The layout walks the records through their next-record positions and
 // checks that every section's entries fit in the file; a truncated or
 // corrupt file fails with an Error naming the file, the section and the byte
-// offsets. The entries read are checked as read_medit_mesh checks them
+// offsets. The header and the values are decoded by the Medit readers' own
+// code (read_medit_binary_header, io/scanners.h's Binary_scanner, as
+// read_medit_binary_mesh); the walk goes by file offsets, reading only the
+// record headers. The entries read are checked as read_medit_mesh checks them
 // (indices in range, finite coordinates, references in 32 bits), so
 // assembling the ranges in order gives read_medit_mesh's Mesh_data (test:
 // mpi_test). Prisms are not read here (read_meshb_surface refuses a file
@@ -111,21 +114,12 @@ class Reader {
   std::ifstream in_;
 };
 
-template <class T>
-T take(const char*& p, bool swap) {
-  T x;
-  char b[sizeof(T)];
-  std::memcpy(b, p, sizeof(T));
-  if (swap) std::reverse(b, b + sizeof(T));
-  std::memcpy(&x, b, sizeof(T));
-  p += sizeof(T);
-  return x;
-}
-inline std::int64_t take_integer(const char*& p, int bytes, bool swap) {
-  return bytes == 8 ? take<std::int64_t>(p, swap) : take<std::int32_t>(p, swap);
-}
-inline double take_real(const char*& p, int bytes, bool swap) {
-  return bytes == 8 ? take<double>(p, swap) : double(take<float>(p, swap));
+/// The bytes read at an offset, decoded by the Medit readers' own scanner
+/// (io/scanners.h, as read_medit_binary_mesh): the file's byte order.
+inline detail::Binary_scanner scanner(const Meshb_layout& f, const std::vector<char>& bytes) {
+  detail::Binary_scanner s(f.path, bytes.data(), bytes.size());
+  s.set_swap(f.swap);
+  return s;
 }
 
 /// Bytes per entry of the sections Mesh_data models (0: not one of them).
@@ -169,16 +163,16 @@ Meshb_elements<N> read_elements(const Meshb_layout& f, const Meshb_section& s, s
   e.first = first;
   e.vertices.resize(static_cast<std::size_t>(count));
   e.refs.resize(static_cast<std::size_t>(count));
-  const char* p = bytes.data();
+  detail::Binary_scanner p = scanner(f, bytes);
   for (std::uint64_t i = 0; i < count; ++i) {
     for (std::size_t k = 0; k < N; ++k) {
-      const std::int64_t v = take_integer(p, f.integer_bytes, f.swap);
+      const std::int64_t v = p.read_integer(f.integer_bytes);
       if (v < 1 || std::uint64_t(v) > bound)
         throw Error(f.path + ": section " + s.name + ", entry " + std::to_string(first + i + 1) + ": index " +
                     std::to_string(v) + " is outside 1.." + std::to_string(bound) + " (" + target + ")");
       e.vertices[i][k] = std::uint64_t(v - 1);
     }
-    const std::int64_t ref = take_integer(p, f.integer_bytes, f.swap);
+    const std::int64_t ref = p.read_integer(f.integer_bytes);
     e.refs[i] = detail::checked_ref(ref, [&](const std::string& m) {
       throw Error(f.path + ": section " + s.name + ", entry " + std::to_string(first + i + 1) + ": " + m);
     });
@@ -190,16 +184,16 @@ Meshb_elements<N> read_elements(const Meshb_layout& f, const Meshb_section& s, s
 inline void read_vertex_run(const Meshb_layout& f, Reader& in, const Meshb_section& s, std::uint64_t first,
                             std::uint64_t count, Meshb_points& out, std::vector<char>& bytes) {
   in.read(s.first + first * s.entry_bytes, count * s.entry_bytes, bytes, entry_range(s, first, count));
-  const char* p = bytes.data();
+  detail::Binary_scanner p = scanner(f, bytes);
   for (std::uint64_t i = 0; i < count; ++i) {
     std::array<double, 3> x;
     for (int k = 0; k < 3; ++k) {
-      x[k] = take_real(p, f.real_bytes, f.swap);
+      x[k] = p.read_real(f.real_bytes);
       if (!std::isfinite(x[k]))
         throw Error(f.path + ": section Vertices, vertex " + std::to_string(first + i + 1) +
                     ": a coordinate is not a finite number");
     }
-    const std::int64_t ref = take_integer(p, f.integer_bytes, f.swap);
+    const std::int64_t ref = p.read_integer(f.integer_bytes);
     out.refs.push_back(detail::checked_ref(ref, [&](const std::string& m) {
       throw Error(f.path + ": section Vertices, vertex " + std::to_string(first + i + 1) + ": " + m);
     }));
@@ -224,25 +218,17 @@ inline Meshb_layout read_meshb_layout(const std::string& path) {
   Reader in(f);
   std::vector<char> b;
   in.read(0, 8, b, "the binary header (the endianness code and the version)");
-  const char* p = b.data();
-  const std::int32_t code = take<std::int32_t>(p, false);
-  if (code == 0x01000000)
-    f.swap = true;
-  else if (code != 1)
-    throw Error(path + ": byte 0: expected the endianness code 1 (binary Medit file), found " + std::to_string(code));
-  f.version = take<std::int32_t>(p, f.swap);
-  if (f.version < 1 || f.version > 4)
-    throw Error(path + ": byte 4: unsupported binary Medit version " + std::to_string(f.version) +
-                ": expected 1, 2, 3 or 4");
-  f.integer_bytes = f.version == 4 ? 8 : 4;
-  f.real_bytes = f.version == 1 ? 4 : 8;
-  f.position_bytes = f.version >= 3 ? 8 : 4;
+  {  // the Medit readers' header (the bytes from offset 0: its byte numbers are the file's)
+    detail::Binary_scanner h(path, b.data(), b.size());
+    const detail::Medit_binary_format m = detail::read_medit_binary_header(h);
+    f.swap = h.swapped(), f.version = m.version;
+    f.integer_bytes = m.integer_bytes, f.real_bytes = m.real_bytes, f.position_bytes = m.position_bytes;
+  }
   std::uint64_t at = 8;
   bool dimension = false;
   for (;;) {
     in.read(at, 4, b, "a keyword code or End at byte " + std::to_string(at));
-    p = b.data();
-    const int kw = take<std::int32_t>(p, f.swap);
+    const int kw = scanner(f, b).read<std::int32_t>();
     if (kw == medit_code::end) break;
     if (kw < 1 || kw > medit_code::largest_known)
       throw Error(path + ": byte " + std::to_string(at) + ": unknown keyword code " + std::to_string(kw) +
@@ -252,14 +238,12 @@ inline Meshb_layout read_meshb_layout(const std::string& path) {
                                  ? std::string(detail::medit_section_info(detail::medit_section_by_code(kw)).keyword)
                                  : "keyword " + std::to_string(kw);
     in.read(at + 4, std::uint64_t(f.position_bytes), b, "section " + name + " (keyword at byte " + std::to_string(at) + "): the next position");
-    p = b.data();
-    const std::int64_t next = take_integer(p, f.position_bytes, f.swap);
+    const std::int64_t next = scanner(f, b).read_integer(f.position_bytes);
     const std::uint64_t content = at + 4 + std::uint64_t(f.position_bytes);
     std::uint64_t end = 0;
     if (kw == medit_code::dimension) {
       in.read(content, 4, b, "section Dimension (keyword at byte " + std::to_string(at) + ")");
-      p = b.data();
-      const std::int32_t d = take<std::int32_t>(p, f.swap);
+      const std::int32_t d = scanner(f, b).read<std::int32_t>();
       if (d != 3) throw Error(path + ": Dimension " + std::to_string(d) + " is not supported: expected 3");
       dimension = true;
       end = content + 4;
@@ -267,10 +251,9 @@ inline Meshb_layout read_meshb_layout(const std::string& path) {
       if (!dimension) throw Error(path + ": byte " + std::to_string(at) + ": expected the Dimension keyword before " + name);
       if (f.find(kw)) throw Error(path + ": byte " + std::to_string(at) + ": a second " + name + " section");
       in.read(content, std::uint64_t(f.integer_bytes), b, "section " + name + " (keyword at byte " + std::to_string(at) + "): its count");
-      p = b.data();
       Meshb_section s;
       s.code = kw, s.name = name, s.record = at, s.entry_bytes = eb;
-      s.count = take_integer(p, f.integer_bytes, f.swap);
+      s.count = scanner(f, b).read_integer(f.integer_bytes);
       s.first = content + std::uint64_t(f.integer_bytes);
       if (s.count < 0) throw Error(path + ": section " + name + ": a negative count " + std::to_string(s.count));
       const std::uint64_t fit = f.size > s.first ? (f.size - s.first) / eb : 0;
@@ -372,9 +355,9 @@ inline Mesh_data read_meshb_surface(const Meshb_layout& f) {
     const Meshb_section* s = f.find(code);
     if (!s) return;
     in.read(s->first, std::uint64_t(s->count) * s->entry_bytes, bytes, entry_range(*s, 0, std::uint64_t(s->count)));
-    const char* p = bytes.data();
+    detail::Binary_scanner p = scanner(f, bytes);
     for (std::int64_t i = 0; i < s->count; ++i) {
-      const std::int64_t v = take_integer(p, f.integer_bytes, f.swap);
+      const std::int64_t v = p.read_integer(f.integer_bytes);
       if (v < 1 || std::uint64_t(v) > bound)
         throw Error(f.path + ": section " + s->name + ", entry " + std::to_string(i + 1) + ": index " +
                     std::to_string(v) + " is outside 1.." + std::to_string(bound) + " (" + target + ")");
