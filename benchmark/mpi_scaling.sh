@@ -5,9 +5,14 @@
 #   cube-cylinder   data/cube-cylinder.mesh, the UGAWG linear metric, CYCLES cycles
 #   x4              (--x4) the x4 step of parallel_scaling.sh: the cycle-6 cube,
 #                   the linear metric x 4 as a .sol, one adaptation
+#                   (--analytic: the analytic metric x 4, --ugawg linear
+#                   --metric-scale 4, which the rounds on the ranks need)
+#   cube-cylinder   (--cc-cycle1) its serial cycle-1 output as the input, one
+#                   cycle (the 952-tet input is too coarse for 4 parts)
 #
 #   [AR3=build/tools/ar3] [AR3_MPI=build/tools/ar3-mpi] benchmark/mpi_scaling.sh
-#       [--cycles N] [--parts K] [--ranks "1 2 4"] [--x4 | --x4-only] [--meshb] [--mpi-only] [--out DIR]
+#       [--cycles N] [--parts K] [--ranks "1 2 4"] [--x4 | --x4-only] [--analytic] [--cc-cycle1] [--meshb]
+#       [--mpi-only] [--out DIR]
 #
 #   --meshb     the input converted to .meshb first, so that the ranks read it
 #               by offset (parallel/mpi_input.h); the serial and threads runs
@@ -30,6 +35,8 @@ x4=0
 cc=1
 meshb=0
 mpi_only=0
+analytic=0
+cc_cycle1=0
 out=benchmark/results/mpi-scaling
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -40,8 +47,10 @@ while [[ $# -gt 0 ]]; do
     --x4-only) x4=1; cc=0; shift ;;
     --meshb) meshb=1; shift ;;
     --mpi-only) mpi_only=1; shift ;;
+    --analytic) analytic=1; shift ;;
+    --cc-cycle1) cc_cycle1=1; shift ;;
     --out) out=$2; shift 2 ;;
-    *) echo "usage: $0 [--cycles N] [--parts K] [--ranks \"1 2 4\"] [--x4 | --x4-only] [--meshb] [--mpi-only] [--out DIR]" >&2; exit 2 ;;
+    *) echo "usage: $0 [--cycles N] [--parts K] [--ranks \"1 2 4\"] [--x4 | --x4-only] [--analytic] [--cc-cycle1] [--meshb] [--mpi-only] [--out DIR]" >&2; exit 2 ;;
   esac
 done
 source benchmark/common.sh
@@ -93,10 +102,14 @@ mig = ""
 if "peak_memory_mb_per_rank_after" in r:
     ph = r["peak_memory_mb_per_rank_after"]
     mem += " (after the read " + " ".join(f"{x:.0f}" for x in ph["read"]) + ", after the cycles " + \
-        " ".join(f"{x:.0f}" for x in ph["adapt"]) + f'; read by offset: {r["read"]["by_offset"]})'
-if kind == "mpi":
-    mig = " | rounds: " + "; ".join(f'c{x["cycle"]}r{x["round"]} {x["parts"]}p {(x["bytes_out"] + x["bytes_back"]) / 1e6:.1f} MB '
-                                    f'send {x["pack_send_seconds"]:.2f} s wait {x["wait_receive_seconds"]:.2f} s' for x in r["rounds"])
+        " ".join(f"{x:.0f}" for x in ph["adapt"]) + f'; read by offset: {r["read"]["by_offset"]}'
+    for k in ("round1_on_ranks", "round2_band_on_rank0"):  # the rounds on the ranks (parallel/mpi_round*.h)
+        if k in ph: mem += f", after {k} " + " ".join(f"{x:.0f}" for x in ph[k])
+    mem += ")"
+if kind == "mpi":  # rounds on the ranks have no migration record (rank 0 sent no parts)
+    mig = " | rounds: " + "; ".join(f'c{x["cycle"]}r{x["round"]} {x["parts"]}p ' + (
+        f'{(x["bytes_out"] + x["bytes_back"]) / 1e6:.1f} MB send {x["pack_send_seconds"]:.2f} s wait {x["wait_receive_seconds"]:.2f} s'
+        if "bytes_out" in x else f'{x["adapted_tets"]} tets {x["seconds"]:.2f} s') for x in r["rounds"])
 print(f'{name}: {r["tets"]} tets {r["wall_seconds"]:7.2f} s, MB per rank [{mem}], unit {100 * r["unit_share"]:6.2f} % '
       f'qmin {r["quality_min"]:.3f} qmean {r["quality_mean"]:.3f} volume {r["volume"]!r} valid {valid} patches kept {r["patches_kept"]} ridge refs {len(rout)}{mig}')
 PY
@@ -135,10 +148,19 @@ bench() {
 }
 
 stats_args=(--ugawg linear)
-[[ $cc == 0 ]] || bench cube-cylinder data/cube-cylinder.mesh --ugawg linear --cycles "$cycles"
+if [[ $cc == 1 && $cc_cycle1 == 1 ]]; then
+  "$ar3" adapt data/cube-cylinder.mesh --ugawg linear --cycles 1 -o "$work/cc-cycle-1.mesh" --quiet --threads 1 --parts 1 >/dev/null
+  bench cube-cylinder-c1 "$work/cc-cycle-1.mesh" --ugawg linear --cycles 1
+elif [[ $cc == 1 ]]; then
+  bench cube-cylinder data/cube-cylinder.mesh --ugawg linear --cycles "$cycles"
+fi
 if [[ $x4 == 1 ]]; then
   "$ar3" adapt data/cube-linear-00.mesh --ugawg linear --cycles 6 -o "$work/cycle-6.mesh" --quiet --threads 1 --parts 1 >/dev/null
   python3 benchmark/ugawg_sol.py "$work/cycle-6.mesh" "$work/x4.sol" 4
   stats_args=(--ugawg linear --metric-scale 4)
-  bench x4 "$work/cycle-6.mesh" --metric "$work/x4.sol"
+  if [[ $analytic == 1 ]]; then
+    bench x4-analytic "$work/cycle-6.mesh" --ugawg linear --metric-scale 4
+  else
+    bench x4 "$work/cycle-6.mesh" --metric "$work/x4.sol"
+  fi
 fi

@@ -16,9 +16,10 @@
 //   Mpi_part_runner runner(MPI_COMM_WORLD, adapt_one);  // rank 0: adapt_partitioned(..., runner.runner())
 //   serve_parts(MPI_COMM_WORLD, adapt_one);             // ranks > 0: until rank 0 calls runner.stop()
 //
-// What this is not (yet): rank 0 holds the whole mesh (it merges every round;
-// a .meshb input is read by the ranks by offset, parallel/mpi_input.h, but
-// laid end to end on rank 0); the other ranks hold only their parts.
+// This is the path where rank 0 holds the whole mesh (it merges every
+// round); round 1 built on the ranks that hold its tets, and with one cycle
+// round 2 from the parts kept there, are parallel/mpi_round1.h and
+// parallel/mpi_round2.h (doc/parallel.md, "Round 1 and round 2 on the ranks").
 #ifndef ANISOTROPIC_REMESHING_3_PARALLEL_MPI_ADAPT_H
 #define ANISOTROPIC_REMESHING_3_PARALLEL_MPI_ADAPT_H
 

@@ -1,8 +1,9 @@
 // Anisotropic_remeshing_3 — the whole `ar3-mpi adapt` run on every rank:
-// read (a .meshb by the ranks by offset and laid end to end on rank 0, any
-// other format by rank 0: parallel/mpi_input.h; with --parts K >= 3 and an
-// analytic metric, the round-1 RCB found from the ranks' shares and checked
-// against rank 0's: parallel/mpi_partition.h), the input's boundary to every rank (the curved surface the
+// read (a .meshb by the ranks by offset, any other format by rank 0:
+// parallel/mpi_input.h; with --parts K >= 3 and an analytic metric, round 1
+// built on the ranks from their shares, parallel/mpi_round1.h, and with one
+// cycle round 2 too, parallel/mpi_round2.h; else the shares laid end to end
+// on rank 0), the input's boundary to every rank (the curved surface the
 // boundary vertices slide on), cycles of adapt_partitioned() with the parts
 // on the ranks (parallel/mpi_adapt.h), the exact validity check, and the
 // output (one gathered file written by rank 0, or one file per rank with the

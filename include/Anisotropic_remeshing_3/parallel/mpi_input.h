@@ -11,9 +11,9 @@
 // their ranks (read_input's `keep`): ar3-mpi finds the round-1 RCB from them
 // (parallel/mpi_partition.h).
 //
-// What this is not yet: rank 0 still assembles (and then holds) the whole
-// input, because the rounds after the read (the refined cut, the merges,
-// the bands) run on rank 0's whole mesh (doc/parallel.md, "Left to do").
+// With round 1 built on the ranks (parallel/mpi_round1.h) the shares are
+// kept and never assembled (read_input's `assemble` false); otherwise rank 0
+// assembles (and then holds) the whole input.
 #ifndef ANISOTROPIC_REMESHING_3_PARALLEL_MPI_INPUT_H
 #define ANISOTROPIC_REMESHING_3_PARALLEL_MPI_INPUT_H
 
