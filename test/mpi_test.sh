@@ -16,7 +16,7 @@
 #     the tets of the pieces add up to the gathered mesh's,
 #   - the input as .meshb, read by the ranks by offset: the shares laid end to
 #     end are the serial read's mesh (the byte comparison above),
-#   - round 1 built on the ranks (a finer cube as .meshb, 4 parts): no rank
+#   - round 1 built on the ranks (a finer cube, two subdomains, as .meshb, 4 parts): no rank
 #     holds the whole input (its parts' vertices below the input's), valid,
 #     volume 1 to 1e-12, the same mesh on 2 and 4 ranks, quality within the
 #     goals of the threads driver's with the same 4 parts; with one cycle
@@ -57,10 +57,10 @@ run() {  # run NAME EXPECTED(0|nonzero) COMMAND...
     fail "$name: exit status $status: $*"
   fi
 }
-# compare NAME REFERENCE [below]: stats of NAME.mesh beside REFERENCE.mesh (ar3 stats --json);
-# the unit share within 0.5 points (with `below`: not more than 0.5 points below).
+# compare NAME REFERENCE [below [INPUT]]: stats of NAME.mesh beside REFERENCE.mesh (ar3 stats --json);
+# the unit share within 0.5 points (with `below`: not more than 0.5 points below); the patches of INPUT.mesh (cube).
 compare() {
-  export AR3_UNIT_SIDES=${3:-both}
+  export AR3_UNIT_SIDES=${3:-both} AR3_INPUT=${4:-cube}
   [[ -f "$2.stats.json" ]] || run "stats-$2" 0 "$ar3" stats "$2.mesh" "${metric[@]}" --json "$2.stats.json"
   run "stats-$1" 0 "$ar3" stats "$1.mesh" "${metric[@]}" --json "$1.stats.json"
   python3 - "$1" "$2" <<'PY' || fail "$1 against $2"
@@ -81,7 +81,9 @@ print(f"{name}: {a['tetrahedra']} tets, unit {100*ua:.2f} %, min Q {qa:.3f}, vol
 ok = True
 if abs(a["volume"] - 1.0) > 1e-12: print("volume", a["volume"], "is not 1 to 1e-12"); ok = False
 if a["inverted_tetrahedra"] != 0: print("inverted tets"); ok = False
-if patches(name) != patches("cube"): print("patches", sorted(patches(name)), "against", sorted(patches("cube"))); ok = False
+import os
+given = os.environ["AR3_INPUT"]
+if patches(name) != patches(given): print("patches", sorted(patches(name)), "against", sorted(patches(given))); ok = False
 import os
 if ua < ub - 0.005 or (os.environ["AR3_UNIT_SIDES"] == "both" and ua > ub + 0.005):
     print("unit share differs by more than 0.5 points"); ok = False
@@ -132,8 +134,29 @@ PY
 
 # Round 1 built on the ranks: a finer cube (one serial cycle) as .meshb, 4
 # parts on 4 and on 2 ranks, against the threads driver's 4 parts (which
-# refine the cut first: not the same mesh) and the serial engine.
+# refine the cut first: not the same mesh) and the serial engine. Two
+# subdomains (x < 0.5 by tet centroid) with their interface as triangles of
+# ref 7: real patch faces on and across the cuts.
 run c1 0 "$ar3" adapt cube.mesh "${metric[@]}" --cycles 1 --parts 1 -o c1.mesh
+python3 - <<'PY' || fail "two subdomains in c1.mesh"
+w = open("c1.mesh").read().split()
+def section(name, width):
+    i = w.index(name); n = int(w[i + 1])
+    return [w[i + 2 + width * k: i + 2 + width * (k + 1)] for k in range(n)]
+V, T, F = section("Vertices", 4), section("Tetrahedra", 5), section("Triangles", 4)
+x = [float(v[0]) for v in V]
+sides = {}
+for t in T:
+    t[4] = "1" if sum(x[int(v) - 1] for v in t[:4]) < 2.0 else "2"
+    for skip in range(4):
+        sides.setdefault(tuple(sorted(int(v) for k, v in enumerate(t[:4]) if k != skip)), set()).add(t[4])
+inside = [f for f, s in sides.items() if len(s) == 2]
+assert len(inside) > 100, len(inside)
+out = ["MeshVersionFormatted 2", "Dimension 3", "Vertices", str(len(V))] + [" ".join(v) for v in V]
+out += ["Tetrahedra", str(len(T))] + [" ".join(t) for t in T]
+out += ["Triangles", str(len(F) + len(inside))] + [" ".join(f) for f in F] + ["%d %d %d 7" % f for f in inside] + ["End"]
+open("c1.mesh", "w").write("\n".join(out) + "\n")
+PY
 run c1-meshb 0 "$ar3" convert c1.mesh c1.meshb
 run c1-threads4 0 "$ar3" adapt c1.mesh "${metric[@]}" --cycles 1 --parts 4 --threads 1 -o c1threads4.mesh
 run d4 0 "$mpiexec" -np 4 --oversubscribe "$mpi" adapt c1.meshb "${metric[@]}" --cycles 1 --parts 4 -o d4.mesh --json d4.json
@@ -141,8 +164,12 @@ run d2 0 "$mpiexec" -np 2 "$mpi" adapt c1.meshb "${metric[@]}" --cycles 1 --part
 run d2c2 0 "$mpiexec" -np 2 "$mpi" adapt c1.meshb "${metric[@]}" --cycles 2 --parts 4 -o d2c2.mesh --json d2c2.json
 run check-d4 0 "$ar3" check d4.mesh
 run check-d2c2 0 "$ar3" check d2c2.mesh
-compare d2c2 serial below
-compare d4 c1threads4 below
+for m in d4 d2c2; do  # the interface between the subdomains kept
+  grep -q " [1-9][0-9]* interface faces" "check-$m.log" || { cat "check-$m.log"; fail "$m: no interface faces"; }
+done
+run c1-threads4c2 0 "$ar3" adapt c1.mesh "${metric[@]}" --cycles 2 --parts 4 --threads 1 -o c1threads4c2.mesh
+compare d2c2 c1threads4c2 below c1
+compare d4 c1threads4 below c1
 cmp -s d2.mesh d4.mesh || fail "round 1 on the ranks: -np 2 and -np 4 (4 parts) gave different meshes"
 python3 - <<'PY' || fail "d4.json, d2.json"
 import json
