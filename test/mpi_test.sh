@@ -12,8 +12,12 @@
 #     4-rank mesh (--per-rank pieces against it): the parts do not depend on P,
 #   - unit share within 0.5 points and min quality within 0.05 of the serial
 #     engine (ar3 adapt --parts 1),
-#   - --per-rank: one file per rank, the global numbers cover every vertex once
-#     the tets of the pieces add up to the gathered mesh's,
+#   - --per-rank: one file per rank; together the pieces are the gathered
+#     mesh (the same tets and boundary triangles by global vertex number, the
+#     vertices at the gathered file's positions, every number once, every
+#     interface face in two pieces): after rank 0's rounds (3 cycles, 2 ranks,
+#     against the 4-rank mesh) and without a gather (one cycle, rounds on the
+#     ranks, 2 ranks, against the gathered 4-rank mesh: not P's),
 #   - the input as .meshb, read by the ranks by offset: the shares laid end to
 #     end are the serial read's mesh (the byte comparison above),
 #   - round 1 built on the ranks (a finer cube, two subdomains, as .meshb, 4 parts): no rank
@@ -160,7 +164,10 @@ PY
 run c1-meshb 0 "$ar3" convert c1.mesh c1.meshb
 run c1-threads4 0 "$ar3" adapt c1.mesh "${metric[@]}" --cycles 1 --parts 4 --threads 1 -o c1threads4.mesh
 run d4 0 "$mpiexec" -np 4 --oversubscribe "$mpi" adapt c1.meshb "${metric[@]}" --cycles 1 --parts 4 -o d4.mesh --json d4.json
-run d2 0 "$mpiexec" -np 2 "$mpi" adapt c1.meshb "${metric[@]}" --cycles 1 --parts 4 -o d2.mesh --json d2.json
+# --per-rank on 2 ranks: each rank writes its piece, no gather (checked below
+# against d4.mesh: the pieces together are the 4-rank mesh).
+run d2 0 "$mpiexec" -np 2 "$mpi" adapt c1.meshb "${metric[@]}" --cycles 1 --parts 4 -o d2.mesh --per-rank --json d2.json
+[[ ! -e d2.mesh ]] || fail "--per-rank wrote the gathered file too"
 run d2c2 0 "$mpiexec" -np 2 "$mpi" adapt c1.meshb "${metric[@]}" --cycles 2 --parts 4 -o d2c2.mesh --json d2c2.json
 run check-d4 0 "$ar3" check d4.mesh
 run check-d2c2 0 "$ar3" check d2c2.mesh
@@ -170,7 +177,6 @@ done
 run c1-threads4c2 0 "$ar3" adapt c1.mesh "${metric[@]}" --cycles 2 --parts 4 --threads 1 -o c1threads4c2.mesh
 compare d2c2 c1threads4c2 below c1
 compare d4 c1threads4 below c1
-cmp -s d2.mesh d4.mesh || fail "round 1 on the ranks: -np 2 and -np 4 (4 parts) gave different meshes"
 python3 - <<'PY' || fail "d4.json, d2.json"
 import json
 w = open("c1.mesh").read().split()
@@ -190,6 +196,8 @@ for name, P in (("d4.json", 4), ("d2.json", 2)):
     d2 = json.load(open(name))["distributed_round2"]
     assert d2 is not None and len(d2["band_tets_per_rank"]) == P and sum(d2["band_tets_per_rank"]) > 0, d2
     assert r[1]["round"] == 2 and r[1]["parts"] == 1 and r[1]["adapted_tets"] >= sum(d2["band_tets_per_rank"]), r[1]
+assert json.load(open("d2.json"))["distributed_round2"]["per_rank_without_gather"] is True
+assert json.load(open("d4.json"))["distributed_round2"]["per_rank_without_gather"] is False
 d = json.load(open("d2c2.json"))
 assert d["distributed_round1"] is not None and d["distributed_round2"] is None, d
 PY
@@ -198,29 +206,49 @@ PY
 # mpi4: the pieces must be the -np 4 run's mesh (the parts do not depend on P).
 run per-rank 0 "$mpiexec" -np 2 "$mpi" adapt cube.mesh "${metric[@]}" --cycles $cycles --parts 4 -o pr.mesh --per-rank --quiet
 [[ ! -e pr.mesh ]] || fail "--per-rank wrote the gathered file too"
-python3 - <<'PY' || fail "--per-rank pieces"
+# pieces GATHERED STEM P: the files STEM.<r>.mesh and .gid together are the mesh GATHERED.
+pieces() {
+  python3 - "$@" <<'PY' || fail "--per-rank pieces $2 against $1"
+import sys
 def read(path):
     w = open(path).read().split()
     def section(name, width):
         if name not in w: return []
         i = w.index(name); n = int(w[i + 1])
         return [w[i + 2 + width * k: i + 2 + width * (k + 1)] for k in range(n)]
-    return section("Vertices", 4), section("Tetrahedra", 5)
-gv, gt = read("mpi4.mesh")
-seen, tets = set(), 0
-for r in range(2):
-    v, t = read(f"pr.{r}.mesh")
-    lines = open(f"pr.{r}.gid").read().split("\n")
-    assert lines[0] == "ar3-mpi global vertex numbers 1" and lines[1] == f"rank {r} of 2", lines[:2]
+    return section("Vertices", 4), section("Tetrahedra", 5), section("Triangles", 4)
+gathered, stem, P = sys.argv[1], sys.argv[2], int(sys.argv[3])
+gv, gt, gf = read(gathered)
+interface = "2147483646"
+seen, tets, faces, shared, real = set(), [], [], {}, {}
+for r in range(P):
+    v, t, f = read(f"{stem}.{r}.mesh")
+    lines = open(f"{stem}.{r}.gid").read().split("\n")
+    assert lines[0] == "ar3-mpi global vertex numbers 1" and lines[1] == f"rank {r} of {P}", lines[:2]
     assert lines[2] == f"global_vertices {len(gv)}" and lines[3] == f"vertices {len(v)}", lines[2:4]
     ids = [int(x) for x in lines[4:4 + len(v)]]
+    assert len(set(ids)) == len(ids), "a number twice in one piece"
     for local, g in enumerate(ids):
         assert 1 <= g <= len(gv) and v[local][:3] == gv[g - 1][:3], (r, local, g)
-    seen |= set(ids); tets += len(t)
+    seen |= set(ids)
+    tets += [tuple(ids[int(x) - 1] for x in e[:4]) + (e[4],) for e in t]
+    for e in f:
+        key = tuple(sorted(ids[int(x) - 1] for x in e[:3]))
+        if e[3] == interface: shared.setdefault(key, []).append(r)
+        else: faces.append(key + (e[3],)); real.setdefault(key, set()).add(r)
 assert seen == set(range(1, len(gv) + 1)), "the global numbers do not cover the gathered mesh"
-assert tets == len(gt), (tets, len(gt))
-print("per-rank:", tets, "tets,", len(gv), "vertices in 2 pieces")
+assert sorted(tets) == sorted(tuple(int(x) for x in e[:4]) + (e[4],) for e in gt), "the pieces' tets are not the gathered mesh's"
+assert sorted(faces) == sorted(tuple(sorted(int(x) for x in e[:3])) + (e[3],) for e in gf), "boundary triangles differ"
+# A face between two pieces is an interface triangle in both, or a real
+# triangle (kept once, as in the gathered file) in one and an interface one in the other.
+bad = [k for k, s in shared.items() if not (len(s) == 2 and s[0] != s[1] or len(s) == 1 and real.get(k, {s[0]}) - {s[0]})]
+assert not bad, "an interface face not in two pieces"
+assert P == 1 or shared, "no interface faces"
+print(f"{stem}: {len(tets)} tets, {len(gv)} vertices, {len(shared)} interface faces in {P} pieces: the gathered mesh")
 PY
+}
+pieces mpi4.mesh pr 2
+pieces d4.mesh d2 2  # the rounds on the ranks, no gather: the -np 4 gathered mesh (not P's)
 
 # Errors: a rank failing ends the whole run, with its message, and no output
 # (rank 1 fails on its first part: in the round 1 built on the ranks).

@@ -163,9 +163,11 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
   std::optional<First_round_done> first;
   Distributed_round1_report round1;
   Migration_report round1_traffic;
-  // One cycle, one gathered file: round 2 on the ranks too, the output
-  // streamed to rank 0 (parallel/mpi_round2.h); else rank 0 merges round 1.
-  const bool on_ranks = distributed && o.cycles == 1 && !o.per_rank;
+  // One cycle: round 2 on the ranks too, the output streamed to rank 0 or
+  // (--per-rank) written by each rank without a gather
+  // (parallel/mpi_round2.h); else rank 0 merges round 1.
+  const bool on_ranks = distributed && o.cycles == 1;
+  const bool no_gather = on_ranks && o.per_rank;
   std::optional<Gathered_output> gathered;
   Distributed_round2_report round2;
   if (distributed) {
@@ -174,7 +176,7 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
     const std::uint64_t v = std::uint64_t(share.layout.count(io::medit_code::vertices));
     share = Meshb_share();
     if (on_ranks)
-      gathered = round2_on_ranks(comm, std::move(r1), given_surface, v, Partition_parameters{}.band_layers, adapt_one, round2);
+      gathered = round2_on_ranks(comm, std::move(r1), given_surface, v, Partition_parameters{}.band_layers, adapt_one, round2, o.per_rank);
     else
       first = merge_round1_on_rank0(comm, std::move(r1), given_surface, mesh, round1, round1_traffic);
   }
@@ -198,7 +200,7 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
     reports.push_back(std::move(r));
     first_migration.push_back(0);
     adapt_seconds = parallel_detail::seconds_since(start) - read_seconds;
-    metrics = std::move(gathered->metrics);
+    if (!no_gather) metrics = std::move(gathered->metrics);
   }
   if (rank == 0 && !on_ranks) {
     if (!mesh) mesh.emplace(*input);
@@ -247,7 +249,24 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
   const auto tw = std::chrono::steady_clock::now();
   Mesh_statistics stats;
   std::size_t global_vertices = 0;
-  if (rank == 0) {
+  if (no_gather) {  // each rank checks and writes its piece; the figures summed
+    const Rank_piece& mine = gathered->piece;
+    // Not checked by throw_if_invalid: a piece's boundary (its interface
+    // faces with it) need not be a manifold (two fans at a vertex, measured).
+    const Mesh_statistics s = compute_statistics(mine.mesh, gathered->metrics);
+    // tets, volume, quality sum, unit edges, edges (an edge on an interface counted on each side), then the minimum
+    std::array<double, 5> sum{double(s.tets), s.volume, s.quality_mean * double(s.tets), double(s.edges_unit), double(s.edges)};
+    double qmin = s.tets ? s.quality_min : 1.0;
+    MPI_Allreduce(MPI_IN_PLACE, sum.data(), 5, MPI_DOUBLE, MPI_SUM, comm);
+    MPI_Allreduce(MPI_IN_PLACE, &qmin, 1, MPI_DOUBLE, MPI_MIN, comm);
+    stats.tets = std::size_t(sum[0]), stats.volume = sum[1], stats.quality_mean = sum[0] > 0 ? sum[2] / sum[0] : 0.0;
+    stats.unit_share = sum[4] > 0 ? sum[3] / sum[4] : 0.0, stats.quality_min = qmin;
+    stats.vertices = std::size_t(gathered->global_vertices);
+    io::write_mesh(piece_path(o.output, rank, ""), mine.mesh);
+    write_text_file(piece_path(o.output, rank, ".gid"), global_numbers_text(mine, rank, ranks, gathered->global_vertices));
+    gathered.reset();
+  }
+  if (rank == 0 && !no_gather) {
     const Mesh_data result = on_ranks ? std::move(gathered->mesh) : mesh->to_mesh_data();
     gathered.reset();
     throw_if_invalid(result, "adapted mesh (an internal error: please report it; nothing was written)");
@@ -255,7 +274,7 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
     global_vertices = result.points.size();
     if (!o.per_rank) io::write_mesh(o.output, result);
   }
-  if (o.per_rank) {
+  if (o.per_rank && !no_gather) {
     Rank_piece mine;
     if (rank == 0) {
       std::vector<Rank_piece> pieces = rank_pieces(*mesh, metrics, ranks);
@@ -341,7 +360,7 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
     else
       j["distributed_round1"] = nullptr;
     if (on_ranks)
-      j["distributed_round2"] = {{"band_tets_per_rank", round2.band_tets_per_rank},
+      j["distributed_round2"] = {{"per_rank_without_gather", no_gather},{"band_tets_per_rank", round2.band_tets_per_rank},
                                  {"rest_tets_per_rank", round2.rest_tets_per_rank},
                                  {"band_seconds", round2.band_seconds},
                                  {"gather_seconds", round2.gather_seconds}};

@@ -42,10 +42,14 @@ struct Distributed_round2_report {
   double band_seconds = 0.0, gather_seconds = 0.0;
 };
 
-/// The gathered output on rank 0: the mesh and its vertex metrics.
+/// The gathered output on rank 0: the mesh and its vertex metrics; or, with
+/// `per_rank`, each rank's own piece (no gather: "--per-rank" in
+/// doc/parallel.md), its vertex metrics and the global vertex count.
 struct Gathered_output {
   Mesh_data mesh;
   std::vector<Metric_3> metrics;
+  Rank_piece piece;                   ///< per_rank: this rank's piece (global numbers 1-based)
+  std::uint64_t global_vertices = 0;  ///< per_rank: vertices of the whole mesh
 };
 
 namespace mpi_round2_detail {
@@ -135,6 +139,179 @@ Piece piece_of(const Tet_mesh_3& m, const Mesh_part& part, const std::vector<std
   return p;
 }
 
+/// The rest `p` of part k renumbered from part numbers to output numbers
+/// (offset + its entry: p.gid is increasing).
+inline void renumber_rest(Piece& p, std::uint64_t offset) {
+  const std::vector<std::uint64_t> g = p.gid;
+  auto to = [&](std::uint64_t x) { return offset + std::uint64_t(std::lower_bound(g.begin(), g.end(), x) - g.begin()); };
+  for (std::size_t i = 0; i < p.gid.size(); ++i) p.gid[i] = offset + i;
+  for (auto& t : p.tets)
+    for (auto& v : t) v = to(v);
+  for (auto& t : p.triangles)
+    for (auto& v : t) v = to(v);
+  for (auto& e : p.features)
+    for (auto& v : e) v = to(v);
+}
+
+/// --per-rank without a gather: rank 0 numbers the adapted band's vertices
+/// (frozen: their rest's number; new: after the rests, in order), gives each
+/// band tet the part of the frozen faces it reaches first (a breadth-first
+/// walk through faces from the tets on the band's frozen faces, in tet
+/// order: a rule of the band alone, so not of P; a tet reaching none: part
+/// 0) and sends each rank the band tets of its parts, with the faces to
+/// other ranks as part_interface_patch triangles (also the rests' faces to
+/// band tets on other ranks). Each rank lays its rests and its band tets end
+/// to end by output number.
+inline void per_rank_output(MPI_Comm comm, Round1_parts& r1, std::vector<Piece>& rests, const std::vector<std::uint64_t>& offset,
+                            std::uint64_t rest_total, const std::vector<std::uint64_t>& base, std::optional<Mesh_part>& band_part,
+                            const std::vector<std::pair<std::array<double, 3>, std::uint64_t>>& frozen,
+                            const std::unordered_map<std::uint64_t, std::uint64_t>& final_of, Gathered_output& out) {
+  const int rank = rank_of(comm), ranks = size_of(comm);
+  for (std::size_t q = 0; q < rests.size(); ++q) renumber_rest(rests[q], offset[std::size_t(r1.k[q])]);
+  for (Mesh_part& b : r1.built) b = Mesh_part();
+  Piece mine;                // the band tets of this rank's parts
+  Piece extra;               // interface triangles of the rests (to band tets of other ranks)
+  std::uint64_t global = 0;
+  if (rank == 0) {
+    const Tet_mesh_3& m = band_part->mesh;
+    const std::size_t nv = m.vertex_capacity(), nt = m.tet_capacity();
+    std::vector<std::uint64_t> fin(nv, ~std::uint64_t(0));
+    std::vector<int> frozen_part(nv, -1);
+    std::uint64_t next = rest_total;
+    for (Index v = 0; v < nv; ++v) {
+      if (!m.is_vertex_alive(v)) continue;
+      const auto key = partition_detail::key_of(m.point(v));
+      const auto it = std::lower_bound(frozen.begin(), frozen.end(), key,
+                                       [](const auto& f, const std::array<double, 3>& k) { return f.first < k; });
+      if (it != frozen.end() && it->first == key) {
+        const auto f = final_of.find(it->second);
+        if (f == final_of.end()) throw Error("ar3-mpi: --per-rank: a frozen vertex of the band is in no rest (an internal error)");
+        fin[v] = f->second;
+        frozen_part[v] = int(std::upper_bound(base.begin(), base.end(), it->second) - base.begin()) - 1;
+      } else {
+        fin[v] = next++;
+      }
+    }
+    global = next;
+    auto face_part = [&](Index t, int i) {
+      for (int j : tet_face_vertices[std::size_t(i)])
+        if (frozen_part[m.tet_vertices(t)[std::size_t(j)]] >= 0) return frozen_part[m.tet_vertices(t)[std::size_t(j)]];
+      return 0;
+    };
+    std::vector<int> owner(nt, -1);
+    std::vector<Index> front;
+    for (Index t = 0; t < nt; ++t) {
+      if (!m.is_tet_alive(t)) continue;
+      for (int i = 0; i < 4; ++i)
+        if (m.face_patch(t, i) == part_interface_patch) {
+          const int k = face_part(t, i);
+          if (owner[t] < 0 || k < owner[t]) owner[t] = k;
+        }
+      if (owner[t] >= 0) front.push_back(t);
+    }
+    for (std::size_t h = 0; h < front.size(); ++h)
+      for (int i = 0; i < 4; ++i) {
+        const Index n = m.neighbor(front[h], i);
+        if (n != invalid_index && owner[n] < 0) owner[n] = owner[front[h]], front.push_back(n);
+      }
+    for (Index t = 0; t < nt; ++t)
+      if (m.is_tet_alive(t) && owner[t] < 0) owner[t] = 0;
+    std::vector<Piece> extras{std::size_t(ranks)};  // the rests' faces to band tets of another rank
+    for (Index t = 0; t < nt; ++t)
+      for (int i = 0; m.is_tet_alive(t) && i < 4; ++i) {
+        if (m.face_patch(t, i) != part_interface_patch) continue;
+        const int other = face_part(t, i) % ranks;
+        if (other == owner[t] % ranks) continue;
+        const auto& tv = m.tet_vertices(t);
+        const auto& f = tet_face_vertices[std::size_t(i)];
+        extras[std::size_t(other)].triangles.push_back({fin[tv[f[0]]], fin[tv[f[1]]], fin[tv[f[2]]]});
+        extras[std::size_t(other)].triangle_refs.push_back(part_interface_patch);
+      }
+    for (int r = ranks - 1; r >= 0; --r) {
+      Piece p;
+      std::vector<std::uint8_t> used(nv, 0);
+      for (Index t = 0; t < nt; ++t) {
+        if (!m.is_tet_alive(t) || owner[t] % ranks != r) continue;
+        const auto& tv = m.tet_vertices(t);
+        p.tets.push_back({fin[tv[0]], fin[tv[1]], fin[tv[2]], fin[tv[3]]}), p.tet_refs.push_back(m.subdomain(t));
+        for (Index v : tv) used[v] = 1;
+        for (int i = 0; i < 4; ++i) {
+          const auto& f = tet_face_vertices[std::size_t(i)];
+          const std::array<std::uint64_t, 3> g{fin[tv[f[0]]], fin[tv[f[1]]], fin[tv[f[2]]]};
+          const int patch = m.face_patch(t, i);
+          const Index n = m.neighbor(t, i);
+          if (patch == part_interface_patch) {  // a rest's face
+            const int other = face_part(t, i) % ranks;
+            if (other != r) p.triangles.push_back(g), p.triangle_refs.push_back(part_interface_patch);
+          } else if (n != invalid_index && owner[n] % ranks != r) {  // a face to another rank: a real patch kept once
+            const bool real = patch != no_patch && t < n;
+            p.triangles.push_back(g), p.triangle_refs.push_back(real ? patch : part_interface_patch);
+          } else if (patch != no_patch && (n == invalid_index || t < n)) {
+            p.triangles.push_back(g), p.triangle_refs.push_back(patch);
+          }
+        }
+      }
+      for (Index v = 0; v < nv; ++v)
+        if (used[v]) {
+          const Vector_3& x = m.point(v);
+          p.gid.push_back(fin[v]), p.x.push_back({x[0], x[1], x[2]}), p.ref.push_back(m.vertex_ref(v));
+          p.cls.push_back(std::uint8_t(m.vertex_class(v)));
+          p.metric.push_back(to9(v < band_part->metrics.size() ? band_part->metrics[v] : Metric_3()));
+        }
+      for (const auto& [key, ref] : m.feature_edges()) {
+        const Index a = Index(key >> 32), b = Index(key & 0xffffffffu);
+        if (used[a] && used[b] && !(frozen_part[a] >= 0 && frozen_part[b] >= 0))  // frozen: the rests have the true ones
+          p.features.push_back({fin[a], fin[b]}), p.feature_refs.push_back(ref);
+      }
+      if (r == 0) {
+        mine = std::move(p), extra = std::move(extras[0]);
+      } else {
+        Byte_writer w;
+        p.put(w), extras[std::size_t(r)].put(w), w.put(global);
+        extras[std::size_t(r)] = Piece();
+        send_bytes(w.bytes(), r, mpi_detail::tag_results, comm);
+      }
+    }
+    band_part.reset();
+  } else {
+    const std::vector<char> bytes = receive_bytes(0, mpi_detail::tag_results, comm);
+    Byte_reader in(bytes);
+    mine.get(in), extra.get(in), global = in.get<std::uint64_t>();
+  }
+  // This rank's file: its rests in part order, then its band tets.
+  rests.push_back(std::move(mine));
+  rests.push_back(std::move(extra));
+  Mesh_data& o = out.piece.mesh;
+  std::unordered_map<std::uint64_t, Index> at;
+  std::map<std::uint64_t, int> features;
+  std::vector<Vertex_class> cls;
+  for (const Piece& p : rests)
+    for (std::size_t i = 0; i < p.gid.size(); ++i)
+      if (at.emplace(p.gid[i], Index(o.points.size())).second) {
+        o.points.push_back(p.x[i]), o.point_refs.push_back(p.ref[i]), cls.push_back(Vertex_class(p.cls[i]));
+        out.metrics.push_back(from9(p.metric[i])), out.piece.global_vertex.push_back(p.gid[i] + 1);
+      }
+  for (Piece& p : rests) {
+    for (std::size_t i = 0; i < p.tets.size(); ++i)
+      o.tetrahedra.push_back({at.at(p.tets[i][0]), at.at(p.tets[i][1]), at.at(p.tets[i][2]), at.at(p.tets[i][3])}),
+          o.tetrahedron_refs.push_back(p.tet_refs[i]);
+    for (std::size_t i = 0; i < p.triangles.size(); ++i)
+      o.triangles.push_back({at.at(p.triangles[i][0]), at.at(p.triangles[i][1]), at.at(p.triangles[i][2])}),
+          o.triangle_refs.push_back(p.triangle_refs[i]);
+    for (std::size_t i = 0; i < p.features.size(); ++i)
+      features.emplace(edge_key(at.at(p.features[i][0]), at.at(p.features[i][1])), p.feature_refs[i]);
+    p = Piece();
+  }
+  for (const auto& [key, ref] : features) {
+    o.ridges.push_back(Index(o.edges.size()));
+    o.edges.push_back({Index(key >> 32), Index(key & 0xffffffffu)});
+    o.edge_refs.push_back(ref);
+  }
+  for (Index v = 0; v < cls.size(); ++v)
+    if (cls[v] == Vertex_class::corner) o.corners.push_back(v);
+  out.global_vertices = global;
+}
+
 }  // namespace mpi_round2_detail
 
 /// Round 2 on the ranks and the gathered output (file comment), after
@@ -142,7 +319,7 @@ Piece piece_of(const Tet_mesh_3& m, const Mesh_part& part, const std::vector<std
 /// Collective. Rank 0 gets the output; the others an empty one.
 inline Gathered_output round2_on_ranks(MPI_Comm comm, Round1_parts&& r1, const Input_surface& surface,
                                        std::uint64_t input_vertices, int layers, const Part_adapter& adapt,
-                                       Distributed_round2_report& rep) {
+                                       Distributed_round2_report& rep, bool per_rank = false) {
   using namespace mpi_round2_detail;
   const int rank = rank_of(comm), ranks = size_of(comm);
   const auto t0 = std::chrono::steady_clock::now();
@@ -240,24 +417,59 @@ inline Gathered_output round2_on_ranks(MPI_Comm comm, Round1_parts&& r1, const I
       p.triangles.push_back({f[0], f[1], f[2]}), p.triangle_refs.push_back(patch);
     return p;
   };
+  auto rest_piece = [&](std::size_t q) {
+    return piece_of(r1.built[q].mesh, r1.built[q], gid[q], band[q], 0, no_patch, [](std::uint64_t, std::uint64_t) { return true; });
+  };
+  // --per-rank: the rests stay here, numbered as the gathered file numbers
+  // them (part after part, vertices in order: the rests of two parts share
+  // no vertex, as a round-1 cut vertex is in the band), then the band's new
+  // vertices; `finals` gives rank 0 the numbers of the band's frozen vertices.
+  std::vector<Piece> rests;
+  std::vector<std::uint64_t> offset(K, 0);
+  std::uint64_t rest_total = 0;
+  if (per_rank) {
+    std::vector<std::uint64_t> count(K, 0);
+    for (std::size_t q = 0; q < r1.built.size(); ++q)
+      rests.push_back(rest_piece(q)), count[std::size_t(r1.k[q])] = rests.back().gid.size();
+    MPI_Allreduce(MPI_IN_PLACE, count.data(), int(K), MPI_UINT64_T, MPI_SUM, comm);
+    for (std::size_t k = 0; k < K; ++k) offset[k] = rest_total, rest_total += count[k];
+  }
+  auto finals = [&](std::size_t q, const Piece& p) {
+    std::vector<std::uint64_t> f(p.gid.size(), ~std::uint64_t(0));
+    const std::vector<std::uint64_t>& g = rests[q].gid;  // increasing
+    for (std::size_t i = 0; i < p.gid.size(); ++i) {
+      const auto it = std::lower_bound(g.begin(), g.end(), p.gid[i]);
+      if (it != g.end() && *it == p.gid[i]) f[i] = offset[std::size_t(r1.k[q])] + std::uint64_t(it - g.begin());
+    }
+    return f;
+  };
   const auto tb = std::chrono::steady_clock::now();
   for (std::size_t q = 0; q < r1.built.size() && rank != 0; ++q) {
     Byte_writer w;
-    band_piece(q).put(w);
+    const Piece p = band_piece(q);
+    p.put(w);
+    if (per_rank) w.put_vector(finals(q, p));
     send_bytes(w.bytes(), 0, mpi_detail::tag_results, comm);
   }
+  std::unordered_map<std::uint64_t, std::uint64_t> final_of;  // rank 0, per_rank: a frozen vertex's number
   std::optional<Mesh_part> band_part;
   std::vector<std::pair<std::array<double, 3>, std::uint64_t>> frozen;  // round 2's cut: position, number
   if (rank == 0) {
     std::vector<Piece> pieces(K);
     for (std::size_t k = 0; k < K; ++k) {
+      std::vector<std::uint64_t> f;
       if (int(k) % ranks == 0) {
-        pieces[k] = band_piece(std::size_t(std::find(r1.k.begin(), r1.k.end(), int(k)) - r1.k.begin()));
+        const std::size_t q = std::size_t(std::find(r1.k.begin(), r1.k.end(), int(k)) - r1.k.begin());
+        pieces[k] = band_piece(q);
+        if (per_rank) f = finals(q, pieces[k]);
       } else {
         const std::vector<char> bytes = receive_bytes(int(k) % ranks, mpi_detail::tag_results, comm);
         Byte_reader in(bytes);
         pieces[k].get(in);
+        if (per_rank) f = in.get_vector<std::uint64_t>();
       }
+      for (std::size_t i = 0; i < f.size(); ++i)
+        if (f[i] != ~std::uint64_t(0)) final_of[pieces[k].gid[i]] = f[i];
     }
     // One mesh by vertex number: vertices by increasing number.
     std::vector<std::pair<std::uint64_t, std::pair<std::size_t, std::size_t>>> vs;  // number, (piece, entry)
@@ -335,10 +547,13 @@ inline Gathered_output round2_on_ranks(MPI_Comm comm, Round1_parts&& r1, const I
 
   // The output: the rests streamed to rank 0 in part order, then the band.
   const auto tg = std::chrono::steady_clock::now();
-  auto rest_piece = [&](std::size_t q) {
-    return piece_of(r1.built[q].mesh, r1.built[q], gid[q], band[q], 0, no_patch, [](std::uint64_t, std::uint64_t) { return true; });
-  };
   Gathered_output out;
+  if (per_rank) {
+    mpi_round2_detail::per_rank_output(comm, r1, rests, offset, rest_total, base, band_part, frozen, final_of, out);
+    rep.gather_seconds = parallel_detail::seconds_since(tg);
+    rep.round2.seconds = parallel_detail::seconds_since(t0);
+    return out;
+  }
   if (rank != 0) {
     for (std::size_t q = 0; q < r1.built.size(); ++q) {
       Byte_writer w;
