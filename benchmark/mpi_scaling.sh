@@ -18,6 +18,10 @@
 #               by offset (parallel/mpi_input.h); the serial and threads runs
 #               read the same .meshb
 #   --mpi-only  no serial or threads run (nor the byte comparison with them)
+#   --per-rank  the ar3-mpi runs write one file per rank (no gather on the
+#               rounds-on-the-ranks path); their figures are ar3-mpi's own
+#               (its JSON: summed over the pieces), not ar3 stats/check of a
+#               gathered file (mpi_test checks that the pieces are that mesh)
 #
 # Each run: wall time (the program's own), peak memory per rank (getrusage in
 # ar3-mpi; also after the read and after the cycles), its rounds with the
@@ -34,6 +38,7 @@ ranks_list="1 2 4"
 x4=0
 cc=1
 meshb=0
+per_rank=0
 mpi_only=0
 analytic=0
 cc_cycle1=0
@@ -47,10 +52,11 @@ while [[ $# -gt 0 ]]; do
     --x4-only) x4=1; cc=0; shift ;;
     --meshb) meshb=1; shift ;;
     --mpi-only) mpi_only=1; shift ;;
+    --per-rank) per_rank=1; mpi_only=1; shift ;;
     --analytic) analytic=1; shift ;;
     --cc-cycle1) cc_cycle1=1; shift ;;
     --out) out=$2; shift 2 ;;
-    *) echo "usage: $0 [--cycles N] [--parts K] [--ranks \"1 2 4\"] [--x4 | --x4-only] [--analytic] [--cc-cycle1] [--meshb] [--mpi-only] [--out DIR]" >&2; exit 2 ;;
+    *) echo "usage: $0 [--cycles N] [--parts K] [--ranks \"1 2 4\"] [--x4 | --x4-only] [--analytic] [--cc-cycle1] [--meshb] [--mpi-only] [--per-rank] [--out DIR]" >&2; exit 2 ;;
   esac
 done
 source benchmark/common.sh
@@ -65,6 +71,24 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 record() {
   local name=$1 kind=$2 ranks=$3
   shift 3
+  if [[ $per_rank == 1 ]]; then  # ar3-mpi's own figures of its pieces
+    python3 - "$work/$name.report.json" "$out/$name.json" "$ranks" "$load" <<'PY'
+import json, sys
+rep = json.load(open(sys.argv[1]))
+r = {k: rep[k] for k in ("ranks", "tets", "vertices", "unit_share", "quality_min", "quality_mean", "volume", "wall_seconds",
+                         "adapt_seconds", "write_seconds", "peak_memory_mb_per_rank", "peak_memory_mb_per_rank_after",
+                         "distributed_round2", "rounds")}
+r["uptime_before"] = sys.argv[4].strip()
+json.dump(r, open(sys.argv[2], "w"), indent=1)
+ph = r["peak_memory_mb_per_rank_after"]
+f = lambda xs: " ".join(f"{x:.0f}" for x in xs)
+print(f'per-rank -np {r["ranks"]}: {r["tets"]} tets {r["wall_seconds"]:.1f} s, MB per rank [{f(r["peak_memory_mb_per_rank"])}] '
+      f'(after round 1 {f(ph.get("round1_on_ranks", []))}, after the band {f(ph.get("round2_band_on_rank0", []))}, '
+      f'after the cycles {f(ph["adapt"])}), unit {100 * r["unit_share"]:.2f} % qmin {r["quality_min"]:.3f} '
+      f'qmean {r["quality_mean"]:.3f} volume {r["volume"]!r}; no gather: {(r["distributed_round2"] or {}).get("per_rank_without_gather")}')
+PY
+    return
+  fi
   "$ar3" stats "$work/$name.mesh" "$@" --json "$work/$name.stats.json" >/dev/null
   local valid=true
   "$ar3" check "$work/$name.mesh" >/dev/null 2>&1 || valid=false
@@ -135,15 +159,19 @@ bench() {
   fi
   for np in $ranks_list; do
     load=$(uptime)
+    local pr=()
+    [[ $per_rank == 1 ]] && pr=(--per-rank)
     mpirun -np "$np" --oversubscribe "$mpi" adapt "$in" "$@" --parts "$parts" -o "$work/$case-mpi$np-p$parts.mesh" \
-      --quiet --json "$work/$case-mpi$np-p$parts.report.json"
+      --quiet --json "$work/$case-mpi$np-p$parts.report.json" "${pr[@]}"
     record "$case-mpi$np-p$parts" mpi "$np" "${stats_args[@]}"
     if [[ $mpi_only == 0 ]]; then
       cmp -s "$work/$case-mpi$np-p$parts.mesh" "$work/$case-threads1-p$parts.mesh" &&
         echo "  same mesh as the threads driver (--parts $parts)" || echo "  NOT the threads driver's mesh"
     fi
-    cmp -s "$work/$case-mpi$np-p$parts.mesh" "$work/$case-mpi1-p$parts.mesh" &&
-      echo "  same mesh as mpirun -np 1" || echo "  NOT the mesh of mpirun -np 1 (or no -np 1 run)"
+    if [[ $per_rank == 0 ]]; then
+      cmp -s "$work/$case-mpi$np-p$parts.mesh" "$work/$case-mpi1-p$parts.mesh" &&
+        echo "  same mesh as mpirun -np 1" || echo "  NOT the mesh of mpirun -np 1 (or no -np 1 run)"
+    fi
   done
 }
 

@@ -23,7 +23,10 @@
 //     vertices matched by position to their numbers).
 // Only one cycle (the next cycle's round 1 would need the partition of a
 // distributed mesh); rank 0 holds the band and the gathered Mesh_data (no
-// Tet_mesh_3 of the whole mesh).
+// Tet_mesh_3 of the whole mesh). With `per_rank` (--per-rank) there is no
+// gather: the rests stay on their ranks, numbered as the gathered file
+// numbers them, and rank 0 sends each rank the adapted band's tets of its
+// parts (per_rank_output); no rank holds the whole mesh.
 #ifndef ANISOTROPIC_REMESHING_3_PARALLEL_MPI_ROUND2_H
 #define ANISOTROPIC_REMESHING_3_PARALLEL_MPI_ROUND2_H
 
