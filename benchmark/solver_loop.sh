@@ -13,6 +13,10 @@
 #               data/wing-in-box.step, the wing one patch over 3 faces):
 #               `ar3 adapt mI --geometry data/wing-in-box.step --hausd 0.0025 -o mJ.mesh` (0.25 % of the chord)
 #
+#   torus-hausd the torus in a box (data/torus-in-box.mesh, its analytic surfaces
+#               data/torus-in-box.geometry): `ar3 adapt mI --geometry ... --hausd 0.01`
+#               (TORUS_HAUSD=EPS for another tolerance); not in the default --runs
+#
 #   cc-linear, cc-polar-1, cc-polar-2
 #               cube-cylinder without a model (the discrete surface), the UGAWG
 #               metric evaluated at the current vertices by each process:
@@ -20,7 +24,9 @@
 #               data/cube-cylinder.geometry measured after each cycle);
 #               not in the default --runs (6 cycles each: --cycles 6)
 #
-#   benchmark/solver_loop.sh [--out DIR] [--runs "cc-metric hsc-hausd wing-hausd"] [--cycles N]
+#   benchmark/solver_loop.sh [--out DIR] [--runs "cc-metric hsc-hausd wing-hausd"] [--cycles N] [--extra "ARGS"]
+#
+# --extra "ARGS": more options for every `ar3 adapt` (e.g. --surface-field).
 #
 # Per cycle DIR/NAME-cI.json: the adapt report (--json), wall time and peak
 # memory, the distance of the result to the model (`ar3 distance`), and the
@@ -33,12 +39,14 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 out=benchmark/results/solver-loop
 runs="cc-metric hsc-hausd wing-hausd"
 cycles=3
+extra=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --out) out=$2; shift 2 ;;
     --runs) runs=$2; shift 2 ;;
     --cycles) cycles=$2; shift 2 ;;
-    *) echo "usage: $0 [--out DIR] [--runs \"NAME ...\"] [--cycles N]" >&2; exit 2 ;;
+    --extra) extra=$2; shift 2 ;;
+    *) echo "usage: $0 [--out DIR] [--runs \"NAME ...\"] [--cycles N] [--extra \"ARGS\"]" >&2; exit 2 ;;
   esac
 done
 source benchmark/common.sh
@@ -53,6 +61,7 @@ for name in $runs; do
     hsc-hausd) input=$hsc/hsc-gmsh-26.msh; model=$hsc/hemisph-cyl.stp
                [[ -f $input ]] || { echo "solver_loop: $input is missing: hsc-hausd skipped" >&2; continue; } ;;
     wing-hausd) input=data/wing-in-box.mesh; model=data/wing-in-box.step ;;
+    torus-hausd) input=data/torus-in-box.mesh; model=data/torus-in-box.geometry ;;
     cc-linear|cc-polar-1|cc-polar-2) input=data/cube-cylinder.mesh; model= ;;
     *) echo "solver_loop: unknown run '$name'" >&2; exit 2 ;;
   esac
@@ -66,19 +75,22 @@ for name in $runs; do
                    args+=(--metric "$work/$name-$((c - 1)).sol") ;;
       hsc-hausd) args+=(--hausd 0.05) ;;
       wing-hausd) args+=(--hausd 0.0025) ;;
+      torus-hausd) args+=(--hausd "${TORUS_HAUSD:-0.01}") ;;
       cc-*) args+=(--ugawg "${name#cc-}") ;;
     esac
+    # shellcheck disable=SC2206  # ARGS split into words on purpose
+    [[ -n $extra ]] && args+=($extra)
     /usr/bin/time -f '%e %M' -o "$work/$name-$c.time" "$ar3" adapt "${args[@]}" >"$out/$name-c$c.log" 2>&1
     status=$?
     read -r seconds rss < <(tail -n 1 "$work/$name-$c.time") || true
     if [[ $status == 0 ]]; then
       "$ar3" distance "$next" --geometry "${model:-data/cube-cylinder.geometry}" --json "$work/$name-$c-distance.json" >/dev/null 2>&1 || true
     fi
-    python3 - "$out/$name-c$c.json" "$name" "$c" "$status" "${seconds:-0}" "${rss:-0}" "$work/$name-$c-report.json" \
+    SOLVER_LOOP_EXTRA=$extra python3 - "$out/$name-c$c.json" "$name" "$c" "$status" "${seconds:-0}" "${rss:-0}" "$work/$name-$c-report.json" \
       "$work/$name-$c-distance.json" "$out/$name-c$c.log" <<'PY'
 import json, os, sys
 dest, name, cycle, status, seconds, rss, report, distance, log = sys.argv[1:]
-run = {"run": name, "cycle": int(cycle), "exit_status": int(status), "seconds": float(seconds), "peak_rss_kb": int(rss)}
+run = {"run": name, "cycle": int(cycle), "extra": os.environ.get("SOLVER_LOOP_EXTRA", ""), "exit_status": int(status), "seconds": float(seconds), "peak_rss_kb": int(rss)}
 if os.path.exists(report):
     r = json.load(open(report))
     s = r["statistics"]

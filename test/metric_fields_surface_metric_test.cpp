@@ -1,12 +1,16 @@
 // Tests of metric_fields/surface_metric.h on surfaces whose curvatures are
 // known: a sphere (icosphere), a cylinder, a plane, the edges of a cube; the
 // Hermite mid-edge point of eq. 9 by hand; the mesh's own deviation; bad input.
+#include <Anisotropic_remeshing_3/metric_fields/geometric_surface_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/surface_metric.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
+#include <memory>
+#include <utility>
 #include <numbers>
 
 using namespace Anisotropic_remeshing_3;
@@ -245,6 +249,61 @@ TEST(SurfaceMetric, ExactCurvatureMetricFollowsTheGeometryNotTheMesh) {
       fit_change = std::max(fit_change, (cq[vc].matrix() - fq[vf].matrix()).norm() / fq[vf].matrix().norm());
     }
   EXPECT_GT(fit_change, 1e-3);  // the fit does follow the mesh: the comparison is not vacuous
+}
+
+TEST(SurfaceMetric, PointEvaluatedFieldIsTheSameOnEveryMeshOfTheSurface) {
+  // The field of --hausd with a geometry (geometric_surface_metric_field.h):
+  // built from a coarse and a fine mesh of the torus, the same metric at any
+  // point (on the surface, off it, far away); on the surface the vertex
+  // metric of analytic_surface_metric(); off it the sizes grown by d ln β.
+  const double R = 1.0, r = 0.3, eps = 1e-3, hmax = 0.5, beta = 1.3;
+  auto g = std::make_shared<Analytic_geometry_3>();
+  g->assign(3, Analytic_surface_3::torus(Vector_3(0, 0, 0), Vector_3(0, 0, 1), R, r));
+  const Mesh_data coarse = torus_grid(R, r, 24, 12), fine = torus_grid(R, r, 48, 24);
+  const Geometric_surface_metric_parameters gp{.surface = {.hausdorff = eps, .hmax = hmax}, .hgrad = beta};
+  const Geometric_surface_metric_field<Analytic_geometry_3> fc(g, coarse, gp), ff(g, fine, gp);
+  ASSERT_EQ(fc.curved_patches(), std::vector<int>{3});
+  // In the tangent plane the vertex metric of analytic_surface_metric(); across, the turned size.
+  const std::vector<Metric_3> vertex = analytic_surface_metric(fine, *g, gp.surface);
+  for (Index v = 0; v < fine.points.size(); v += 7) {
+    const Metric_3 m = metric_at(ff, at(fine, v));
+    const Surface_curvature c = g->curvature(3, at(fine, v));
+    for (const Vector_3& t : {c.d_max, c.d_min, Vector_3((c.d_max + c.d_min).normalized())})
+      EXPECT_NEAR(t.dot(m.matrix() * t), t.dot(vertex[v].matrix() * t), 1e-9 * vertex[v].matrix().norm()) << v;
+    EXPECT_GT(c.normal.dot(m.matrix() * c.normal), 1.0001 / (hmax * hmax)) << v;
+  }
+  // turned_size against the least of (h + s ln β) / sin(κ s) over a fine grid of arcs.
+  for (const auto& [h, kappa] : {std::pair{0.27, 2.0}, std::pair{0.05, 1 / 0.3}, std::pair{3.87, 0.01}}) {
+    double least = std::numeric_limits<double>::infinity();
+    for (int i = 1; i < 200000; ++i) {
+      const double s = i * (std::numbers::pi / kappa) / 200000;
+      least = std::min(least, (h + s * std::log(beta)) / std::sin(kappa * s));
+    }
+    EXPECT_NEAR(turned_size(h, kappa, std::log(beta)), least, 1e-6 * least) << h << " " << kappa;
+  }
+  double largest_difference = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    const double a = 0.37 * i, b = 1.13 * i, d = 0.004 * (i % 50) - 0.05;
+    const Vector_3 n(std::cos(b) * std::cos(a), std::cos(b) * std::sin(a), std::sin(b));
+    const Vector_3 x = Vector_3(R * std::cos(a), R * std::sin(a), 0) + (r + d) * n;
+    const Metric_3 mc = metric_at(fc, x), mf = metric_at(ff, x);
+    largest_difference = std::max(largest_difference, (mc.matrix() - mf.matrix()).norm() / mf.matrix().norm());
+  }
+  EXPECT_LT(largest_difference, 1e-12);
+  // On the outer equator, around the tube: κ = 1/r, size √(γ ε 2 r) on the
+  // surface, that plus d ln β at distance d outside.
+  const double h0 = std::sqrt(surface_deviation_factor * eps * 2 * r);
+  for (double d : {0.0, 0.01, 0.1}) {
+    const Metric_3 m = metric_at(fc, Vector_3(R + r + d, 0, 0));
+    const Vector_3 around(0, 0, 1);
+    EXPECT_NEAR(1 / std::sqrt(around.dot(m.matrix() * around)), h0 + d * std::log(beta), 1e-9) << d;
+  }
+  // Far from the torus: hmax.
+  EXPECT_NEAR((metric_at(fc, Vector_3(10, 10, 10)).matrix() - Metric_3::isotropic(hmax).matrix()).norm(), 0.0, 1e-12);
+  // A patch the geometry does not describe is refused.
+  Mesh_data other = coarse;
+  other.triangle_refs.assign(other.triangles.size(), 4);
+  EXPECT_THROW((Geometric_surface_metric_field<Analytic_geometry_3>(g, other, gp)), Error);
 }
 
 TEST(SurfaceMetric, FlatPatchesAndRidgesGetHmax) {

@@ -247,6 +247,7 @@ int run_adapt(const Arguments& a) {
   }
   job.exact_curvature = a.has("--exact-curvature"), job.cad_curvature = a.has("--cad-curvature");
   job.quadric_fit = a.has("--quadric-fit"), job.cad_association = a.get("--cad-association");
+  job.surface_field = a.has("--surface-field");
   job.classification.ridge_angle_degrees = a.real("--angle", job.classification.ridge_angle_degrees);
   job.local_parameters = a.get("--local-parameters");
   job.field = a.get("--field"), job.field_output = a.get("--field-output"), job.report = a.get("--json");
@@ -493,6 +494,10 @@ std::vector<Command> commands() {
                 flag({"--quadric-fit"},
                      "with --hausd: the surface metric from the quadric fit of the mesh's own surface\n"
                      "even when the --geometry gives curvatures"),
+                flag({"--surface-field"},
+                     "with --hausd and a --geometry that gives curvatures: the surface metric evaluated\n"
+                     "at each point from the geometry (graded over the distance to the surface), the\n"
+                     "same field whatever the mesh, instead of its values at the input's vertices"),
                 flag({"--cad-curvature"},
                      "with --hausd and a CAD --geometry: the CAD faces' principal curvatures\n"
                      "instead of the quadric fit"),

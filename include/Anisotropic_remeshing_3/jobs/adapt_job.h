@@ -28,6 +28,7 @@
 #include <Anisotropic_remeshing_3/metric_fields/any_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/background_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/boundary_layer_metric.h>
+#include <Anisotropic_remeshing_3/metric_fields/geometric_surface_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/intersection_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/local_parameters.h>
 #include <Anisotropic_remeshing_3/metric_fields/lp_metric.h>
@@ -73,6 +74,7 @@ struct Adapt_job {
   bool exact_curvature = false;             ///< --exact-curvature
   bool cad_curvature = false;               ///< --cad-curvature
   bool quadric_fit = false;                 ///< --quadric-fit
+  bool surface_field = false;               ///< --surface-field: the surface metric evaluated at each point
   std::string cad_association{};            ///< --cad-association FILE (written)
   Classification_options classification{};  ///< --angle
   std::string local_parameters{};           ///< --local-parameters FILE
@@ -145,6 +147,10 @@ inline void check_adapt_job(Adapt_job& job) {
   if (job.quadric_fit && (job.cad_curvature || job.exact_curvature))
     throw E("--quadric-fit and --exact-curvature (--cad-curvature): give one of them");
   if (job.quadric_fit && !job.hausd) throw E("--quadric-fit is the curvature of the surface metric: it needs --hausd");
+  if (job.surface_field && (!job.hausd || job.geometry.empty() || job.quadric_fit || job.metric.given()))
+    throw E(
+        "--surface-field evaluates the surface metric of --hausd from the --geometry's curvatures: it needs "
+        "--hausd and a --geometry of analytic surfaces or a CAD model, and no --quadric-fit, --metric or --ugawg");
   if (job.cad_curvature) job.exact_curvature = true;
   if (job.exact_curvature && !job.hausd)
     throw E("--exact-curvature is the curvature of the surface metric: it needs --hausd");
@@ -202,6 +208,33 @@ struct Job_metric_field {
   std::string description{};  ///< the lines the job prints about its metric, before adapting
 };
 
+namespace jobs {
+
+/// The surface metric evaluated at each point from the geometry's curvatures
+/// (metric_fields/geometric_surface_metric_field.h), ε = `epsilon` (the
+/// resolved --hausd); nullopt when the geometry does not describe every patch
+/// of `input` (the vertex-based metric is used then).
+inline std::optional<Any_metric_field_3> geometric_surface_field(const Geometry_file& geometry, const Mesh_data& input,
+                                                                 Geometric_surface_metric_parameters p,
+                                                                 double epsilon) {
+  p.surface.hausdorff = epsilon;
+  if (!(epsilon > 0.0)) return std::nullopt;
+  auto describes_all = [&](const auto& g) {
+    for (int ref : input.triangle_refs)
+      if (!g.has_patch(ref)) return false;
+    return true;
+  };
+  if (const auto a = geometry.shared_analytic(); a && describes_all(*a))
+    return Any_metric_field_3(Geometric_surface_metric_field<Analytic_geometry_3>(a, input, p));
+#ifdef AR3_HAVE_OCCT
+  if (const auto c = geometry.shared_cad(); c && describes_all(*c))
+    return Any_metric_field_3(Geometric_surface_metric_field<Cad_geometry_3>(c, input, p));
+#endif
+  return std::nullopt;
+}
+
+}  // namespace jobs
+
 /// The field `job` asks for on `input` (its mesh `mesh`, its geometry `geometry`
 /// if any, its local parameters `local` for the per-patch hausd): the one
 /// function where the command line's request becomes a field. The result
@@ -218,6 +251,7 @@ inline Job_metric_field make_metric_field(Adapt_job& job, const Mesh_data& input
   struct {
     std::optional<Background_metric_field> solution, surface;
     std::optional<Boundary_layer_metric_field> boundary_layer;
+    std::optional<Any_metric_field_3> geometric;
   } parts;
   // A .sol metric is known at the input vertices: new and moved points take it
   // located in the input mesh (not from their changing neighbours).
@@ -264,9 +298,19 @@ inline Job_metric_field make_metric_field(Adapt_job& job, const Mesh_data& input
 #endif
     else
       sm = surface_metric(input, sp, &report);
+    // --surface-field (the geometry's curvatures alone, no --metric, --ugawg):
+    // the metric at the point itself, graded over the distance to the surface,
+    // so it does not depend on the mesh being adapted; the engine's edge
+    // gradation is then off. Not the default: doc/cad.md, "One field for every cycle".
+    std::optional<Any_metric_field_3> geometric =
+        job.surface_field && job.exact_curvature && !job.metric.given() && p.hgrad > 1.0
+            ? jobs::geometric_surface_field(*geometry, input, {sp, p.hgrad, p.gradation_law}, report.hausdorff)
+            : std::nullopt;
     if (parts.solution) {
       for (std::size_t v = 0; v < sm.size(); ++v) sm[v] = intersection(parts.solution->metrics()[v], sm[v]);
       parts.solution.emplace(input, std::move(sm));
+    } else if (geometric) {
+      parts.geometric = std::move(geometric);
     } else {
       parts.surface.emplace(input, std::move(sm));
     }
@@ -275,6 +319,11 @@ inline Job_metric_field make_metric_field(Adapt_job& job, const Mesh_data& input
          << report.input_deviation << "), " << report.surface_vertices << " boundary vertices, hmin " << surface_hmin
          << ", hmax " << (std::isfinite(p.hmax) ? p.hmax : 0.1 * diagonal) << ", hgrad " << p.hgrad << "\n";
     if (job.exact_curvature) text << "surface metric: principal curvatures of the geometry (not the quadric fit)\n";
+    if (parts.geometric) {
+      text << "surface metric: evaluated at each point from the geometry, graded over the distance to the surface at "
+           << p.hgrad << " (not along the mesh's edges)\n";
+      p.hgrad = 0.0;
+    }
   }
   // --boundary-layer: M_bl from the input's body patches, at any point.
   if (job.boundary_layer) {
@@ -298,6 +347,7 @@ inline Job_metric_field make_metric_field(Adapt_job& job, const Mesh_data& input
     return made(Any(Intersection_metric_field(analytic_metric(job.metric), std::move(*parts.surface))), cycles);
   if (!job.metric.ugawg_case.empty()) return made(Any(analytic_metric(job.metric)), cycles);
   if (parts.surface) return made(Any(std::move(*parts.surface)), cycles);
+  if (parts.geometric) return made(std::move(*parts.geometric), cycles);
   return made(Any(Analytic_metric_field([](const Vector_3&) { return Metric_3(); })), cycles);
 }
 

@@ -58,8 +58,9 @@ class Geometry_file {
                   ".geometry file or a surface mesh");
 #endif
     } else {
-      analytic_ = std::make_unique<Analytic_geometry_3>(read_geometry(path));
-      bind_to_mesh(*analytic_, mesh, path);
+      auto analytic = std::make_shared<Analytic_geometry_3>(read_geometry(path));
+      bind_to_mesh(*analytic, mesh, path);
+      analytic_ = std::move(analytic);
       projector_ = Boundary_projector(*analytic_);
     }
   }
@@ -68,9 +69,13 @@ class Geometry_file {
 
   const Boundary_projector& projector() const { return projector_; }
   const Analytic_geometry_3* analytic() const { return analytic_.get(); }
+  /// The analytic surfaces, shared (null unless the file is a .geometry file).
+  std::shared_ptr<const Analytic_geometry_3> shared_analytic() const { return analytic_; }
   const Reference_surface_3* reference() const { return reference_.get(); }
   /// The CAD geometry (null unless the file is a CAD model).
   const Cad_geometry_3* cad() const { return cad_.get(); }
+  /// The CAD geometry, shared (null unless the file is a CAD model): for fields that outlive the job's scope.
+  std::shared_ptr<const Cad_geometry_3> shared_cad() const { return cad_; }
   /// "PATH (patch 5 cylinder, ...)" for progress lines.
   std::string description() const {
     std::string d = path_ + " (";
@@ -105,7 +110,7 @@ class Geometry_file {
 
  private:
   std::string path_;
-  std::unique_ptr<Analytic_geometry_3> analytic_;
+  std::shared_ptr<const Analytic_geometry_3> analytic_;
   std::unique_ptr<Reference_surface_3> reference_;
   std::shared_ptr<const Cad_geometry_3> cad_;  // shared_ptr: complete or not, the class has one layout
   Boundary_projector projector_;
