@@ -4,6 +4,7 @@
 // numbers printed here).
 #include <Anisotropic_remeshing_3/io/read_write.h>
 #include <Anisotropic_remeshing_3/metric_fields/cad_surface_metric.h>
+#include <Anisotropic_remeshing_3/metric_fields/geometric_surface_metric_field.h>
 
 #include <gtest/gtest.h>
 
@@ -89,6 +90,30 @@ TEST(CadSurfaceMetric, EigenvaluesFromTheCurvatures) {
   }
   // Vertices on planes only: hmax⁻² I.
   for (ar3::Index v : vertices_only_on(k.mesh, 1)) EXPECT_NEAR((metrics[v].matrix() - 100.0 * ar3::Matrix_3::Identity()).norm(), 0.0, 1e-9);
+}
+
+TEST(CadSurfaceMetric, PointEvaluatedFieldFromTheCadFaces) {
+  // --surface-field on a CAD model: only the cylinder constrains the field; on
+  // it the vertex metric of cad_surface_metric(); off it the size around grows
+  // by d ln β along the radius; far from it hmax.
+  const Case& k = cube_cylinder();
+  const double eps = 1e-3, hmax = 0.1, beta = 1.3;
+  auto g = std::make_shared<const ar3::Cad_geometry_3>(cad_data + "/cube-cylinder.step", k.mesh);
+  const ar3::Geometric_surface_metric_parameters gp{.surface = {.hausdorff = eps, .hmax = hmax}, .hgrad = beta};
+  const ar3::Geometric_surface_metric_field<ar3::Cad_geometry_3> field(g, k.mesh, gp);
+  EXPECT_EQ(field.curved_patches(), std::vector<int>{5});
+  const std::vector<ar3::Metric_3> vertex = ar3::cad_surface_metric(k.mesh, *k.geometry, gp.surface);
+  const double h0 = std::sqrt(1.5 * eps);  // around: (κ/2)/(γ ε) = 1/(1.5e-3)
+  for (ar3::Index v : vertices_only_on(k.mesh, 5)) {
+    const Vector_3 x(k.mesh.points[v][0], k.mesh.points[v][1], k.mesh.points[v][2]);
+    EXPECT_LT((ar3::metric_at(field, x).matrix() - vertex[v].matrix()).norm(), 1e-9 * vertex[v].matrix().norm()) << v;
+    const Vector_3 radial = Vector_3(x[0], x[1], 0).normalized(), around = Vector_3(-x[1], x[0], 0).normalized();
+    for (double d : {0.01, 0.05}) {
+      const ar3::Matrix_3 m = ar3::metric_at(field, x + d * radial).matrix();
+      EXPECT_NEAR(1 / std::sqrt(around.dot(m * around)), h0 + d * std::log(beta), 1e-9) << v << " " << d;
+    }
+  }
+  EXPECT_NEAR((ar3::metric_at(field, Vector_3(1, 1, 0.5)).matrix() - 100.0 * ar3::Matrix_3::Identity()).norm(), 0.0, 1e-9);
 }
 
 TEST(CadSurfaceMetric, ConeApexHasNoCurvature) {
