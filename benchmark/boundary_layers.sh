@@ -18,12 +18,21 @@
 # h0 = 1e-3 (q = 1.2, 10 layers); meshio reads each hybrid file back (the
 # wedges' count and smallest volume: prisms-*-meshio.json), then `ar3 adapt
 # --prisms` above the wing's layers (size 0.1) keeps every prism.
-# Usage: benchmark/boundary_layers.sh BUILD_DIR [all|prisms]  -> benchmark/results/boundary-layers/*.json
+#
+# `benchmark/boundary_layers.sh BUILD_DIR remesh` runs the layer route with
+# prisms on the wing (h0 = 1e-4, q = 1.2, 10 layers; h0 = 1e-6, q = 1.15,
+# 35 layers), the hemisphere-cylinder (h0 = 1e-4) and the sphere (h0 =
+# 1e-3), each four ways: `--swap-every-layer --no-remesh-above` (the
+# behaviour before: swaps after every layer, columns stop where pushing does
+# not help), `--swap-every-layer` (the mesh above re-meshed there),
+# `--no-remesh-above` (the swaps after the last layer only) and the default
+# (both) (remesh-*.json).
+# Usage: benchmark/boundary_layers.sh BUILD_DIR [all|prisms|remesh]  -> benchmark/results/boundary-layers/*.json
 set -euo pipefail
 build=${1:?usage: $0 BUILD_DIR [all|prisms]}
 mode=${2:-all}
 src=$(cd "$(dirname "$0")/.." && pwd)
-ar3=$build/tools/ar3
+ar3=${AR3:-$build/tools/ar3}
 out=$src/benchmark/results/boundary-layers
 images=$src/doc/images
 work=$(mktemp -d)
@@ -95,6 +104,28 @@ n=$(awk '/^Vertices/{getline; print $1; exit}' "$src/data/sphere-in-box.mesh")
 { printf 'MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n%s\n1 1\n' "$n"; for ((i = 0; i < n; ++i)); do echo 0.1; done; echo End; } > "$work/iso.sol"
 "$ar3" adapt "$src/data/sphere-in-box.mesh" --metric "$work/iso.sol" --geometry "$src/data/sphere-in-box.geometry" \
   -o "$work/sphere-iso.mesh" -q --json "$out/sphere-isotropic-adapt.json" > /dev/null
+
+if [[ $mode == remesh ]]; then
+  hsc_data=${HSC_DATA:-/work/shared/data/ugawg/hemisphere-cylinder}
+  source "$src/benchmark/common.sh"
+  named_hemisphere_cylinder "$hsc_data" "$work/hsc.msh"
+  for run in "wing-h0-1e-4:$src/data/naca-wing-in-box.mesh:7:1e-4:1.2:10" \
+    "wing-h0-1e-6-35:$src/data/naca-wing-in-box.mesh:7:1e-6:1.15:35" "hsc-h0-1e-4:$work/hsc.msh:4,5:1e-4:1.2:10" \
+    "sphere-h0-1e-3:$work/sphere-iso.mesh:7:1e-3:1.2:10"; do
+    IFS=: read -r case input body h0 q k <<< "$run"
+    for how in before remesh swap-last default; do
+      flags=()
+      [[ $how == before ]] && flags=(--swap-every-layer --no-remesh-above)
+      [[ $how == remesh ]] && flags=(--swap-every-layer)
+      [[ $how == swap-last ]] && flags=(--no-remesh-above)
+      name=remesh-$case-$how
+      timed $name "$ar3" layers "$input" --body $body --h0 $h0 --growth $q --layers $k --prisms "${flags[@]}" \
+        -o "$work/$name.mesh" --json "$out/$name.json"
+      "$ar3" check "$work/$name.mesh"
+    done
+  done
+  exit 0
+fi
 
 if [[ $mode == prisms ]]; then
   name=prisms-sphere-h0-1e-3

@@ -340,6 +340,45 @@ TEST(BoundaryLayers, PrismsOnTheFloorOfAGridCube) {
   EXPECT_LT(m.worst_height_error, 1e-9);
 }
 
+// A vertex of the mesh above close to the wall, which may not be pushed
+// (pushes_per_layer = 0): without re-meshing above, the columns under it
+// stop at the layer that would reach it; with it (the default), the mesh
+// above is re-meshed there (remesh_above) and every column is full, the
+// result valid by exact predicates and the heights h0 q^k.
+TEST(BoundaryLayers, MeshAboveReMeshedInsteadOfStopping) {
+  using namespace ar3_test;
+  auto run = [](bool remesh, Tet_mesh_3& mesh) {
+    Grid_options o;
+    o.n = 3;
+    mesh = Tet_mesh_3(make_grid(o));
+    const Index x = 1 + 4 * (1 + 4 * 1);  // the interior vertex (1/3, 1/3, 1/3)
+    EXPECT_EQ(mesh.point(x)[2], 1.0 / 3.0);
+    mesh.set_point(x, Vector_3(1.0 / 3.0, 1.0 / 3.0, 0.03));  // down its edge to the floor: its star stays positive
+    EXPECT_TRUE(valid_by_oracle(mesh.to_mesh_data()));
+    Boundary_layer_options opt;
+    opt.body = {z_min};
+    opt.law = {Boundary_layer_law::Kind::geometric, 0.01, 1.5, 3};  // tops 0.01, 0.025, 0.0475
+    opt.pushes_per_layer = 0;
+    opt.remesh_above = remesh;
+    return generate_boundary_layers(mesh, opt);
+  };
+  Tet_mesh_3 stopped, full;
+  const Boundary_layer_report r0 = run(false, stopped);
+  EXPECT_FALSE(r0.stops.empty());
+  for (const auto& s : r0.stops) EXPECT_EQ(s.layer, 3);
+  EXPECT_EQ(r0.tets_absorbed_above + r0.moved_off_plane_above + r0.edges_removed_above + r0.collapses_above, 0u);
+  const Boundary_layer_report r = run(true, full);
+  EXPECT_EQ(r.columns, 16u);
+  EXPECT_TRUE(r.stops.empty()) << r.stops.front().reason;
+  EXPECT_EQ(r.layers_complete, 3);
+  EXPECT_GE(r.tets_absorbed_above + r.moved_off_plane_above + r.edges_removed_above + r.collapses_above, 1u);
+  EXPECT_TRUE(valid_by_oracle(full.to_mesh_data()));
+  EXPECT_TRUE(consistent(full));
+  const Boundary_layer_measures m = measure_boundary_layers(full, r, {Boundary_layer_law::Kind::geometric, 0.01, 1.5, 3});
+  EXPECT_EQ(m.columns_measured, 16u);
+  EXPECT_LT(m.worst_height_error, 1e-9);
+}
+
 // The NACA wing in a box (sharp trailing edge, flat caps that are body too):
 // the columns at the trailing edge and at the caps' rims go along the
 // angle-weighted mean of the body normals there (the wedge's bisector), so

@@ -182,6 +182,8 @@ int run_layers(const Arguments& a) {
   if (method != "prisms" && method != "paper") throw Request_error("--method: prisms or paper, got '" + method + "'");
   job.options.method = method == "prisms" ? ar3::Boundary_layer_method::prisms : ar3::Boundary_layer_method::paper;
   job.options.taper_stopped_columns = a.has("--taper");
+  job.options.remesh_above = !a.has("--no-remesh-above");
+  job.options.swap_every_layer = a.has("--swap-every-layer");
   job.overwrite = a.has("--overwrite"), job.write = write_options(a);
   const ar3::Layers_job_result r = ar3::run_layers_job(job);
   std::cout << r.summary;
@@ -543,6 +545,12 @@ std::vector<Command> commands() {
                           flag({"--taper"},
                                "the neighbours of a stopped column taper: at most one layer more per\n"
                                "front edge away from it (no step; shorter columns around each stop)"),
+                          flag({"--no-remesh-above"},
+                               "where pushing the mesh above does not make room for a layer, stop the\n"
+                               "column instead of re-meshing the mesh above there"),
+                          flag({"--swap-every-layer"},
+                               "the edge swaps in the boundary-layer metric after every layer (default:\n"
+                               "after the last: their flat tets would stop the next layer's columns)"),
                           prisms, writers[0], help}),
                "",
                run_layers});

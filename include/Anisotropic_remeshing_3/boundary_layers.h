@@ -20,9 +20,15 @@
 // file and read back is cut into the same tets). All of it is one cavity, every new tet checked
 // positive by exact predicates first. Where a tet above would invert, the
 // vertices of the mesh above in it are pushed away from the body (along ∇Φ,
-// as far as their balls stay positive) and the layer is tried again; a column
-// stops only where that does not help. The layers are then sheets of prisms,
-// as a solver expects.
+// as far as their balls stay positive) and the layer is tried again. Where
+// pushing does not help, the mesh above is re-meshed there (remesh_above):
+// in the layer's cavity a tet whose top crosses its opposite face takes in
+// the tet beyond (a 2-3 swap with the move); a lone vertex of the mesh above
+// in a tet that would invert is moved off the plane of the other three;
+// edges of such tets are offered to edge removal; vertices in them are
+// collapsed away from the column tops (the engine's move, remove_edge and
+// collapse_edge). A column stops only where none of that helps. The layers
+// are then sheets of prisms, as a solver expects.
 //
 // paper (Section 4.2): among the edges (T, W) going up within max_angle of
 // n_P, closest in angle first, the first whose split with the new point at
@@ -276,7 +282,10 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
     std::vector<Index> region;
     std::vector<New_tet> tets;
     std::vector<char> prism_tet;
-    for (int round = 0; round < 64; ++round) {
+    int remesh_rounds = 0;
+    bool absorb = opt.remesh_above;
+    for (int round = 0; round < 64 + (opt.remesh_above ? opt.remesh_rounds_per_layer : 0); ++round) {
+      renamed.resize(mesh.vertex_capacity(), invalid_index);
       std::fill(renamed.begin(), renamed.end(), invalid_index);
       // Placeholders for the new vertices: ids past every vertex.
       const Index base = Index(mesh.vertex_capacity());
@@ -315,6 +324,51 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
             offenders.push_back(x);
           }
       };
+      // Re-meshing above (opt.remesh_above), within the layer's cavity: a
+      // tet (T, a, b, c) of a moving top T that would invert, T's new point
+      // having crossed the face (a, b, c), takes in the tet (a, b, c, d)
+      // beyond that face: the two become (T', a, b, d), (T', b, c, d),
+      // (T', c, a, d) (a 2-3 swap with the move), when all three are
+      // positive. The tet beyond must be free: inside, of the same
+      // subdomain, no patch on its faces, not a prism, not in the cavity,
+      // d no moving top.
+      std::vector<Index> absorbed, stuck;  // tets of the mesh above taken in; those that would invert
+      std::vector<std::pair<Index, Vector_3>> off_plane;  // a vertex of the mesh above, where it would unblock a tet
+      auto absorb_beyond = [&](Index t, const New_tet& moved) {
+        int i = -1;
+        for (int j = 0; j < 4; ++j)
+          if (moved.vertices[j] >= base) {
+            if (i >= 0) return false;
+            i = j;
+          }
+        if (i < 0) return false;
+        const Index u = mesh.neighbor(t, i);
+        if (u == invalid_index || mesh.face_patch(t, i) != no_patch || mesh.subdomain(u) != mesh.subdomain(t) ||
+            (u < below.size() && below[u]) || std::binary_search(region.begin(), region.end(), u) ||
+            std::find(absorbed.begin(), absorbed.end(), u) != absorbed.end())
+          return false;
+        for (int f = 0; f < 4; ++f)
+          if (mesh.face_patch(u, f) != no_patch) return false;
+        const int j = mesh.neighbor_index(u, t);
+        if (j < 0) return false;
+        const Index d = mesh.tet_vertices(u)[j];
+        if (renamed[d] != invalid_index) return false;
+        std::array<New_tet, 3> three;
+        int m = 0;
+        for (int k = 0; k < 4; ++k) {
+          if (k == i) continue;
+          New_tet nt = moved;
+          nt.vertices[k] = d;
+          nt.patch = {no_patch, no_patch, no_patch, no_patch};
+          nt.patch[k] = moved.patch[k];  // the face of t opposite its vertex k
+          if (!positive(nt.vertices)) return false;
+          three[m++] = nt;
+        }
+        for (const New_tet& nt : three) tets.push_back(nt), prism_tet.push_back(0);
+        absorbed.push_back(u);
+        ++r.tets_absorbed_above;
+        return true;
+      };
       std::map<std::array<Index, 3>, int> face_subdomain;
       for (Index t : region) {
         const auto tv = mesh.tet_vertices(t);
@@ -337,13 +391,37 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
         for (int f = 0; f < 4; ++f)
           if (mesh.neighbor(t, f) == invalid_index && !body_ids.count(mesh.face_patch(t, f)))
             nt.patch[f] = mesh.face_patch(t, f);
-        if (!positive(nt.vertices)) {
+        if (!positive(nt.vertices) && !(absorb && absorb_beyond(t, nt))) {
           block(nt.vertices);
+          stuck.push_back(t);
+          // One vertex x of the mesh above in it: where x should go for the
+          // tet to be positive (off the plane of the other three, by two
+          // layer heights beyond it), if that stays above twice the layer.
+          int xi = -1, others = 0;
+          for (int j = 0; j < 4; ++j)
+            if (nt.vertices[j] < base && !(nt.vertices[j] < layer_vertex.size() && layer_vertex[nt.vertices[j]])) xi = j, ++others;
+          if (others == 1 && map.is_near(nt.vertices[xi])) {
+            std::array<Vector_3, 4> q;
+            for (int j = 0; j < 4; ++j) q[j] = point(nt.vertices[j]);
+            auto vol = [&](const Vector_3& at) {
+              auto qq = q;
+              qq[xi] = at;
+              return (qq[1] - qq[0]).cross(qq[2] - qq[0]).dot(qq[3] - qq[0]);
+            };
+            const Vector_3 x0 = q[xi];
+            const double v0 = vol(x0);
+            const Vector_3 g(vol(x0 + Vector_3::UnitX()) - v0, vol(x0 + Vector_3::UnitY()) - v0, vol(x0 + Vector_3::UnitZ()) - v0);
+            const double h = y - opt.law.layer_height(k - 1);
+            const Vector_3 to = g.norm() > 0.0 ? Vector_3(x0 + (std::max(0.0, -v0) / g.norm() + 2.0 * h) * g.normalized()) : x0;
+            if (g.norm() > 0.0 && body.closest(to).distance > 2.0 * y) off_plane.push_back({nt.vertices[xi], to});
+          }
           continue;
         }
+        if (!positive(nt.vertices)) continue;  // replaced by the tets of absorb_beyond()
         tets.push_back(nt);
         prism_tet.push_back(0);
       }
+      region.insert(region.end(), absorbed.begin(), absorbed.end());
       // The prisms. Labels 0-2: the front triangle's tops in its order, 3-5 their new vertices.
       static constexpr double unit[6][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}};
       for (const auto& tri : front) {
@@ -427,6 +505,34 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
           ++r.pushed_rounds;
           continue;
         }
+        // Pushing does not help: re-mesh the mesh above there by the
+        // engine's collapse (each offender onto its neighbour farthest from
+        // the body, away from the column tops), then try the layer again.
+        if (opt.remesh_above && remesh_rounds < opt.remesh_rounds_per_layer) {
+          ++remesh_rounds;
+          // First the vertices alone in a tet that would invert, moved off
+          // the plane of its other three (the engine's trial move).
+          std::size_t moved = 0;
+          for (const auto& [x, to] : off_plane)
+            if (mesh.is_vertex_alive(x) && mesh.vertex_class(x) == Vertex_class::interior && pushes[x] < 2 * opt.pushes_per_layer + 3) {
+              ++pushes[x];
+              moved += move_vertex_towards(ctx, x, to) > 0.0;
+            }
+          if (moved) {
+            r.moved_off_plane_above += moved;
+            ++r.remeshed_rounds;
+            continue;
+          }
+          const auto [removed, made] = make_room_above(ctx, cavity, map, layer_vertex, below, stuck, offenders);
+          if (removed + made) {
+            r.edges_removed_above += removed;
+            r.collapses_above += made;
+            ++r.remeshed_rounds;
+            renamed.resize(mesh.vertex_capacity(), invalid_index);
+            below.resize(mesh.tet_capacity(), 0);
+            continue;
+          }
+        }
         for (std::size_t i = 0; i < columns.size(); ++i)
           if (blocked[i]) {
             moving[i] = 0;
@@ -445,7 +551,14 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
       for (New_tet& nt : tets)
         for (Index& x : nt.vertices)
           if (x >= base) x = created_vertex[x - base];
-      if (!cavity.plan(mesh, region, tets)) {
+      const bool planned = cavity.plan(mesh, region, tets);
+      if (!planned && !absorbed.empty()) {
+        for (Index v : created_vertex) mesh.remove_vertex(v);
+        r.tets_absorbed_above -= absorbed.size();
+        absorb = false;  // this layer without the swaps: they did not conform
+        continue;
+      }
+      if (!planned) {
         for (Index v : created_vertex) mesh.remove_vertex(v);
         for (std::size_t i = 0; i < columns.size(); ++i)
           if (moving[i])
@@ -569,7 +682,11 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
       }
     }
     // Swaps in M_bl around the new layer (column edges kept); a few rounds.
-    for (int round = 0; round < opt.swap_passes; ++round) {
+    // Prisms: after the last layer only (unless swap_every_layer): the
+    // swaps make tets flat along the body, from tops across several front
+    // triangles, which the next layer's new points would invert.
+    const bool swap_now = opt.method != Boundary_layer_method::prisms || opt.swap_every_layer || k == opt.law.layers;
+    for (int round = 0; swap_now && round < opt.swap_passes; ++round) {
       std::size_t swapped = 0;
       for (Index v : new_vertices) {
         mesh.ball(v, ctx.ball);

@@ -234,6 +234,10 @@ inline std::string boundary_layer_summary(const Boundary_layer_report& r, const 
     << " full columns (worst " << m.worst_height_error * 100 << " %); column edges within 15 deg of grad phi: "
     << m.column_edges_aligned << " of " << m.column_edges << " (worst " << m.worst_column_angle_degrees << " deg)\n";
   if (r.body_edges_split) o << "  interior edges between two body vertices split first: " << r.body_edges_split << "\n";
+  if (r.remeshed_rounds || r.tets_absorbed_above)
+    o << "  mesh above re-meshed for the layers: " << r.tets_absorbed_above << " tets swapped into the layers' cavities, "
+      << r.moved_off_plane_above << " moves off a blocking tet's plane, " << r.edges_removed_above << " edges removed, "
+      << r.collapses_above << " vertices collapsed away in " << r.remeshed_rounds << " rounds\n";
   o << "  full columns: " << r.columns - r.stops.size() << " of " << r.columns << "; prisms: " << m.prisms
     << ", aspect (in-plane / height) median " << m.prism_aspect_median << " max " << m.prism_aspect_max
     << ", skew (column edge to bottom normal) mean " << m.prism_skew_mean_degrees << " deg, 99 % below "
@@ -317,6 +321,11 @@ inline std::string boundary_layer_json(const std::string& input, const Boundary_
   j["split_on_edge"] = on_edge;
   j["inserted_in_star"] = in_star;
   j["pushed_rounds"] = r.pushed_rounds;
+  j["remeshed_rounds"] = r.remeshed_rounds;
+  j["collapses_above"] = r.collapses_above;
+  j["edges_removed_above"] = r.edges_removed_above;
+  j["moved_off_plane_above"] = r.moved_off_plane_above;
+  j["tets_absorbed_above"] = r.tets_absorbed_above;
   j["layer_tets"] = r.layer_tets;
   j["layer_quality_min"] = r.layer_quality_min;
   j["layer_quality_mean"] = r.layer_quality_mean;

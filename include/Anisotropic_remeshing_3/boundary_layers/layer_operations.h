@@ -9,6 +9,7 @@
 #include <Anisotropic_remeshing_3/error.h>
 #include <Anisotropic_remeshing_3/operators/boundary_projection.h>
 #include <Anisotropic_remeshing_3/operators/cavity.h>
+#include <Anisotropic_remeshing_3/operators/collapse_edge.h>
 #include <Anisotropic_remeshing_3/operators/remeshing_context.h>
 #include <Anisotropic_remeshing_3/operators/smooth_vertex.h>
 #include <Anisotropic_remeshing_3/operators/split_edge.h>
@@ -238,6 +239,77 @@ double move_vertex_towards(Context& ctx, Index v, const Vector_3& target) {
     return f;
   }
   return 0.0;
+}
+
+/// Makes room above a layer where pushing did not, by the engine's
+/// operators. First the tets of the mesh above that would invert
+/// (`stuck`): each of their edges whose shell holds no prism tet (`below`)
+/// is offered to edge removal (remove_edge(), kept if the worst quality in
+/// M_bl rises: a flat tet over two front triangles, all four vertices
+/// column tops, goes). Then, if none went, each vertex of the mesh above in
+/// `offenders` (in a tet the layer would invert), interior and still there,
+/// is collapsed by collapse_edge() onto its neighbour farthest from the
+/// body (Φ, a far vertex first) that is no layer vertex, so the tets that
+/// blocked the layer go and the ones that replace them reach farther up;
+/// for the collapse the acceptance rule is relaxed (any positive result;
+/// the layer's swaps in M_bl follow) and the length bound lifted. Returns
+/// the edges removed and the vertices collapsed.
+template <class Context>
+std::pair<std::size_t, std::size_t> make_room_above(Context& ctx, Cavity& cavity, const Distance_map& map,
+                                                    const std::vector<std::uint8_t>& layer_vertex,
+                                                    const std::vector<std::uint8_t>& below, std::vector<Index> stuck,
+                                                    std::vector<Index> offenders) {
+  auto& mesh = ctx.mesh();
+  auto is_layer = [&](Index v) { return v < layer_vertex.size() && layer_vertex[v]; };
+  auto phi = [&](Index v) { return map.is_near(v) ? map.phi[v] : std::numeric_limits<double>::infinity(); };
+  std::size_t removed = 0;
+  std::sort(stuck.begin(), stuck.end());
+  stuck.erase(std::unique(stuck.begin(), stuck.end()), stuck.end());
+  std::vector<std::pair<Index, Index>> edges;
+  for (Index t : stuck) {
+    if (!mesh.is_tet_alive(t)) continue;
+    const auto tv = mesh.tet_vertices(t);
+    for (const auto& ev : tet_edge_vertices) edges.push_back(std::minmax(tv[ev[0]], tv[ev[1]]));
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  for (const auto& [a, b] : edges) {
+    if (!mesh.is_vertex_alive(a) || !mesh.is_vertex_alive(b)) continue;
+    mesh.shell(a, b, ctx.shell, invalid_index);
+    if (ctx.shell.empty() ||
+        std::any_of(ctx.shell.begin(), ctx.shell.end(), [&](Index t) { return t < below.size() && below[t]; }))
+      continue;
+    if (remove_edge(ctx, cavity, a, b)) ++removed;
+  }
+  if (removed) return {removed, 0};
+  std::sort(offenders.begin(), offenders.end());
+  offenders.erase(std::unique(offenders.begin(), offenders.end()), offenders.end());
+  const Quality_acceptance kept = ctx.acceptance();
+  ctx.acceptance() = {std::numeric_limits<double>::infinity(), 0.0};
+  std::size_t collapsed = 0;
+  std::vector<Index> link;
+  std::vector<std::pair<double, Index>> towards;
+  for (Index x : offenders) {
+    if (!mesh.is_vertex_alive(x) || is_layer(x) || mesh.vertex_class(x) != Vertex_class::interior || ctx.frozen(x)) continue;
+    mesh.ball(x, ctx.ball);
+    link.clear();
+    for (Index t : ctx.ball)
+      for (Index w : mesh.tet_vertices(t))
+        if (w != x) link.push_back(w);
+    std::sort(link.begin(), link.end());
+    link.erase(std::unique(link.begin(), link.end()), link.end());
+    towards.clear();
+    for (Index w : link)
+      if (!is_layer(w)) towards.push_back({-phi(w), w});
+    std::sort(towards.begin(), towards.end());
+    for (const auto& cand : towards)
+      if (collapse_edge(ctx, cavity, x, cand.second, {.max_new_length = std::numeric_limits<double>::infinity()})) {
+        ++collapsed;
+        break;
+      }
+  }
+  ctx.acceptance() = kept;
+  return {0, collapsed};
 }
 
 /// Splits at its midpoint every interior edge (on no patch, not a feature

@@ -40,6 +40,12 @@ struct Boundary_layer_options {
   double max_split_parameter = 0.5; ///< the new point is at most this far along its edge, or along the room above
   double collision_tolerance = 0.2; ///< |Φ(target) − y_k| ≤ this · y_k
   int swap_passes = 4;              ///< rounds of edge removal and re-alignment per layer
+  /// Method prisms: the swaps after every layer, not only after the last.
+  /// Off by default: their tets, flat along the body and joining tops
+  /// across several front triangles, are inverted by the next layer's
+  /// points, and the columns stopped there (measured in
+  /// doc/boundary_layers.md, "No stopped columns").
+  bool swap_every_layer = false;
   /// Method prisms: first split, at its midpoint, every interior edge whose
   /// two ends are body vertices (repeated while such edges remain, at most 4
   /// rounds). A tet holding only body vertices (across a sharp trailing edge,
@@ -60,6 +66,12 @@ struct Boundary_layer_options {
   /// j + d layers, so neighbouring columns differ by at most one layer (no
   /// step), at the price of shorter columns around each stop.
   bool taper_stopped_columns = false;
+  /// Method prisms: where pushing the mesh above does not make room for a
+  /// layer, re-mesh it there (make_room_above: the blocking vertices
+  /// collapsed away from the column tops by the engine's collapse) and try
+  /// the layer again, at most `remesh_rounds_per_layer` times per layer.
+  bool remesh_above = true;
+  int remesh_rounds_per_layer = 32;  ///< see remesh_above
 };
 
 /// Where and why a column stopped.
@@ -81,6 +93,11 @@ struct Boundary_layer_report {
   std::size_t tets_before = 0, tets_after = 0, vertices_before = 0, vertices_after = 0;
   std::size_t swaps = 0;
   std::size_t pushed_rounds = 0;  ///< method prisms: retries after pushing the mesh above away
+  std::size_t remeshed_rounds = 0;  ///< method prisms: retries after re-meshing the mesh above (remesh_above)
+  std::size_t moved_off_plane_above = 0;  ///< method prisms: moves of vertices of the mesh above off a blocking tet's plane (remesh_above)
+  std::size_t edges_removed_above = 0;  ///< method prisms: edges of the mesh above removed for the layers (remesh_above)
+  std::size_t collapses_above = 0;  ///< method prisms: vertices of the mesh above collapsed away for the layers
+  std::size_t tets_absorbed_above = 0;  ///< method prisms: tets of the mesh above swapped into a layer's cavity (remesh_above)
   std::size_t body_edges_split = 0;  ///< interior edges between two body vertices split first (split_body_edges)
   /// The layer tets (all four vertices on columns: the body's or the layers'),
   /// and their quality (UGAWG mean ratio) in M_bl.
