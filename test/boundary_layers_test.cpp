@@ -408,6 +408,26 @@ TEST(BoundaryLayers, WingTrailingEdgeAndCapRimsGetFullColumns) {
   EXPECT_GT(m.prism_skew_max_degrees, 45.0);
 }
 
+// The wing's ten layers at h0 = 1e-4: every one of the 865 columns is full
+// (850 with the swaps in M_bl after every layer: their flat tets across the
+// front stopped 15 columns at layers 4-8), valid by exact predicates.
+TEST(BoundaryLayers, WingTenLayersEveryColumnFull) {
+  Tet_mesh_3 mesh(io::read_mesh(std::string(AR3_DATA_DIR) + "/naca-wing-in-box.mesh"));
+  Boundary_layer_options opt;
+  opt.body = {7};
+  opt.law = {Boundary_layer_law::Kind::geometric, 1e-4, 1.2, 10};
+  const Boundary_layer_report r = generate_boundary_layers(mesh, opt);
+  EXPECT_EQ(r.columns, 865u);
+  EXPECT_TRUE(r.stops.empty()) << r.stops.size() << " stopped, first: " << r.stops.front().reason;
+  EXPECT_EQ(r.layers_complete, 10);
+  const Validity_report v = check_validity(mesh.to_mesh_data());
+  EXPECT_TRUE(v.valid()) << v.summary();
+  const Boundary_layer_measures m = measure_boundary_layers(mesh, r, opt.law);
+  EXPECT_EQ(m.columns_measured, 865u);
+  EXPECT_LT(m.worst_height_error, 1e-9);
+  EXPECT_EQ(m.largest_step_layers, 0);
+}
+
 // With the L2-projected grad phi at ridges instead, columns at the trailing
 // edge stop at the first layer (the test above is not passing by chance).
 TEST(BoundaryLayers, WingWithGradPhiAtRidgesStopsAtTheTrailingEdge) {
