@@ -366,7 +366,6 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
         }
         for (const New_tet& nt : three) tets.push_back(nt), prism_tet.push_back(0);
         absorbed.push_back(u);
-        ++r.tets_absorbed_above;
         return true;
       };
       std::map<std::array<Index, 3>, int> face_subdomain;
@@ -505,9 +504,10 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
           ++r.pushed_rounds;
           continue;
         }
-        // Pushing does not help: re-mesh the mesh above there by the
-        // engine's collapse (each offender onto its neighbour farthest from
-        // the body, away from the column tops), then try the layer again.
+        // Pushing does not help: re-mesh the mesh above there (lone
+        // vertices moved off a blocking tet's plane, else make_room_above:
+        // edge removal, collapses away from the column tops), then try the
+        // layer again.
         if (opt.remesh_above && remesh_rounds < opt.remesh_rounds_per_layer) {
           ++remesh_rounds;
           // First the vertices alone in a tet that would invert, moved off
@@ -554,7 +554,6 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
       const bool planned = cavity.plan(mesh, region, tets);
       if (!planned && !absorbed.empty()) {
         for (Index v : created_vertex) mesh.remove_vertex(v);
-        r.tets_absorbed_above -= absorbed.size();
         absorb = false;  // this layer without the swaps: they did not conform
         continue;
       }
@@ -566,6 +565,7 @@ Boundary_layer_report generate_boundary_layers(Mesh& mesh, const Boundary_layer_
         return;
       }
       const std::vector<Index>& made = cavity.commit(mesh);
+      r.tets_absorbed_above += absorbed.size();
       below.resize(mesh.tet_capacity(), 0);
       for (std::size_t j = 0; j < made.size(); ++j) below[made[j]] = prism_tet[j];
       prism_count = std::size_t(std::count(prism_tet.begin(), prism_tet.end(), char(1)));
