@@ -48,10 +48,6 @@ class Any_metric_field_3 {
   explicit Any_metric_field_3(std::reference_wrapper<const F> field)
       : impl_(std::make_unique<Model<std::reference_wrapper<const F>>>(field)) {}
 
-  /// The partitioned driver copies the field for each part (the field held
-  /// may be a user's field with state of its own).
-  static constexpr bool copied_per_part = true;
-
   Any_metric_field_3(const Any_metric_field_3& o) : impl_(o.impl_ ? o.impl_->clone() : nullptr) {}
   Any_metric_field_3(Any_metric_field_3&&) noexcept = default;
   Any_metric_field_3& operator=(const Any_metric_field_3& o) {
