@@ -198,4 +198,54 @@ TEST(SmoothVertex, BarycentricCoordinates) {
   EXPECT_LT(std::min({outside[0], outside[1], outside[2], outside[3]}), 0.0);
 }
 
+// optimize_vertex (the end game's move) where smooth_vertex is stuck: after
+// smooth_vertex sweeps until nothing moves, the vertices of the worst tets
+// still move by the gradient of their ball's worst tet. Each move raises
+// its ball's worst quality strictly and keeps boundary coordinates exactly;
+// the mesh's worst quality rises, and the mesh stays valid with its patches.
+TEST(OptimizeVertex, LiftsTheWorstTetsWhereSmoothingIsStuck) {
+  const Grid_options o{.n = 5, .jitter = 0.35, .seed = 4};
+  Tet_mesh_3 mesh(make_grid(o));
+  const Invariants invariants = Invariants::of(mesh.to_mesh_data());
+  const Analytic_metric_field field(varying_metric);
+  Remeshing_context ctx(mesh, field);
+  for (int sweep = 0; sweep < 50; ++sweep) {
+    bool any = false;
+    for (Index v = 0; v < mesh.vertex_capacity(); ++v) any |= smooth_vertex(ctx, v);
+    if (!any) break;
+  }
+  const double stuck = mesh_worst_quality(mesh, ctx);
+  std::size_t moves = 0;
+  std::vector<Index> ball;
+  for (int round = 0; round < 5; ++round) {
+    std::vector<std::pair<double, Index>> worst;
+    for (Index t = 0; t < mesh.tet_capacity(); ++t)
+      if (mesh.is_tet_alive(t)) worst.push_back({ctx.tet_quality(t), t});
+    std::sort(worst.begin(), worst.end());
+    worst.resize(10);
+    for (const auto& [q, t] : worst)
+      for (Index v : mesh.tet_vertices(t)) {
+        const Vector_3 x = mesh.point(v);
+        mesh.ball(v, ball);
+        const double q_ball = ball_worst_quality(mesh, ctx, ball);
+        const int n = optimize_vertex(ctx, v);
+        moves += std::size_t(n);
+        if (n == 0) {
+          EXPECT_EQ(mesh.point(v), x);
+          continue;
+        }
+        EXPECT_GT(ball_worst_quality(mesh, ctx, ball), q_ball);
+        for (int k : constrained_coordinates(x, o)) EXPECT_EQ(mesh.point(v)[k], x[k]);
+      }
+  }
+  const double after = mesh_worst_quality(mesh, ctx);
+  std::cout << "[ optimize_vertex ] worst quality " << stuck << " -> " << after << " in " << moves << " moves\n";
+  EXPECT_GT(moves, 0u);
+  EXPECT_GT(after, stuck + 1e-3);
+  const Mesh_data result = mesh.to_mesh_data();
+  ASSERT_TRUE(valid_by_oracle(result));
+  EXPECT_TRUE(kept(invariants, result));
+  EXPECT_TRUE(on_patch_planes(result, o));
+}
+
 }  // namespace

@@ -352,6 +352,58 @@ void smooth_vertices(Context& ctx, int sweeps, Change_clock& clock, double poor 
   }
 }
 
+/// The end game: the tets below `threshold`, worst first, each given edge
+/// removals and face swaps, then the optimisation-based smoothing of its
+/// vertices (optimize_vertex), with q_a at the mesh's worst quality so
+/// nothing gets worse; rounds until the worst quality gains less than
+/// 1e-4. The worst tets of an adapted mesh are few and often stuck for
+/// the passes' operators (the target of a Laplacian-like move is not where
+/// the worst tet gets better): this makes the worst quality a result of
+/// the end game rather than of where the last size pass left it.
+template <class Context>
+void polish_worst_tets(Context& ctx, Cavity& cavity, Change_clock& clock, double threshold, int rounds) {
+  auto& mesh = ctx.mesh();
+  std::vector<std::pair<double, Index>> bad;
+  auto worst_quality = [&] {
+    double w = 1.0;
+    for (Index t = 0; t < mesh.tet_capacity(); ++t)
+      if (mesh.is_tet_alive(t)) w = std::min(w, ctx.tet_quality(t));
+    return w;
+  };
+  double worst = worst_quality();
+  for (int r = 0; r < rounds; ++r) {
+    ctx.acceptance().relative = 1.0;
+    ctx.acceptance().absolute = worst;
+    bad.clear();
+    for (Index t = 0; t < mesh.tet_capacity(); ++t)
+      if (mesh.is_tet_alive(t))
+        if (const double q = ctx.tet_quality(t); q < threshold) bad.push_back({q, t});
+    if (bad.empty()) return;
+    std::sort(bad.begin(), bad.end());
+    for (const auto& [q0, t] : bad) {
+      if (!mesh.is_tet_alive(t) || ctx.tet_quality(t) >= threshold) continue;
+      const auto tv = mesh.tet_vertices(t);
+      bool done = false;
+      for (const auto& ev : tet_edge_vertices)
+        if (remove_edge(ctx, cavity, tv[ev[0]], tv[ev[1]], t)) {
+          done = true;
+          break;
+        }
+      for (int i = 0; i < 4 && !done && mesh.is_tet_alive(t); ++i) done = swap_face(ctx, cavity, t, i);
+      if (done) {
+        clock.touch_tets(mesh, cavity.created());
+        continue;
+      }
+      for (Index v : tv)
+        if (optimize_vertex(ctx, v) > 0) touch_ball(ctx, clock);
+    }
+    const double after = worst_quality();
+    const bool gained = after > worst + 1e-4;
+    worst = std::max(worst, after);
+    if (!gained) return;
+  }
+}
+
 /// Moves boundary vertices that are off their patch's true geometry onto it
 /// (ridge vertices onto the intersection of their two patches), when every
 /// tet of the ball stays positive; otherwise as far as half or a quarter of
@@ -620,6 +672,14 @@ Adapt_result run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
     if (c.splits + c.collapses == 0 && r.worst_quality <= worst_before + p.optimization_gain &&
         r.mean_quality <= mean_before + 0.1 * p.optimization_gain)
       break;
+  }
+  if (p.polish_rounds > 0) {
+    const Operation_counts before = ctx.counts();
+    {
+      Phase_timer timer(prof, times.smooth);
+      polish_worst_tets(ctx, cavity, clock, p.polish_quality, p.polish_rounds);
+    }
+    finish_pass(report.passes.empty() ? 1 : report.passes.back().pass + 1, true, before);
   }
   renumber();
   report.total = ctx.counts();

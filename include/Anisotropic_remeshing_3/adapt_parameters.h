@@ -77,6 +77,11 @@ struct Adapt_report {
 struct Adapt_parameters {
   int max_passes = 10;            ///< size passes (collapse, split, swap, smooth) at most
   int optimization_passes = 4;    ///< swap + smooth passes at the end, q_a = worst quality
+  /// The end game (adapt.h, polish_worst_tets): tets below polish_quality get
+  /// swaps and optimisation-based smoothing of their vertices, q_a at the
+  /// worst quality, for at most polish_rounds rounds (0: none).
+  double polish_quality = 0.6;
+  int polish_rounds = 4;
   double hgrad = 0.0;             ///< gradation β (> 1 to grade the field; ≤ 1: off)
   Gradation_law gradation_law = Gradation_law::anisotropic;
   double hmin = 0.0;              ///< smallest size allowed (0: none)

@@ -23,6 +23,8 @@
 #include <limits>
 #include <type_traits>
 
+#include <Eigen/Cholesky>
+
 namespace Anisotropic_remeshing_3 {
 
 /// Barycentric coordinates of p in tet (a, b, c, d).
@@ -254,6 +256,58 @@ void commit_move(Context& ctx, Index v, const Vector_3& p, const Metric_3& m, co
   ++ctx.counts().moves;
 }
 
+/// The one trial move of v (its ball in ctx.ball, worst quality `q_old`) to
+/// p: the metric at p, every tet of the ball better than `q_beat`, the
+/// acceptance rule, the exact validity check; committed when all pass.
+/// `curved`: p was projected onto a curved surface and may lie just outside
+/// the ball (the nearest tet then gives its metric, with clamped weights).
+template <class Context>
+bool try_move(Context& ctx, Index v, const Vector_3& p, double q_old, double q_beat, bool curved) {
+  auto& mesh = ctx.mesh();
+  // Metric at p: from the ball tet containing it (Log-Euclidean for discrete
+  // fields). A field that ignores the corners, with no vertex fields to
+  // carry, needs no host for an interior vertex: a point outside its ball
+  // then fails the exact orientation test below (all ball tets positive puts
+  // p in the ball's kernel). Not for a boundary vertex: its ball does not
+  // surround it, so its tets can all stay positive while p leaves the ball
+  // and its boundary faces fold over their patch (Degenerate_input.SliverInTheInput).
+  Index host = invalid_index;
+  std::array<double, 4> w{};
+  double best_min = -1e300;
+  using Field = std::remove_cvref_t<decltype(ctx.field())>;
+  using Mesh = std::remove_cvref_t<decltype(mesh)>;
+  constexpr bool any_host = requires { requires Field::ignores_corners; } && !Move_placing_metric_field_3<Field, Mesh>;
+  if (any_host && !ctx.has_vertex_fields() && mesh.vertex_class(v) == Vertex_class::interior) host = ctx.ball.front(), best_min = 0.0, w = {0.25, 0.25, 0.25, 0.25};
+  else for (Index t : ctx.ball) {
+    const auto tv = mesh.tet_vertices(t);
+    const auto wt = barycentric(p, mesh.point(tv[0]), mesh.point(tv[1]), mesh.point(tv[2]), mesh.point(tv[3]));
+    const double mn = std::min({wt[0], wt[1], wt[2], wt[3]});
+    if (mn > best_min) best_min = mn, host = t, w = wt;
+    if (mn >= -1e-12) break;
+  }
+  if (host == invalid_index || !(best_min >= -1e-12 || curved)) return false;
+  if (best_min < 0.0) {
+    double sum = 0.0;
+    for (double& wi : w) wi = std::max(0.0, wi), sum += wi;
+    if (!(sum > 0.0)) return false;
+    for (double& wi : w) wi /= sum;
+  }
+  const std::array<Index, 4> hv = mesh.tet_vertices(host);
+  // A field that wants the vertex's place (local parameters: metric_fields/local_parameters.h).
+  const Metric_3 m = moved_vertex_metric(ctx, v, p, hv, w);
+  const double sqrt_det = std::sqrt(std::max(0.0, m.determinant()));
+  double q_new = 1e300;
+  for (Index t : ctx.ball) {
+    const double q = ctx.quality_with(mesh.tet_vertices(t), v, p, m, sqrt_det);
+    if (!(q > q_beat)) return false;  // the worst of the ball would not improve: stop early
+    q_new = std::min(q_new, q);
+  }
+  if (!(q_new > q_beat) || !ctx.acceptance().accepts(q_old, q_new)) return false;
+  if (!move_keeps_ball_valid(ctx, v, p)) return false;
+  commit_move(ctx, v, p, m, hv, w);
+  return true;
+}
+
 struct Smooth_options {
   /// Leave v when the worst tet of its ball is at least this good.
   double only_below = std::numeric_limits<double>::infinity();
@@ -304,57 +358,82 @@ bool smooth_vertex(Context& ctx, Index v, const Smooth_options& opt = {}) {
       if (!q || !q->allFinite()) continue;
       p = *q;
     }
-    // Metric at p: from the ball tet containing it (Log-Euclidean for discrete
-    // fields). A point projected onto a curved surface may lie just outside the
-    // ball: the nearest tet then gives it, with clamped weights. A field that
-    // ignores the corners, with no vertex fields to carry, needs no host for
-    // an interior vertex: a point outside its ball then fails the exact
-    // orientation test below (all ball tets positive puts p in the ball's
-    // kernel). Not for a boundary vertex: its ball does not surround it, so its
-    // tets can all stay positive while p leaves the ball and its boundary
-    // faces fold over their patch (Degenerate_input.SliverInTheInput).
-    Index host = invalid_index;
-    std::array<double, 4> w{};
-    double best_min = -1e300;
-    using Field = std::remove_cvref_t<decltype(ctx.field())>;
-    using Mesh = std::remove_cvref_t<decltype(mesh)>;
-    constexpr bool any_host = requires { requires Field::ignores_corners; } && !Move_placing_metric_field_3<Field, Mesh>;
-    if (any_host && !ctx.has_vertex_fields() && mesh.vertex_class(v) == Vertex_class::interior) host = ctx.ball.front(), best_min = 0.0, w = {0.25, 0.25, 0.25, 0.25};
-    else for (Index t : ctx.ball) {
-      const auto tv = mesh.tet_vertices(t);
-      const auto wt = barycentric(p, mesh.point(tv[0]), mesh.point(tv[1]), mesh.point(tv[2]), mesh.point(tv[3]));
-      const double mn = std::min({wt[0], wt[1], wt[2], wt[3]});
-      if (mn > best_min) best_min = mn, host = t, w = wt;
-      if (mn >= -1e-12) break;
-    }
-    if (host == invalid_index || !(best_min >= -1e-12 || curved.dimension)) continue;
-    if (best_min < 0.0) {
-      double sum = 0.0;
-      for (double& wi : w) wi = std::max(0.0, wi), sum += wi;
-      if (!(sum > 0.0)) continue;
-      for (double& wi : w) wi /= sum;
-    }
-    const std::array<Index, 4> hv = mesh.tet_vertices(host);
-    // A field that wants the vertex's place (local parameters: metric_fields/local_parameters.h).
-    const Metric_3 m = moved_vertex_metric(ctx, v, p, hv, w);
-    const double sqrt_det = std::sqrt(std::max(0.0, m.determinant()));
-    double q_new = 1e300;
-    bool positive = true;
-    for (Index t : ctx.ball) {
-      const auto tv = mesh.tet_vertices(t);
-      const double q = ctx.quality_with(tv, v, p, m, sqrt_det);
-      if (!(q > q_beat)) {  // the worst of the ball would not improve: stop early
-        positive = false;
-        break;
-      }
-      q_new = std::min(q_new, q);
-    }
-    if (!positive || !(q_new > q_beat) || !ctx.acceptance().accepts(q_old, q_new)) continue;
-    if (!move_keeps_ball_valid(ctx, v, p)) continue;
-    commit_move(ctx, v, p, m, hv, w);
-    return true;
+    if (try_move(ctx, v, p, q_old, q_beat, curved.dimension != 0)) return true;
   }
   return false;
+}
+
+/// Optimisation-based smoothing of v, for the worst tets at the end: steepest
+/// ascent of the worst quality of v's ball (the gradient of the worst tet,
+/// or of the tets within 0.02 of it, by central differences along the unit
+/// directions of v's metric), with a backtracking line search from 0.3 unit
+/// lengths; repeated while it gains, at most `iterations` moves. Interior
+/// vertices, and boundary vertices on a planar patch or a straight ridge
+/// (inside their plane or line); curved ones stay. Every move is try_move's.
+/// Returns the number of moves (ctx.ball then holds v's ball).
+template <class Context>
+int optimize_vertex(Context& ctx, Index v, int iterations = 6) {
+  auto& mesh = ctx.mesh();
+  if (mesh.vertex_class(v) == Vertex_class::corner || ctx.frozen(v)) return 0;
+  if (ctx.keep_boundary() && mesh.vertex_class(v) != Vertex_class::interior) return 0;
+  constexpr double h = 1e-4;  // difference step, in unit lengths of v's metric
+  int moves = 0;
+  for (int it = 0; it < iterations; ++it) {
+    mesh.ball(v, ctx.ball);
+    if (ctx.ball.empty()) return moves;
+    ctx.gather_vertices(ctx.ball, v, v, ctx.link);
+    const Move_constraint constraint = move_constraint(mesh, v, ctx.ball, ctx.link);
+    if (constraint.dimension == 0) return moves;
+    double q_old = 1e300;
+    for (Index t : ctx.ball) q_old = std::min(q_old, ctx.tet_quality(t));
+    const Vector_3 x = mesh.point(v);
+    const Metric_3& mv = ctx.metric(v);
+    const double sqrt_det = std::sqrt(std::max(0.0, mv.determinant()));
+    const Eigen::LLT<Matrix_3> llt(mv.matrix());
+    if (llt.info() != Eigen::Success) return moves;
+    const Matrix_3 unit = llt.matrixU().solve(Matrix_3::Identity());  // columns of metric length 1
+    Vector_3 u[3];
+    for (int k = 0; k < 3; ++k) u[k] = constraint.project(unit.col(k));
+    // The ascent direction of tet t's quality (Σ_k g_k u_k, g_k its derivative along u_k).
+    auto ascent = [&](Index t) {
+      const auto tv = mesh.tet_vertices(t);
+      Vector_3 d = Vector_3::Zero();
+      for (int k = 0; k < 3; ++k) {
+        const double g = (ctx.quality_with(tv, v, Vector_3(x + h * u[k]), mv, sqrt_det) -
+                          ctx.quality_with(tv, v, Vector_3(x - h * u[k]), mv, sqrt_det)) / (2 * h);
+        d += g * u[k];
+      }
+      return d;
+    };
+    Index worst = invalid_index;
+    Vector_3 active = Vector_3::Zero();
+    int near = 0;
+    for (Index t : ctx.ball) {
+      const double q = ctx.tet_quality(t);
+      if (q == q_old && worst == invalid_index) worst = t;
+      if (q < q_old + 0.02) {
+        const Vector_3 d = ascent(t);
+        const double n = std::sqrt(std::max(0.0, mv.squared_length(d)));
+        if (n > 0.0) active += d / n, ++near;
+      }
+    }
+    if (worst == invalid_index) return moves;
+    bool moved = false;
+    for (int attempt = 0; attempt < (near > 1 ? 2 : 1) && !moved; ++attempt) {
+      const Vector_3 d = attempt == 0 ? ascent(worst) : active;
+      const double n = std::sqrt(std::max(0.0, mv.squared_length(d)));
+      if (!(n > 0.0) || !std::isfinite(n)) continue;
+      for (double s = 0.3; s > 0.004 && !moved; s *= 0.5) {
+        Vector_3 p = x + (s / n) * d;
+        for (int k = 0; k < 3; ++k)
+          if (d[k] == 0.0) p[k] = x[k];
+        moved = try_move(ctx, v, p, q_old, q_old + 1e-6, false);
+      }
+    }
+    if (!moved) return moves;
+    ++moves;
+  }
+  return moves;
 }
 
 }  // namespace Anisotropic_remeshing_3
