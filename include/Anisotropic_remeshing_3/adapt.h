@@ -581,6 +581,9 @@ Adapt_result run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
   list_edges();
   const double q_r0 = first_relaxation(p, unit_share);
   report.first_relaxation = p.max_passes > 1 ? q_r0 : 1.0;
+  const double min_gain = p.adaptive_relaxation && unit_share >= p.near_unit_share
+                              ? std::max(p.smooth_min_gain, p.near_unit_smooth_min_gain)
+                              : p.smooth_min_gain;
   const Size_options size{.collapse_max_length = p.collapse_max_length,
                           .split_min_length = p.split_min_length,
                           .far_length = p.far_length};
@@ -604,7 +607,7 @@ Adapt_result run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
     }
     {
       Phase_timer timer(prof, times.smooth);
-      smooth_vertices(ctx, p.smoothing_sweeps, clock, p.smooth_poor_quality, p.smooth_min_gain);
+      smooth_vertices(ctx, p.smoothing_sweeps, clock, p.smooth_poor_quality, min_gain);
     }
     {
       Phase_timer timer(prof, times.swap);
@@ -658,7 +661,7 @@ Adapt_result run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
     }
     {
       Phase_timer timer(prof, times.smooth);
-      smooth_vertices(ctx, p.smoothing_sweeps, clock, p.smooth_poor_quality, p.smooth_min_gain);
+      smooth_vertices(ctx, p.smoothing_sweeps, clock, p.smooth_poor_quality, min_gain);
     }
     {
       Phase_timer timer(prof, times.projection);

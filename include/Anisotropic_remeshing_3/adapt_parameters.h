@@ -144,6 +144,11 @@ struct Adapt_parameters {
   /// (re-adaptation) starts at q_r = 1 and is not made worse first.
   bool adaptive_relaxation = true;
   double near_unit_share = 0.99;
+  /// With adaptive_relaxation, an input near unit (share ≥ near_unit_share)
+  /// smooths only by moves that raise their ball's worst quality by more
+  /// than this (in place of smooth_min_gain when larger): re-adapting an
+  /// adapted mesh made some 1 700 moves per pass of gains near rounding.
+  double near_unit_smooth_min_gain = 1e-2;
   double far_unit_share = 0.96;
   double far_length = 2.0 * 1.4142135623730951;  ///< an edge needing more than one split
   /// Split and collapse must not undo each other: a collapse that would leave
