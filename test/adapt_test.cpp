@@ -316,6 +316,43 @@ TEST(Adapt, ReadaptingAnAdaptedMeshIsNearlyFree) {
   EXPECT_EQ(third.passes.front().counts.splits + third.passes.front().counts.collapses, 0u);
   EXPECT_TRUE(valid_by_oracle(mesh.to_mesh_data()));
   EXPECT_TRUE(consistent(mesh));
+  // Smoothing an input near unit asks each move for a real gain
+  // (near_unit_smooth_min_gain): fewer moves than without it.
+  Tet_mesh_3 a(mesh.to_mesh_data()), b(mesh.to_mesh_data());
+  Adapt_parameters any_gain = p;
+  any_gain.near_unit_smooth_min_gain = 0.0;
+  const Adapt_report ra = adapt(a, field, p), rb = adapt(b, field, any_gain);
+  std::cout << "re-adapt moves: " << ra.total.moves << " (min gain " << p.near_unit_smooth_min_gain << "), "
+            << rb.total.moves << " (none)\n";
+  EXPECT_LT(ra.total.moves, rb.total.moves);
+}
+
+// The end game (polish_worst_tets): the cube with the linear metric × 0.05
+// (about 650 tets, the case of benchmark/callgrind_count.sh) ends with tets
+// below 0.6 that the passes' operators leave (0.55 without the end game);
+// with it, its swaps and optimisation-based moves lift them, in a progress
+// line of its own, and the mesh stays valid with its sides.
+TEST(Adapt, EndGameLiftsTheWorstTets) {
+  const Mesh_data input = io::read_medit_mesh(cube_linear);
+  const Analytic_metric_field field([](const Vector_3& p) { return ugawg::linear(p).scaled(0.05); });
+  Tet_mesh_3 without(input), with(input);
+  Adapt_parameters p;
+  p.polish_rounds = 0;
+  const Adapt_report r0 = adapt(without, field, p);
+  p.polish_rounds = 4;
+  const Adapt_report r1 = adapt(with, field, p);
+  const Pass_report& polish = r1.passes.back();
+  std::cout << "worst quality without the end game " << r0.passes.back().worst_quality << ", with it "
+            << polish.worst_quality << " (" << polish.counts.moves << " moves, " << polish.counts.swaps()
+            << " swaps in its pass)\n";
+  EXPECT_LT(r0.passes.back().worst_quality, p.polish_quality) << "the case must leave tets below the threshold";
+  EXPECT_TRUE(polish.optimization);
+  EXPECT_GT(polish.counts.moves + polish.counts.swaps(), 0u);
+  EXPECT_GT(polish.worst_quality, r0.passes.back().worst_quality + 0.01);
+  EXPECT_GE(polish.worst_quality, r1.passes[r1.passes.size() - 2].worst_quality);
+  const Mesh_data result = with.to_mesh_data();
+  EXPECT_TRUE(valid_by_oracle(result));
+  expect_six_sides(input, result);
 }
 
 // Work lists by time stamps: a phase revisits only vertices changed since it

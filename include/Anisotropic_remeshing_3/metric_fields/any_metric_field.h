@@ -64,6 +64,9 @@ class Any_metric_field_3 {
   Metric_3 interpolate(const Vector_3& p, std::span<const Metric_3> corners, std::span<const double> weights) const {
     return impl_->interpolate(p, corners, weights);
   }
+  /// The held field's interpolate() ignores corners and weights (its
+  /// `ignores_corners`; a run-time answer, the type being erased).
+  bool corners_ignored() const { return impl_->corners_ignored(); }
 
  private:
   struct Interface {
@@ -71,6 +74,7 @@ class Any_metric_field_3 {
     virtual std::unique_ptr<Interface> clone() const = 0;
     virtual Metric_3 metric(const Vector_3& p, Location_hint& hint) const = 0;
     virtual Metric_3 interpolate(const Vector_3& p, std::span<const Metric_3> c, std::span<const double> w) const = 0;
+    virtual bool corners_ignored() const = 0;
   };
   template <class F>
   static const auto& get(const F& f) {
@@ -87,6 +91,12 @@ class Any_metric_field_3 {
     Metric_3 metric(const Vector_3& p, Location_hint& hint) const override { return get(f).metric(p, hint); }
     Metric_3 interpolate(const Vector_3& p, std::span<const Metric_3> c, std::span<const double> w) const override {
       return get(f).interpolate(p, c, w);
+    }
+    bool corners_ignored() const override {
+      using G = std::remove_cvref_t<decltype(get(f))>;
+      if constexpr (requires { requires G::ignores_corners; }) return true;
+      else if constexpr (requires(const G& g) { g.corners_ignored(); }) return get(f).corners_ignored();
+      else return false;
     }
     F f;
   };

@@ -46,6 +46,12 @@ class Bounded_metric_field {
   }
   /// The wrapped field's interpolate() ignores corners and weights.
   static constexpr bool ignores_corners = requires { requires Field::ignores_corners; };
+  /// The same, asked at run time of a field that knows it then only (Any_metric_field_3).
+  bool corners_ignored() const {
+    if constexpr (ignores_corners) return true;
+    else if constexpr (requires(const Field& g) { g.corners_ignored(); }) return f_.corners_ignored();
+    else return false;
+  }
   Metric_3 metric(const Vector_3& p, Location_hint& hint) const { return bound(f_.metric(p, hint)); }
   Metric_3 interpolate(const Vector_3& p, std::span<const Metric_3> c, std::span<const double> w) const {
     if (!timer_) return bound(f_.interpolate(p, c, w));

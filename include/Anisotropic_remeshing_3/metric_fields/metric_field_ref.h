@@ -37,6 +37,12 @@ class Metric_field_ref {
 
   /// The referred field's interpolate() ignores corners and weights.
   static constexpr bool ignores_corners = requires { requires Field::ignores_corners; };
+  /// The same, asked at run time of a field that knows it then only (Any_metric_field_3).
+  bool corners_ignored() const {
+    if constexpr (ignores_corners) return true;
+    else if constexpr (requires(const Field& g) { g.corners_ignored(); }) return (*f_).corners_ignored();
+    else return false;
+  }
   /// The referred field's metric at p.
   Metric_3 metric(const Vector_3& p, Location_hint& hint) const { return f_->metric(p, hint); }
   /// The referred field's interpolation.

@@ -240,6 +240,31 @@ class Remeshing_context {
     const Symmetric_3& mb = v[best] == moved ? m.tensor() : metric_[v[best]].tensor();
     return mean_ratio_quality(pts, mb, best_det);
   }
+  /// quality_with(v, moved, p, m, sqrt_det_m) cubed, computed without its
+  /// cube root: q³ = sign(r) r² / (Σ l²/6)³ orders tets as q does (x³ is
+  /// increasing), so a trial move compares q³ with q_beat³ and takes the one
+  /// cube root of its worst tet only (the root was most of the trial moves'
+  /// quality cost, and they most of the engine's).
+  double quality_cubed_with(const std::array<Index, 4>& v, Index moved, const Vector_3& p, const Metric_3& m,
+                            double sqrt_det_m) const {
+    std::array<Vector_3, 4> pts;
+    int best = -1;
+    double best_det = -1.0;
+    for (int i = 0; i < 4; ++i) {
+      const bool is_moved = v[i] == moved;
+      pts[i] = is_moved ? p : mesh_.point(v[i]);
+      const double d = is_moved ? sqrt_det_m : sqrt_det_[v[i]];
+      if (d > best_det) best_det = d, best = i;
+    }
+    const Symmetric_3& mb = v[best] == moved ? m.tensor() : metric_[v[best]].tensor();
+    const double vol = tet_volume(pts[0], pts[1], pts[2], pts[3]) * best_det;
+    double sum = 0.0;
+    for (const auto& ev : tet_edge_vertices) sum += mb.quadratic_form(pts[ev[1]] - pts[ev[0]]);
+    if (!(sum > 0.0)) return 0.0;
+    constexpr double v_eq = 0.11785113019775792;  // 1/(6√2), as mean_ratio_quality
+    const double r = vol / v_eq, s = sum / 6.0;
+    return std::copysign(r * r, r) / (s * s * s);
+  }
   /// The quality of live tet t. With a mesh that stamps its changes
   /// (Tet_mesh_3::has_change_stamps) it is cached per tet and recomputed
   /// only when t, one of its vertices or one of their metrics changed since.

@@ -261,9 +261,22 @@ void commit_move(Context& ctx, Index v, const Vector_3& p, const Metric_3& m, co
 /// acceptance rule, the exact validity check; committed when all pass.
 /// `curved`: p was projected onto a curved surface and may lie just outside
 /// the ball (the nearest tet then gives its metric, with clamped weights).
+/// `first`: a tet of the ball checked first (its worst one: the likeliest to
+/// refuse the move, so a refusal costs one quality instead of several).
 template <class Context>
-bool try_move(Context& ctx, Index v, const Vector_3& p, double q_old, double q_beat, bool curved) {
+bool try_move(Context& ctx, Index v, const Vector_3& p, double q_old, double q_beat, bool curved,
+              Index first = invalid_index) {
   auto& mesh = ctx.mesh();
+  // A tet that p would flatten or invert has a quality ≤ 0 (the same volume
+  // as quality_with's), so refuses the move whatever the metric at p: checked
+  // before that metric (a point location and an interpolation) is computed.
+  if (q_beat >= 0.0)
+    for (Index t : ctx.ball) {
+      std::array<Vector_3, 4> x;
+      const auto tv = mesh.tet_vertices(t);
+      for (int i = 0; i < 4; ++i) x[i] = tv[i] == v ? p : mesh.point(tv[i]);
+      if (!(tet_volume(x[0], x[1], x[2], x[3]) > 0.0)) return false;
+    }
   // Metric at p: from the ball tet containing it (Log-Euclidean for discrete
   // fields). A field that ignores the corners, with no vertex fields to
   // carry, needs no host for an interior vertex: a point outside its ball
@@ -276,7 +289,11 @@ bool try_move(Context& ctx, Index v, const Vector_3& p, double q_old, double q_b
   double best_min = -1e300;
   using Field = std::remove_cvref_t<decltype(ctx.field())>;
   using Mesh = std::remove_cvref_t<decltype(mesh)>;
-  constexpr bool any_host = requires { requires Field::ignores_corners; } && !Move_placing_metric_field_3<Field, Mesh>;
+  bool any_host = false;  // the field's interpolation ignores the corners (statically, or a type-erased field's answer)
+  if constexpr (!Move_placing_metric_field_3<Field, Mesh>) {
+    if constexpr (requires { requires Field::ignores_corners; }) any_host = true;
+    else if constexpr (requires { ctx.field().corners_ignored(); }) any_host = ctx.field().corners_ignored();
+  }
   if (any_host && !ctx.has_vertex_fields() && mesh.vertex_class(v) == Vertex_class::interior) host = ctx.ball.front(), best_min = 0.0, w = {0.25, 0.25, 0.25, 0.25};
   else for (Index t : ctx.ball) {
     const auto tv = mesh.tet_vertices(t);
@@ -296,12 +313,21 @@ bool try_move(Context& ctx, Index v, const Vector_3& p, double q_old, double q_b
   // A field that wants the vertex's place (local parameters: metric_fields/local_parameters.h).
   const Metric_3 m = moved_vertex_metric(ctx, v, p, hv, w);
   const double sqrt_det = std::sqrt(std::max(0.0, m.determinant()));
-  double q_new = 1e300;
-  for (Index t : ctx.ball) {
-    const double q = ctx.quality_with(mesh.tet_vertices(t), v, p, m, sqrt_det);
-    if (!(q > q_beat)) return false;  // the worst of the ball would not improve: stop early
-    q_new = std::min(q_new, q);
-  }
+  // Compared as q³ (no cube root); the exact quality of the worst tet only.
+  const double beat_cubed = q_beat * q_beat * q_beat;
+  double worst_cubed = std::numeric_limits<double>::infinity();
+  Index worst = invalid_index;
+  auto check = [&](Index t) {
+    const double c = ctx.quality_cubed_with(mesh.tet_vertices(t), v, p, m, sqrt_det);
+    if (!(c > beat_cubed)) return false;  // the worst of the ball would not improve: stop early
+    if (c < worst_cubed) worst_cubed = c, worst = t;
+    return true;
+  };
+  if (first != invalid_index && !check(first)) return false;
+  for (Index t : ctx.ball)
+    if (t != first && !check(t)) return false;
+  if (worst == invalid_index) return false;
+  const double q_new = ctx.quality_with(mesh.tet_vertices(worst), v, p, m, sqrt_det);
   if (!(q_new > q_beat) || !ctx.acceptance().accepts(q_old, q_new)) return false;
   if (!move_keeps_ball_valid(ctx, v, p)) return false;
   commit_move(ctx, v, p, m, hv, w);
@@ -323,7 +349,9 @@ bool smooth_vertex(Context& ctx, Index v, const Smooth_options& opt = {}) {
   mesh.ball(v, ctx.ball);
   if (ctx.ball.empty()) return false;
   double q_old = 1e300;
-  for (Index t : ctx.ball) q_old = std::min(q_old, ctx.tet_quality(t));
+  Index worst = invalid_index;
+  for (Index t : ctx.ball)
+    if (const double q = ctx.tet_quality(t); q < q_old) q_old = q, worst = t;
   if (q_old >= opt.only_below) return false;
   const double q_beat = q_old + opt.min_gain;  // a move must do better than this
   auto& link = ctx.link;
@@ -358,7 +386,7 @@ bool smooth_vertex(Context& ctx, Index v, const Smooth_options& opt = {}) {
       if (!q || !q->allFinite()) continue;
       p = *q;
     }
-    if (try_move(ctx, v, p, q_old, q_beat, curved.dimension != 0)) return true;
+    if (try_move(ctx, v, p, q_old, q_beat, curved.dimension != 0, worst)) return true;
   }
   return false;
 }
@@ -427,7 +455,7 @@ int optimize_vertex(Context& ctx, Index v, int iterations = 6) {
         Vector_3 p = x + (s / n) * d;
         for (int k = 0; k < 3; ++k)
           if (d[k] == 0.0) p[k] = x[k];
-        moved = try_move(ctx, v, p, q_old, q_old + 1e-6, false);
+        moved = try_move(ctx, v, p, q_old, q_old + 1e-6, false, worst);
       }
     }
     if (!moved) return moves;
