@@ -676,7 +676,10 @@ Adapt_result run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
         r.mean_quality <= mean_before + 0.1 * p.optimization_gain)
       break;
   }
-  if (p.polish_rounds > 0) {
+  // Not with frozen patches yet (the partitioned driver's parts, the boundary
+  // layers): Partitioned_adapt.SplitBandsGiveARoundThree... ended with a ridge
+  // vertex of one feature edge with it (not investigated yet).
+  if (p.polish_rounds > 0 && p.frozen_patches.empty()) {
     const Operation_counts before = ctx.counts();
     {
       Phase_timer timer(prof, times.smooth);
