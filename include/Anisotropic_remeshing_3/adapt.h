@@ -352,6 +352,58 @@ void smooth_vertices(Context& ctx, int sweeps, Change_clock& clock, double poor 
   }
 }
 
+/// The end game: the tets below `threshold`, worst first, each given edge
+/// removals and face swaps, then the optimisation-based smoothing of its
+/// vertices (optimize_vertex), with q_a at the mesh's worst quality so
+/// nothing gets worse; rounds until the worst quality gains less than
+/// 1e-4. The worst tets of an adapted mesh are few and often stuck for
+/// the passes' operators (the target of a Laplacian-like move is not where
+/// the worst tet gets better): this makes the worst quality a result of
+/// the end game rather than of where the last size pass left it.
+template <class Context>
+void polish_worst_tets(Context& ctx, Cavity& cavity, Change_clock& clock, double threshold, int rounds) {
+  auto& mesh = ctx.mesh();
+  std::vector<std::pair<double, Index>> bad;
+  auto worst_quality = [&] {
+    double w = 1.0;
+    for (Index t = 0; t < mesh.tet_capacity(); ++t)
+      if (mesh.is_tet_alive(t)) w = std::min(w, ctx.tet_quality(t));
+    return w;
+  };
+  double worst = worst_quality();
+  for (int r = 0; r < rounds; ++r) {
+    ctx.acceptance().relative = 1.0;
+    ctx.acceptance().absolute = worst;
+    bad.clear();
+    for (Index t = 0; t < mesh.tet_capacity(); ++t)
+      if (mesh.is_tet_alive(t))
+        if (const double q = ctx.tet_quality(t); q < threshold) bad.push_back({q, t});
+    if (bad.empty()) return;
+    std::sort(bad.begin(), bad.end());
+    for (const auto& [q0, t] : bad) {
+      if (!mesh.is_tet_alive(t) || ctx.tet_quality(t) >= threshold) continue;
+      const auto tv = mesh.tet_vertices(t);
+      bool done = false;
+      for (const auto& ev : tet_edge_vertices)
+        if (remove_edge(ctx, cavity, tv[ev[0]], tv[ev[1]], t)) {
+          done = true;
+          break;
+        }
+      for (int i = 0; i < 4 && !done && mesh.is_tet_alive(t); ++i) done = swap_face(ctx, cavity, t, i);
+      if (done) {
+        clock.touch_tets(mesh, cavity.created());
+        continue;
+      }
+      for (Index v : tv)
+        if (optimize_vertex(ctx, v) > 0) touch_ball(ctx, clock);
+    }
+    const double after = worst_quality();
+    const bool gained = after > worst + 1e-4;
+    worst = std::max(worst, after);
+    if (!gained) return;
+  }
+}
+
 /// Moves boundary vertices that are off their patch's true geometry onto it
 /// (ridge vertices onto the intersection of their two patches), when every
 /// tet of the ball stays positive; otherwise as far as half or a quarter of
@@ -529,6 +581,9 @@ Adapt_result run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
   list_edges();
   const double q_r0 = first_relaxation(p, unit_share);
   report.first_relaxation = p.max_passes > 1 ? q_r0 : 1.0;
+  const double min_gain = p.adaptive_relaxation && unit_share >= p.near_unit_share
+                              ? std::max(p.smooth_min_gain, p.near_unit_smooth_min_gain)
+                              : p.smooth_min_gain;
   const Size_options size{.collapse_max_length = p.collapse_max_length,
                           .split_min_length = p.split_min_length,
                           .far_length = p.far_length};
@@ -552,7 +607,7 @@ Adapt_result run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
     }
     {
       Phase_timer timer(prof, times.smooth);
-      smooth_vertices(ctx, p.smoothing_sweeps, clock, p.smooth_poor_quality, p.smooth_min_gain);
+      smooth_vertices(ctx, p.smoothing_sweeps, clock, p.smooth_poor_quality, min_gain);
     }
     {
       Phase_timer timer(prof, times.swap);
@@ -606,7 +661,7 @@ Adapt_result run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
     }
     {
       Phase_timer timer(prof, times.smooth);
-      smooth_vertices(ctx, p.smoothing_sweeps, clock, p.smooth_poor_quality, p.smooth_min_gain);
+      smooth_vertices(ctx, p.smoothing_sweeps, clock, p.smooth_poor_quality, min_gain);
     }
     {
       Phase_timer timer(prof, times.projection);
@@ -620,6 +675,17 @@ Adapt_result run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
     if (c.splits + c.collapses == 0 && r.worst_quality <= worst_before + p.optimization_gain &&
         r.mean_quality <= mean_before + 0.1 * p.optimization_gain)
       break;
+  }
+  // Not with frozen patches yet (the partitioned driver's parts, the boundary
+  // layers): Partitioned_adapt.SplitBandsGiveARoundThree... ended with a ridge
+  // vertex of one feature edge with it (not investigated yet).
+  if (p.polish_rounds > 0 && p.frozen_patches.empty()) {
+    const Operation_counts before = ctx.counts();
+    {
+      Phase_timer timer(prof, times.smooth);
+      polish_worst_tets(ctx, cavity, clock, p.polish_quality, p.polish_rounds);
+    }
+    finish_pass(report.passes.empty() ? 1 : report.passes.back().pass + 1, true, before);
   }
   renumber();
   report.total = ctx.counts();

@@ -77,6 +77,11 @@ struct Adapt_report {
 struct Adapt_parameters {
   int max_passes = 10;            ///< size passes (collapse, split, swap, smooth) at most
   int optimization_passes = 4;    ///< swap + smooth passes at the end, q_a = worst quality
+  /// The end game (adapt.h, polish_worst_tets): tets below polish_quality get
+  /// swaps and optimisation-based smoothing of their vertices, q_a at the
+  /// worst quality, for at most polish_rounds rounds (0: none).
+  double polish_quality = 0.6;
+  int polish_rounds = 4;
   double hgrad = 0.0;             ///< gradation β (> 1 to grade the field; ≤ 1: off)
   Gradation_law gradation_law = Gradation_law::anisotropic;
   double hmin = 0.0;              ///< smallest size allowed (0: none)
@@ -139,6 +144,11 @@ struct Adapt_parameters {
   /// (re-adaptation) starts at q_r = 1 and is not made worse first.
   bool adaptive_relaxation = true;
   double near_unit_share = 0.99;
+  /// With adaptive_relaxation, an input near unit (share ≥ near_unit_share)
+  /// smooths only by moves that raise their ball's worst quality by more
+  /// than this (in place of smooth_min_gain when larger): re-adapting an
+  /// adapted mesh made some 1 700 moves per pass of gains near rounding.
+  double near_unit_smooth_min_gain = 1e-2;
   double far_unit_share = 0.96;
   double far_length = 2.0 * 1.4142135623730951;  ///< an edge needing more than one split
   /// Split and collapse must not undo each other: a collapse that would leave
