@@ -142,6 +142,45 @@ TEST(Mesh_parts, ExtractAndMergeWithoutAdaptingGiveTheSameMesh) {
     EXPECT_EQ(merged.metrics[v].tensor(), test_field(back.point(v)).tensor());
 }
 
+// A part whose only free vertex is a ridge vertex c between two cut
+// vertices (the part is c's ball): the part's collapse of c onto one of them
+// leaves a ridge edge between two cut vertices that is not on the cut's
+// faces. The merge once took it for the cut's own (its border with the real
+// patches) and dropped it, leaving two ridge vertices of one feature edge;
+// the end game's moves made such collapses happen in the partitioned rounds.
+TEST(Mesh_parts, ARidgeThePartMadeBetweenCutVerticesSurvivesTheMerge) {
+  const Tet_mesh_3 mesh(make_grid(grid(5)));
+  ASSERT_TRUE(consistent(mesh));
+  Index c = invalid_index;  // a ridge vertex on the edge y = z = 0, away from the corners
+  for (Index v = 0; v < mesh.vertex_capacity() && c == invalid_index; ++v)
+    if (mesh.is_vertex_alive(v) && mesh.vertex_class(v) == Vertex_class::ridge && mesh.point(v)[1] == 0.0 &&
+        mesh.point(v)[2] == 0.0 && mesh.point(v)[0] > 0.3 && mesh.point(v)[0] < 0.7)
+      c = v;
+  ASSERT_NE(c, invalid_index);
+  std::vector<Index> ball;
+  mesh.ball(c, ball);
+  std::vector<int> part_of(mesh.tet_capacity(), 1);
+  for (Index t : ball) part_of[t] = 0;
+  const auto tets = tets_of_parts(mesh, part_of, 2);
+  const std::vector<Metric_3> metrics = vertex_metrics(mesh);
+  std::vector<Mesh_part> parts;
+  for (int i = 0; i < 2; ++i) parts.push_back(extract_part(mesh, part_of, i, tets[std::size_t(i)], metrics));
+  Tet_mesh_3& m = parts[0].mesh;
+  const std::size_t vertices = m.number_of_vertices();
+  // Edges of metric length ~0.05: the part wants c gone; only c is free.
+  Adapt_parameters p;
+  p.frozen_patches = {part_interface_patch};
+  p.max_passes = 2, p.optimization_passes = 0;
+  adapt(m, Analytic_metric_field([](const Vector_3&) { return Metric_3(); }), p);
+  ASSERT_EQ(m.number_of_vertices(), vertices - 1) << "the part's free ridge vertex must be collapsed";
+  Merged_parts merged;
+  const Tet_mesh_3 back = merge_parts(parts, mesh, merged);
+  EXPECT_EQ(back.number_of_vertices(), mesh.number_of_vertices() - 1);
+  EXPECT_EQ(back.feature_edges().size(), mesh.feature_edges().size() - 1);
+  EXPECT_TRUE(consistent(back));
+  EXPECT_TRUE(valid_by_oracle(back.to_mesh_data()));
+}
+
 /// A merge source without the source mesh (as ar3-mpi's distributed round 1):
 /// the cut's vertices by id, the given corners and ridges; classes from the merged mesh.
 struct Cut_vertices_only {

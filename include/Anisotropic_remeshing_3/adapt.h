@@ -365,9 +365,8 @@ void polish_worst_tets(Context& ctx, Cavity& cavity, Change_clock& clock, double
   auto& mesh = ctx.mesh();
   std::vector<std::pair<double, Index>> bad;
   auto worst_quality = [&] {
-    double w = 1.0;
-    for (Index t = 0; t < mesh.tet_capacity(); ++t)
-      if (mesh.is_tet_alive(t)) w = std::min(w, ctx.tet_quality(t));
+    double w, mean;
+    quality_summary(ctx, w, mean);
     return w;
   };
   double worst = worst_quality();
@@ -676,10 +675,10 @@ Adapt_result run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
         r.mean_quality <= mean_before + 0.1 * p.optimization_gain)
       break;
   }
-  // Not with frozen patches yet (the partitioned driver's parts, the boundary
-  // layers): Partitioned_adapt.SplitBandsGiveARoundThree... ended with a ridge
-  // vertex of one feature edge with it (not investigated yet).
-  if (p.polish_rounds > 0 && p.frozen_patches.empty()) {
+  // Also with frozen patches (the partitioned driver's parts, the frozen
+  // layers): frozen vertices do not move, and the ridges a part's collapses
+  // make between cut vertices survive the merge (partition.h, merge_parts).
+  if (p.polish_rounds > 0) {
     const Operation_counts before = ctx.counts();
     {
       Phase_timer timer(prof, times.smooth);

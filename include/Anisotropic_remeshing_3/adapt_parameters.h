@@ -79,14 +79,11 @@ struct Adapt_parameters {
   int optimization_passes = 4;    ///< swap + smooth passes at the end, q_a = worst quality
   /// The end game (adapt.h, polish_worst_tets): tets below polish_quality get
   /// swaps and optimisation-based smoothing of their vertices, q_a at the
-  /// worst quality, for at most polish_rounds rounds (0: none, the default).
-  /// Off by default: on the CGAL Triangulation_3 backend's torus example it
-  /// lowered the unit share (89.9 % to 78.6 %) and the mean quality, and with
-  /// frozen patches it is skipped, so partitioned runs would lag the serial
-  /// one's worst tet by more than the 0.05 allowed (doc/engine.md). 4 lifts the
-  /// cube chain's worst tet from 0.492 to 0.600.
+  /// worst quality, for at most polish_rounds rounds (0: none). Its moves keep
+  /// each vertex's unit edges and its ball's mean quality (optimize_vertex).
+  /// 4 lifts the cube chain's worst tet from 0.492 to 0.601 (doc/engine.md).
   double polish_quality = 0.6;
-  int polish_rounds = 0;
+  int polish_rounds = 4;
   double hgrad = 0.0;             ///< gradation β (> 1 to grade the field; ≤ 1: off)
   Gradation_law gradation_law = Gradation_law::anisotropic;
   double hmin = 0.0;              ///< smallest size allowed (0: none)

@@ -21,6 +21,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <type_traits>
 
 #include <Eigen/Cholesky>
@@ -398,6 +399,13 @@ bool smooth_vertex(Context& ctx, Index v, const Smooth_options& opt = {}) {
 /// lengths; repeated while it gains, at most `iterations` moves. Interior
 /// vertices, and boundary vertices on a planar patch or a straight ridge
 /// (inside their plane or line); curved ones stay. Every move is try_move's.
+/// A move must also keep what the benchmarks measure around v: no fewer
+/// of v's edges of unit length (in [1/√2, √2]) and no lower mean quality
+/// of the ball. Without that guard, on a mesh that is not converged (many
+/// tets below the end game's threshold), lifting each ball's worst tet cost
+/// more than it gained: on the CGAL backend's torus 5 000 such moves took
+/// the unit share from 90.6 % to 86.5 % and the mean quality from 0.788 to
+/// 0.754 (examples/mesh_3_then_adapt.cpp).
 /// Returns the number of moves (ctx.ball then holds v's ball).
 template <class Context>
 int optimize_vertex(Context& ctx, Index v, int iterations = 6) {
@@ -417,6 +425,22 @@ int optimize_vertex(Context& ctx, Index v, int iterations = 6) {
     const Vector_3 x = mesh.point(v);
     const Metric_3& mv = ctx.metric(v);
     const double sqrt_det = std::sqrt(std::max(0.0, mv.determinant()));
+    // The guard: v's unit edges and the ball's quality sum, at x and at a trial point.
+    auto unit_edges = [&](const Vector_3& at) {
+      int n = 0;
+      for (Index w : ctx.link)
+        if (const double l = ctx.edge_length(at, mv, w); l >= 0.5 * std::numbers::sqrt2 && l <= std::numbers::sqrt2) ++n;
+      return n;
+    };
+    const int unit_old = unit_edges(x);
+    double sum_old = 0.0;
+    for (Index t : ctx.ball) sum_old += ctx.tet_quality(t);
+    auto keeps_measures = [&](const Vector_3& at) {
+      if (unit_edges(at) < unit_old) return false;
+      double sum = 0.0;
+      for (Index t : ctx.ball) sum += ctx.quality_with(mesh.tet_vertices(t), v, at, mv, sqrt_det);
+      return sum >= sum_old;
+    };
     const Eigen::LLT<Matrix_3> llt(mv.matrix());
     if (llt.info() != Eigen::Success) return moves;
     const Matrix_3 unit = llt.matrixU().solve(Matrix_3::Identity());  // columns of metric length 1
@@ -455,7 +479,7 @@ int optimize_vertex(Context& ctx, Index v, int iterations = 6) {
         Vector_3 p = x + (s / n) * d;
         for (int k = 0; k < 3; ++k)
           if (d[k] == 0.0) p[k] = x[k];
-        moved = try_move(ctx, v, p, q_old, q_old + 1e-6, false, worst);
+        moved = keeps_measures(p) && try_move(ctx, v, p, q_old, q_old + 1e-6, false, worst);
       }
     }
     if (!moved) return moves;

@@ -218,7 +218,9 @@ Tet_mesh_3 merge_parts(const std::vector<Mesh_part>& parts, const Source& source
   std::map<std::uint64_t, int> ridges;
   out.cut_faces.clear();
   std::vector<Index> to_merged;
+  std::vector<std::uint64_t> cut_edges;  // the edges of this part's cut faces (merged ids)
   for (const Mesh_part& part : parts) {
+    cut_edges.clear();
     const Tet_mesh_3& m = part.mesh;
     to_merged.assign(m.vertex_capacity(), invalid_index);
     for (Index v = 0; v < m.vertex_capacity(); ++v) {
@@ -257,6 +259,7 @@ Tet_mesh_3 merge_parts(const std::vector<Mesh_part>& parts, const Source& source
         const Index a = to_merged[tv[f[0]]], b = to_merged[tv[f[1]]], c = to_merged[tv[f[2]]];
         if (patch == part_interface_patch) {
           out.cut_faces.push_back(face_key(a, b, c));
+          cut_edges.insert(cut_edges.end(), {edge_key(a, b), edge_key(b, c), edge_key(c, a)});
           continue;
         }
         const Index n = m.neighbor(t, i);
@@ -265,13 +268,21 @@ Tet_mesh_3 merge_parts(const std::vector<Mesh_part>& parts, const Source& source
         d.triangle_refs.push_back(patch);
       }
     }
+    std::sort(cut_edges.begin(), cut_edges.end());
     for (const auto& [key, ref] : m.feature_edges()) {
       const Index a = Index(key >> 32), b = Index(key & 0xffffffffu);
       if (a >= to_merged.size() || b >= to_merged.size() || to_merged[a] == invalid_index ||
           to_merged[b] == invalid_index)
         continue;
       const Index ma = to_merged[a], mb = to_merged[b];
-      if (ma < cut.size() && mb < cut.size() && !source.is_feature_edge(cut[ma], cut[mb])) continue;  // the cut's own
+      // The cut's own ridges (its borders with the real patches, its folds)
+      // lie on its faces, which the part kept as they were. A ridge between
+      // two cut vertices off the cut's faces is the part's: a collapse of the
+      // ridge vertex between them made it (a frozen vertex may be a
+      // collapse's target), and it stays.
+      if (ma < cut.size() && mb < cut.size() && !source.is_feature_edge(cut[ma], cut[mb]) &&
+          std::binary_search(cut_edges.begin(), cut_edges.end(), edge_key(ma, mb)))
+        continue;
       ridges.emplace(edge_key(ma, mb), ref);
     }
     for (const auto& [key, patch] : part.cut_patch_faces) {
