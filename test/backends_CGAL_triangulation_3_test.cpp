@@ -416,7 +416,7 @@ TEST(CGAL_triangulation_3, ValidAfterEveryPassWithJitterAndExterior) {
     };
     EXPECT_NO_THROW(adapt(mesh, Analytic_metric_field(varying_metric), p))
         << "seed " << seed;
-    EXPECT_EQ(checked, 5) << "seed " << seed;  // 4 size passes, 1 optimisation pass (no end game by default)
+    EXPECT_EQ(checked, 6) << "seed " << seed;  // 4 size passes, 1 optimisation pass, the end game
     EXPECT_TRUE(patch_indices_consistent(tr)) << "seed " << seed;
   }
 }
