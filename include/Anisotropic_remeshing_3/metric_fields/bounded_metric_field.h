@@ -52,14 +52,15 @@ class Bounded_metric_field {
     else if constexpr (requires(const Field& g) { g.corners_ignored(); }) return f_.corners_ignored();
     else return false;
   }
-  Metric_3 metric(const Vector_3& p, Location_hint& hint) const { return bound(f_.metric(p, hint)); }
+  /// Timed (with a timer) at points that are no vertex: new and moved points
+  /// (the engine's interpolate_near), as interpolate() is.
+  Metric_3 metric(const Vector_3& p, Location_hint& hint) const {
+    if (!timer_ || hint.vertex != invalid_index) return bound(f_.metric(p, hint));
+    return timed([&] { return bound(f_.metric(p, hint)); });
+  }
   Metric_3 interpolate(const Vector_3& p, std::span<const Metric_3> c, std::span<const double> w) const {
     if (!timer_) return bound(f_.interpolate(p, c, w));
-    const auto t0 = std::chrono::steady_clock::now();
-    const Metric_3 m = bound(f_.interpolate(p, c, w));
-    timer_->seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ++timer_->calls;
-    return m;
+    return timed([&] { return bound(f_.interpolate(p, c, w)); });
   }
   /// Forwarded to a field that wants the new vertex's place (metric_fields/local_parameters.h).
   template <class M, class... A>
@@ -76,6 +77,14 @@ class Bounded_metric_field {
   }
 
  private:
+  template <class F>
+  Metric_3 timed(F&& f) const {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Metric_3 m = f();
+    timer_->seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++timer_->calls;
+    return m;
+  }
   Field f_;
   double hmin_, hmax_, ratio_;
   Timer* timer_;

@@ -98,6 +98,8 @@ class Remeshing_context {
   using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 
   Remeshing_context(Mesh& mesh, const Field& field) : mesh_(mesh), field_(field) {
+    if constexpr (requires { requires Field::ignores_corners; }) corners_ignored_ = true;
+    else if constexpr (requires { field.corners_ignored(); }) corners_ignored_ = field.corners_ignored();
     const std::size_t n = mesh.vertex_capacity();
     metric_.resize(n), sqrt_det_.resize(n);
     for (Index v = 0; v < n; ++v)
@@ -165,6 +167,29 @@ class Remeshing_context {
     if constexpr (stamped) mesh_.touch_vertex(v);
   }
 
+  /// The field's interpolation of `corners` at weights `w` at p (a new or
+  /// moved vertex's metric). A field that ignores them locates p itself (a
+  /// background mesh): then its location starts from the cell where vertex
+  /// `near`'s metric was found (its own old place for a move, an end of the
+  /// edge for a split), a step or two from p, in place of the field's own
+  /// start (its grid, far in a graded mesh: 9.7 steps per point on the
+  /// UGAWG cube ×2 step). The cell found waits for keep_cell().
+  Metric_3 interpolate_near(const Vector_3& p, std::span<const Metric_3> corners, std::span<const double> w,
+                            Index near) const {
+    if (!corners_ignored_) return field_.interpolate(p, corners, w);
+    Location_hint hint;
+    if (near < cell_.size()) hint.cell = cell_[near], hint.cell_owner = cell_owner_;
+    const Metric_3 m = field_.metric(p, hint);
+    found_cell_ = hint.cell, cell_owner_ = hint.cell_owner;
+    return m;
+  }
+  /// v's metric is the last interpolate_near()'s: so is its cell.
+  void keep_cell(Index v) {
+    if (!corners_ignored_) return;
+    if (v >= cell_.size()) cell_.resize(std::max<std::size_t>(v + 1, cell_.size() * 3 / 2 + 16), invalid_index);
+    cell_[v] = found_cell_;
+  }
+
   /// Replaces every vertex metric (e.g. after gradation).
   void set_metrics(std::span<const Metric_3> m) {
     for (Index v = 0; v < m.size(); ++v)
@@ -225,19 +250,26 @@ class Remeshing_context {
       if (sqrt_det_[v[i]] > sqrt_det_[v[best]]) best = i;
     return mean_ratio_quality(p, metric_[v[best]].tensor(), sqrt_det_[v[best]]);
   }
-  /// Quality with vertex `moved` of v placed at p with metric m (for trial moves).
-  double quality_with(const std::array<Index, 4>& v, Index moved, const Vector_3& p, const Metric_3& m,
-                      double sqrt_det_m) const {
-    std::array<Vector_3, 4> pts;
+  /// The points of v with vertex `moved` at p, and the metric the quality
+  /// uses (the corner's of largest determinant, m at `moved`) with its √det.
+  const Symmetric_3& gather_with(const std::array<Index, 4>& v, Index moved, const Vector_3& p, const Metric_3& m,
+                                 double sqrt_det_m, std::array<Vector_3, 4>& pts, double& best_det) const {
     int best = -1;
-    double best_det = -1.0;
+    best_det = -1.0;
     for (int i = 0; i < 4; ++i) {
       const bool is_moved = v[i] == moved;
       pts[i] = is_moved ? p : mesh_.point(v[i]);
       const double d = is_moved ? sqrt_det_m : sqrt_det_[v[i]];
       if (d > best_det) best_det = d, best = i;
     }
-    const Symmetric_3& mb = v[best] == moved ? m.tensor() : metric_[v[best]].tensor();
+    return v[best] == moved ? m.tensor() : metric_[v[best]].tensor();
+  }
+  /// Quality with vertex `moved` of v placed at p with metric m (for trial moves).
+  double quality_with(const std::array<Index, 4>& v, Index moved, const Vector_3& p, const Metric_3& m,
+                      double sqrt_det_m) const {
+    std::array<Vector_3, 4> pts;
+    double best_det;
+    const Symmetric_3& mb = gather_with(v, moved, p, m, sqrt_det_m, pts, best_det);
     return mean_ratio_quality(pts, mb, best_det);
   }
   /// quality_with(v, moved, p, m, sqrt_det_m) cubed, computed without its
@@ -248,15 +280,8 @@ class Remeshing_context {
   double quality_cubed_with(const std::array<Index, 4>& v, Index moved, const Vector_3& p, const Metric_3& m,
                             double sqrt_det_m) const {
     std::array<Vector_3, 4> pts;
-    int best = -1;
-    double best_det = -1.0;
-    for (int i = 0; i < 4; ++i) {
-      const bool is_moved = v[i] == moved;
-      pts[i] = is_moved ? p : mesh_.point(v[i]);
-      const double d = is_moved ? sqrt_det_m : sqrt_det_[v[i]];
-      if (d > best_det) best_det = d, best = i;
-    }
-    const Symmetric_3& mb = v[best] == moved ? m.tensor() : metric_[v[best]].tensor();
+    double best_det;
+    const Symmetric_3& mb = gather_with(v, moved, p, m, sqrt_det_m, pts, best_det);
     const double vol = tet_volume(pts[0], pts[1], pts[2], pts[3]) * best_det;
     double sum = 0.0;
     for (const auto& ev : tet_edge_vertices) sum += mb.quadratic_form(pts[ev[1]] - pts[ev[0]]);
@@ -321,6 +346,12 @@ class Remeshing_context {
       if (old_to_new[v] != invalid_index)
         m[old_to_new[v]] = metric_[v], s[old_to_new[v]] = sqrt_det_[v];
     metric_ = std::move(m), sqrt_det_ = std::move(s);
+    if (!cell_.empty()) {
+      std::vector<Index> c(n, invalid_index);
+      for (Index v = 0; v < old_to_new.size() && v < cell_.size(); ++v)
+        if (old_to_new[v] != invalid_index) c[old_to_new[v]] = cell_[v];
+      cell_ = std::move(c);
+    }
     if (any_frozen_) {
       std::vector<std::uint8_t> fz(n, 0);
       for (Index v = 0; v < old_to_new.size() && v < frozen_.size(); ++v)
@@ -356,6 +387,11 @@ class Remeshing_context {
   const Field& field_;
   std::vector<Metric_3> metric_;
   std::vector<double> sqrt_det_;
+  // interpolate_near's location cache: the cell each vertex's metric was found in (the field's numbering).
+  bool corners_ignored_ = false;
+  std::vector<Index> cell_;
+  mutable Index found_cell_ = invalid_index;
+  mutable const void* cell_owner_ = nullptr;
   Vertex_field_transfer transfer_;
   Adapt_visitor* visitor_ = nullptr;
   Quality_acceptance acceptance_;

@@ -240,7 +240,7 @@ Metric_3 moved_vertex_metric(const Context& ctx, Index v, const Vector_3& p, con
   if constexpr (Move_placing_metric_field_3<Field, Mesh>)
     return ctx.field().metric_at_move(ctx.mesh(), v, std::span<const Index>(ctx.ball), p, corners, w);
   else
-    return ctx.field().interpolate(p, corners, w);
+    return ctx.interpolate_near(p, corners, w, v);
 }
 
 /// Commits the trial move of v to p (checked by move_keeps_ball_valid) with
@@ -251,6 +251,7 @@ void commit_move(Context& ctx, Index v, const Vector_3& p, const Metric_3& m, co
                  const std::array<double, 4>& w) {
   ctx.mesh().set_point(v, p);
   ctx.set_metric(v, m);
+  ctx.keep_cell(v);  // m is moved_vertex_metric's, the last located
   // Fields at v: interpolated at the new place from the host tet (v's own
   // old value takes part when v is a corner of the host).
   ctx.after_move(v, hv, w);

@@ -147,7 +147,7 @@ Index split_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = in
     // A field that wants the new vertex's place (local parameters: metric_fields/local_parameters.h).
     if constexpr (Split_placing_metric_field_3<std::remove_cvref_t<decltype(ctx.field())>, std::remove_cvref_t<decltype(mesh)>>)
       return ctx.field().metric_at_split(mesh, a, b, std::span<const Index>(ctx.shell), curved, ends, w);
-    return ctx.field().interpolate(curved, ends, w);
+    return ctx.interpolate_near(curved, ends, w, a);
   }();
 
   // New edges too short: the collapse pass would take them out again.
@@ -212,6 +212,7 @@ Index split_edge(Context& ctx, Cavity& cavity, Index a, Index b, Index hint = in
   }
   cavity.commit(mesh);
   ctx.set_metric(v, ms);
+  ctx.keep_cell(v);
   const Index src[2] = {a, b};
   const double w[2] = {1.0 - s, s};
   ctx.after_split(v, src, w);
