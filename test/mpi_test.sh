@@ -140,7 +140,10 @@ PY
 # parts on 4 and on 2 ranks, against the threads driver's 4 parts (which
 # refine the cut first: not the same mesh) and the serial engine. Two
 # subdomains (x < 0.5 by tet centroid) with their interface as triangles of
-# ref 7: real patch faces on and across the cuts.
+# ref 7: real patch faces on and across the cuts. The metric x 0.3 (8 637
+# tets; x 0.2 gave 4 883, where round 2's band of 4 layers was the whole
+# mesh but 6 tets, so rank 0's --per-rank piece was empty).
+metric=(--ugawg linear --metric-scale 0.3)
 run c1 0 "$ar3" adapt cube.mesh "${metric[@]}" --cycles 1 --parts 1 -o c1.mesh
 python3 - <<'PY' || fail "two subdomains in c1.mesh"
 w = open("c1.mesh").read().split()
@@ -204,6 +207,7 @@ PY
 
 # --per-rank: pieces with global vertex numbers, on 2 ranks with the 4 parts of
 # mpi4: the pieces must be the -np 4 run's mesh (the parts do not depend on P).
+metric=(--ugawg linear --metric-scale 0.2)  # mpi4's
 run per-rank 0 "$mpiexec" -np 2 "$mpi" adapt cube.mesh "${metric[@]}" --cycles $cycles --parts 4 -o pr.mesh --per-rank --quiet
 [[ ! -e pr.mesh ]] || fail "--per-rank wrote the gathered file too"
 # pieces GATHERED STEM P: the files STEM.<r>.mesh and .gid together are the mesh GATHERED.
@@ -254,6 +258,13 @@ pieces d4.mesh d2 2  # the rounds on the ranks, no gather: the -np 4 gathered me
 # (rank 1 fails on its first part: in the round 1 built on the ranks).
 AR3_MPI_FAIL_RANK=1 run fail-rank1 nonzero "$mpiexec" -np 2 -x AR3_MPI_FAIL_RANK "$mpi" adapt c1.meshb "${metric[@]}" --cycles 1 --parts 4 -o failed.mesh
 grep -q "rank 1 of 2: error: a failure asked for by the test hook" fail-rank1.log || { cat fail-rank1.log; fail "no message from rank 1"; }
+# The pieces' exact check (--per-rank without a gather): rank 1's piece made
+# invalid by the test hook AR3_MPI_BREAK_PIECE (one tet inverted before the
+# check; no honest input makes one piece alone invalid); the verdicts combined
+# by MPI_Allreduce: every rank stops, rank 1 named, no piece written.
+AR3_MPI_BREAK_PIECE=1 run broken-piece nonzero "$mpiexec" -np 2 -x AR3_MPI_BREAK_PIECE "$mpi" adapt c1.meshb "${metric[@]}" --cycles 1 --parts 4 --per-rank -o failedpiece.mesh
+grep -q "error: --per-rank: the piece of rank 1 of 2 is invalid (1 rank failed the check; nothing was written): invalid tetrahedral mesh: .* 1 inverted" broken-piece.log ||
+  { cat broken-piece.log; fail "no message naming rank 1's invalid piece"; }
 printf 'MeshVersionFormatted 2\nDimension 3\nVertices\n2\n0 0 0 0\n' > bad.mesh
 run bad-input nonzero "$mpiexec" -np 2 "$mpi" adapt bad.mesh "${metric[@]}" -o failed.mesh
 # The rank's line and mpirun's MPI_Abort banner come through different pipes: look for each part.

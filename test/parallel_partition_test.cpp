@@ -407,6 +407,49 @@ TEST(Mesh_parts, SplitLargePartsBisectsTheBandsOnlyAndKeepsTheRestLast) {
   EXPECT_EQ(again, split);
 }
 
+TEST(Mesh_parts, GrowByFaceLayersAddsOneRingOfFaceNeighboursPerLayer) {
+  const Tet_mesh_3 mesh(make_grid(grid(4)));
+  const std::size_t nt = mesh.tet_capacity();
+  Index seed = 0;
+  while (!mesh.is_tet_alive(seed)) ++seed;
+  // The reference: the tets at face distance <= L from the seed, by a breadth-first walk.
+  std::vector<int> distance(nt, -1);
+  std::vector<Index> queue{seed};
+  distance[seed] = 0;
+  for (std::size_t h = 0; h < queue.size(); ++h)
+    for (int i = 0; i < 4; ++i) {
+      const Index n = mesh.neighbor(queue[h], i);
+      if (n != invalid_index && distance[n] < 0) distance[n] = distance[queue[h]] + 1, queue.push_back(n);
+    }
+  for (int layers : {0, 1, 2, 3}) {
+    std::vector<std::uint8_t> in(nt, 0);
+    in[seed] = 1;
+    grow_by_face_layers(mesh, in, {seed}, layers);
+    std::size_t count = 0;
+    for (Index t = 0; t < nt; ++t) {
+      EXPECT_EQ(bool(in[t]), distance[t] >= 0 && distance[t] <= layers) << "tet " << t << ", " << layers << " layers";
+      count += in[t];
+    }
+    if (layers > 0) EXPECT_GT(count, 1u);
+  }
+}
+
+TEST(Mesh_parts, CombinedVerdictNamesTheFirstFailingRank) {
+  // The ranks' verdicts as mpi::allreduce_verdict combines them (a fake list:
+  // the MPI form takes the minimum failing rank and the failure count).
+  EXPECT_EQ(combined_verdict(std::vector<std::string>{"", "", ""}), "");
+  EXPECT_EQ(combined_verdict(std::vector<std::string>{}), "");
+  const std::string one = combined_verdict(std::vector<std::string>{"", "1 negative tet", ""});
+  EXPECT_EQ(one, verdict_message(1, 3, 1, "1 negative tet"));
+  EXPECT_NE(one.find("rank 1 of 3"), std::string::npos) << one;
+  EXPECT_NE(one.find("1 rank failed"), std::string::npos) << one;
+  EXPECT_NE(one.find("1 negative tet"), std::string::npos) << one;
+  const std::string two = combined_verdict(std::vector<std::string>{"", "", "a", "b"});
+  EXPECT_NE(two.find("rank 2 of 4"), std::string::npos) << two;
+  EXPECT_NE(two.find("2 ranks failed"), std::string::npos) << two;
+  EXPECT_EQ(two.substr(two.size() - 3), ": a") << "the first failing rank's report";
+}
+
 TEST(Partitioned_adapt, CutRefinedBeforeTheFirstRound) {
   Tet_mesh_3 mesh(make_grid(grid(4)));
   std::vector<Metric_3> metrics = vertex_metrics(mesh);

@@ -29,7 +29,8 @@ const char* usage =
     "  --per-rank     one file per rank, OUT.<rank>.<ext> and OUT.<rank>.gid (global vertex numbers)\n"
     "  --json FILE    the run's figures (rounds, migration, peak memory per rank)\n"
     "  --quiet        no progress lines\n"
-    "The test hook AR3_MPI_FAIL_RANK=R makes rank R fail on its first part (the error path).\n";
+    "The test hook AR3_MPI_FAIL_RANK=R makes rank R fail on its first part (the error path);\n"
+    "AR3_MPI_BREAK_PIECE=R inverts a tet of rank R's --per-rank piece before the pieces' check.\n";
 
 struct Usage_error {
   std::string message;
@@ -110,6 +111,7 @@ ar3::mpi::Mpi_adapt_options parse(int argc, char** argv) {
     }
   }
   if (const char* f = std::getenv("AR3_MPI_FAIL_RANK")) o.fail_rank = integer("AR3_MPI_FAIL_RANK", f, 0);
+  if (const char* f = std::getenv("AR3_MPI_BREAK_PIECE")) o.break_piece_rank = integer("AR3_MPI_BREAK_PIECE", f, 0);
   return o;
 }
 

@@ -479,6 +479,22 @@ inline Mesh_data boundary_surface(const Mesh_data& mesh) {
 }
 
 
+/// combined_verdict() over the ranks of `comm` (collective): `mine` is this
+/// rank's verdict (empty: its piece is valid). The lowest failing rank and the
+/// failure count by MPI_Allreduce, then that rank's text broadcast; every
+/// rank returns the same message (empty when all pieces are valid).
+inline std::string allreduce_verdict(MPI_Comm comm, const std::string& mine) {
+  const int rank = rank_of(comm), ranks = size_of(comm);
+  std::array<int, 2> v{mine.empty() ? ranks : rank, mine.empty() ? 0 : 1};
+  MPI_Allreduce(MPI_IN_PLACE, &v[0], 1, MPI_INT, MPI_MIN, comm);
+  MPI_Allreduce(MPI_IN_PLACE, &v[1], 1, MPI_INT, MPI_SUM, comm);
+  if (v[0] == ranks) return {};
+  std::vector<char> text;
+  if (rank == v[0]) text.assign(mine.begin(), mine.end());
+  broadcast_bytes(text, v[0], comm);
+  return verdict_message(v[0], ranks, v[1], std::string(text.begin(), text.end()));
+}
+
 /// One rank's piece of the output: its tets (the faces it shares with another
 /// rank as triangles of ref part_interface_patch) and, per vertex, its
 /// 1-based number in the gathered mesh (64-bit).

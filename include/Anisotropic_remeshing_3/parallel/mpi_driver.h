@@ -54,6 +54,7 @@ struct Mpi_adapt_options {
   bool keep_boundary = false;  ///< --nosurf
   bool quiet = false;
   int fail_rank = -1;         ///< a test of the error path: this rank throws on its first part
+  int break_piece_rank = -1;  ///< a test of the pieces' check: this rank inverts a tet of its --per-rank piece
 };
 
 namespace mpi_driver_detail {
@@ -249,10 +250,27 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
   const auto tw = std::chrono::steady_clock::now();
   Mesh_statistics stats;
   std::size_t global_vertices = 0;
+  // Every rank checks its piece exactly (validity.h; the manifold check off:
+  // a piece's boundary includes its interface faces, which need not be a
+  // manifold, two fans at a vertex, seen on the test cube); the verdicts are
+  // combined before any rank writes (allreduce_verdict), and a failure stops
+  // every rank with the first failing rank's report.
+  auto check_pieces = [&](const Mesh_data& piece) {
+    Validity_options vo;
+    vo.check_manifold_boundary = false;
+    std::string mine;  // an empty piece (a rank with no tets) is no error
+    if (!piece.tetrahedra.empty() || !piece.points.empty()) {
+      const Validity_report report = check_validity(piece, vo);
+      if (!report.valid()) mine = report.summary();
+    }
+    const std::string verdict = allreduce_verdict(comm, mine);
+    if (!verdict.empty()) throw Error("--per-rank: " + verdict);
+  };
   if (no_gather) {  // each rank checks and writes its piece; the figures summed
-    const Rank_piece& mine = gathered->piece;
-    // Not checked by throw_if_invalid: a piece's boundary (its interface
-    // faces with it) need not be a manifold (two fans at a vertex, measured).
+    Rank_piece& mine = gathered->piece;
+    if (rank == o.break_piece_rank && !mine.mesh.tetrahedra.empty())  // the test hook: one inverted tet
+      std::swap(mine.mesh.tetrahedra[0][0], mine.mesh.tetrahedra[0][1]);
+    check_pieces(mine.mesh);
     const Mesh_statistics s = compute_statistics(mine.mesh, gathered->metrics);
     // tets, volume, quality sum, unit edges, edges (an edge on an interface counted on each side), then the minimum
     std::array<double, 5> sum{double(s.tets), s.volume, s.quality_mean * double(s.tets), double(s.edges_unit), double(s.edges)};
@@ -294,6 +312,7 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
       mine.global_vertex = in.get_vector<std::uint64_t>();
       global_vertices = in.get<std::uint64_t>();
     }
+    check_pieces(mine.mesh);
     io::write_mesh(piece_path(o.output, rank, ""), mine.mesh);
     write_text_file(piece_path(o.output, rank, ".gid"), global_numbers_text(mine, rank, ranks, global_vertices));
   }

@@ -156,6 +156,38 @@ inline void renumber_rest(Piece& p, std::uint64_t offset) {
     for (auto& v : e) v = to(v);
 }
 
+/// Appends the tets, triangles and feature edges of `p` to `o`, its vertex
+/// numbers mapped by `at` (every one of them must be there).
+inline void append_piece(Mesh_data& o, const Piece& p, const std::unordered_map<std::uint64_t, Index>& at,
+                         std::map<std::uint64_t, int>& features) {
+  for (std::size_t i = 0; i < p.tets.size(); ++i)
+    o.tetrahedra.push_back({at.at(p.tets[i][0]), at.at(p.tets[i][1]), at.at(p.tets[i][2]), at.at(p.tets[i][3])}),
+        o.tetrahedron_refs.push_back(p.tet_refs[i]);
+  for (std::size_t i = 0; i < p.triangles.size(); ++i)
+    o.triangles.push_back({at.at(p.triangles[i][0]), at.at(p.triangles[i][1]), at.at(p.triangles[i][2])}),
+        o.triangle_refs.push_back(p.triangle_refs[i]);
+  for (std::size_t i = 0; i < p.features.size(); ++i)
+    features.emplace(edge_key(at.at(p.features[i][0]), at.at(p.features[i][1])), p.feature_refs[i]);
+}
+
+/// Feature edges (by their edge keys in `o`'s numbering) as ridges of `o`.
+inline void write_features(Mesh_data& o, const std::map<std::uint64_t, int>& features) {
+  for (const auto& [key, ref] : features) {
+    o.ridges.push_back(Index(o.edges.size()));
+    o.edges.push_back({Index(key >> 32), Index(key & 0xffffffffu)});
+    o.edge_refs.push_back(ref);
+  }
+}
+
+/// The output's feature edges (write_features) and its corners (the vertices
+/// of class corner): the one place both outputs (gathered, per rank) write them.
+inline void write_features_and_corners(Mesh_data& o, const std::map<std::uint64_t, int>& features,
+                                       const std::vector<Vertex_class>& cls) {
+  write_features(o, features);
+  for (Index v = 0; v < cls.size(); ++v)
+    if (cls[v] == Vertex_class::corner) o.corners.push_back(v);
+}
+
 /// --per-rank without a gather: rank 0 numbers the adapted band's vertices
 /// (frozen: their rest's number; new: after the rests, in order), gives each
 /// band tet the part of the frozen faces it reaches first (a breadth-first
@@ -295,23 +327,10 @@ inline void per_rank_output(MPI_Comm comm, Round1_parts& r1, std::vector<Piece>&
         out.metrics.push_back(from9(p.metric[i])), out.piece.global_vertex.push_back(p.gid[i] + 1);
       }
   for (Piece& p : rests) {
-    for (std::size_t i = 0; i < p.tets.size(); ++i)
-      o.tetrahedra.push_back({at.at(p.tets[i][0]), at.at(p.tets[i][1]), at.at(p.tets[i][2]), at.at(p.tets[i][3])}),
-          o.tetrahedron_refs.push_back(p.tet_refs[i]);
-    for (std::size_t i = 0; i < p.triangles.size(); ++i)
-      o.triangles.push_back({at.at(p.triangles[i][0]), at.at(p.triangles[i][1]), at.at(p.triangles[i][2])}),
-          o.triangle_refs.push_back(p.triangle_refs[i]);
-    for (std::size_t i = 0; i < p.features.size(); ++i)
-      features.emplace(edge_key(at.at(p.features[i][0]), at.at(p.features[i][1])), p.feature_refs[i]);
+    append_piece(o, p, at, features);
     p = Piece();
   }
-  for (const auto& [key, ref] : features) {
-    o.ridges.push_back(Index(o.edges.size()));
-    o.edges.push_back({Index(key >> 32), Index(key & 0xffffffffu)});
-    o.edge_refs.push_back(ref);
-  }
-  for (Index v = 0; v < cls.size(); ++v)
-    if (cls[v] == Vertex_class::corner) o.corners.push_back(v);
+  write_features_and_corners(o, features, cls);
   out.global_vertices = global;
 }
 
@@ -393,15 +412,7 @@ inline Gathered_output round2_on_ranks(MPI_Comm comm, Round1_parts&& r1, const I
             in[t] = 1, front.push_back(t);
             break;
           }
-    for (int l = 0; l < layers; ++l) {
-      std::vector<Index> next;
-      for (Index t : front)
-        for (int i = 0; i < 4; ++i) {
-          const Index n = m.neighbor(t, i);
-          if (n != invalid_index && !in[n]) in[n] = 1, next.push_back(n);
-        }
-      front = std::move(next);
-    }
+    grow_by_face_layers(m, in, std::move(front), layers);
     for (Index t = 0; t < m.tet_capacity(); ++t)
       if (m.is_tet_alive(t)) (in[t] ? band_tets : rest_tets) += 1.0;
   }
@@ -509,11 +520,7 @@ inline Gathered_output round2_on_ranks(MPI_Comm comm, Round1_parts&& r1, const I
         features.emplace(edge_key(local(p.features[i][0]), local(p.features[i][1])), p.feature_refs[i]);
       p = Piece();
     }
-    for (const auto& [key, ref] : features) {
-      d.ridges.push_back(Index(d.edges.size()));
-      d.edges.push_back({Index(key >> 32), Index(key & 0xffffffffu)});
-      d.edge_refs.push_back(ref);
-    }
+    write_features(d, features);
     for (Index v = 0; v < vs.size(); ++v)
       if (vs[v].first < V ? std::binary_search(surface.corners.begin(), surface.corners.end(), Index(vs[v].first))
                           : Vertex_class(cls[v]) == Vertex_class::corner)
@@ -587,14 +594,7 @@ inline Gathered_output round2_on_ranks(MPI_Comm comm, Round1_parts&& r1, const I
       p.get(in);
     }
     for (std::size_t i = 0; i < p.gid.size(); ++i) add_vertex(p.gid[i], p.x[i], p.ref[i], Vertex_class(p.cls[i]), from9(p.metric[i]));
-    for (std::size_t i = 0; i < p.tets.size(); ++i)
-      o.tetrahedra.push_back({at[p.tets[i][0]], at[p.tets[i][1]], at[p.tets[i][2]], at[p.tets[i][3]]}),
-          o.tetrahedron_refs.push_back(p.tet_refs[i]);
-    for (std::size_t i = 0; i < p.triangles.size(); ++i)
-      o.triangles.push_back({at[p.triangles[i][0]], at[p.triangles[i][1]], at[p.triangles[i][2]]}),
-          o.triangle_refs.push_back(p.triangle_refs[i]);
-    for (std::size_t i = 0; i < p.features.size(); ++i)
-      features.emplace(edge_key(at[p.features[i][0]], at[p.features[i][1]]), p.feature_refs[i]);
+    append_piece(o, p, at, features);
   }
   {  // the adapted band: its frozen vertices are the rests' (by position)
     const Tet_mesh_3& m = band_part->mesh;
@@ -634,13 +634,7 @@ inline Gathered_output round2_on_ranks(MPI_Comm comm, Round1_parts&& r1, const I
     }
     band_part.reset();
   }
-  for (const auto& [key, ref] : features) {
-    o.ridges.push_back(Index(o.edges.size()));
-    o.edges.push_back({Index(key >> 32), Index(key & 0xffffffffu)});
-    o.edge_refs.push_back(ref);
-  }
-  for (Index v = 0; v < cls.size(); ++v)
-    if (cls[v] == Vertex_class::corner) o.corners.push_back(v);
+  write_features_and_corners(o, features, cls);
   rep.gather_seconds = parallel_detail::seconds_since(tg);
   rep.round2.seconds = parallel_detail::seconds_since(t0);
   return out;

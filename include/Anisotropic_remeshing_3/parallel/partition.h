@@ -407,6 +407,24 @@ inline std::vector<int> first_partition(const Tet_mesh_3& mesh, std::span<const 
   return parts <= 2 ? slab_partition(mesh, weight, parts) : rcb_partition(mesh, weight, parts);
 }
 
+/// Grows the tet set `in` (`in[t] != 0`, indexed by tet) by `layers` layers
+/// through faces: each layer adds the neighbours, not yet in, of the last
+/// layer's tets, starting from `front` (the tets of `in` to grow from). The
+/// bands of band_partition() and of the distributed round 2
+/// (parallel/mpi_round2.h).
+inline void grow_by_face_layers(const Tet_mesh_3& mesh, std::vector<std::uint8_t>& in, std::vector<Index> front,
+                                int layers) {
+  for (int l = 0; l < layers; ++l) {
+    std::vector<Index> next;
+    for (Index t : front)
+      for (int i = 0; i < 4; ++i) {
+        const Index n = mesh.neighbor(t, i);
+        if (n != invalid_index && !in[n]) in[n] = 1, next.push_back(n);
+      }
+    front = std::move(next);
+  }
+}
+
 /// Later rounds: the balls of the seed vertices (`seed[v] != 0`, so those
 /// vertices are inside, free to move), grown by `layers` layers of tets
 /// through faces, split into connected parts (through faces), numbered by
@@ -425,15 +443,7 @@ inline int band_partition(const Tet_mesh_3& mesh, std::span<const std::uint8_t> 
   std::vector<Index> front;
   for (Index t = 0; t < nt; ++t)
     if (in[t]) front.push_back(t);
-  for (int l = 0; l < layers; ++l) {
-    std::vector<Index> next;
-    for (Index t : front)
-      for (int i = 0; i < 4; ++i) {
-        const Index n = mesh.neighbor(t, i);
-        if (n != invalid_index && !in[n]) in[n] = 1, next.push_back(n);
-      }
-    front = std::move(next);
-  }
+  grow_by_face_layers(mesh, in, std::move(front), layers);
   part.assign(nt, -1);
   int bands = 0;
   std::vector<Index> stack;
@@ -516,6 +526,30 @@ inline int split_large_parts(const Tet_mesh_3& mesh, std::vector<int>& part, int
   for (int k = 0; k < pieces; ++k)
     for (Index t : out[std::size_t(k)]) part[t] = k;
   return pieces + (parts - adapted);
+}
+
+/// The message every rank of a distributed run stops with when the pieces'
+/// checks failed: names the first failing rank (`first`, of `ranks`), what
+/// failed there (`what`) and how many ranks failed (`failed`). Used by
+/// combined_verdict() and by its MPI form (mpi::allreduce_verdict in
+/// parallel/mpi_adapt.h), so both give the same text.
+inline std::string verdict_message(int first, int ranks, int failed, const std::string& what) {
+  return "the piece of rank " + std::to_string(first) + " of " + std::to_string(ranks) + " is invalid (" +
+         std::to_string(failed) + (failed == 1 ? " rank" : " ranks") + " failed the check; nothing was written): " + what;
+}
+
+/// The ranks' verdicts on their pieces combined (entry r: rank r's, empty when
+/// its piece is valid, else what failed): empty when every piece is valid,
+/// else verdict_message() of the lowest failing rank. What the MPI reduction
+/// computes (a minimum of the failing ranks and a sum of the failures).
+inline std::string combined_verdict(std::span<const std::string> verdicts) {
+  int first = -1, failed = 0;
+  for (std::size_t r = 0; r < verdicts.size(); ++r)
+    if (!verdicts[r].empty()) {
+      if (first < 0) first = int(r);
+      ++failed;
+    }
+  return first < 0 ? std::string() : verdict_message(first, int(verdicts.size()), failed, verdicts[std::size_t(first)]);
 }
 
 }  // namespace Anisotropic_remeshing_3
