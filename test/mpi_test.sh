@@ -25,7 +25,8 @@
 #     volume 1 to 1e-12, the same mesh on 2 and 4 ranks, quality within the
 #     goals of the threads driver's with the same 4 parts; with one cycle
 #     round 2 on the ranks too (the band to rank 0, the rests streamed to the
-#     output); with 2 cycles round 1 merged on rank 0 and the rounds go on there,
+#     output); with 2 cycles both cycles on the ranks (cycle 2 from the pieces
+#     they hold), valid, volume 1, the same mesh on 2 and 3 ranks,
 #   - a rank that fails (AR3_MPI_FAIL_RANK, a bad input on rank 0, a truncated
 #     .meshb) ends the run with a non-zero status, its message, and no output file.
 set -uo pipefail
@@ -171,9 +172,13 @@ run d4 0 "$mpiexec" -np 4 --oversubscribe "$mpi" adapt c1.meshb "${metric[@]}" -
 # against d4.mesh: the pieces together are the 4-rank mesh).
 run d2 0 "$mpiexec" -np 2 "$mpi" adapt c1.meshb "${metric[@]}" --cycles 1 --parts 4 -o d2.mesh --per-rank --json d2.json
 [[ ! -e d2.mesh ]] || fail "--per-rank wrote the gathered file too"
+# Two cycles on the ranks (parallel/mpi_cycles.h): cycle 2's round 1 from
+# the pieces the ranks hold, on 2 and on 3 ranks.
 run d2c2 0 "$mpiexec" -np 2 "$mpi" adapt c1.meshb "${metric[@]}" --cycles 2 --parts 4 -o d2c2.mesh --json d2c2.json
+run d3c2 0 "$mpiexec" -np 3 --oversubscribe "$mpi" adapt c1.meshb "${metric[@]}" --cycles 2 --parts 4 -o d3c2.mesh --json d3c2.json
 run check-d4 0 "$ar3" check d4.mesh
 run check-d2c2 0 "$ar3" check d2c2.mesh
+run check-d3c2 0 "$ar3" check d3c2.mesh
 for m in d4 d2c2; do  # the interface between the subdomains kept
   grep -q " [1-9][0-9]* interface faces" "check-$m.log" || { cat "check-$m.log"; fail "$m: no interface faces"; }
 done
@@ -201,8 +206,21 @@ for name, P in (("d4.json", 4), ("d2.json", 2)):
     assert r[1]["round"] == 2 and r[1]["parts"] == 1 and r[1]["adapted_tets"] >= sum(d2["band_tets_per_rank"]), r[1]
 assert json.load(open("d2.json"))["distributed_round2"]["per_rank_without_gather"] is True
 assert json.load(open("d4.json"))["distributed_round2"]["per_rank_without_gather"] is False
-d = json.load(open("d2c2.json"))
-assert d["distributed_round1"] is not None and d["distributed_round2"] is None, d
+for name in ("d2c2.json", "d3c2.json"):  # both cycles on the ranks: rounds 1 and 2 of each
+    d = json.load(open(name))
+    assert d["distributed_round1"] is not None and d["distributed_round2"] is not None, d
+    assert [(r["cycle"], r["round"]) for r in d["rounds"]] == [(1, 1), (1, 2), (2, 1), (2, 2)], d["rounds"]
+# The same mesh on 2 and 3 ranks (tets and boundary triangles by their
+# vertices' coordinates; the files' vertex and tet order differ).
+def canonical(path):
+    w = open(path).read().split()
+    def section(name, width):
+        i = w.index(name); n = int(w[i + 1])
+        return [w[i + 2 + width * k: i + 2 + width * (k + 1)] for k in range(n)]
+    p = [tuple(v[:3]) for v in section("Vertices", 4)]
+    return (sorted((tuple(sorted(p[int(x) - 1] for x in t[:4])), t[4]) for t in section("Tetrahedra", 5)),
+            sorted((tuple(sorted(p[int(x) - 1] for x in f[:3])), f[3]) for f in section("Triangles", 4)))
+assert canonical("d2c2.mesh") == canonical("d3c2.mesh"), "2 cycles: the 2-rank and 3-rank meshes differ"
 PY
 
 # --per-rank: pieces with global vertex numbers, on 2 ranks with the 4 parts of

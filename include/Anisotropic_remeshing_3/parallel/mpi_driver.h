@@ -20,6 +20,7 @@
 #include <Anisotropic_remeshing_3/metric_fields/background_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/vertex_metric_field.h>
 #include <Anisotropic_remeshing_3/parallel/mpi_adapt.h>
+#include <Anisotropic_remeshing_3/parallel/mpi_cycles.h>
 #include <Anisotropic_remeshing_3/parallel/mpi_input.h>
 #include <Anisotropic_remeshing_3/parallel/mpi_partition.h>
 #include <Anisotropic_remeshing_3/parallel/mpi_round1.h>
@@ -164,42 +165,52 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
   std::optional<First_round_done> first;
   Distributed_round1_report round1;
   Migration_report round1_traffic;
-  // One cycle: round 2 on the ranks too, the output streamed to rank 0 or
-  // (--per-rank) written by each rank without a gather
-  // (parallel/mpi_round2.h); else rank 0 merges round 1.
-  const bool on_ranks = distributed && o.cycles == 1;
+  // Every cycle on the ranks: round 1 from the shares, round 2 from the parts
+  // kept on their ranks (parallel/mpi_round2.h); between cycles the pieces
+  // stay on their ranks and are the next cycle's shares
+  // (parallel/mpi_cycles.h); the last cycle's output streamed to rank 0 or
+  // (--per-rank) written by each rank without a gather.
+  const bool on_ranks = distributed;
   const bool no_gather = on_ranks && o.per_rank;
   std::optional<Gathered_output> gathered;
   Distributed_round2_report round2;
-  if (distributed) {
+  std::vector<Metric_3> metrics;
+  std::vector<Adapt_report> reports;
+  std::vector<std::size_t> first_migration;  // per cycle: its first entry in runner.rounds()
+  for (int c = 1; distributed && c <= o.cycles; ++c) {
     const Bounded_metric_field bounded{Metric_field_ref(analytic), p.hmin, p.hmax, p.max_anisotropy};
+    if (c > 1) {
+      next_cycle_input(comm, gathered->piece, gathered->global_vertices, "cycle " + std::to_string(c) + "'s mesh", share,
+                       given_surface);
+      gathered.reset();
+      k1 = std::max(3, std::min(o.parts, distributed_resolution_parts(comm, share, Partition_parameters{}.min_forced_part_tets)));
+    }
+    round1 = Distributed_round1_report();
+    round2 = Distributed_round2_report();
     Round1_parts r1 = round1_on_ranks(comm, share, given_surface, bounded, k1, adapt_one, round1);
     const std::uint64_t v = std::uint64_t(share.layout.count(io::medit_code::vertices));
     share = Meshb_share();
-    if (on_ranks)
-      gathered = round2_on_ranks(comm, std::move(r1), given_surface, v, Partition_parameters{}.band_layers, adapt_one, round2, o.per_rank);
-    else
-      first = merge_round1_on_rank0(comm, std::move(r1), given_surface, mesh, round1, round1_traffic);
+    gathered = round2_on_ranks(comm, std::move(r1), given_surface, v, Partition_parameters{}.band_layers, adapt_one, round2,
+                               o.per_rank || c < o.cycles);
+    if (rank == 0) {
+      Adapt_report r;
+      for (double x : round1.tets_held) round2.round1.adapted_tets += std::size_t(x);
+      round2.round1.extract_seconds = *std::max_element(round1.build_seconds.begin(), round1.build_seconds.end());
+      round2.round1.seconds = round2.round1.extract_seconds + round2.round1.adapt_seconds;
+      r.rounds = {round2.round1, round2.round2};
+      r.total = round2.round1.counts;
+      r.total += round2.round2.counts;
+      reports.push_back(std::move(r));
+      first_migration.push_back(0);
+    }
   }
   share = Meshb_share();
   if (rank != 0 && !on_ranks) {
     serve_parts(comm, adapt_one);
   }
-  std::vector<Metric_3> metrics;
-  std::vector<Adapt_report> reports;
-  std::vector<std::size_t> first_migration;  // per cycle: its first entry in runner.rounds()
   Mpi_part_runner runner(comm, adapt_one);
   double adapt_seconds = 0.0;
   if (rank == 0 && on_ranks) {
-    Adapt_report r;
-    for (double x : round1.tets_held) round2.round1.adapted_tets += std::size_t(x);
-    round2.round1.extract_seconds = *std::max_element(round1.build_seconds.begin(), round1.build_seconds.end());
-    round2.round1.seconds = round2.round1.extract_seconds + round2.round1.adapt_seconds;
-    r.rounds = {round2.round1, round2.round2};
-    r.total = round2.round1.counts;
-    r.total += round2.round2.counts;
-    reports.push_back(std::move(r));
-    first_migration.push_back(0);
     adapt_seconds = parallel_detail::seconds_since(start) - read_seconds;
     if (!no_gather) metrics = std::move(gathered->metrics);
   }
