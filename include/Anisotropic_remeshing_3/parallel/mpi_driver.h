@@ -1,9 +1,10 @@
 // Anisotropic_remeshing_3 — the whole `ar3-mpi adapt` run on every rank:
 // read (a .meshb by the ranks by offset, any other format by rank 0:
-// parallel/mpi_input.h; with --parts K >= 3 and an analytic metric, round 1
-// built on the ranks from their shares, parallel/mpi_round1.h, and with one
-// cycle round 2 too, parallel/mpi_round2.h; else the shares laid end to end
-// on rank 0), the input's boundary to every rank (the curved surface the
+// parallel/mpi_input.h; with --parts K >= 3 and an analytic metric, every
+// cycle on the ranks: round 1 from their shares, parallel/mpi_round1.h,
+// round 2 from the parts kept there, parallel/mpi_round2.h, the next cycle
+// from the pieces they hold, parallel/mpi_cycles.h; else the shares laid end
+// to end on rank 0), the input's boundary to every rank (the curved surface the
 // boundary vertices slide on), cycles of adapt_partitioned() with the parts
 // on the ranks (parallel/mpi_adapt.h), the exact validity check, and the
 // output (one gathered file written by rank 0, or one file per rank with the
@@ -162,9 +163,7 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
   const std::vector<double> memory_read = gather_peak_memory_mb(comm);  // after the read (a running peak)
 
   std::optional<Tet_mesh_3> mesh;
-  std::optional<First_round_done> first;
   Distributed_round1_report round1;
-  Migration_report round1_traffic;
   // Every cycle on the ranks: round 1 from the shares, round 2 from the parts
   // kept on their ranks (parallel/mpi_round2.h); between cycles the pieces
   // stay on their ranks and are the next cycle's shares
@@ -238,10 +237,8 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
       if (!o.quiet) pc.on_pass = [&](const Pass_report& r) { std::cout << pass_line(r, cycles > 1 ? c : 0) << std::endl; };
       pc.keep_metrics = c == cycles;
       first_migration.push_back(runner.rounds().size());
-      if (c == 1 && first) runner.add_round(round1_traffic);
       Adapt_result cycle =
-          adapt_partitioned(*mesh, *field, pc, Partition_parameters{}, runner.runner(), c == 1 && first ? &*first : nullptr);
-      if (c == 1) first.reset();
+          adapt_partitioned(*mesh, *field, pc, Partition_parameters{}, runner.runner());
       if (c == cycles) metrics = std::move(cycle.metrics);
       reports.push_back(std::move(cycle));
     }

@@ -14,11 +14,8 @@
 //      face in that order), with the input's ridges, edges and corners on
 //      it; its classes are its own (a vertex off the cut has all its tets in
 //      the part, so its class is the input's; the cut's vertices are frozen)
-//   -> adapted on its rank (the same Part_adapter as every other round)
-//   -> sent to rank 0, which merges the parts (merge_parts with the cut's
-//      source vertices from the parts: positions, refs, the input's given
-//      corners and ridges; their classes from the merged mesh's own
-//      classification) and goes on with round 2 (adapt_partitioned's `first`).
+//   -> adapted on its rank (the same Part_adapter as every other round),
+//      kept there for round 2 (parallel/mpi_round2.h).
 //
 // Not the threads driver's round 1: no refined cut (refine_cut splits the
 // cut's edges on the whole mesh; here the cut is the input's), so the mesh
@@ -230,32 +227,6 @@ inline std::vector<int> other_part(MPI_Comm comm, const std::vector<std::pair<Gl
   return result;
 }
 
-/// merge_parts()'s source on rank 0: the cut's vertices as the parts give
-/// them (position, ref), the input's given corners and ridges; classes and
-/// the feature edges between cut vertices from the merged mesh itself.
-struct Cut_source {
-  static constexpr bool own_classes = true;
-  std::vector<std::pair<Index, std::pair<std::array<double, 3>, int>>> vertices;  // sorted by id
-  const Input_surface* surface = nullptr;
-  const std::pair<std::array<double, 3>, int>& at(Index s) const {
-    const auto it = std::lower_bound(vertices.begin(), vertices.end(), s, [](const auto& x, Index v) { return x.first < v; });
-    if (it == vertices.end() || it->first != s) throw Error("ar3-mpi: round 1's merge: no cut vertex " + std::to_string(s + 1));
-    return it->second;
-  }
-  Vector_3 point(Index s) const {
-    const auto& p = at(s).first;
-    return Vector_3(p[0], p[1], p[2]);
-  }
-  int vertex_ref(Index s) const { return at(s).second; }
-  Vertex_class vertex_class(Index s) const {
-    return std::binary_search(surface->corners.begin(), surface->corners.end(), s) ? Vertex_class::corner
-                                                                                  : Vertex_class::interior;
-  }
-  bool is_feature_edge(Index a, Index b) const {
-    return std::binary_search(surface->ridges.begin(), surface->ridges.end(), edge_key(a, b));
-  }
-};
-
 }  // namespace mpi_round1_detail
 
 /// What the distributed round 1 did, per rank (gathered on rank 0).
@@ -267,7 +238,7 @@ struct Distributed_round1_report {
   std::vector<double> tets_moved;      ///< per rank: tets it sent to another rank
   std::vector<double> cut_faces;       ///< per rank: cut faces of its parts
   std::vector<double> build_seconds;   ///< per rank: RCB, exchange, face matching and the parts' construction
-  std::vector<double> memory_mb;       ///< per rank: the running peak after adapting its parts (before rank 0 merges)
+  std::vector<double> memory_mb;       ///< per rank: the running peak after adapting its parts (before round 2)
   std::vector<double> tets_out;        ///< per rank: tets of its adapted parts
 };
 
@@ -491,99 +462,6 @@ Round1_parts round1_on_ranks(MPI_Comm comm, const Meshb_share& share, const Inpu
   out.reports = std::move(reports), out.seconds = std::move(seconds), out.rank_adapt = rank_adapt;
   out.exchange_seconds = exchange_seconds, out.start = t0;
   return out;
-}
-
-/// Round 1 built on the ranks (round1_on_ranks), its parts merged on rank 0.
-/// Collective. On rank 0 returns round 1's state and sets `merged` to its
-/// merged mesh; nullopt elsewhere. `mr` gets the round's traffic (rank 0).
-inline std::optional<First_round_done> merge_round1_on_rank0(MPI_Comm comm, Round1_parts&& r1, const Input_surface& surface,
-                                                            std::optional<Tet_mesh_3>& merged, Distributed_round1_report& rep,
-                                                            Migration_report& mr) {
-  using namespace mpi_round1_detail;
-  const int rank = rank_of(comm), ranks = size_of(comm);
-  const int parts = r1.parts;
-  const std::vector<int>& mine_parts = r1.k;
-  std::vector<Mesh_part>& built = r1.built;
-  const auto t0 = r1.start;
-  // The adapted parts to rank 0, which merges them (its own through the
-  // same bytes, so a part is the same whichever rank adapted it).
-  auto put_all = [&](Byte_writer& w) {
-    w.put(std::uint64_t(built.size()));
-    for (std::size_t q = 0; q < built.size(); ++q) {
-      w.put(std::int32_t(mine_parts[q]));
-      put_part(w, built[q]);
-      w.put_vector(r1.cut_refs[q]);
-      w.put(r1.reports[q].total);
-      w.put_string(r1.reports[q].stopped);
-      w.put(r1.seconds[q]);
-      built[q] = Mesh_part();
-    }
-  };
-  if (rank != 0) {
-    Byte_writer w;
-    put_all(w);
-    send_bytes(w.bytes(), 0, mpi_detail::tag_results, comm);
-    return std::nullopt;
-  }
-  const auto tr = std::chrono::steady_clock::now();
-  std::vector<Mesh_part> all(static_cast<std::size_t>(parts));
-  First_round_done first;
-  first.parts = parts;
-  Round_report& rr = first.report;
-  rr.round = 1, rr.parts = parts;
-  Cut_source source;
-  source.surface = &surface;
-  auto take = [&](const std::vector<char>& bytes) {
-    Byte_reader in(bytes);
-    const std::uint64_t n = in.get<std::uint64_t>();
-    for (std::uint64_t q = 0; q < n; ++q) {
-      const int k = in.get<std::int32_t>();
-      if (k < 0 || k >= parts) throw Error("ar3-mpi: round 1: a part number out of range (an internal error)");
-      Mesh_part& p = all[std::size_t(k)];
-      get_part(in, p);
-      const std::vector<int> refs = in.get_vector<int>();
-      for (std::size_t c = 0; c < p.cut_points.size() && c < refs.size(); ++c)
-        source.vertices.push_back({p.cut_points[c].second, {p.cut_points[c].first, refs[c]}});
-      const Operation_counts counts = in.get<Operation_counts>();
-      in.get_string();
-      const double s = in.get<double>();
-      rr.counts += counts;
-      rr.part_seconds_sum += s, rr.part_seconds_max = std::max(rr.part_seconds_max, s);
-      rr.cut_faces += p.cut_faces;
-    }
-  };
-  {
-    Byte_writer w;
-    put_all(w);
-    take(w.bytes());
-  }
-  for (int r = 1; r < ranks; ++r) {
-    const std::vector<char> bytes = receive_bytes(r, mpi_detail::tag_results, comm);
-    mr.bytes_back += bytes.size();
-    take(bytes);
-  }
-  mr.wait_receive_seconds = parallel_detail::seconds_since(tr);
-  std::sort(source.vertices.begin(), source.vertices.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  source.vertices.erase(std::unique(source.vertices.begin(), source.vertices.end(),
-                                    [](const auto& a, const auto& b) { return a.first == b.first; }),
-                        source.vertices.end());
-  const auto tm = std::chrono::steady_clock::now();
-  Merged_parts m;
-  merged.emplace(merge_parts(all, source, m));
-  all.clear();
-  first.metrics = std::move(m.metrics);
-  first.cut_faces = std::move(m.cut_faces);
-  rr.merge_seconds = parallel_detail::seconds_since(tm);
-  for (double x : rep.tets_held) rr.adapted_tets += std::size_t(x), rep.input_tets += x;
-  rr.extract_seconds = *std::max_element(rep.build_seconds.begin(), rep.build_seconds.end());
-  rr.adapt_seconds = *std::max_element(r1.rank_adapt.begin(), r1.rank_adapt.end());
-  rr.seconds = parallel_detail::seconds_since(t0);
-  mr.parts = parts;
-  mr.parts_sent = parts - int(mine_parts.size());
-  mr.pack_send_seconds = r1.exchange_seconds;
-  mr.local_adapt_seconds = r1.rank_adapt.empty() ? 0.0 : r1.rank_adapt[0];
-  mr.rank_adapt_seconds = r1.rank_adapt;
-  return first;
 }
 
 }  // namespace Anisotropic_remeshing_3::mpi
