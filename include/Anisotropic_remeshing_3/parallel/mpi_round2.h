@@ -156,6 +156,16 @@ inline void renumber_rest(Piece& p, std::uint64_t offset) {
     for (auto& v : e) v = to(v);
 }
 
+/// The number of round 2's frozen vertex at position `key` (`frozen`:
+/// position, number; sorted), if there is one.
+inline std::optional<std::uint64_t> frozen_at(const std::vector<std::pair<std::array<double, 3>, std::uint64_t>>& frozen,
+                                              const std::array<double, 3>& key) {
+  const auto it = std::lower_bound(frozen.begin(), frozen.end(), key,
+                                   [](const auto& f, const std::array<double, 3>& k) { return f.first < k; });
+  if (it == frozen.end() || it->first != key) return std::nullopt;
+  return it->second;
+}
+
 /// Appends the tets, triangles and feature edges of `p` to `o`, its vertex
 /// numbers mapped by `at` (every one of them must be there).
 inline void append_piece(Mesh_data& o, const Piece& p, const std::unordered_map<std::uint64_t, Index>& at,
@@ -216,13 +226,11 @@ inline void per_rank_output(MPI_Comm comm, Round1_parts& r1, std::vector<Piece>&
     for (Index v = 0; v < nv; ++v) {
       if (!m.is_vertex_alive(v)) continue;
       const auto key = partition_detail::key_of(m.point(v));
-      const auto it = std::lower_bound(frozen.begin(), frozen.end(), key,
-                                       [](const auto& f, const std::array<double, 3>& k) { return f.first < k; });
-      if (it != frozen.end() && it->first == key) {
-        const auto f = final_of.find(it->second);
+      if (const auto n = frozen_at(frozen, key)) {
+        const auto f = final_of.find(*n);
         if (f == final_of.end()) throw Error("ar3-mpi: --per-rank: a frozen vertex of the band is in no rest (an internal error)");
         fin[v] = f->second;
-        frozen_part[v] = int(std::upper_bound(base.begin(), base.end(), it->second) - base.begin()) - 1;
+        frozen_part[v] = int(std::upper_bound(base.begin(), base.end(), *n) - base.begin()) - 1;
       } else {
         fin[v] = next++;
       }
@@ -603,10 +611,8 @@ inline Gathered_output round2_on_ranks(MPI_Comm comm, Round1_parts&& r1, const I
     for (Index v = 0; v < m.vertex_capacity(); ++v) {
       if (!m.is_vertex_alive(v)) continue;
       const auto key = partition_detail::key_of(m.point(v));
-      const auto it = std::lower_bound(frozen.begin(), frozen.end(), key,
-                                       [](const auto& f, const std::array<double, 3>& k) { return f.first < k; });
-      if (it != frozen.end() && it->first == key) {
-        const auto found = at.find(it->second);
+      if (const auto n = frozen_at(frozen, key)) {
+        const auto found = at.find(*n);
         if (found == at.end()) throw Error("ar3-mpi: round 2: a frozen vertex of the band is in no rest (an internal error)");
         to[v] = found->second, is_frozen[v] = 1;
       } else {
