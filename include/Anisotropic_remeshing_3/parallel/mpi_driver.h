@@ -1,9 +1,10 @@
 // Anisotropic_remeshing_3 — the whole `ar3-mpi adapt` run on every rank:
 // read (a .meshb by the ranks by offset, any other format by rank 0:
-// parallel/mpi_input.h; with --parts K >= 3 and an analytic metric, round 1
-// built on the ranks from their shares, parallel/mpi_round1.h, and with one
-// cycle round 2 too, parallel/mpi_round2.h; else the shares laid end to end
-// on rank 0), the input's boundary to every rank (the curved surface the
+// parallel/mpi_input.h; with --parts K >= 3 and an analytic metric, every
+// cycle on the ranks: round 1 from their shares, parallel/mpi_round1.h,
+// round 2 from the parts kept there, parallel/mpi_round2.h, the next cycle
+// from the pieces they hold, parallel/mpi_cycles.h; else the shares laid end
+// to end on rank 0), the input's boundary to every rank (the curved surface the
 // boundary vertices slide on), cycles of adapt_partitioned() with the parts
 // on the ranks (parallel/mpi_adapt.h), the exact validity check, and the
 // output (one gathered file written by rank 0, or one file per rank with the
@@ -20,6 +21,7 @@
 #include <Anisotropic_remeshing_3/metric_fields/background_metric_field.h>
 #include <Anisotropic_remeshing_3/metric_fields/vertex_metric_field.h>
 #include <Anisotropic_remeshing_3/parallel/mpi_adapt.h>
+#include <Anisotropic_remeshing_3/parallel/mpi_cycles.h>
 #include <Anisotropic_remeshing_3/parallel/mpi_input.h>
 #include <Anisotropic_remeshing_3/parallel/mpi_partition.h>
 #include <Anisotropic_remeshing_3/parallel/mpi_round1.h>
@@ -54,6 +56,7 @@ struct Mpi_adapt_options {
   bool keep_boundary = false;  ///< --nosurf
   bool quiet = false;
   int fail_rank = -1;         ///< a test of the error path: this rank throws on its first part
+  int break_piece_rank = -1;  ///< a test of the pieces' check: this rank inverts a tet of its --per-rank piece
 };
 
 namespace mpi_driver_detail {
@@ -160,45 +163,53 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
   const std::vector<double> memory_read = gather_peak_memory_mb(comm);  // after the read (a running peak)
 
   std::optional<Tet_mesh_3> mesh;
-  std::optional<First_round_done> first;
   Distributed_round1_report round1;
-  Migration_report round1_traffic;
-  // One cycle: round 2 on the ranks too, the output streamed to rank 0 or
-  // (--per-rank) written by each rank without a gather
-  // (parallel/mpi_round2.h); else rank 0 merges round 1.
-  const bool on_ranks = distributed && o.cycles == 1;
+  // Every cycle on the ranks: round 1 from the shares, round 2 from the parts
+  // kept on their ranks (parallel/mpi_round2.h); between cycles the pieces
+  // stay on their ranks and are the next cycle's shares
+  // (parallel/mpi_cycles.h); the last cycle's output streamed to rank 0 or
+  // (--per-rank) written by each rank without a gather.
+  const bool on_ranks = distributed;
   const bool no_gather = on_ranks && o.per_rank;
   std::optional<Gathered_output> gathered;
   Distributed_round2_report round2;
-  if (distributed) {
+  std::vector<Metric_3> metrics;
+  std::vector<Adapt_report> reports;
+  std::vector<std::size_t> first_migration;  // per cycle: its first entry in runner.rounds()
+  for (int c = 1; distributed && c <= o.cycles; ++c) {
     const Bounded_metric_field bounded{Metric_field_ref(analytic), p.hmin, p.hmax, p.max_anisotropy};
+    if (c > 1) {
+      next_cycle_input(comm, gathered->piece, gathered->global_vertices, "cycle " + std::to_string(c) + "'s mesh", share,
+                       given_surface);
+      gathered.reset();
+      k1 = std::max(3, std::min(o.parts, distributed_resolution_parts(comm, share, Partition_parameters{}.min_forced_part_tets)));
+    }
+    round1 = Distributed_round1_report();
+    round2 = Distributed_round2_report();
     Round1_parts r1 = round1_on_ranks(comm, share, given_surface, bounded, k1, adapt_one, round1);
     const std::uint64_t v = std::uint64_t(share.layout.count(io::medit_code::vertices));
     share = Meshb_share();
-    if (on_ranks)
-      gathered = round2_on_ranks(comm, std::move(r1), given_surface, v, Partition_parameters{}.band_layers, adapt_one, round2, o.per_rank);
-    else
-      first = merge_round1_on_rank0(comm, std::move(r1), given_surface, mesh, round1, round1_traffic);
+    gathered = round2_on_ranks(comm, std::move(r1), given_surface, v, Partition_parameters{}.band_layers, adapt_one, round2,
+                               o.per_rank || c < o.cycles);
+    if (rank == 0) {
+      Adapt_report r;
+      for (double x : round1.tets_held) round2.round1.adapted_tets += std::size_t(x);
+      round2.round1.extract_seconds = *std::max_element(round1.build_seconds.begin(), round1.build_seconds.end());
+      round2.round1.seconds = round2.round1.extract_seconds + round2.round1.adapt_seconds;
+      r.rounds = {round2.round1, round2.round2};
+      r.total = round2.round1.counts;
+      r.total += round2.round2.counts;
+      reports.push_back(std::move(r));
+      first_migration.push_back(0);
+    }
   }
   share = Meshb_share();
   if (rank != 0 && !on_ranks) {
     serve_parts(comm, adapt_one);
   }
-  std::vector<Metric_3> metrics;
-  std::vector<Adapt_report> reports;
-  std::vector<std::size_t> first_migration;  // per cycle: its first entry in runner.rounds()
   Mpi_part_runner runner(comm, adapt_one);
   double adapt_seconds = 0.0;
   if (rank == 0 && on_ranks) {
-    Adapt_report r;
-    for (double x : round1.tets_held) round2.round1.adapted_tets += std::size_t(x);
-    round2.round1.extract_seconds = *std::max_element(round1.build_seconds.begin(), round1.build_seconds.end());
-    round2.round1.seconds = round2.round1.extract_seconds + round2.round1.adapt_seconds;
-    r.rounds = {round2.round1, round2.round2};
-    r.total = round2.round1.counts;
-    r.total += round2.round2.counts;
-    reports.push_back(std::move(r));
-    first_migration.push_back(0);
     adapt_seconds = parallel_detail::seconds_since(start) - read_seconds;
     if (!no_gather) metrics = std::move(gathered->metrics);
   }
@@ -226,10 +237,8 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
       if (!o.quiet) pc.on_pass = [&](const Pass_report& r) { std::cout << pass_line(r, cycles > 1 ? c : 0) << std::endl; };
       pc.keep_metrics = c == cycles;
       first_migration.push_back(runner.rounds().size());
-      if (c == 1 && first) runner.add_round(round1_traffic);
       Adapt_result cycle =
-          adapt_partitioned(*mesh, *field, pc, Partition_parameters{}, runner.runner(), c == 1 && first ? &*first : nullptr);
-      if (c == 1) first.reset();
+          adapt_partitioned(*mesh, *field, pc, Partition_parameters{}, runner.runner());
       if (c == cycles) metrics = std::move(cycle.metrics);
       reports.push_back(std::move(cycle));
     }
@@ -249,10 +258,27 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
   const auto tw = std::chrono::steady_clock::now();
   Mesh_statistics stats;
   std::size_t global_vertices = 0;
+  // Every rank checks its piece exactly (validity.h; the manifold check off:
+  // a piece's boundary includes its interface faces, which need not be a
+  // manifold, two fans at a vertex, seen on the test cube); the verdicts are
+  // combined before any rank writes (allreduce_verdict), and a failure stops
+  // every rank with the first failing rank's report.
+  auto check_pieces = [&](const Mesh_data& piece) {
+    Validity_options vo;
+    vo.check_manifold_boundary = false;
+    std::string mine;  // an empty piece (a rank with no tets) is no error
+    if (!piece.tetrahedra.empty() || !piece.points.empty()) {
+      const Validity_report report = check_validity(piece, vo);
+      if (!report.valid()) mine = report.summary();
+    }
+    const std::string verdict = allreduce_verdict(comm, mine);
+    if (!verdict.empty()) throw Error("--per-rank: " + verdict);
+  };
   if (no_gather) {  // each rank checks and writes its piece; the figures summed
-    const Rank_piece& mine = gathered->piece;
-    // Not checked by throw_if_invalid: a piece's boundary (its interface
-    // faces with it) need not be a manifold (two fans at a vertex, measured).
+    Rank_piece& mine = gathered->piece;
+    if (rank == o.break_piece_rank && !mine.mesh.tetrahedra.empty())  // the test hook: one inverted tet
+      std::swap(mine.mesh.tetrahedra[0][0], mine.mesh.tetrahedra[0][1]);
+    check_pieces(mine.mesh);
     const Mesh_statistics s = compute_statistics(mine.mesh, gathered->metrics);
     // tets, volume, quality sum, unit edges, edges (an edge on an interface counted on each side), then the minimum
     std::array<double, 5> sum{double(s.tets), s.volume, s.quality_mean * double(s.tets), double(s.edges_unit), double(s.edges)};
@@ -294,6 +320,7 @@ inline int run_mpi_adapt(MPI_Comm comm, const Mpi_adapt_options& o) {
       mine.global_vertex = in.get_vector<std::uint64_t>();
       global_vertices = in.get<std::uint64_t>();
     }
+    check_pieces(mine.mesh);
     io::write_mesh(piece_path(o.output, rank, ""), mine.mesh);
     write_text_file(piece_path(o.output, rank, ".gid"), global_numbers_text(mine, rank, ranks, global_vertices));
   }
