@@ -10,7 +10,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <iostream>
 #include <iterator>
+#include <map>
+#include <numbers>
 #include <limits>
 #include <set>
 #include <string>
@@ -617,4 +621,213 @@ TEST(BoundaryLayers, JsonRecordKeysEscapesAndNulls) {
   EXPECT_EQ(j["valid"], true);
   EXPECT_EQ(std::prev(j.end()).key(), "valid");
   EXPECT_EQ(nlohmann::ordered_json::parse(wall_column_json(w)), j["wall_columns"]);
+}
+
+namespace {
+// The faces of `tets` (labels) that are on one tet only, sorted; fails if a
+// face is on more than two.
+std::set<std::array<int, 3>> fan_cells_boundary(const std::vector<std::array<int, 4>>& tets) {
+  std::map<std::array<int, 3>, int> count;
+  for (const auto& t : tets)
+    for (int f = 0; f < 4; ++f) {
+      std::array<int, 3> k;
+      int m = 0;
+      for (int j = 0; j < 4; ++j)
+        if (j != f) k[m++] = t[j];
+      std::sort(k.begin(), k.end());
+      ++count[k];
+    }
+  std::set<std::array<int, 3>> once;
+  for (const auto& [k, c] : count) {
+    EXPECT_LE(c, 2) << k[0] << " " << k[1] << " " << k[2];
+    if (c == 1) once.insert(k);
+  }
+  return once;
+}
+std::array<int, 3> sorted3(int a, int b, int c) {
+  std::array<int, 3> k = {a, b, c};
+  std::sort(k.begin(), k.end());
+  return k;
+}
+// The faces a strip's first-layer cells must have on their boundary: the
+// strip's top triangles, the fan faces (u, u'_i, u'_i+1) and (v, v'_j,
+// v'_j+1), and the halves of the two outer quads by their diagonals.
+std::set<std::array<int, 3>> fan_cells_expected_boundary(const std::vector<Fan_triangle>& strip, int mu, int mv,
+                                                         bool first_from_u, bool last_from_u) {
+  auto U = [&](int i) { return 2 + i; };
+  auto V = [&](int j) { return 3 + mu + j; };
+  std::set<std::array<int, 3>> b;
+  for (const auto& t : strip) {
+    if (t.two_at_u) b.insert(sorted3(V(t.j), U(t.i), U(t.i + 1))), b.insert(sorted3(0, U(t.i), U(t.i + 1)));
+    else b.insert(sorted3(V(t.j), U(t.i), V(t.j + 1))), b.insert(sorted3(1, V(t.j), V(t.j + 1)));
+  }
+  auto quad = [&](int i, int j, bool from_u) {
+    if (from_u) b.insert(sorted3(0, 1, V(j))), b.insert(sorted3(0, V(j), U(i)));
+    else b.insert(sorted3(0, 1, U(i))), b.insert(sorted3(1, V(j), U(i)));
+  };
+  quad(0, 0, first_from_u);
+  quad(mu, mv, last_from_u);
+  return b;
+}
+}  // namespace
+
+namespace {
+// A fan strip along a straight convex ridge: u = origin, v = (0, 1, 0),
+// side A the plane z = 0 towards -x, the fans turning from +z towards +x,
+// u's by theta_u in mu steps, v's by theta_v in mv steps (mv = 0: v's one
+// column at theta_v / 2), the points u'_i = u + h n_i, v'_j = v + h n_j.
+// Returns the strip (outer diagonals free) and checks it: every tet
+// positive by exact predicates, and the cells tile the strip (every face
+// on at most two tets, those on one exactly the top, fan and outer-quad
+// faces).
+std::optional<Fan_strip> checked_fan_strip(int mu, int mv, double theta_u, double theta_v) {
+  const double h = 1e-3, deg = std::numbers::pi / 180.0;
+  std::vector<Vector_3> pt = {Vector_3(0, 0, 0), Vector_3(0, 1, 0)};
+  for (int i = 0; i <= mu; ++i) {
+    const double a = theta_u * deg * i / mu;
+    pt.push_back(pt[0] + h * Vector_3(std::sin(a), 0, std::cos(a)));
+  }
+  for (int j = 0; j <= mv; ++j) {
+    const double a = theta_v * deg * (mv ? double(j) / mv : 0.5);
+    pt.push_back(pt[1] + h * Vector_3(std::sin(a), 0, std::cos(a)));
+  }
+  auto positive = [&](const std::array<int, 4>& t) { return orientation(pt[t[0]], pt[t[1]], pt[t[2]], pt[t[3]]) == CGAL::POSITIVE; };
+  auto strip = fan_layer1_strip(mu, mv, std::nullopt, std::nullopt, positive);
+  if (!strip) return strip;
+  EXPECT_EQ(strip->triangles.size(), std::size_t(mu + mv));
+  EXPECT_EQ(strip->tets.size(), 2 * strip->triangles.size());
+  for (const auto& t : strip->tets) EXPECT_TRUE(positive(t));
+  EXPECT_EQ(fan_cells_boundary(strip->tets),
+            fan_cells_expected_boundary(strip->triangles, mu, mv, strip->first_from_u, strip->last_from_u));
+  return strip;
+}
+}  // namespace
+
+// The first layer's cells of a fan strip along a straight convex ridge
+// with planar sides (a 150-degree wedge; checked_fan_strip): with two fans
+// of the same angle (parallel end slots: the strip's last quad planar) no
+// strip has every cell positive, for any path and diagonals; with v's fan
+// 1 degree short of side B (ridge_fan's short_of_b_degrees), for fans of
+// 2-6 steps each, one has, and its cells tile the strip; so has a fan next
+// to a single column (v without a fan).
+TEST(BoundaryLayers, FanStripFirstLayerCellsArePositiveAndTile) {
+  for (int mu = 2; mu <= 6; ++mu) {  // a fan has 2 steps or more (its angle is above its step)
+    SCOPED_TRACE("mu " + std::to_string(mu));
+    EXPECT_TRUE(checked_fan_strip(mu, 0, 150.0, 150.0));
+    for (int mv = 2; mv <= 6; ++mv) {
+      SCOPED_TRACE("mv " + std::to_string(mv));
+      EXPECT_FALSE(checked_fan_strip(mu, mv, 150.0, 150.0));
+      EXPECT_TRUE(checked_fan_strip(mu, mv, 150.0, 149.0));
+      EXPECT_TRUE(checked_fan_strip(mu, mv, 149.0, 150.0));
+    }
+  }
+  // A cell with two corners at u and both quads cut from u cannot be cut.
+  EXPECT_FALSE(fan_cell_tets({true, 0, 0}, 2, true, true));
+  EXPECT_FALSE(fan_cell_tets({false, 0, 0}, 2, false, false));
+  EXPECT_TRUE(fan_cell_tets({true, 0, 0}, 2, true, false));
+}
+
+// Fans on the NACA wing (fan angle 30 degrees): the roots are the trailing
+// edge's vertices off its two ends (the sides' normals 164 degrees apart),
+// the caps' rims (about 90 degrees) and the leading edge (the coarse
+// facets meet there at 90-99 degrees), none elsewhere; each fan
+// goes from one side's normal to the other's by steps of at most 30
+// degrees, in the plane normal to its axis, and every point P + h n_i has P
+// as its nearest body point within 1 % of h (a convex ridge: the layers'
+// heights are kept; not exactly, as each side's mean normal is off some of
+// its facets' normal cones). Along each trailing-edge edge between two
+// roots, a strip's first layer's cells at h0 = 1e-4 are positive by exact
+// predicates and tile it, with all fans as they are and with every other
+// root's fan 1 degree short of side B.
+TEST(BoundaryLayers, FanAtTheWingsTrailingEdgeAndCapRims) {
+  const Tet_mesh_3 mesh(io::read_mesh(std::string(AR3_DATA_DIR) + "/naca-wing-in-box.mesh"));
+  const std::vector<int> ids = {7};
+  const Body_surface body(mesh, ids);
+  const auto around = boundary_layer_detail::body_triangles_around(body, mesh.vertex_capacity());
+  const double step = 30.0, deg = std::numbers::pi / 180.0, h = 1e-4;
+  std::map<Index, Ridge_fan> fans;
+  std::size_t at_trailing_edge = 0, at_leading_edge = 0, on_rims = 0;
+  for (Index p : body.vertices()) {
+    auto fan = ridge_fan(body, around[p], p, step);
+    if (!fan) continue;
+    const Vector_3 P = body.point(p);
+    const bool te = P[0] > 0.999, le = P[0] < 1e-9, rim = std::min(std::abs(P[2]), std::abs(P[2] - 1.0)) < 1e-9;
+    EXPECT_TRUE(te || le || rim) << "a fan at " << P.transpose();
+    at_trailing_edge += te && !rim;
+    at_leading_edge += le && !rim;
+    on_rims += rim;
+    const std::size_t m = fan->normals.size() - 1;
+    EXPECT_EQ(m, std::size_t(std::ceil(fan->angle / (step * deg))));
+    EXPECT_GT(fan->angle, (te && !rim ? 150.0 : 60.0) * deg);
+    EXPECT_NEAR(fan->normals.front().dot(fan->normals.back()), std::cos(fan->angle), 1e-9);
+    EXPECT_NEAR(std::acos(std::clamp(fan->normals.front().dot(fan->normals.back()), -1.0, 1.0)), fan->angle, 1e-9);
+    double largest_step = 0.0;
+    for (std::size_t i = 0; i < m; ++i)
+      largest_step = std::max(largest_step, std::acos(std::clamp(fan->normals[i].dot(fan->normals[i + 1]), -1.0, 1.0)));
+    EXPECT_LE(largest_step, step * deg + 1e-12);
+    for (const Vector_3& n : fan->normals) {
+      EXPECT_NEAR(n.norm(), 1.0, 1e-12);
+      EXPECT_NEAR(n.dot(fan->axis), 0.0, 1e-9);
+      EXPECT_NEAR(body.closest(P + h * n).distance, h, 0.01 * h);  // the collision test allows 0.2 h
+    }
+    fans.emplace(p, std::move(*fan));
+  }
+  EXPECT_EQ(at_trailing_edge, 18u);  // its 20 vertices but the two corners with the caps
+  EXPECT_GE(on_rims, 60u);
+  auto check_strips = [&](const std::map<Index, Ridge_fan>& fans, std::size_t& strips, std::size_t& with_lexicographic_ends) {
+  for (const auto& [p, fp] : fans)
+    for (int r = 0; r < 2; ++r) {
+    const Index q = fp.ridge[std::size_t(r)];
+    const auto it = fans.find(q);
+    if (it == fans.end() || p > q || body.point(p)[0] < 0.999 || body.point(q)[0] < 0.999) continue;
+    // The strip's u -> v as in its side A triangle: p's first side A triangle has p -> ridge[0], its last ridge[1] -> p.
+    const Index u = r == 0 ? p : q, v = r == 0 ? q : p, shared = r == 0 ? fp.side_a.front() : fp.side_a.back();
+    const Ridge_fan &fu = fans.at(u), &fv = fans.at(v);
+    auto on_b = [&](const Ridge_fan& f) { return std::find(f.side_b.begin(), f.side_b.end(), shared) != f.side_b.end(); };
+    const bool u_reversed = on_b(fu), v_reversed = on_b(fv);
+    const int mu = int(fu.normals.size()) - 1, mv = int(fv.normals.size()) - 1;
+    std::vector<Vector_3> pt = {body.point(u), body.point(v)};
+    for (int i = 0; i <= mu; ++i) pt.push_back(pt[0] + h * fu.normals[std::size_t(u_reversed ? mu - i : i)]);
+    for (int j = 0; j <= mv; ++j) pt.push_back(pt[1] + h * fv.normals[std::size_t(v_reversed ? mv - j : j)]);
+    auto lex = [&](int a, int b) { return std::lexicographical_compare(pt[a].data(), pt[a].data() + 3, pt[b].data(), pt[b].data() + 3); };
+    auto from_u = [&](int i, int j) {
+      const int qd[4] = {0, 1, 3 + mu + j, 2 + i};
+      int m = qd[0];
+      for (int x : qd)
+        if (lex(x, m)) m = x;
+      return m == 0 || m == 3 + mu + j;
+    };
+    auto positive = [&](const std::array<int, 4>& t) {
+      return orientation(pt[t[0]], pt[t[1]], pt[t[2]], pt[t[3]]) == CGAL::POSITIVE;
+    };
+    const auto strip = fan_layer1_strip(mu, mv, std::nullopt, std::nullopt, positive);
+    if (!strip) {
+      ADD_FAILURE() << "no strip from " << pt[0].transpose() << " to " << pt[1].transpose();
+      continue;
+    }
+    const bool first = strip->first_from_u, last = strip->last_from_u;
+    with_lexicographic_ends += bool(fan_layer1_strip(mu, mv, from_u(0, 0), from_u(mu, mv), positive));
+    EXPECT_EQ(strip->triangles.size(), std::size_t(mu + mv));
+    for (const auto& t : strip->tets) EXPECT_TRUE(positive(t));
+    EXPECT_EQ(fan_cells_boundary(strip->tets), fan_cells_expected_boundary(strip->triangles, mu, mv, first, last));
+    ++strips;
+    }
+  };
+  std::size_t strips = 0, with_lexicographic_ends = 0, short_strips = 0, short_lexicographic = 0;
+  check_strips(fans, strips, with_lexicographic_ends);
+  // Every other trailing-edge root (along z) 1 degree short of side B: the strips as well.
+  std::vector<std::pair<double, Index>> along;
+  for (const auto& [p, f] : fans)
+    if (body.point(p)[0] > 0.999) along.push_back({body.point(p)[2], p});
+  std::sort(along.begin(), along.end());
+  std::map<Index, Ridge_fan> staggered;
+  for (std::size_t k = 0; k < along.size(); ++k)
+    staggered.emplace(along[k].second, *ridge_fan(body, around[along[k].second], along[k].second, step, k % 2 ? 1.0 : 0.0));
+  check_strips(staggered, short_strips, short_lexicographic);
+  EXPECT_EQ(short_strips, 17u);
+  EXPECT_EQ(strips, 17u);
+  std::cout << "fans: " << at_trailing_edge << " at the trailing edge, " << at_leading_edge << " at the leading edge, " << on_rims << " on the caps' rims; " << strips
+            << " trailing-edge strips checked, " << with_lexicographic_ends
+            << " of them also with the prisms' outer diagonals; staggered: " << short_strips << ", " << short_lexicographic
+            << "\n";
 }

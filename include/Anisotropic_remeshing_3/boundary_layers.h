@@ -58,6 +58,7 @@
 #ifndef ANISOTROPIC_REMESHING_3_BOUNDARY_LAYERS_H
 #define ANISOTROPIC_REMESHING_3_BOUNDARY_LAYERS_H
 
+#include <Anisotropic_remeshing_3/boundary_layers/fan.h>
 #include <Anisotropic_remeshing_3/boundary_layers/frozen_layers.h>
 #include <Anisotropic_remeshing_3/boundary_layers/layer_measures.h>
 #include <Anisotropic_remeshing_3/boundary_layers/layer_operations.h>
@@ -91,6 +92,7 @@
 //   boundary_layers/layer_operations.h  the local operations (boundary_layer_detail)
 //   boundary_layers/layer_measures.h    measures, summaries, JSON
 //   boundary_layers/frozen_layers.h     layers marked in files, adaptation above them
+//   boundary_layers/fan.h               fans of normals at convex ridges (not used yet)
 
 namespace Anisotropic_remeshing_3 {
 
