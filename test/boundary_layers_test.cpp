@@ -831,3 +831,117 @@ TEST(BoundaryLayers, FanAtTheWingsTrailingEdgeAndCapRims) {
             << " of them also with the prisms' outer diagonals; staggered: " << short_strips << ", " << short_lexicographic
             << "\n";
 }
+
+namespace {
+// The unit cube (4 x 4 x 4 grid cubes, 6 tets each) without the block x <
+// 0.5, z < 0.5: the block's faces x = 0.5 and z = 0.5 are the body (patch
+// 7), their common edge along y a convex ridge of 90 degrees, planar sides.
+Tet_mesh_3 cube_without_a_block() {
+  ar3_test::Grid_options o;
+  o.n = 4;
+  const Mesh_data grid = ar3_test::make_grid(o);
+  Mesh_data m;
+  std::vector<Index> renumber(grid.points.size(), invalid_index);
+  std::map<std::array<Index, 3>, int> face_count;
+  auto key = [](Index a, Index b, Index c) {
+    std::array<Index, 3> k = {a, b, c};
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  for (std::size_t t = 0; t < grid.tetrahedra.size(); ++t) {
+    const auto& tv = grid.tetrahedra[t];
+    double x = 0.0, z = 0.0;
+    for (Index v : tv) x += grid.points[v][0] / 4, z += grid.points[v][2] / 4;
+    if (x < 0.5 && z < 0.5) continue;
+    std::array<Index, 4> nt;
+    for (int j = 0; j < 4; ++j) {
+      if (renumber[tv[j]] == invalid_index) renumber[tv[j]] = Index(m.points.size()), m.points.push_back(grid.points[tv[j]]);
+      nt[j] = renumber[tv[j]];
+    }
+    m.tetrahedra.push_back(nt);
+    m.tetrahedron_refs.push_back(1);
+    for (int f = 0; f < 4; ++f) {
+      const auto& l = tet_face_vertices[f];
+      ++face_count[key(nt[l[0]], nt[l[1]], nt[l[2]])];
+    }
+  }
+  m.point_refs.assign(m.points.size(), 0);
+  std::set<std::array<Index, 3>> walls;
+  for (std::size_t k = 0; k < grid.triangles.size(); ++k) {
+    const auto& tr = grid.triangles[k];
+    if (renumber[tr[0]] == invalid_index || renumber[tr[1]] == invalid_index || renumber[tr[2]] == invalid_index) continue;
+    const auto fk = key(renumber[tr[0]], renumber[tr[1]], renumber[tr[2]]);
+    if (face_count.count(fk) == 0) continue;  // a face of the removed block only
+    walls.insert(fk);
+    m.triangles.push_back({renumber[tr[0]], renumber[tr[1]], renumber[tr[2]]});
+    m.triangle_refs.push_back(grid.triangle_refs[k]);
+  }
+  for (const auto& [fk, count] : face_count)
+    if (count == 1 && !walls.count(fk)) m.triangles.push_back(fk), m.triangle_refs.push_back(7);
+  return Tet_mesh_3(m);
+}
+}  // namespace
+
+// A box's convex edge (cube_without_a_block, fan angle 30 degrees): its
+// three vertices off the walls are the only fan roots, each of 3 steps of
+// 30 degrees from +x to +z, every P + h n_i exactly h from the body. The
+// fans are parallel (planar sides), so no strip between two of them has
+// every first-layer cell positive; with the middle root's fan 1 degree
+// short of side B both strips have, positive by exact predicates and
+// tiling. The mesh itself is valid by the library's check.
+TEST(BoundaryLayers, FanAtABoxsConvexEdge) {
+  const Tet_mesh_3 mesh = cube_without_a_block();
+  const Validity_report v = check_validity(mesh.to_mesh_data());
+  ASSERT_TRUE(v.valid()) << v.summary();
+  const std::vector<int> ids = {7};
+  const Body_surface body(mesh, ids);
+  const auto around = boundary_layer_detail::body_triangles_around(body, mesh.vertex_capacity());
+  const double h = 1e-3;
+  std::vector<std::pair<double, Index>> roots;  // along y
+  for (Index p : body.vertices()) {
+    const auto fan = ridge_fan(body, around[p], p, 30.0);
+    if (!fan) continue;
+    const Vector_3 P = body.point(p);
+    EXPECT_NEAR(P[0], 0.5, 1e-15);
+    EXPECT_NEAR(P[2], 0.5, 1e-15);
+    EXPECT_NEAR(fan->angle, std::numbers::pi / 2, 1e-12);
+    ASSERT_EQ(fan->normals.size(), 4u);
+    for (std::size_t i = 0; i + 1 < fan->normals.size(); ++i)
+      EXPECT_NEAR(fan->normals[i].dot(fan->normals[i + 1]), std::cos(std::numbers::pi / 6), 1e-12);
+    for (const Vector_3& n : fan->normals) EXPECT_NEAR(body.closest(P + h * n).distance, h, 1e-12);
+    roots.push_back({P[1], p});
+  }
+  std::sort(roots.begin(), roots.end());
+  ASSERT_EQ(roots.size(), 3u);
+  // The strip between roots k and k + 1 (u -> v as in the side A triangle on their edge).
+  // Checks the cells of a strip found (positive, tiling); returns whether one is.
+  auto strip_between = [&](const Ridge_fan& f0, const Ridge_fan& f1) {
+    const bool forward = f0.ridge[0] == f1.root;
+    EXPECT_TRUE(forward || f0.ridge[1] == f1.root);
+    const Index shared = forward ? f0.side_a.front() : f0.side_a.back();
+    const Ridge_fan &fu = forward ? f0 : f1, &fv = forward ? f1 : f0;
+    auto on_b = [&](const Ridge_fan& f) { return std::find(f.side_b.begin(), f.side_b.end(), shared) != f.side_b.end(); };
+    const int mu = int(fu.normals.size()) - 1, mv = int(fv.normals.size()) - 1;
+    std::vector<Vector_3> pt = {body.point(fu.root), body.point(fv.root)};
+    for (int i = 0; i <= mu; ++i) pt.push_back(pt[0] + h * fu.normals[std::size_t(on_b(fu) ? mu - i : i)]);
+    for (int j = 0; j <= mv; ++j) pt.push_back(pt[1] + h * fv.normals[std::size_t(on_b(fv) ? mv - j : j)]);
+    auto positive = [&](const std::array<int, 4>& t) { return orientation(pt[t[0]], pt[t[1]], pt[t[2]], pt[t[3]]) == CGAL::POSITIVE; };
+    const auto strip = fan_layer1_strip(mu, mv, std::nullopt, std::nullopt, positive);
+    if (!strip) return false;
+    EXPECT_EQ(strip->triangles.size(), 6u);
+    for (const auto& t : strip->tets) EXPECT_TRUE(positive(t));
+    EXPECT_EQ(fan_cells_boundary(strip->tets),
+              fan_cells_expected_boundary(strip->triangles, mu, mv, strip->first_from_u, strip->last_from_u));
+    return true;
+  };
+  std::vector<Ridge_fan> plain, staggered;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const Index p = roots[k].second;
+    plain.push_back(*ridge_fan(body, around[p], p, 30.0));
+    staggered.push_back(*ridge_fan(body, around[p], p, 30.0, k == 1 ? 1.0 : 0.0));
+  }
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_FALSE(strip_between(plain[k], plain[k + 1])) << "strip " << k;
+    EXPECT_TRUE(strip_between(staggered[k], staggered[k + 1])) << "strip " << k;
+  }
+}
