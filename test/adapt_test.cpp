@@ -327,6 +327,30 @@ TEST(Adapt, ReadaptingAnAdaptedMeshIsNearlyFree) {
   EXPECT_LT(ra.total.moves, rb.total.moves);
 }
 
+// A settled mesh whose unit share is under near_unit_share: the input rule
+// does not apply, but once a size pass changes at most settled_ratio ×
+// vertices, moves must gain near_unit_smooth_min_gain too: fewer moves than
+// with the rule off (settled_ratio 0), and no worse a mesh.
+TEST(Adapt, ASettledMeshSmoothsOnlyByRealGains) {
+  Tet_mesh_3 mesh(make_grid({.n = 3}));
+  const Analytic_metric_field field(mild_metric);
+  adapt(mesh, field, {.near_unit_share = 0.95, .far_unit_share = 0.9});
+  adapt(mesh, field, {.near_unit_share = 0.95, .far_unit_share = 0.9});
+  // Now re-adapted with the input rule out of reach (an input is never "near unit").
+  Adapt_parameters p{.near_unit_share = 1.0, .far_unit_share = 0.9};
+  p.settled_ratio = 0.05;  // this small mesh's size passes change a few of its ~100 vertices
+  Adapt_parameters off = p;
+  off.settled_ratio = 0.0;
+  Tet_mesh_3 a(mesh.to_mesh_data()), b(mesh.to_mesh_data());
+  const Adapt_report ra = adapt(a, field, p), rb = adapt(b, field, off);
+  std::cout << "settled: " << ra.total.moves << " moves (rule on), " << rb.total.moves << " (off); worst "
+            << ra.passes.back().worst_quality << " / " << rb.passes.back().worst_quality << "\n";
+  ASSERT_GT(rb.total.moves, 0u);
+  EXPECT_LT(ra.total.moves, rb.total.moves);
+  EXPECT_GE(ra.passes.back().worst_quality, rb.passes.back().worst_quality - 0.05);
+  EXPECT_TRUE(valid_by_oracle(a.to_mesh_data()));
+}
+
 // The end game (polish_worst_tets): the cube with the linear metric × 0.05
 // (about 650 tets, the case of benchmark/callgrind_count.sh) ends with tets
 // below 0.6 that the passes' operators leave (0.55 without the end game);

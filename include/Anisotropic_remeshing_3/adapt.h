@@ -580,7 +580,7 @@ Adapt_result run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
   list_edges();
   const double q_r0 = first_relaxation(p, unit_share);
   report.first_relaxation = p.max_passes > 1 ? q_r0 : 1.0;
-  const double min_gain = p.adaptive_relaxation && unit_share >= p.near_unit_share
+  double min_gain = p.adaptive_relaxation && unit_share >= p.near_unit_share
                               ? std::max(p.smooth_min_gain, p.near_unit_smooth_min_gain)
                               : p.smooth_min_gain;
   const Size_options size{.collapse_max_length = p.collapse_max_length,
@@ -619,6 +619,11 @@ Adapt_result run_passes(Mesh& mesh, const Field& field, const Adapt_parameters& 
     // Renumber along the space-filling curve now and then: locality of memory.
     if ((pass % 4) == 3) renumber();
     const Pass_report r = finish_pass(pass + 1, false, before);
+    // Settled: a size pass that changed at most settled_ratio × vertices. From
+    // then on a move must gain what a near-unit input's must: on a settled
+    // mesh the moves of smaller gains only undo each other's.
+    if (p.adaptive_relaxation && double(r.counts.splits + r.counts.collapses) <= p.settled_ratio * double(r.vertices))
+      min_gain = std::max(min_gain, p.near_unit_smooth_min_gain);
     if (report.stopped = growth_guard(ctx, p.max_vertex_ratio); !report.stopped.empty()) {
       ++pass;
       break;

@@ -151,6 +151,12 @@ struct Adapt_parameters {
   /// than this (in place of smooth_min_gain when larger): re-adapting an
   /// adapted mesh made some 1 700 moves per pass of gains near rounding.
   double near_unit_smooth_min_gain = 1e-2;
+  /// With adaptive_relaxation, the same gain from the pass after a size pass
+  /// whose splits + collapses are at most this × vertices (the mesh is
+  /// settled): re-adapting the cube chain's cycle-6 mesh (98.96 % unit by
+  /// the engine's count, under near_unit_share) made some 2 300 moves per
+  /// pass that changed neither the worst nor the mean quality.
+  double settled_ratio = 2e-3;
   double far_unit_share = 0.96;
   double far_length = 2.0 * 1.4142135623730951;  ///< an edge needing more than one split
   /// Split and collapse must not undo each other: a collapse that would leave
