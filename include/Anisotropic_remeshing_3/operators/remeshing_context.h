@@ -183,6 +183,9 @@ class Remeshing_context {
     found_cell_ = hint.cell, cell_owner_ = hint.cell_owner;
     return m;
   }
+  /// The field's interpolation ignores the corners (statically, or a
+  /// type-erased field's answer): it locates the point itself.
+  bool corners_ignored() const { return corners_ignored_; }
   /// The cell where v's metric was found (interpolate_near, kept), or invalid_index.
   Index located_cell(Index v) const { return v < cell_.size() ? cell_[v] : invalid_index; }
   /// v's metric is the last interpolate_near()'s: so is its cell.

@@ -21,7 +21,6 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <type_traits>
 
 #include <Eigen/Cholesky>
@@ -251,7 +250,7 @@ void commit_move(Context& ctx, Index v, const Vector_3& p, const Metric_3& m, co
                  const std::array<double, 4>& w) {
   ctx.mesh().set_point(v, p);
   ctx.set_metric(v, m);
-  ctx.keep_cell(v);  // m is moved_vertex_metric's, the last located
+  ctx.keep_cell(v);  // the last location's cell: where v's next walk starts
   // Fields at v: interpolated at the new place from the host tet (v's own
   // old value takes part when v is a corner of the host).
   ctx.after_move(v, hv, w);
@@ -292,10 +291,7 @@ bool try_move(Context& ctx, Index v, const Vector_3& p, double q_old, double q_b
   using Field = std::remove_cvref_t<decltype(ctx.field())>;
   using Mesh = std::remove_cvref_t<decltype(mesh)>;
   bool any_host = false;  // the field's interpolation ignores the corners (statically, or a type-erased field's answer)
-  if constexpr (!Move_placing_metric_field_3<Field, Mesh>) {
-    if constexpr (requires { requires Field::ignores_corners; }) any_host = true;
-    else if constexpr (requires { ctx.field().corners_ignored(); }) any_host = ctx.field().corners_ignored();
-  }
+  if constexpr (!Move_placing_metric_field_3<Field, Mesh>) any_host = ctx.corners_ignored();
   if (any_host && !ctx.has_vertex_fields() && mesh.vertex_class(v) == Vertex_class::interior) host = ctx.ball.front(), best_min = 0.0, w = {0.25, 0.25, 0.25, 0.25};
   else for (Index t : ctx.ball) {
     const auto tv = mesh.tet_vertices(t);
@@ -430,7 +426,7 @@ int optimize_vertex(Context& ctx, Index v, int iterations = 6) {
     auto unit_edges = [&](const Vector_3& at) {
       int n = 0;
       for (Index w : ctx.link)
-        if (const double l = ctx.edge_length(at, mv, w); l >= 0.5 * std::numbers::sqrt2 && l <= std::numbers::sqrt2) ++n;
+        if (const double l = ctx.edge_length(at, mv, w); l >= unit_length_min && l <= unit_length_max) ++n;
       return n;
     };
     const int unit_old = unit_edges(x);
